@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.25)
+project(Sandglass VERSION 0.1.0 LANGUAGES CXX)
+
+# ---- options -------------------------------------------------------------------------------------
+option(SANDGLASS_TESTS "Build the GoogleTest suite" ON)
+option(SANDGLASS_CUDA "Build the CUDA backend when nvcc is found" ON)
+set(SANDGLASS_CUDA_ARCHITECTURES "90" CACHE STRING "CUDA architectures to build for (90 = H100/H200)")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+# ---- dependencies (Debian 12 packages; tools/bootstrap.sh installs them) --------------------------
+find_package(tomlplusplus REQUIRED)          # libtomlplusplus-dev
+find_package(CLI11 REQUIRED)                 # libcli11-dev
+find_package(glm REQUIRED)                   # libglm-dev
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)  # libeigen3-dev
+find_package(nlohmann_json 3 REQUIRED)       # nlohmann-json3-dev
+find_package(OpenMP REQUIRED COMPONENTS CXX) # libgomp (g++)
+
+# ---- CUDA: optional language ---------------------------------------------------------------------
+set(SANDGLASS_HAVE_CUDA OFF)
+if(SANDGLASS_CUDA)
+  if(NOT CMAKE_CUDA_COMPILER AND EXISTS /usr/local/cuda/bin/nvcc)
+    set(CMAKE_CUDA_COMPILER /usr/local/cuda/bin/nvcc)
+  endif()
+  include(CheckLanguage)
+  check_language(CUDA)
+  if(CMAKE_CUDA_COMPILER)
+    enable_language(CUDA)
+    set(CMAKE_CUDA_STANDARD 17)
+    set(CMAKE_CUDA_ARCHITECTURES ${SANDGLASS_CUDA_ARCHITECTURES})
+    find_package(CUDAToolkit REQUIRED)
+    set(SANDGLASS_HAVE_CUDA ON)
+    message(STATUS "Sandglass: CUDA backend enabled (${CMAKE_CUDA_COMPILER}, sm_${SANDGLASS_CUDA_ARCHITECTURES})")
+  else()
+    message(STATUS "Sandglass: nvcc not found, CUDA backend skipped")
+  endif()
+endif()
+
+add_subdirectory(core)
+add_subdirectory(apps)
+
+if(SANDGLASS_TESTS)
+  find_package(GTest REQUIRED)               # libgtest-dev
+  enable_testing()
+  add_subdirectory(tests)
+endif()

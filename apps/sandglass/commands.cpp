@@ -1,0 +1,108 @@
+#include "apps/sandglass/commands.h"
+
+#include <omp.h>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+
+#include "apps/sandglass/progress.h"
+#include "core/scene/embedded_scene.h"
+#include "core/scene/scene_loader.h"
+#include "core/sim/run_output.h"
+#include "core/sim/run_summary.h"
+#include "core/sim/simulation.h"
+
+namespace sg::app {
+
+namespace {
+
+LoadedScene load(const std::string& path) {
+  LoadedScene s = path.empty() ? load_scene_string(embedded_default_scene(), "<embedded hopper_default.toml>")
+                               : load_scene_file(path);
+  for (const auto& w : s.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  return s;
+}
+
+// Rough memory of the CPU backend: state, reference positions, wall springs and a dense packing's
+// ~14 neighbours per grain (partner, id, spring).
+double memory_estimate_bytes(const Scene& s) {
+  const double n = static_cast<double>(s.grains.size());
+  return n * (17 * 8 + 3 * 4 + 3 * 8 + 1 + 24.0 * static_cast<double>(s.walls.size()) + 8 + 14 * (4 + 4 + 24));
+}
+
+void print_scene_header(const Scene& s, const TimeStepReport& ts) {
+  std::printf("scene        %s (%s)\n", s.name.c_str(), s.source_path.c_str());
+  std::printf("grains       %zu, walls %zu, materials %zu\n", s.grains.size(), s.walls.size(), s.materials.size());
+  std::printf("Rayleigh     T_R = %.4g s\n", ts.rayleigh_time);
+  std::printf("Hertz        t_c = %.4g s at %.3g m/s (%s)\n", ts.contact_time, ts.impact_speed,
+              ts.impact_speed_source.c_str());
+  std::printf("time step    dt = %.4g s = %.3f T_R = t_c/%.1f\n", ts.dt, ts.dt_over_rayleigh,
+              ts.dt_over_contact > 0 ? 1.0 / ts.dt_over_contact : 0.0);
+  std::printf("run          %.4g s simulated, %.0f steps\n", s.end_time, s.end_time / ts.dt);
+}
+
+void print_flow(const RunSummary& r) {
+  if (r.flow_rate.valid)
+    std::printf("flow rate    %.5g ± %.2g kg/s over [%.3f, %.3f] s (%s)\n", r.flow_rate.rate, r.flow_rate.uncertainty,
+                r.flow_rate.window_start, r.flow_rate.window_end, r.flow_rate.note.c_str());
+  else
+    std::printf("flow rate    not measured: %s\n", r.flow_rate.note.c_str());
+}
+
+}  // namespace
+
+int check_command(const std::string& path) {
+  const LoadedScene ls = load(path);
+  const TimeStepReport ts = compute_time_step(ls.scene);
+  print_scene_header(ls.scene, ts);
+  if (ls.scene.hopper) {
+    const HopperSpec& h = *ls.scene.hopper;
+    std::printf("hopper       L = %.4g m, W = %.4g m, H = %.4g m, D0 = %.4g m (%.2f d), outlet opens at %.3g s, %s\n",
+                h.width, h.thickness, h.height, h.outlet_width, h.outlet_width / h.sizes.largest(), h.settle_time,
+                h.discharge == HopperSpec::Discharge::Recycle ? "recycling" : "deleting discharged grains");
+  }
+  std::printf("memory       ≈ %.1f MiB (CPU backend)\n", memory_estimate_bytes(ls.scene) / (1024.0 * 1024.0));
+  std::printf("ok: %s is valid\n", ls.scene.source_path.c_str());
+  return 0;
+}
+
+int print_default_scene() {
+  std::fputs(embedded_default_scene(), stdout);
+  return 0;
+}
+
+int run_command(const RunArgs& a) {
+  const auto start = std::chrono::steady_clock::now();
+  LoadedScene ls = load(a.scene);
+  Scene& scene = ls.scene;
+  if (a.time) scene.end_time = *a.time;
+  const std::string out = a.out.empty() ? "sandglass-output/" + scene.name : a.out;
+
+  BackendOptions opt;
+  opt.threads = a.threads > 0 ? a.threads : omp_get_max_threads();
+  Simulation sim(scene, a.backend, opt);
+  print_scene_header(sim.scene(), sim.time_step());
+  std::printf("backend      %s, %d threads\noutput       %s\n", sim.backend().name().c_str(), opt.threads, out.c_str());
+  std::fflush(stdout);
+
+  RunOutput output(out, sim, a.snapshots);
+  ProgressPrinter printer(stderr_is_terminal());
+  sim.run(scene.end_time, [&printer](const Progress& p) { printer(p); });
+  printer.finish();
+
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const RunSummary summary = summarize_run(sim, wall, opt.threads, ls.warnings);
+  output.write_final(summary);
+  std::printf("done         %llu steps in %.2f s wall (%.3g particle-steps/s), %llu neighbour rebuilds\n",
+              static_cast<unsigned long long>(summary.steps), summary.wall_seconds, summary.particle_steps_per_second,
+              static_cast<unsigned long long>(summary.neighbor_rebuilds));
+  std::printf("discharged   %lld grains, %.5g kg\n", static_cast<long long>(summary.discharged_grains),
+              summary.discharged_mass);
+  print_flow(summary);
+  std::printf("wrote        %s/{summary.json, timeseries.csv, particles_final.csv%s}\n", out.c_str(),
+              a.snapshots && scene.snapshot_every > 0 ? ", snapshots.pvd, snapshots/*.vtu" : "");
+  return 0;
+}
+
+}  // namespace sg::app

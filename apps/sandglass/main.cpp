@@ -1,0 +1,46 @@
+// sandglass: command-line entry point. `sandglass --help` lists the sub-commands.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <exception>
+
+#include "apps/sandglass/commands.h"
+#include "core/scene/toml_reader.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"Sandglass: DEM of granular discharge from hoppers and silos"};
+  app.require_subcommand(1);
+
+  sg::app::RunArgs run;
+  CLI::App* run_cmd = app.add_subcommand("run", "Run a scene (the embedded default hopper if none is given)");
+  run_cmd->add_option("scene", run.scene, "Scene file (TOML); omit for the embedded default scene")
+      ->check(CLI::ExistingFile);
+  run_cmd->add_option("--backend", run.backend, "cpu, cuda or auto (CUDA when a GPU is present)")
+      ->check(CLI::IsMember({"cpu", "cuda", "auto"}));
+  run_cmd->add_option("--out", run.out, "Output folder (default sandglass-output/<scene name>)");
+  run_cmd->add_option("--time", run.time, "Simulated time to run, s (overrides time.end_time)")
+      ->check(CLI::PositiveNumber);
+  run_cmd->add_option("--threads", run.threads, "CPU threads (default: all cores)")->check(CLI::Range(1, 4096));
+  run_cmd->add_flag("!--no-snapshots", run.snapshots, "Do not write VTK snapshots");
+
+  std::string check_scene;
+  CLI::App* check_cmd = app.add_subcommand("check", "Validate a scene and print its derived quantities");
+  check_cmd->add_option("scene", check_scene, "Scene file (TOML); omit for the embedded default scene")
+      ->check(CLI::ExistingFile);
+
+  CLI::App* default_cmd = app.add_subcommand("default-scene", "Print the embedded default scene (a starting point)");
+
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (*run_cmd) return sg::app::run_command(run);
+    if (*check_cmd) return sg::app::check_command(check_scene);
+    if (*default_cmd) return sg::app::print_default_scene();
+  } catch (const sg::SceneError& e) {
+    for (const auto& line : e.errors()) std::fprintf(stderr, "error: %s\n", line.c_str());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

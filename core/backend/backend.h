@@ -1,0 +1,56 @@
+// The interface every backend (CPU, CUDA) implements. A backend owns the particle state and the
+// contact history; the simulation driver and the output writers see a read-only ParticleView, and
+// change the state only through the commands below, between steps.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/scene/scene.h"
+#include "core/state/particle_state.h"
+
+namespace sg {
+
+struct BackendOptions {
+  int threads = 0;  // CPU threads (0: OpenMP's default)
+};
+
+// Counters since the backend was made.
+struct BackendCounters {
+  std::uint64_t steps = 0;
+  std::uint64_t neighbor_rebuilds = 0;
+};
+
+class Backend {
+ public:
+  virtual ~Backend() = default;
+  virtual std::string name() const = 0;
+
+  // Advance by `steps` velocity-Verlet steps of the scene's dt.
+  virtual void advance(std::uint64_t steps) = 0;
+  // Simulated time, s.
+  virtual double time() const = 0;
+
+  // Read-only state in host memory (the CUDA backend copies it down first; do this only for output).
+  virtual ParticleView host_view() = 0;
+
+  // Commands, applied between steps.
+  virtual void set_slot_open(int wall, bool open) = 0;
+  // Move grains (by index) to new positions at rest; their contact history is dropped.
+  virtual void relocate_grains(const std::vector<std::size_t>& index, const std::vector<Vec3d>& position) = 0;
+  // Remove the grains whose keep flag is 0.
+  virtual void remove_grains(const std::vector<char>& keep) = 0;
+
+  virtual BackendCounters counters() const = 0;
+};
+
+// "cpu", "cuda" or "auto" (CUDA when built with it and a GPU is present, else CPU). Throws
+// std::runtime_error with the reason when the kind cannot be made.
+std::unique_ptr<Backend> make_backend(const std::string& kind, const Scene& scene, const BackendOptions& opt);
+
+// Whether this build has the CUDA backend and a usable GPU (with the reason when not).
+bool cuda_available(std::string* reason);
+
+}  // namespace sg

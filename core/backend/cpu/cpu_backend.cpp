@@ -1,0 +1,202 @@
+#include "core/backend/cpu/cpu_backend.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "core/physics/contact_law.h"
+#include "core/physics/integrator.h"
+#include "core/physics/wall.h"
+
+namespace sg {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+}
+
+CpuBackend::CpuBackend(const Scene& scene, const BackendOptions& opt)
+    : walls_(scene.walls),
+      n_materials_(static_cast<int>(scene.materials.size())),
+      gravity_(scene.gravity),
+      dt_(scene.dt),
+      clamp_normal_(scene.normal_model == NormalForceModel::NonAttractive),
+      threads_(opt.threads > 0 ? opt.threads : omp_get_max_threads()) {
+  if (!(dt_ > 0)) throw std::runtime_error("cpu backend: the scene has no time step");
+  const std::size_t n = scene.grains.size();
+  state_.resize(n);
+  double dmax = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const ExplicitGrain& g = scene.grains[i];
+    state_.x[i] = g.position.x, state_.y[i] = g.position.y, state_.z[i] = g.position.z;
+    state_.vx[i] = g.velocity.x, state_.vy[i] = g.velocity.y, state_.vz[i] = g.velocity.z;
+    state_.wx[i] = g.angular_velocity.x, state_.wy[i] = g.angular_velocity.y, state_.wz[i] = g.angular_velocity.z;
+    state_.radius[i] = g.radius;
+    state_.mass[i] = scene.materials[g.material].density * 4.0 / 3.0 * kPi * g.radius * g.radius * g.radius;
+    state_.material[i] = g.material;
+    state_.id[i] = static_cast<std::int32_t>(i);
+    dmax = std::max(dmax, 2.0 * g.radius);
+  }
+  skin_ = scene.neighbor_skin * dmax;
+
+  grain_pairs_.resize(static_cast<std::size_t>(n_materials_) * n_materials_);
+  for (int a = 0; a < n_materials_; ++a)
+    for (int b = 0; b < n_materials_; ++b)
+      grain_pairs_[a * n_materials_ + b] = make_pair_material<double>(
+          scene.materials[a], scene.materials[b], scene.pair_e(a, b), scene.pair_mu(a, b),
+          scene.normal_model);
+  wall_pairs_.resize(static_cast<std::size_t>(n_materials_) * walls_.size());
+  for (int a = 0; a < n_materials_; ++a)
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
+      const int b = walls_[w].material;
+      wall_pairs_[a * walls_.size() + w] = make_pair_material<double>(
+          scene.materials[a], scene.materials[b], scene.pair_e(a, b), scene.pair_mu(a, b),
+          scene.normal_model);
+    }
+  wall_spring_.assign(n * walls_.size(), Vec3d{0, 0, 0});
+  reset_.assign(n, 0);
+  rebuild();
+  compute_forces();
+}
+
+void CpuBackend::rebuild() {
+  rebuild_neighbor_list(state_, skin_, reset_, list_, grid_, threads_);
+  x_ref_ = state_.x, y_ref_ = state_.y, z_ref_ = state_.z;
+  std::fill(reset_.begin(), reset_.end(), 0);
+  force_rebuild_ = false;
+  ++counters_.neighbor_rebuilds;
+}
+
+// Each grain sums the forces of its own contacts in list order: no shared writes.
+void CpuBackend::compute_forces() {
+  ParticleState& s = state_;
+  const std::int64_t n = static_cast<std::int64_t>(s.size());
+  const std::size_t nw = walls_.size();
+#pragma omp parallel for schedule(static) num_threads(threads_)
+  for (std::int64_t i = 0; i < n; ++i) {
+    const Vec3d xi{s.x[i], s.y[i], s.z[i]}, vi{s.vx[i], s.vy[i], s.vz[i]}, wi{s.wx[i], s.wy[i], s.wz[i]};
+    const double ri = s.radius[i], mi = s.mass[i];
+    const int mat_i = s.material[i];
+    Vec3d force = mi * gravity_, torque{0, 0, 0};
+    int contacts = 0;
+    for (std::int64_t k = list_.offset[i]; k < list_.offset[i + 1]; ++k) {
+      const std::int32_t j = list_.partner[k];
+      ContactPoint<double> c;
+      if (!grain_grain_contact(xi, vi, wi, ri, mi, Vec3d{s.x[j], s.y[j], s.z[j]},
+                               Vec3d{s.vx[j], s.vy[j], s.vz[j]}, Vec3d{s.wx[j], s.wy[j], s.wz[j]},
+                               s.radius[j], s.mass[j], c)) {
+        list_.spring[k] = Vec3d{0, 0, 0};  // the contact opened: its history is dropped
+        continue;
+      }
+      const auto f = hertz_mindlin(c, grain_pairs_[mat_i * n_materials_ + s.material[j]], list_.spring[k], dt_,
+                                   clamp_normal_);
+      force += f.force, torque += f.torque, ++contacts;
+    }
+    for (std::size_t w = 0; w < nw; ++w) {
+      ContactPoint<double> c;
+      Vec3d& spring = wall_spring_[i * nw + w];
+      if (!grain_wall_contact(walls_[w], xi, vi, wi, ri, mi, c)) {
+        spring = Vec3d{0, 0, 0};
+        continue;
+      }
+      const auto f = hertz_mindlin(c, wall_pairs_[mat_i * nw + w], spring, dt_, clamp_normal_);
+      force += f.force, torque += f.torque, ++contacts;
+    }
+    s.fx[i] = force.x, s.fy[i] = force.y, s.fz[i] = force.z;
+    s.tx[i] = torque.x, s.ty[i] = torque.y, s.tz[i] = torque.z;
+    s.contacts[i] = contacts;
+  }
+}
+
+void CpuBackend::kick(double half_dt) {
+  ParticleState& s = state_;
+  const std::int64_t n = static_cast<std::int64_t>(s.size());
+#pragma omp parallel for schedule(static) num_threads(threads_)
+  for (std::int64_t i = 0; i < n; ++i) {
+    Vec3d v{s.vx[i], s.vy[i], s.vz[i]}, w{s.wx[i], s.wy[i], s.wz[i]};
+    const double inv_m = 1.0 / s.mass[i];
+    verlet_kick(v, w, Vec3d{s.fx[i], s.fy[i], s.fz[i]}, Vec3d{s.tx[i], s.ty[i], s.tz[i]}, inv_m,
+                1.0 / sphere_inertia(s.mass[i], s.radius[i]), half_dt);
+    s.vx[i] = v.x, s.vy[i] = v.y, s.vz[i] = v.z;
+    s.wx[i] = w.x, s.wy[i] = w.y, s.wz[i] = w.z;
+  }
+}
+
+double CpuBackend::drift_and_max_displacement2() {
+  ParticleState& s = state_;
+  const std::int64_t n = static_cast<std::int64_t>(s.size());
+  double max_d2 = 0;
+#pragma omp parallel for schedule(static) num_threads(threads_) reduction(max : max_d2)
+  for (std::int64_t i = 0; i < n; ++i) {
+    Vec3d x{s.x[i], s.y[i], s.z[i]};
+    verlet_drift(x, Vec3d{s.vx[i], s.vy[i], s.vz[i]}, dt_);
+    s.x[i] = x.x, s.y[i] = x.y, s.z[i] = x.z;
+    const Vec3d d = x - Vec3d{x_ref_[i], y_ref_[i], z_ref_[i]};
+    max_d2 = std::max(max_d2, glm::dot(d, d));
+  }
+  return max_d2;
+}
+
+void CpuBackend::advance(std::uint64_t steps) {
+  const double half_dt = 0.5 * dt_;
+  for (std::uint64_t k = 0; k < steps; ++k) {
+    kick(half_dt);
+    const double max_d2 = drift_and_max_displacement2();
+    // Rebuild once any grain has moved more than half the skin: until then no pair can have come
+    // into contact unlisted.
+    if (force_rebuild_ || max_d2 > 0.25 * skin_ * skin_) rebuild();
+    compute_forces();
+    kick(half_dt);
+    time_ += dt_;
+    ++counters_.steps;
+  }
+}
+
+void CpuBackend::set_slot_open(int wall, bool open) {
+  if (wall < 0 || wall >= static_cast<int>(walls_.size())) throw std::out_of_range("set_slot_open: no such wall");
+  walls_[wall].slot_open = open;
+  compute_forces();  // forces at the current positions must see the new geometry
+}
+
+void CpuBackend::relocate_grains(const std::vector<std::size_t>& index, const std::vector<Vec3d>& position) {
+  const std::size_t nw = walls_.size();
+  for (std::size_t k = 0; k < index.size(); ++k) {
+    const std::size_t i = index[k];
+    state_.x[i] = position[k].x, state_.y[i] = position[k].y, state_.z[i] = position[k].z;
+    state_.vx[i] = state_.vy[i] = state_.vz[i] = 0;
+    state_.wx[i] = state_.wy[i] = state_.wz[i] = 0;
+    for (std::size_t w = 0; w < nw; ++w) wall_spring_[i * nw + w] = Vec3d{0, 0, 0};
+    reset_[i] = 1;
+  }
+  if (!index.empty()) {
+    rebuild();
+    compute_forces();
+  }
+}
+
+void CpuBackend::remove_grains(const std::vector<char>& keep) {
+  const std::size_t n = state_.size(), nw = walls_.size();
+  // Compact the old list's rows alongside the state so that springs can still be matched by id.
+  NeighborList old;
+  old.offset.push_back(0);
+  std::vector<Vec3d> springs;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!keep[i]) continue;
+    for (std::int64_t k = list_.offset[i]; k < list_.offset[i + 1]; ++k) {
+      old.partner.push_back(0);
+      old.partner_id.push_back(list_.partner_id[k]);
+      old.spring.push_back(list_.spring[k]);
+    }
+    old.offset.push_back(static_cast<std::int64_t>(old.partner.size()));
+    for (std::size_t w = 0; w < nw; ++w) springs.push_back(wall_spring_[i * nw + w]);
+  }
+  state_.compact(keep);
+  wall_spring_ = std::move(springs);
+  list_ = std::move(old);
+  reset_.assign(state_.size(), 0);
+  rebuild();
+  compute_forces();
+}
+
+}  // namespace sg

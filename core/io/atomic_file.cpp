@@ -1,0 +1,97 @@
+#include "core/io/atomic_file.h"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <stdexcept>
+#include <system_error>
+
+namespace sg {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// The reason for the last failed system call; iostreams do not always leave errno set (e.g. a
+// failure detected by the stream itself), hence the fallback.
+std::string reason(int err) {
+  return err != 0 ? std::strerror(err) : "I/O error";
+}
+
+[[noreturn]] void fail(const std::string& what, const std::string& path, int err) {
+  throw std::runtime_error(what + " '" + path + "': " + reason(err));
+}
+
+}  // namespace
+
+AtomicFile::AtomicFile(const std::string& path)
+    : path_(path), temp_path_(path + ".tmp." + std::to_string(static_cast<long>(::getpid()))) {
+  if (path.empty()) throw std::runtime_error("cannot write a file with an empty path");
+  errno = 0;
+  out_.open(temp_path_, std::ios::out | std::ios::binary | std::ios::trunc);
+  if (!out_.is_open())
+    fail("cannot create temporary file '" + temp_path_ + "' for", path_, errno);
+}
+
+AtomicFile::~AtomicFile() {
+  if (committed_) return;
+  // Best effort: a destructor must not throw, and the temporary file may not even exist any more.
+  if (out_.is_open()) out_.close();
+  std::remove(temp_path_.c_str());
+}
+
+void AtomicFile::commit() {
+  if (committed_) throw std::runtime_error("file '" + path_ + "' was already committed");
+
+  // Flush and close first: buffered writes may only fail here (disk full, quota).
+  errno = 0;
+  out_.flush();
+  int err = errno;
+  out_.close();  // sets failbit if closing fails; failbit is sticky, so one check covers all writes
+  if (err == 0) err = errno;
+  if (out_.fail()) {
+    std::remove(temp_path_.c_str());
+    fail("cannot write", path_, err);
+  }
+
+  if (std::rename(temp_path_.c_str(), path_.c_str()) != 0) {
+    err = errno;
+    std::remove(temp_path_.c_str());
+    fail("cannot rename '" + temp_path_ + "' onto", path_, err);
+  }
+  committed_ = true;
+}
+
+void write_file_atomically(const std::string& path, const std::string& contents) {
+  AtomicFile file(path);
+  file.stream().write(contents.data(), static_cast<std::streamsize>(contents.size()));
+  file.commit();
+}
+
+void ensure_directory(const std::string& dir) {
+  if (dir.empty()) return;
+  const fs::path target(dir);
+
+  // Name the component that blocks the way rather than report a bare "Not a directory" for the
+  // whole path: walk the prefixes from the root down.
+  fs::path prefix;
+  for (const fs::path& part : target) {
+    prefix /= part;
+    std::error_code ec;
+    const fs::file_status st = fs::status(prefix, ec);
+    if (st.type() == fs::file_type::not_found) break;  // everything below is to be created
+    if (ec) fail("cannot inspect", prefix.string(), ec.value());
+    if (!fs::is_directory(st))
+      throw std::runtime_error("cannot create directory '" + dir + "': '" + prefix.string() +
+                               "' exists and is not a directory");
+  }
+
+  std::error_code ec;
+  fs::create_directories(target, ec);
+  if (ec) fail("cannot create directory", dir, ec.value());
+}
+
+}  // namespace sg

@@ -1,0 +1,58 @@
+// Atomic file output: a reader (ParaView watching a snapshot folder, a script polling a CSV) sees
+// either the old file or the complete new one, never a half-written file, even when the simulation
+// is killed mid-write.
+//
+// The content goes to a temporary file `<path>.tmp.<pid>` in the same directory (so the final
+// rename stays on one file system, where POSIX rename() is atomic) and is renamed onto `path` on
+// commit().
+// This protects against a crash of the process, not against a power loss: the data is not fsync'ed,
+// which would cost far more than a snapshot is worth.
+//
+// Every failure throws std::runtime_error with the path and the system's reason (strerror).
+#pragma once
+
+#include <fstream>
+#include <ostream>
+#include <string>
+
+namespace sg {
+
+class AtomicFile {
+ public:
+  // Opens the temporary file next to `path` (binary mode, truncated). Throws if it cannot be
+  // created, e.g. the directory is missing or not writable.
+  explicit AtomicFile(const std::string& path);
+  // Removes the temporary file unless commit() succeeded; the file at `path` is left untouched.
+  ~AtomicFile();
+
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  // Where to write the content. Valid until commit().
+  std::ostream& stream() { return out_; }
+
+  // Flushes and closes the temporary file, checks that every write succeeded and renames it onto
+  // `path`, replacing any file there. On failure the temporary file is removed and `path` keeps its
+  // old content. May be called once.
+  void commit();
+
+  const std::string& path() const { return path_; }
+  // The temporary file, `<path>.tmp.<pid>`: one writer per path per process at a time.
+  const std::string& temp_path() const { return temp_path_; }
+
+ private:
+  std::string path_;
+  std::string temp_path_;
+  std::ofstream out_;
+  bool committed_ = false;
+};
+
+// Writes `contents` (bytes, no newline translation) to `path` through an AtomicFile.
+void write_file_atomically(const std::string& path, const std::string& contents);
+
+// Creates `dir` and any missing parents; does nothing if it already is a directory. Throws
+// std::runtime_error naming the offending path when a file (not a directory) is in the way or the
+// directory cannot be created. An empty string means the current directory and is accepted.
+void ensure_directory(const std::string& dir);
+
+}  // namespace sg

@@ -1,0 +1,44 @@
+// Verlet neighbour list built on a uniform cell grid, with the tangential springs of its pairs.
+//
+// The list is "full": grain i lists every j with |x_i − x_j| < r_i + r_j + skin, and j lists i, so
+// each grain's forces are a sum it computes alone, in a fixed order — deterministic for any thread
+// count without atomics. Each entry carries the tangential spring of that side of the contact;
+// contact_law.h keeps the two sides exact negatives of each other.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "core/physics/hd.h"
+#include "core/state/particle_state.h"
+
+namespace sg {
+
+struct NeighborList {
+  std::vector<std::int64_t> offset;      // row start per grain, entries of grain i are [offset[i], offset[i+1])  (n+1)
+  std::vector<std::int32_t> partner;     // index of the partner grain                        (entries)
+  std::vector<std::int32_t> partner_id;  // stable id of the partner, to carry springs across rebuilds  (entries)
+  std::vector<Vec3<double>> spring;      // tangential spring ξ of the contact, m; 0 = not in contact  (entries)
+
+  std::size_t entries() const { return partner.size(); }
+};
+
+// Cell grid: grains sorted by cell with a counting sort (stable, so deterministic).
+struct CellGrid {
+  Vec3<double> origin{0, 0, 0};  // lower corner, m
+  double cell_size = 0;          // m
+  int nx = 0, ny = 0, nz = 0;
+  std::vector<std::int32_t> cell_start;  // first sorted slot of each cell          (cells+1)
+  std::vector<std::int32_t> sorted;      // grain indices ordered by cell           (n)
+};
+
+// Build the grid for the grains of `s`, with cells no smaller than min_cell (m). The number of cells
+// is capped near 2n by enlarging cells, so that a few far-flung grains cannot exhaust memory.
+void build_cell_grid(const ParticleState& s, double min_cell, CellGrid& grid);
+
+// Rebuild `list` for the current positions. Springs of pairs present in `list` before the call are
+// kept (matched by partner id) unless either grain is flagged in `reset` (teleported grains).
+void rebuild_neighbor_list(const ParticleState& s, double skin, const std::vector<char>& reset,
+                           NeighborList& list, CellGrid& grid, int threads);
+
+}  // namespace sg

@@ -1,0 +1,113 @@
+// Hertz–Mindlin contact with tangential history — the one contact law of Sandglass.
+//
+// Both grain–grain and grain–wall contacts reduce to a ContactPoint (normal, overlap, relative velocity
+// at the contact, effective radius and mass) and call hertz_mindlin(). The law, for overlap δ > 0:
+//   S_n = 2E*√(R*δ),  S_t = 8G*√(R*δ)
+//   F_n = (4/3)E*√R* δ^{3/2} − γ_n v_n,   γ_n = −2√(5/6) β √(S_n m*)
+//   ξ  ← ξ rotated into the current tangent plane, then ξ += v_t dt
+//   F_t = −S_t ξ − γ_t v_t,                γ_t = −2√(5/6) β √(S_t m*)
+//   |F_t| ≤ μ|F_n|: when the cap is hit F_t is scaled onto it and the spring reset to ξ = −F_t/S_t.
+// Torque on the grain: (−a n) × F_t with a its lever arm (the radius) and n pointing from the partner
+// towards the grain.
+//
+// Attractive normal force: F_n = elastic − damping may turn negative (attractive) near separation. By
+// default Sandglass forbids it (`clamp_normal` = true, F_n ≥ 0) and matches β to e numerically
+// (restitution.h), so that grains rebound at e and friction (capped by μ|F_n|) never acts through an
+// unphysical pull: that is what makes the spin and oblique benchmarks (Chung & Ooi 6, 7) come out
+// right. physics.normal_force = "attractive" gives LIGGGHTS' default instead: F_n may be < 0 and
+// β = ln e/√(ln²e+π²), which also rebounds at e but lets the attractive tail add ≈7 % of friction
+// impulse at e = 0.5.
+#pragma once
+
+#include <cmath>
+
+#include "core/physics/hd.h"
+#include "core/physics/material.h"
+
+namespace sg {
+
+// Geometry and kinematics of one contact, seen from the grain the force acts on.
+template <class Real>
+struct ContactPoint {
+  Vec3<Real> normal;             // unit vector from the partner towards this grain
+  Real overlap;                  // δ > 0, m
+  Vec3<Real> relative_velocity;  // velocity of this grain's surface point relative to the partner's, m/s
+  Real effective_radius;         // R*, m
+  Real effective_mass;           // m*, kg
+  Real lever_arm;                // distance from this grain's centre to the contact point, m
+};
+
+// Force and torque on the grain, and the normal force (signed; > 0 repulsive) for diagnostics.
+template <class Real>
+struct ContactForce {
+  Vec3<Real> force;   // N
+  Vec3<Real> torque;  // N m
+  Real normal_force;  // N
+};
+
+// Evaluate the contact and advance its tangential spring `spring` (m) by one step dt (s).
+template <class Real>
+SG_HD ContactForce<Real> hertz_mindlin(const ContactPoint<Real>& c, const PairMaterial<Real>& m,
+                                        Vec3<Real>& spring, Real dt, bool clamp_normal) {
+  const Real sqrt_rd = sqrt(c.effective_radius * c.overlap);
+  const Real stiff_n = Real(2) * m.effective_youngs * sqrt_rd;  // S_n, N/m
+  const Real stiff_t = Real(8) * m.effective_shear * sqrt_rd;   // S_t, N/m
+  // −2√(5/6) = −1.8257418583505538
+  const Real damp_n = Real(-1.8257418583505538) * m.damping_beta * sqrt(stiff_n * c.effective_mass);
+  const Real damp_t = Real(-1.8257418583505538) * m.damping_beta * sqrt(stiff_t * c.effective_mass);
+
+  // Normal part: (4/3)E*√R* δ^{3/2} = (2/3) S_n δ.
+  const Real v_n = glm::dot(c.relative_velocity, c.normal);
+  Real f_n = Real(2) / Real(3) * stiff_n * c.overlap - damp_n * v_n;
+  if (clamp_normal && f_n < Real(0)) f_n = Real(0);
+
+  // Tangential spring: project the stored spring onto the current tangent plane keeping its length
+  // (the contact frame turns as the grains roll), then integrate the tangential slip.
+  const Vec3<Real> v_t = c.relative_velocity - v_n * c.normal;
+  const Real old_len2 = glm::dot(spring, spring);
+  spring -= glm::dot(spring, c.normal) * c.normal;
+  const Real new_len2 = glm::dot(spring, spring);
+  if (new_len2 > Real(0)) spring *= sqrt(old_len2 / new_len2);
+  spring += v_t * dt;
+
+  Vec3<Real> f_t = -stiff_t * spring - damp_t * v_t;
+  const Real f_t_max = m.friction * fabs(f_n);
+  const Real f_t_len2 = glm::dot(f_t, f_t);
+  if (f_t_len2 > f_t_max * f_t_max) {
+    // Sliding: F_t on the Coulomb cap along the trial direction, spring carries it alone.
+    f_t *= f_t_max / sqrt(f_t_len2);
+    spring = -f_t / stiff_t;
+  }
+
+  ContactForce<Real> out;
+  out.force = f_n * c.normal + f_t;
+  out.torque = glm::cross(-c.lever_arm * c.normal, f_t);
+  out.normal_force = f_n;
+  return out;
+}
+
+// Contact between grain i and grain j, from i's side. Returns false (and leaves `out` untouched) when
+// the spheres do not overlap. Written so that swapping i and j negates every vector exactly, which
+// keeps Newton's third law to the last bit although each side evaluates the pair itself.
+template <class Real>
+SG_HD bool grain_grain_contact(const Vec3<Real>& xi, const Vec3<Real>& vi, const Vec3<Real>& wi,
+                               Real ri, Real mi, const Vec3<Real>& xj, const Vec3<Real>& vj,
+                               const Vec3<Real>& wj, Real rj, Real mj, ContactPoint<Real>& out) {
+  const Vec3<Real> d = xi - xj;
+  const Real dist2 = glm::dot(d, d);
+  const Real reach = ri + rj;
+  if (dist2 >= reach * reach || dist2 == Real(0)) return false;
+  const Real dist = sqrt(dist2);
+  out.normal = d / dist;
+  out.overlap = reach - dist;
+  // Surface velocities at the contact point: i's point is at −ri n, j's at +rj n from their centres.
+  const Vec3<Real> surf_i = vi + glm::cross(wi, -ri * out.normal);
+  const Vec3<Real> surf_j = vj + glm::cross(wj, rj * out.normal);
+  out.relative_velocity = surf_i - surf_j;
+  out.effective_radius = ri * rj / reach;
+  out.effective_mass = mi * mj / (mi + mj);
+  out.lever_arm = ri;
+  return true;
+}
+
+}  // namespace sg

@@ -1,0 +1,190 @@
+#include "core/scene/hopper_builder.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace sg {
+
+namespace {
+
+int material_key(TomlReader& r, const std::string& key, const std::map<std::string, int>& materials,
+                 const std::string& fallback) {
+  const bool present = r.has(key);
+  const std::string name = r.string(key, fallback);
+  if (!present && fallback.empty()) {
+    r.require(false, key, "missing; the name of a [[materials]] entry is required");
+    return 0;
+  }
+  auto it = materials.find(name);
+  if (it != materials.end()) return it->second;
+  r.require(false, key, "unknown material \"" + name + "\"");
+  return 0;
+}
+
+void read_sizes(TomlReader& r, SizeDistribution& d) {
+  const std::string kind = r.choice("distribution", "monodisperse", {"monodisperse", "uniform", "gaussian"});
+  if (kind == "monodisperse") {
+    d.kind = SizeDistribution::Kind::Monodisperse;
+    d.diameter = r.required_number("diameter", "m");
+    r.require(d.diameter > 0, "diameter", "must be > 0 m");
+    return;
+  }
+  d.min_diameter = r.required_number("min_diameter", "m");
+  d.max_diameter = r.required_number("max_diameter", "m");
+  r.require(d.min_diameter > 0, "min_diameter", "must be > 0 m");
+  r.require(d.max_diameter >= d.min_diameter, "max_diameter", "must be ≥ min_diameter");
+  if (kind == "uniform") {
+    d.kind = SizeDistribution::Kind::Uniform;
+    return;
+  }
+  d.kind = SizeDistribution::Kind::Gaussian;
+  d.mean_diameter = r.required_number("mean_diameter", "m");
+  d.std_diameter = r.required_number("std_diameter", "m");
+  r.require(d.std_diameter >= 0, "std_diameter", "must be ≥ 0 m");
+  r.require(d.mean_diameter >= d.min_diameter && d.mean_diameter <= d.max_diameter, "mean_diameter",
+            "must lie in [min_diameter, max_diameter]");
+}
+
+}  // namespace
+
+double sample_diameter(const SizeDistribution& d, std::mt19937_64& rng) {
+  switch (d.kind) {
+    case SizeDistribution::Kind::Monodisperse: return d.diameter;
+    case SizeDistribution::Kind::Uniform:
+      return std::uniform_real_distribution<double>(d.min_diameter, d.max_diameter)(rng);
+    case SizeDistribution::Kind::Gaussian: {
+      if (d.std_diameter == 0) return d.mean_diameter;
+      std::normal_distribution<double> n(d.mean_diameter, d.std_diameter);
+      for (int i = 0; i < 1000; ++i) {  // truncated: redraw outside [min, max]
+        const double v = n(rng);
+        if (v >= d.min_diameter && v <= d.max_diameter) return v;
+      }
+      return d.mean_diameter;
+    }
+  }
+  return d.largest();
+}
+
+int build_hopper_walls(const HopperSpec& h, std::vector<Wall<double>>& walls) {
+  auto plane = [&](Vec3d point, Vec3d normal) {
+    Wall<double> w;
+    w.kind = WallKind::Plane;
+    w.origin = point;
+    w.normal = normal;
+    w.material = h.wall_material;
+    walls.push_back(w);
+  };
+  plane({-0.5 * h.width, 0, 0}, {1, 0, 0});
+  plane({0.5 * h.width, 0, 0}, {-1, 0, 0});
+  plane({0, 0, 0}, {0, 1, 0});
+  plane({0, h.thickness, 0}, {0, -1, 0});
+  Wall<double> bottom;
+  bottom.kind = WallKind::Rectangle;
+  bottom.origin = {0, 0.5 * h.thickness, 0};
+  bottom.normal = {0, 0, 1};
+  bottom.axis_u = {1, 0, 0};
+  bottom.axis_v = {0, 1, 0};
+  bottom.half_u = 0.5 * h.width;
+  bottom.half_v = 0.5 * h.thickness;
+  bottom.slot_half_width = 0.5 * h.outlet_width;
+  bottom.slot_open = false;
+  bottom.material = h.bottom_material;
+  walls.push_back(bottom);
+  return static_cast<int>(walls.size()) - 1;
+}
+
+bool rain_hopper_grains(const HopperSpec& h, std::uint64_t seed, std::vector<ExplicitGrain>& grains,
+                        double& top_z) {
+  const double dmax = h.sizes.largest();
+  const double s = h.fill_spacing * dmax;
+  const int nx = std::max(1, static_cast<int>(std::floor(h.width / s)));
+  const int ny = std::max(1, static_cast<int>(std::floor(h.thickness / s)));
+  const int per_layer = nx * ny;
+  const int layers = (h.grain_count + per_layer - 1) / per_layer;
+  top_z = 0.5 * s + (layers - 1) * s + 0.5 * dmax;
+  if (top_z > h.height) return false;
+  std::mt19937_64 rng(seed);
+  // Jitter of up to ±(s − dmax)/2 keeps neighbours apart while breaking the lattice's symmetry.
+  const double jitter = 0.5 * (s - dmax);
+  std::uniform_real_distribution<double> jit(-jitter, jitter);
+  const double x0 = -0.5 * (nx - 1) * s;
+  const double y0 = 0.5 * h.thickness - 0.5 * (ny - 1) * s;
+  std::vector<ExplicitGrain> out;
+  out.reserve(h.grain_count);
+  for (int k = 0; static_cast<int>(out.size()) < h.grain_count; ++k)
+    for (int j = 0; j < ny && static_cast<int>(out.size()) < h.grain_count; ++j)
+      for (int i = 0; i < nx && static_cast<int>(out.size()) < h.grain_count; ++i) {
+        ExplicitGrain g;
+        g.radius = 0.5 * sample_diameter(h.sizes, rng);
+        const double jy = ny > 1 ? jit(rng) : 0.0;
+        g.position = {x0 + i * s + jit(rng), y0 + j * s + jy, 0.5 * s + k * s + jit(rng)};
+        g.material = h.grain_material;
+        out.push_back(g);
+      }
+  grains.insert(grains.end(), out.begin(), out.end());
+  return true;
+}
+
+void read_hopper(TomlReader& top, Scene& s, const std::map<std::string, int>& materials) {
+  const toml::table* ht = top.table("hopper");
+  const toml::table* gt = top.table("grains");
+  if (!ht) top.require(false, "hopper", "missing [hopper] table for a scene of type \"hopper\"");
+  if (!gt) top.require(false, "grains", "missing [grains] table for a scene of type \"hopper\"");
+  if (!ht || !gt) return;
+  HopperSpec h;
+  TomlReader r(*ht, "hopper", top.diagnostics());
+  h.width = r.required_number("width", "m");
+  h.thickness = r.required_number("thickness", "m");
+  h.height = r.required_number("height", "m");
+  h.outlet_width = r.required_number("outlet_width", "m");
+  r.require(h.width > 0, "width", "must be > 0 m");
+  r.require(h.thickness > 0, "thickness", "must be > 0 m");
+  r.require(h.height > 0, "height", "must be > 0 m");
+  r.require(h.outlet_width > 0, "outlet_width", "must be > 0 m");
+  r.require(h.outlet_width < h.width, "outlet_width", "must be smaller than hopper.width");
+  h.wall_material = material_key(r, "wall_material", materials, "");
+  h.bottom_material = material_key(r, "bottom_material", materials, r.string("wall_material", ""));
+  h.settle_time = r.number("settle_time", h.settle_time, "s");
+  r.require(h.settle_time >= 0, "settle_time", "must be ≥ 0 s");
+  h.fill_spacing = r.number("fill_spacing", h.fill_spacing, "largest diameters");
+  r.require(h.fill_spacing >= 1.01 && h.fill_spacing <= 3, "fill_spacing", "must be in [1.01, 3] diameters");
+  const std::string discharge = r.choice("discharge", "recycle", {"recycle", "delete"});
+  h.discharge = discharge == "delete" ? HopperSpec::Discharge::Delete : HopperSpec::Discharge::Recycle;
+  const auto depth = r.optional_number("removal_depth", "m");
+  r.finish();
+
+  TomlReader g(*gt, "grains", top.diagnostics());
+  const long long count = g.optional_integer("count").value_or(0);
+  if (!g.has("count")) g.require(false, "count", "missing; the number of grains to pour in");
+  g.require(g.has("count") == false || (count > 0 && count <= 200000000), "count", "must be in [1, 2e8]");
+  h.grain_count = static_cast<int>(std::max(0LL, std::min(count, 200000000LL)));
+  h.grain_material = material_key(g, "material", materials, "");
+  read_sizes(g, h.sizes);
+  g.finish();
+  if (!top.diagnostics().errors.empty()) return;
+
+  const Material& gm = s.materials[h.grain_material];
+  if (gm.rigid || gm.density <= 0)
+    g.require(false, "material", "material \"" + gm.name + "\" cannot be a grain material (rigid or no density)");
+  const double dmax = h.sizes.largest();
+  r.require(h.thickness >= dmax, "thickness", "must be at least the largest grain diameter");
+  r.require(h.width >= 2 * dmax, "width", "must be at least two grain diameters");
+  h.removal_depth = depth.value_or(3.0 * dmax);
+  if (depth) r.require(*depth > 0, "removal_depth", "must be > 0 m");
+  if (!top.diagnostics().errors.empty()) return;
+
+  double top_z = 0;
+  if (!rain_hopper_grains(h, s.seed, s.grains, top_z)) {
+    std::ostringstream m;
+    m << "grains.count = " << h.grain_count << " needs a rain column " << top_z
+      << " m high at fill_spacing " << h.fill_spacing << "; raise hopper.height, widen the hopper or "
+      << "lower grains.count";
+    r.require(false, "height", m.str());
+    return;
+  }
+  s.outlet_wall = build_hopper_walls(h, s.walls);
+  s.removal_below_z = -h.removal_depth;
+  s.hopper = h;
+}
+
+}  // namespace sg

@@ -1,0 +1,30 @@
+// The quasi-2D flat-bottomed hopper of Lin et al. (2014) as a scene type: reads [hopper] and [grains],
+// builds its walls and rains its grains in on a jittered lattice above the closed outlet.
+#pragma once
+
+#include <map>
+#include <random>
+#include <string>
+
+#include "core/scene/scene.h"
+#include "core/scene/toml_reader.h"
+
+namespace sg {
+
+// Read [hopper] and [grains] of a hopper scene, append the hopper's walls to s.walls (setting
+// s.outlet_wall) and its initial grains to s.grains.
+void read_hopper(TomlReader& top, Scene& s, const std::map<std::string, int>& materials);
+
+// Walls of a hopper: side planes x = ±L/2, front/back planes y = 0 and y = W, and the bottom plate
+// z = 0 with the outlet slot |x| < D0/2 (closed). Appends to walls; returns the bottom's index.
+int build_hopper_walls(const HopperSpec& h, std::vector<Wall<double>>& walls);
+
+// Draw one diameter from the distribution, m.
+double sample_diameter(const SizeDistribution& d, std::mt19937_64& rng);
+
+// Grains on a jittered lattice of spacing fill_spacing × largest diameter, filling the hopper from the
+// bottom up. Returns false (grains untouched) if they do not fit below the hopper height.
+bool rain_hopper_grains(const HopperSpec& h, std::uint64_t seed, std::vector<ExplicitGrain>& grains,
+                        double& top_z);
+
+}  // namespace sg

@@ -1,0 +1,99 @@
+// The constant description of a simulation, as read from a scene file (docs/scenes.md lists every key
+// with its default). Nothing here changes while a simulation runs.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/physics/material.h"
+#include "core/physics/wall.h"
+
+namespace sg {
+
+using Vec3d = Vec3<double>;
+
+// A grain given explicitly in a scene file.
+struct ExplicitGrain {
+  Vec3d position{0, 0, 0};          // m
+  Vec3d velocity{0, 0, 0};          // m/s
+  Vec3d angular_velocity{0, 0, 0};  // rad/s
+  double radius = 0;                // m
+  int material = 0;                 // index into Scene::materials
+};
+
+// Grain sizes of a generated scene.
+struct SizeDistribution {
+  enum class Kind { Monodisperse, Uniform, Gaussian } kind = Kind::Monodisperse;
+  double diameter = 0;      // monodisperse diameter, m
+  double min_diameter = 0;  // uniform / truncated-gaussian lower bound, m
+  double max_diameter = 0;  // upper bound, m
+  double mean_diameter = 0; // gaussian mean, m
+  double std_diameter = 0;  // gaussian standard deviation, m
+  double largest() const { return kind == Kind::Monodisperse ? diameter : max_diameter; }
+  double smallest() const { return kind == Kind::Monodisperse ? diameter : min_diameter; }
+};
+
+// The quasi-2D flat-bottomed hopper of the seed paper: x across the width L, y through the thickness W
+// (front and back walls), z up; the bottom is z = 0 with a centred outlet slot of width D0 along x.
+struct HopperSpec {
+  double width = 0;           // L, m
+  double thickness = 0;       // W, m
+  double height = 0;          // H, m (walls reach this high; grains are recycled to just below it)
+  double outlet_width = 0;    // D0, m
+  int grain_count = 0;        // grains poured in
+  int grain_material = 0;     // index into Scene::materials
+  SizeDistribution sizes;
+  int wall_material = 0;      // side, front and back walls
+  int bottom_material = 0;    // the bottom plate
+  double fill_spacing = 1.2;  // lattice spacing of the initial rain, in largest diameters
+  double settle_time = 0.4;   // s with the outlet closed before it opens
+  enum class Discharge { Recycle, Delete } discharge = Discharge::Recycle;
+  double removal_depth = 0;   // grains below z = −removal_depth leave the hopper, m
+};
+
+// What to do with grains that fall below the removal plane.
+struct Scene {
+  std::string name;
+  std::string source_path;  // file the scene came from ("<embedded>" for the built-in one)
+  enum class Type { Hopper, Particles } type = Type::Particles;
+  std::uint64_t seed = 1;
+
+  // [time]
+  double dt = 0;                  // s, absolute, if given (exclusive with dt_fraction)
+  double dt_fraction = 0;         // dt as a fraction of the Rayleigh time, if given
+  double end_time = 0;            // simulated time to run, s
+  bool allow_unsafe_dt = false;   // permit dt > 0.5 T_R
+  double expected_impact_speed = 0;  // m/s, for the Hertz contact time; 0 = derived (see docs)
+
+  // [output]
+  double snapshot_every = 0;      // s between VTK snapshots (0: none)
+  double timeseries_every = 0;    // s between time-series rows
+
+  // [physics]
+  Vec3d gravity{0, 0, -9.81};     // m/s²
+  NormalForceModel normal_model = NormalForceModel::NonAttractive;  // see contact_law.h
+  double neighbor_skin = 0.3;     // Verlet skin, in largest grain diameters
+  std::optional<double> removal_below_z;  // grains whose centre falls below this z are removed, m
+
+  // [flow]
+  double steady_after = 0.3;      // s after the outlet opens before the flow-rate window starts
+
+  std::vector<Material> materials;
+  // Pair restitution and friction, indexed [a * materials.size() + b] (symmetric).
+  std::vector<double> pair_restitution, pair_friction;
+
+  std::vector<Wall<double>> walls;          // explicit walls, plus the hopper's when type = Hopper
+  std::vector<ExplicitGrain> grains;        // explicit grains (type = Particles)
+  std::optional<HopperSpec> hopper;         // type = Hopper
+
+  // Index of the wall that carries the outlet slot (hopper bottom), −1 if none.
+  int outlet_wall = -1;
+
+  double pair_e(int a, int b) const { return pair_restitution[a * materials.size() + b]; }
+  double pair_mu(int a, int b) const { return pair_friction[a * materials.size() + b]; }
+};
+
+}  // namespace sg

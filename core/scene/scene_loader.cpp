@@ -1,0 +1,311 @@
+// Scene file → Scene. Each section has its own reader function; every key read here is listed with
+// its default and unit in docs/scenes.md.
+#include "core/scene/scene_loader.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "core/scene/hopper_builder.h"
+#include "core/scene/time_step.h"
+
+namespace sg {
+
+namespace {
+
+// Materials by name, with the line where each was defined.
+struct MaterialIndex {
+  std::map<std::string, int> by_name;
+  int lookup(TomlReader& r, const std::string& key, bool required, const std::string& fallback) {
+    const std::string name = required && !r.has(key) ? std::string() : r.string(key, fallback);
+    if (name.empty()) {
+      r.require(false, key, "missing; the name of a [[materials]] entry is required");
+      return 0;
+    }
+    auto it = by_name.find(name);
+    if (it != by_name.end()) return it->second;
+    std::string known;
+    for (const auto& [n, i] : by_name) known += (known.empty() ? "\"" : ", \"") + n + "\"";
+    r.require(false, key, "unknown material \"" + name + "\"; defined: " +
+                              (known.empty() ? std::string("none") : known));
+    return 0;
+  }
+};
+
+void read_scene_section(TomlReader& top, Scene& s) {
+  const toml::table* t = top.table("scene");
+  if (!t) {
+    top.require(false, "scene", "missing [scene] table with at least type = \"hopper\" or \"particles\"");
+    return;
+  }
+  TomlReader r(*t, "scene", top.diagnostics());
+  s.name = r.string("name", s.name);
+  if (!r.has("type")) r.require(false, "type", "missing; one of \"hopper\", \"particles\"");
+  const std::string type = r.choice("type", "particles", {"hopper", "particles"});
+  s.type = type == "hopper" ? Scene::Type::Hopper : Scene::Type::Particles;
+  const long long seed = r.integer("seed", 1);
+  r.require(seed >= 0, "seed", "must be ≥ 0");
+  s.seed = static_cast<std::uint64_t>(seed);
+  r.finish();
+}
+
+void read_time_section(TomlReader& top, Scene& s) {
+  static const toml::table empty;
+  const toml::table* t = top.table("time");
+  TomlReader r(t ? *t : empty, "time", top.diagnostics());
+  if (!t) top.require(false, "time", "missing [time] table (end_time and dt or dt_fraction)");
+  const auto dt = r.optional_number("dt", "s");
+  const auto frac = r.optional_number("dt_fraction", "fraction of the Rayleigh time");
+  if (dt && frac) r.require(false, "dt", "give either dt or dt_fraction, not both");
+  if (t && !dt && !frac) r.require(false, "dt_fraction", "missing; give dt (s) or dt_fraction (of T_R)");
+  if (dt) r.require(*dt > 0, "dt", "must be > 0 s");
+  if (frac) r.require(*frac > 0, "dt_fraction", "must be > 0");
+  s.dt = dt.value_or(0.0);
+  s.dt_fraction = dt ? 0.0 : frac.value_or(0.0);
+  s.end_time = t ? r.required_number("end_time", "s") : 0.0;
+  r.require(!t || s.end_time > 0, "end_time", "must be > 0 s");
+  s.allow_unsafe_dt = r.boolean("allow_unsafe_dt", false);
+  s.expected_impact_speed = r.number("expected_impact_speed", 0.0, "m/s");
+  r.require(s.expected_impact_speed >= 0, "expected_impact_speed", "must be ≥ 0 m/s (0: derive it)");
+  r.finish();
+}
+
+void read_output_section(TomlReader& top, Scene& s) {
+  const toml::table* t = top.table("output");
+  if (!t) return;
+  TomlReader r(*t, "output", top.diagnostics());
+  s.snapshot_every = r.number("snapshot_every", s.snapshot_every, "s");
+  r.require(s.snapshot_every >= 0, "snapshot_every", "must be ≥ 0 s (0: no snapshots)");
+  s.timeseries_every = r.number("timeseries_every", s.timeseries_every, "s");
+  r.require(s.timeseries_every >= 0, "timeseries_every", "must be ≥ 0 s (0: every 1/200 of the run)");
+  r.finish();
+}
+
+void read_physics_section(TomlReader& top, Scene& s) {
+  const toml::table* t = top.table("physics");
+  if (!t) return;
+  TomlReader r(*t, "physics", top.diagnostics());
+  s.gravity = r.vec3("gravity", s.gravity, "m/s²");
+  const std::string normal = r.choice("normal_force", "non_attractive", {"non_attractive", "attractive"});
+  s.normal_model = normal == "attractive" ? NormalForceModel::Attractive : NormalForceModel::NonAttractive;
+  s.neighbor_skin = r.number("neighbor_skin", s.neighbor_skin, "largest grain diameters");
+  r.require(s.neighbor_skin > 0 && s.neighbor_skin <= 2, "neighbor_skin", "must be in (0, 2] diameters");
+  if (auto z = r.optional_number("removal_below_z", "m")) s.removal_below_z = *z;
+  r.finish();
+}
+
+void read_flow_section(TomlReader& top, Scene& s) {
+  const toml::table* t = top.table("flow");
+  if (!t) return;
+  TomlReader r(*t, "flow", top.diagnostics());
+  s.steady_after = r.number("steady_after", s.steady_after, "s");
+  r.require(s.steady_after >= 0, "steady_after", "must be ≥ 0 s");
+  r.finish();
+}
+
+void read_materials(TomlReader& top, Scene& s, MaterialIndex& index) {
+  const auto tables = top.table_array("materials");
+  if (tables.empty()) top.require(false, "materials", "missing; at least one [[materials]] entry is required");
+  for (std::size_t i = 0; i < tables.size(); ++i) {
+    TomlReader r(*tables[i], "materials[" + std::to_string(i) + "]", top.diagnostics());
+    Material m;
+    m.name = r.string("name", "");
+    r.require(!m.name.empty(), "name", "missing or empty; every material needs a unique name");
+    if (index.by_name.count(m.name)) r.require(false, "name", "material \"" + m.name + "\" is defined twice");
+    m.rigid = r.boolean("rigid", false);
+    if (m.rigid) {
+      r.require(!r.has("youngs_modulus") && !r.has("poisson_ratio"), "rigid",
+                "a rigid material has no youngs_modulus/poisson_ratio; remove them or set rigid = false");
+    } else {
+      m.youngs_modulus = r.required_number("youngs_modulus", "Pa");
+      r.require(m.youngs_modulus > 0, "youngs_modulus", "must be > 0 Pa");
+      m.poisson_ratio = r.required_number("poisson_ratio", "dimensionless");
+      r.require(m.poisson_ratio > -1 && m.poisson_ratio < 0.5, "poisson_ratio", "must be in (−1, 0.5)");
+    }
+    m.density = r.number("density", 0.0, "kg/m³");
+    r.require(m.density >= 0, "density", "must be ≥ 0 kg/m³ (grain materials need > 0)");
+    m.restitution = r.number("restitution", m.restitution, "dimensionless");
+    r.require(m.restitution > 0 && m.restitution <= 1, "restitution", "must be in (0, 1]");
+    m.friction = r.number("friction", m.friction, "dimensionless");
+    r.require(m.friction >= 0, "friction", "must be ≥ 0");
+    r.finish();
+    index.by_name[m.name] = static_cast<int>(s.materials.size());
+    s.materials.push_back(m);
+  }
+  // Default pair values: the arithmetic mean of the two materials' e and μ.
+  const std::size_t n = s.materials.size();
+  s.pair_restitution.assign(n * n, 0.0);
+  s.pair_friction.assign(n * n, 0.0);
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t b = 0; b < n; ++b) {
+      s.pair_restitution[a * n + b] = 0.5 * (s.materials[a].restitution + s.materials[b].restitution);
+      s.pair_friction[a * n + b] = 0.5 * (s.materials[a].friction + s.materials[b].friction);
+    }
+  const auto pairs = top.table_array("material_pairs");
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    TomlReader r(*pairs[i], "material_pairs[" + std::to_string(i) + "]", top.diagnostics());
+    const int a = index.lookup(r, "a", true, "");
+    const int b = index.lookup(r, "b", true, "");
+    if (auto e = r.optional_number("restitution", "dimensionless")) {
+      r.require(*e > 0 && *e <= 1, "restitution", "must be in (0, 1]");
+      s.pair_restitution[a * n + b] = s.pair_restitution[b * n + a] = *e;
+    }
+    if (auto mu = r.optional_number("friction", "dimensionless")) {
+      r.require(*mu >= 0, "friction", "must be ≥ 0");
+      s.pair_friction[a * n + b] = s.pair_friction[b * n + a] = *mu;
+    }
+    r.finish();
+  }
+}
+
+// A grain material must be elastic and have a density.
+void require_grain_material(TomlReader& r, const std::string& key, const Scene& s, int m) {
+  if (m < 0 || m >= static_cast<int>(s.materials.size())) return;
+  const Material& mm = s.materials[m];
+  r.require(!mm.rigid, key, "material \"" + mm.name + "\" is rigid; grains need an elastic material");
+  r.require(mm.density > 0, key, "material \"" + mm.name + "\" has no density; grains need density > 0");
+}
+
+void read_particles(TomlReader& top, Scene& s, MaterialIndex& index) {
+  const auto tables = top.table_array("particles");
+  std::vector<int> lines;
+  for (std::size_t i = 0; i < tables.size(); ++i) {
+    TomlReader r(*tables[i], "particles[" + std::to_string(i) + "]", top.diagnostics());
+    ExplicitGrain g;
+    if (!r.has("position")) r.require(false, "position", "missing; [x, y, z] in m is required");
+    g.position = r.vec3("position", g.position, "m");
+    g.velocity = r.vec3("velocity", g.velocity, "m/s");
+    g.angular_velocity = r.vec3("angular_velocity", g.angular_velocity, "rad/s");
+    g.radius = r.required_number("radius", "m");
+    r.require(g.radius > 0, "radius", "must be > 0 m");
+    g.material = index.lookup(r, "material", true, "");
+    require_grain_material(r, "material", s, g.material);
+    r.finish();
+    s.grains.push_back(g);
+    lines.push_back(r.table_line());
+  }
+  // Explicit grains must not start overlapping (a sign of a typo in a position).
+  for (std::size_t i = 0; i < s.grains.size(); ++i)
+    for (std::size_t j = i + 1; j < s.grains.size(); ++j) {
+      const Vec3d d = s.grains[i].position - s.grains[j].position;
+      const double reach = s.grains[i].radius + s.grains[j].radius;
+      if (s.grains[i].radius > 0 && s.grains[j].radius > 0 && glm::dot(d, d) < reach * reach)
+        top.diagnostics().error(lines[j], "particles[" + std::to_string(j) + "].position",
+                                "overlaps particles[" + std::to_string(i) + "] (line " +
+                                    std::to_string(lines[i]) + "); explicit grains must start apart");
+    }
+}
+
+void read_walls(TomlReader& top, Scene& s, MaterialIndex& index) {
+  std::size_t i = 0;
+  for (const toml::table* t : top.table_array("walls")) {
+    TomlReader r(*t, "walls[" + std::to_string(i++) + "]", top.diagnostics());
+    Wall<double> w;
+    const std::string type = r.choice("type", "plane", {"plane", "rectangle"});
+    if (!r.has("type")) r.require(false, "type", "missing; one of \"plane\", \"rectangle\"");
+    w.material = index.lookup(r, "material", true, "");
+    const Vec3d n = r.vec3("normal", {0, 0, 1}, "unit vector");
+    const double nlen = std::sqrt(glm::dot(n, n));
+    r.require(nlen > 0, "normal", "must not be the zero vector");
+    w.normal = nlen > 0 ? n / nlen : Vec3d{0, 0, 1};
+    if (type == "plane") {
+      w.kind = WallKind::Plane;
+      if (!r.has("point")) r.require(false, "point", "missing; a point [x, y, z] on the plane (m)");
+      w.origin = r.vec3("point", w.origin, "m");
+    } else {
+      w.kind = WallKind::Rectangle;
+      if (!r.has("center")) r.require(false, "center", "missing; the rectangle centre [x, y, z] (m)");
+      w.origin = r.vec3("center", w.origin, "m");
+      Vec3d u = r.vec3("axis_u", {1, 0, 0}, "unit vector");
+      u -= glm::dot(u, w.normal) * w.normal;
+      const double ulen = std::sqrt(glm::dot(u, u));
+      r.require(ulen > 1e-12, "axis_u", "must not be parallel to the normal");
+      w.axis_u = ulen > 1e-12 ? u / ulen : Vec3d{1, 0, 0};
+      w.axis_v = glm::cross(w.normal, w.axis_u);
+      w.half_u = 0.5 * r.required_number("size_u", "m");
+      w.half_v = 0.5 * r.required_number("size_v", "m");
+      r.require(w.half_u > 0, "size_u", "must be > 0 m");
+      r.require(w.half_v > 0, "size_v", "must be > 0 m");
+      w.slot_half_width = 0.5 * r.number("slot_width", 0.0, "m");
+      r.require(w.slot_half_width >= 0 && w.slot_half_width < w.half_u, "slot_width",
+                "must be ≥ 0 and smaller than size_u");
+      w.slot_open = r.boolean("slot_open", false);
+    }
+    r.finish();
+    s.walls.push_back(w);
+  }
+}
+
+LoadedScene parse_document(const toml::table& doc, const std::string& source, Diagnostics& diag) {
+  LoadedScene out;
+  Scene& s = out.scene;
+  s.source_path = source;
+  const auto slash = source.find_last_of('/');
+  s.name = source.substr(slash == std::string::npos ? 0 : slash + 1);
+  if (s.name.size() > 5 && s.name.substr(s.name.size() - 5) == ".toml") s.name.resize(s.name.size() - 5);
+
+  TomlReader top(doc, "", diag);
+  MaterialIndex index;
+  read_scene_section(top, s);
+  read_materials(top, s, index);
+  read_time_section(top, s);
+  read_output_section(top, s);
+  read_physics_section(top, s);
+  read_flow_section(top, s);
+  read_walls(top, s, index);
+  if (s.type == Scene::Type::Hopper) {
+    read_hopper(top, s, index.by_name);
+  } else {
+    read_particles(top, s, index);
+    if (s.grains.empty() && diag.errors.empty())
+      top.require(false, "particles", "a particles scene needs at least one [[particles]] entry");
+  }
+  top.finish();
+  if (!diag.errors.empty()) throw SceneError(diag.errors);
+
+  // The time step is judged once everything else is known.
+  const TimeStepReport ts = compute_time_step(s);
+  const std::string key = s.dt > 0 ? "time.dt" : "time.dt_fraction";
+  const int line = doc.get("time") ? line_of_node(*doc.get("time")) : 0;
+  std::ostringstream frac;
+  frac.precision(3);
+  frac << ts.dt_over_rayleigh;
+  if (ts.dt_over_rayleigh > kDtRefuseFraction && !s.allow_unsafe_dt)
+    diag.error(line, key, "dt = " + frac.str() + " T_R exceeds the safe limit 0.5 T_R; lower it or set "
+                          "time.allow_unsafe_dt = true to run anyway");
+  else if (ts.dt_over_rayleigh > kDtWarnFraction)
+    diag.warning(line, key, "dt = " + frac.str() + " T_R is above 0.2 T_R; contacts may be under-resolved");
+  if (!diag.errors.empty()) throw SceneError(diag.errors);
+  s.dt = ts.dt;
+  out.warnings = diag.warnings;
+  return out;
+}
+
+}  // namespace
+
+LoadedScene load_scene_string(const std::string& text, const std::string& source_name) {
+  Diagnostics diag;
+  diag.file = source_name;
+  toml::table doc;
+  try {
+    doc = toml::parse(text, source_name);
+  } catch (const toml::parse_error& e) {
+    const auto& b = e.source().begin;
+    throw SceneError({source_name + ":" + std::to_string(b.line) + ":" + std::to_string(b.column) +
+                      ": TOML syntax error: " + std::string(e.description())});
+  }
+  return parse_document(doc, source_name, diag);
+}
+
+LoadedScene load_scene_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw SceneError({path + ": cannot open the scene file (" + std::string(std::strerror(errno)) + ")"});
+  std::ostringstream text;
+  text << in.rdbuf();
+  return load_scene_string(text.str(), path);
+}
+
+}  // namespace sg

@@ -1,0 +1,49 @@
+#include "core/sim/recycler.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sg {
+
+std::vector<Vec3d> place_at_top(const ParticleView& v, const std::vector<std::size_t>& movers,
+                                const HopperSpec& h, std::mt19937_64& rng) {
+  const double dmax = h.sizes.largest();
+  std::vector<char> moving(v.count, 0);
+  for (std::size_t i : movers) moving[i] = 1;
+  // Top of the pile among the grains that stay.
+  double surface = 0;
+  for (std::size_t i = 0; i < v.count; ++i)
+    if (!moving[i]) surface = std::max(surface, v.z[i] + v.radius[i]);
+  double band_lo = std::max(h.height - 3.0 * dmax, surface + 0.5 * dmax);
+  // Obstacles: grains that stay and reach into the band (+ the ones placed so far).
+  struct Ball { Vec3d c; double r; };
+  std::vector<Ball> obstacles;
+  for (std::size_t i = 0; i < v.count; ++i)
+    if (!moving[i] && v.z[i] + v.radius[i] > band_lo - dmax) obstacles.push_back({{v.x[i], v.y[i], v.z[i]}, v.radius[i]});
+
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<Vec3d> out;
+  out.reserve(movers.size());
+  for (std::size_t i : movers) {
+    const double r = v.radius[i];
+    Vec3d p{0, 0, 0};
+    for (int attempt = 0;; ++attempt) {
+      // Every 32 failed tries the band moves up by a diameter, so a place is always found.
+      const double lo = band_lo + (attempt / 32) * dmax;
+      p.x = -0.5 * h.width + r + unit(rng) * (h.width - 2 * r);
+      p.y = r + unit(rng) * std::max(0.0, h.thickness - 2 * r);
+      p.z = lo + r + unit(rng) * 2.0 * dmax;
+      bool free = true;
+      for (const Ball& b : obstacles) {
+        const Vec3d d = p - b.c;
+        if (glm::dot(d, d) < (r + b.r) * (r + b.r)) { free = false; break; }
+      }
+      if (free) break;
+    }
+    obstacles.push_back({p, r});
+    out.push_back(p);
+  }
+  return out;
+}
+
+}  // namespace sg

@@ -1,0 +1,51 @@
+#include "core/sim/run_output.h"
+
+#include <cstdio>
+
+#include "core/io/atomic_file.h"
+#include "core/io/particles_csv.h"
+
+namespace sg {
+
+std::string timeseries_csv(const std::vector<TimeSeriesRow>& rows) {
+  std::string out =
+      "time_s,grains_in_hopper,discharged_grains,discharged_mass_kg,kinetic_energy_translational_J,"
+      "kinetic_energy_rotational_J,mean_contacts\n";
+  char line[256];
+  for (const auto& r : rows) {
+    std::snprintf(line, sizeof line, "%.9g,%lld,%lld,%.9g,%.9g,%.9g,%.6g\n", r.time,
+                  static_cast<long long>(r.grains_in_hopper), static_cast<long long>(r.discharged_grains),
+                  r.discharged_mass, r.kinetic_translational, r.kinetic_rotational, r.mean_contacts);
+    out += line;
+  }
+  return out;
+}
+
+RunOutput::RunOutput(const std::string& dir, Simulation& sim, bool snapshots) : dir_(dir), sim_(sim) {
+  ensure_directory(dir_);
+  if (!snapshots || sim.scene().snapshot_every <= 0) return;
+  ensure_directory(dir_ + "/snapshots");
+  sim.set_snapshot_hook([this](double t, const ParticleView& v) { write_snapshot(t, v); });
+  write_snapshot(0.0, sim.backend().host_view());
+}
+
+void RunOutput::write_snapshot(double time, const ParticleView& v) {
+  char name[64];
+  std::snprintf(name, sizeof name, "snapshot_%06d.vtu", snapshot_index_++);
+  write_vtu(dir_ + "/snapshots/" + name, v, time);
+  pvd_.add(time, std::string("snapshots/") + name);
+  pvd_.write(dir_ + "/snapshots.pvd");
+  write_timeseries();
+}
+
+void RunOutput::write_timeseries() const {
+  write_file_atomically(dir_ + "/timeseries.csv", timeseries_csv(sim_.timeseries()));
+}
+
+void RunOutput::write_final(const RunSummary& summary) const {
+  write_timeseries();
+  write_particles_csv(dir_ + "/particles_final.csv", sim_.backend().host_view());
+  write_file_atomically(dir_ + "/summary.json", summary_json(summary));
+}
+
+}  // namespace sg

@@ -1,0 +1,35 @@
+// Writes a run's files into its output folder, each atomically:
+//   summary.json, timeseries.csv, particles_final.csv, snapshots/snapshot_NNNNNN.vtu + snapshots.pvd.
+#pragma once
+
+#include <string>
+
+#include "core/io/vtu_writer.h"
+#include "core/sim/run_summary.h"
+#include "core/sim/simulation.h"
+
+namespace sg {
+
+class RunOutput {
+ public:
+  // Creates the folder, hooks snapshot writing into `sim` and writes the t = 0 snapshot.
+  RunOutput(const std::string& dir, Simulation& sim, bool snapshots);
+
+  // Rewritten whole at every snapshot and at the end, so it is always complete.
+  void write_timeseries() const;
+  void write_final(const RunSummary& summary) const;
+
+  const std::string& dir() const { return dir_; }
+
+ private:
+  void write_snapshot(double time, const ParticleView& v);
+
+  std::string dir_;
+  Simulation& sim_;
+  PvdCollection pvd_;
+  int snapshot_index_ = 0;
+};
+
+std::string timeseries_csv(const std::vector<TimeSeriesRow>& rows);
+
+}  // namespace sg

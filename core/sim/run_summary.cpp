@@ -1,0 +1,85 @@
+#include "core/sim/run_summary.h"
+
+#include <nlohmann/json.hpp>
+
+namespace sg {
+
+RunSummary summarize_run(Simulation& sim, double wall_seconds, int threads, const std::vector<std::string>& warnings) {
+  RunSummary r;
+  const Scene& sc = sim.scene();
+  r.scene = sc.name;
+  r.scene_file = sc.source_path;
+  r.backend = sim.backend().name();
+  r.threads = threads;
+  r.grains = sim.initial_grains();
+  r.grains_final = static_cast<std::int64_t>(sim.backend().host_view().count);
+  r.steps = sim.steps();
+  r.neighbor_rebuilds = sim.backend().counters().neighbor_rebuilds;
+  r.dt = sc.dt;
+  r.rayleigh_time = sim.time_step().rayleigh_time;
+  r.contact_time = sim.time_step().contact_time;
+  r.dt_over_rayleigh = sim.time_step().dt_over_rayleigh;
+  r.simulated_time = static_cast<double>(sim.steps()) * sc.dt;
+  r.wall_seconds = wall_seconds;
+  r.step_seconds = sim.step_seconds();
+  r.particle_steps_per_second = wall_seconds > 0 ? sim.particle_steps() / wall_seconds : 0.0;
+  r.warnings = warnings;
+  const auto& ts = sim.timeseries();
+  if (!ts.empty()) {
+    r.discharged_grains = ts.back().discharged_grains;
+    r.discharged_mass = ts.back().discharged_mass;
+  }
+  r.outlet_open_time = sim.outlet_open_time();
+  if (r.outlet_open_time < 0) {
+    r.flow_rate.note = sc.hopper ? "the outlet did not open before the end of the run" : "no outlet in this scene";
+    return r;
+  }
+  std::vector<double> t, m;
+  double t_end = r.simulated_time;
+  const bool deleting = sc.hopper && sc.hopper->discharge == HopperSpec::Discharge::Delete;
+  for (const auto& row : ts) {
+    if (deleting && row.time > r.outlet_open_time && 4 * row.grains_in_hopper < r.grains) {
+      t_end = row.time;
+      break;
+    }
+    t.push_back(row.time);
+    m.push_back(row.discharged_mass);
+  }
+  r.flow_rate = estimate_flow_rate(t, m, r.outlet_open_time + sc.steady_after, t_end);
+  return r;
+}
+
+std::string summary_json(const RunSummary& s) {
+  nlohmann::ordered_json j;
+  j["scene"] = s.scene;
+  j["scene_file"] = s.scene_file;
+  j["backend"] = s.backend;
+  j["threads"] = s.threads;
+  j["grains"] = s.grains;
+  j["grains_final"] = s.grains_final;
+  j["steps"] = s.steps;
+  j["dt_s"] = s.dt;
+  j["dt_over_rayleigh_time"] = s.dt_over_rayleigh;
+  j["rayleigh_time_s"] = s.rayleigh_time;
+  j["contact_time_s"] = s.contact_time;
+  j["simulated_time_s"] = s.simulated_time;
+  j["wall_seconds"] = s.wall_seconds;
+  j["step_seconds"] = s.step_seconds;
+  j["particle_steps_per_second"] = s.particle_steps_per_second;
+  j["neighbor_rebuilds"] = s.neighbor_rebuilds;
+  j["discharged_grains"] = s.discharged_grains;
+  j["discharged_mass_kg"] = s.discharged_mass;
+  j["outlet_open_time_s"] = s.outlet_open_time >= 0 ? nlohmann::ordered_json(s.outlet_open_time) : nullptr;
+  auto& f = j["mean_flow_rate"];
+  f["valid"] = s.flow_rate.valid;
+  f["kg_per_s"] = s.flow_rate.rate;
+  f["uncertainty_kg_per_s"] = s.flow_rate.uncertainty;
+  f["window_start_s"] = s.flow_rate.window_start;
+  f["window_end_s"] = s.flow_rate.window_end;
+  f["samples"] = s.flow_rate.samples;
+  f["note"] = s.flow_rate.note;
+  j["warnings"] = s.warnings;
+  return j.dump(2) + "\n";
+}
+
+}  // namespace sg

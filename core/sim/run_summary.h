@@ -1,0 +1,37 @@
+// What a run reports at its end (summary.json and the CLI's closing lines).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/sim/simulation.h"
+#include "core/stats/flow_rate.h"
+
+namespace sg {
+
+struct RunSummary {
+  std::string scene, scene_file, backend;
+  int threads = 0;
+  std::int64_t grains = 0, grains_final = 0;
+  std::uint64_t steps = 0, neighbor_rebuilds = 0;
+  double dt = 0, dt_over_rayleigh = 0, rayleigh_time = 0, contact_time = 0;
+  double simulated_time = 0;             // s
+  double wall_seconds = 0;               // whole run incl. output, s
+  double step_seconds = 0;               // inside the backend, s
+  double particle_steps_per_second = 0;  // Σ grains over steps / wall_seconds
+  std::int64_t discharged_grains = 0;
+  double discharged_mass = 0;            // kg
+  double outlet_open_time = -1;          // s
+  FlowRateEstimate flow_rate;            // over the steady window
+  std::vector<std::string> warnings;
+};
+
+// The steady window: from steady_after past the outlet opening to the end of the run, or, when grains
+// are deleted, to the moment fewer than a quarter of them remain (the flow slows as the hopper empties).
+RunSummary summarize_run(Simulation& sim, double wall_seconds, int threads, const std::vector<std::string>& warnings);
+
+// summary.json content.
+std::string summary_json(const RunSummary& s);
+
+}  // namespace sg

@@ -1,0 +1,139 @@
+#include "core/sim/simulation.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "core/sim/recycler.h"
+
+namespace sg {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+}  // namespace
+
+Simulation::Simulation(const Scene& scene, const std::string& backend_kind, const BackendOptions& opt)
+    : scene_(scene), time_step_(compute_time_step(scene)), rng_(scene.seed ^ 0x9e3779b97f4a7c15ULL) {
+  scene_.dt = time_step_.dt;
+  backend_ = make_backend(backend_kind, scene_, opt);
+  initial_grains_ = static_cast<std::int64_t>(scene_.grains.size());
+  if (scene_.hopper) open_step_ = steps_for(scene_.hopper->settle_time);
+  const double sample_dt = scene_.timeseries_every > 0 ? scene_.timeseries_every : scene_.end_time / 200.0;
+  sample_every_ = std::max<std::uint64_t>(1, steps_for(sample_dt));
+  snapshot_every_ = scene_.snapshot_every > 0 ? std::max<std::uint64_t>(1, steps_for(scene_.snapshot_every)) : 0;
+  // Discharged grains are looked for every simulated millisecond: they fall a few mm in that time,
+  // far less than the removal depth below the outlet.
+  check_every_ = std::max<std::uint64_t>(1, steps_for(1e-3));
+  sample();
+}
+
+std::uint64_t Simulation::steps_for(double t) const {
+  return static_cast<std::uint64_t>(std::llround(t / scene_.dt));
+}
+
+std::int64_t Simulation::grains_in_hopper(const ParticleView& v) const {
+  if (!scene_.hopper) return static_cast<std::int64_t>(v.count);
+  std::int64_t n = 0;
+  for (std::size_t i = 0; i < v.count; ++i) n += v.z[i] > 0.0;
+  return n;
+}
+
+void Simulation::sample() {
+  const ParticleView v = backend_->host_view();
+  TimeSeriesRow row;
+  row.time = static_cast<double>(step_) * scene_.dt;
+  row.grains_in_hopper = grains_in_hopper(v);
+  row.discharged_grains = discharged_grains_;
+  row.discharged_mass = discharged_mass_;
+  double contacts = 0;
+  for (std::size_t i = 0; i < v.count; ++i) {
+    const double v2 = v.vx[i] * v.vx[i] + v.vy[i] * v.vy[i] + v.vz[i] * v.vz[i];
+    const double w2 = v.wx[i] * v.wx[i] + v.wy[i] * v.wy[i] + v.wz[i] * v.wz[i];
+    row.kinetic_translational += 0.5 * v.mass[i] * v2;
+    row.kinetic_rotational += 0.5 * 0.4 * v.mass[i] * v.radius[i] * v.radius[i] * w2;
+    contacts += v.contacts[i];
+  }
+  row.mean_contacts = v.count ? contacts / static_cast<double>(v.count) : 0.0;
+  series_.push_back(row);
+}
+
+void Simulation::handle_discharge() {
+  if (!scene_.removal_below_z) return;
+  const double z_cut = *scene_.removal_below_z;
+  const ParticleView v = backend_->host_view();
+  std::vector<std::size_t> gone;
+  for (std::size_t i = 0; i < v.count; ++i)
+    if (v.z[i] < z_cut) gone.push_back(i);
+  if (gone.empty()) return;
+  for (std::size_t i : gone) discharged_mass_ += v.mass[i];
+  discharged_grains_ += static_cast<std::int64_t>(gone.size());
+  if (scene_.hopper && scene_.hopper->discharge == HopperSpec::Discharge::Recycle) {
+    const std::vector<Vec3d> spots = place_at_top(v, gone, *scene_.hopper, rng_);
+    backend_->relocate_grains(gone, spots);
+  } else {
+    std::vector<char> keep(v.count, 1);
+    for (std::size_t i : gone) keep[i] = 0;
+    backend_->remove_grains(keep);
+  }
+}
+
+void Simulation::run_until(double t) {
+  const std::uint64_t end = steps_for(t);
+  while (step_ < end) {
+    // Next step at which something is due.
+    auto next_multiple = [this](std::uint64_t every) { return every ? (step_ / every + 1) * every : UINT64_MAX; };
+    std::uint64_t next = std::min({end, next_multiple(sample_every_), next_multiple(snapshot_every_),
+                                   next_multiple(check_every_)});
+    if (scene_.outlet_wall >= 0 && !outlet_open_ && open_step_ > step_) next = std::min(next, open_step_);
+    const std::uint64_t n = next - step_;
+    const auto t0 = Clock::now();
+    const std::size_t grains = backend_->host_view().count;
+    backend_->advance(n);
+    step_seconds_ += seconds_since(t0);
+    particle_steps_ += static_cast<double>(n) * static_cast<double>(grains);
+    step_ = next;
+
+    if (scene_.outlet_wall >= 0 && !outlet_open_ && step_ >= open_step_) {
+      backend_->set_slot_open(scene_.outlet_wall, true);
+      outlet_open_ = true;
+      open_time_ = static_cast<double>(step_) * scene_.dt;
+    }
+    if (step_ % check_every_ == 0) handle_discharge();
+    if (step_ % sample_every_ == 0 || step_ == end) sample();
+    if (snapshot_every_ && step_ % snapshot_every_ == 0 && snapshot_hook_)
+      snapshot_hook_(static_cast<double>(step_) * scene_.dt, backend_->host_view());
+  }
+}
+
+void Simulation::run(double end, const std::function<void(const Progress&)>& progress, double report_seconds) {
+  const auto start = Clock::now();
+  auto last = start;
+  std::uint64_t last_step = step_;
+  // Advance in slices of simulated time small enough to report about every report_seconds.
+  double slice = std::max(scene_.dt, std::min(end / 100.0, 200.0 * scene_.dt));
+  while (static_cast<double>(step_) * scene_.dt < end - 0.5 * scene_.dt) {
+    const double target = std::min(end, static_cast<double>(step_) * scene_.dt + slice);
+    run_until(target);
+    const double since = seconds_since(last);
+    if (since < 0.2 * report_seconds) slice *= 2.0;
+    else if (since > 2.0 * report_seconds && slice > scene_.dt) slice *= 0.5;
+    if (progress && (since >= report_seconds || static_cast<double>(step_) * scene_.dt >= end - 0.5 * scene_.dt)) {
+      Progress p;
+      p.time = static_cast<double>(step_) * scene_.dt;
+      p.end_time = end;
+      p.steps = step_;
+      p.steps_per_second = static_cast<double>(step_ - last_step) / std::max(1e-9, since);
+      p.grains_in_hopper = series_.empty() ? 0 : series_.back().grains_in_hopper;
+      const double elapsed = seconds_since(start);
+      p.eta_seconds = p.time > 0 ? elapsed * (end - p.time) / p.time : 0.0;
+      progress(p);
+      last = Clock::now();
+      last_step = step_;
+    }
+  }
+}
+
+}  // namespace sg

@@ -1,0 +1,86 @@
+// The simulation driver: owns a backend, applies the scene's events between steps (outlet opening,
+// discharge with recycling or deletion, time-series samples, snapshots) and keeps the run's records.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "core/backend/backend.h"
+#include "core/scene/scene.h"
+#include "core/scene/time_step.h"
+
+namespace sg {
+
+struct TimeSeriesRow {
+  double time = 0;                 // s
+  std::int64_t grains_in_hopper = 0;   // grains with centre above the bottom (all grains if no hopper)
+  std::int64_t discharged_grains = 0;  // cumulative
+  double discharged_mass = 0;      // cumulative, kg
+  double kinetic_translational = 0;  // J
+  double kinetic_rotational = 0;     // J
+  double mean_contacts = 0;        // contacts per grain (grains and walls)
+};
+
+struct Progress {
+  double time = 0, end_time = 0;   // s
+  std::uint64_t steps = 0;
+  double steps_per_second = 0;     // over the last report interval
+  std::int64_t grains_in_hopper = 0;
+  double eta_seconds = 0;
+};
+
+// Called for each snapshot due (time, view); the run writer uses it for VTK files.
+using SnapshotHook = std::function<void(double, const ParticleView&)>;
+
+class Simulation {
+ public:
+  Simulation(const Scene& scene, const std::string& backend_kind, const BackendOptions& opt);
+
+  // Advance to simulated time `t` (rounded to whole steps), applying every event on the way.
+  void run_until(double t);
+  // run_until(end), calling `progress` about every `report_seconds` of wall time.
+  void run(double end, const std::function<void(const Progress&)>& progress, double report_seconds = 0.5);
+
+  Backend& backend() { return *backend_; }
+  const Scene& scene() const { return scene_; }
+  const TimeStepReport& time_step() const { return time_step_; }
+  const std::vector<TimeSeriesRow>& timeseries() const { return series_; }
+  double outlet_open_time() const { return open_time_; }  // s, < 0 if the outlet never opened
+  std::uint64_t steps() const { return step_; }
+  double particle_steps() const { return particle_steps_; }  // Σ grains over steps
+  double step_seconds() const { return step_seconds_; }     // wall time inside the backend, s
+  std::int64_t initial_grains() const { return initial_grains_; }
+  void set_snapshot_hook(SnapshotHook hook) { snapshot_hook_ = std::move(hook); }
+
+  // Grains counted as in the hopper for `v` (centre above z = 0 for hoppers; all otherwise).
+  std::int64_t grains_in_hopper(const ParticleView& v) const;
+
+ private:
+  std::uint64_t steps_for(double t) const;
+  void handle_discharge();
+  void sample();
+
+  Scene scene_;
+  TimeStepReport time_step_;
+  std::unique_ptr<Backend> backend_;
+  std::mt19937_64 rng_;
+  SnapshotHook snapshot_hook_;
+
+  std::uint64_t step_ = 0;
+  std::uint64_t open_step_ = 0;        // step at which the outlet opens (hoppers)
+  bool outlet_open_ = false;
+  double open_time_ = -1;
+  std::uint64_t sample_every_ = 1, snapshot_every_ = 0, check_every_ = 1;  // in steps
+  std::int64_t discharged_grains_ = 0;
+  double discharged_mass_ = 0;
+  double particle_steps_ = 0;
+  double step_seconds_ = 0;
+  std::int64_t initial_grains_ = 0;
+  std::vector<TimeSeriesRow> series_;
+};
+
+}  // namespace sg

@@ -1,0 +1,44 @@
+#include "core/state/particle_state.h"
+
+namespace sg {
+
+namespace {
+template <class F>
+void for_each_array(ParticleState& s, F&& f) {
+  for (auto* a : {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz, &s.wx, &s.wy, &s.wz, &s.fx, &s.fy, &s.fz,
+                  &s.tx, &s.ty, &s.tz, &s.radius, &s.mass})
+    f(*a);
+  for (auto* a : {&s.material, &s.id, &s.contacts}) f(*a);
+}
+
+template <class T>
+void compact_array(std::vector<T>& a, const std::vector<char>& keep) {
+  std::size_t out = 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (keep[i]) a[out++] = a[i];
+  a.resize(out);
+}
+}  // namespace
+
+void ParticleState::resize(std::size_t n) {
+  for_each_array(*this, [n](auto& a) { a.resize(n, {}); });
+}
+
+void ParticleState::compact(const std::vector<char>& keep) {
+  for_each_array(*this, [&keep](auto& a) { compact_array(a, keep); });
+}
+
+ParticleView make_host_view(const ParticleState& s) {
+  ParticleView v;
+  v.space = MemorySpace::Host;
+  v.count = s.size();
+  v.x = s.x.data(); v.y = s.y.data(); v.z = s.z.data();
+  v.vx = s.vx.data(); v.vy = s.vy.data(); v.vz = s.vz.data();
+  v.wx = s.wx.data(); v.wy = s.wy.data(); v.wz = s.wz.data();
+  v.fx = s.fx.data(); v.fy = s.fy.data(); v.fz = s.fz.data();
+  v.radius = s.radius.data(); v.mass = s.mass.data();
+  v.material = s.material.data(); v.id = s.id.data(); v.contacts = s.contacts.data();
+  return v;
+}
+
+}  // namespace sg
