@@ -17,7 +17,12 @@ int material_key(TomlReader& r, const std::string& key, const std::map<std::stri
   }
   auto it = materials.find(name);
   if (it != materials.end()) return it->second;
-  r.require(false, key, "unknown material \"" + name + "\"");
+  // An absent key that fell back to another key's name: that key reports the problem.
+  if (!present) return 0;
+  std::string known;
+  for (const auto& [n, i] : materials) known += (known.empty() ? "\"" : ", \"") + n + "\"";
+  r.require(false, key, "unknown material \"" + name + "\"; defined: " +
+                            (known.empty() ? std::string("none") : known));
   return 0;
 }
 
@@ -101,11 +106,12 @@ bool rain_hopper_grains(const HopperSpec& h, std::uint64_t seed, std::vector<Exp
   const int ny = std::max(1, static_cast<int>(std::floor(h.thickness / s)));
   const int per_layer = nx * ny;
   const int layers = (h.grain_count + per_layer - 1) / per_layer;
-  top_z = 0.5 * s + (layers - 1) * s + 0.5 * dmax;
-  if (top_z > h.height) return false;
-  std::mt19937_64 rng(seed);
   // Jitter of up to ±(s − dmax)/2 keeps neighbours apart while breaking the lattice's symmetry.
   const double jitter = 0.5 * (s - dmax);
+  // Highest grain top the jitter allows.
+  top_z = 0.5 * s + (layers - 1) * s + jitter + 0.5 * dmax;
+  if (top_z > h.height) return false;
+  std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> jit(-jitter, jitter);
   const double x0 = -0.5 * (nx - 1) * s;
   const double y0 = 0.5 * h.thickness - 0.5 * (ny - 1) * s;
@@ -116,8 +122,10 @@ bool rain_hopper_grains(const HopperSpec& h, std::uint64_t seed, std::vector<Exp
       for (int i = 0; i < nx && static_cast<int>(out.size()) < h.grain_count; ++i) {
         ExplicitGrain g;
         g.radius = 0.5 * sample_diameter(h.sizes, rng);
+        // A single row or column is centred between its walls, which may be closer than s.
         const double jy = ny > 1 ? jit(rng) : 0.0;
-        g.position = {x0 + i * s + jit(rng), y0 + j * s + jy, 0.5 * s + k * s + jit(rng)};
+        const double jx = nx > 1 ? jit(rng) : 0.0;
+        g.position = {x0 + i * s + jx, y0 + j * s + jy, 0.5 * s + k * s + jit(rng)};
         g.material = h.grain_material;
         out.push_back(g);
       }

@@ -114,7 +114,9 @@ void read_materials(TomlReader& top, Scene& s, MaterialIndex& index) {
     Material m;
     m.name = r.string("name", "");
     r.require(!m.name.empty(), "name", "missing or empty; every material needs a unique name");
-    if (index.by_name.count(m.name)) r.require(false, "name", "material \"" + m.name + "\" is defined twice");
+    if (index.by_name.count(m.name))
+      r.require(false, "name", "material \"" + m.name + "\" is defined twice (first as materials[" +
+                                   std::to_string(index.by_name[m.name]) + "]); names must be unique");
     m.rigid = r.boolean("rigid", false);
     if (m.rigid) {
       r.require(!r.has("youngs_modulus") && !r.has("poisson_ratio"), "rigid",
@@ -149,13 +151,14 @@ void read_materials(TomlReader& top, Scene& s, MaterialIndex& index) {
     TomlReader r(*pairs[i], "material_pairs[" + std::to_string(i) + "]", top.diagnostics());
     const int a = index.lookup(r, "a", true, "");
     const int b = index.lookup(r, "b", true, "");
+    // With no materials at all there is no pair table to write into (the error is already reported).
     if (auto e = r.optional_number("restitution", "dimensionless")) {
       r.require(*e > 0 && *e <= 1, "restitution", "must be in (0, 1]");
-      s.pair_restitution[a * n + b] = s.pair_restitution[b * n + a] = *e;
+      if (n > 0) s.pair_restitution[a * n + b] = s.pair_restitution[b * n + a] = *e;
     }
     if (auto mu = r.optional_number("friction", "dimensionless")) {
       r.require(*mu >= 0, "friction", "must be ≥ 0");
-      s.pair_friction[a * n + b] = s.pair_friction[b * n + a] = *mu;
+      if (n > 0) s.pair_friction[a * n + b] = s.pair_friction[b * n + a] = *mu;
     }
     r.finish();
   }
@@ -185,7 +188,7 @@ void read_particles(TomlReader& top, Scene& s, MaterialIndex& index) {
     require_grain_material(r, "material", s, g.material);
     r.finish();
     s.grains.push_back(g);
-    lines.push_back(r.table_line());
+    lines.push_back(r.line_of("position"));
   }
   // Explicit grains must not start overlapping (a sign of a typo in a position).
   for (std::size_t i = 0; i < s.grains.size(); ++i)
@@ -230,7 +233,8 @@ void read_walls(TomlReader& top, Scene& s, MaterialIndex& index) {
       r.require(w.half_u > 0, "size_u", "must be > 0 m");
       r.require(w.half_v > 0, "size_v", "must be > 0 m");
       w.slot_half_width = 0.5 * r.number("slot_width", 0.0, "m");
-      r.require(w.slot_half_width >= 0 && w.slot_half_width < w.half_u, "slot_width",
+      // (Compared with size_u only once that is valid, so a missing size_u is reported once.)
+      r.require(w.slot_half_width >= 0 && (w.half_u <= 0 || w.slot_half_width < w.half_u), "slot_width",
                 "must be ≥ 0 and smaller than size_u");
       w.slot_open = r.boolean("slot_open", false);
     }
@@ -268,14 +272,21 @@ LoadedScene parse_document(const toml::table& doc, const std::string& source, Di
 
   // The time step is judged once everything else is known.
   const TimeStepReport ts = compute_time_step(s);
-  const std::string key = s.dt > 0 ? "time.dt" : "time.dt_fraction";
-  const int line = doc.get("time") ? line_of_node(*doc.get("time")) : 0;
+  // Reported at the line of whichever of dt and dt_fraction set it.
+  const std::string dt_key = s.dt > 0 ? "dt" : "dt_fraction";
+  const std::string key = "time." + dt_key;
+  const toml::table* time = doc.get("time") ? doc.get("time")->as_table() : nullptr;
+  const toml::node* dt_node = time ? time->get(dt_key) : nullptr;
+  const int line = dt_node ? line_of_node(*dt_node) : time ? line_of_node(*time) : 0;
   std::ostringstream frac;
   frac.precision(3);
   frac << ts.dt_over_rayleigh;
   if (ts.dt_over_rayleigh > kDtRefuseFraction && !s.allow_unsafe_dt)
     diag.error(line, key, "dt = " + frac.str() + " T_R exceeds the safe limit 0.5 T_R; lower it or set "
                           "time.allow_unsafe_dt = true to run anyway");
+  else if (ts.dt_over_rayleigh > kDtRefuseFraction)
+    diag.warning(line, key, "dt = " + frac.str() + " T_R exceeds the safe limit 0.5 T_R; running anyway "
+                            "because time.allow_unsafe_dt = true");
   else if (ts.dt_over_rayleigh > kDtWarnFraction)
     diag.warning(line, key, "dt = " + frac.str() + " T_R is above 0.2 T_R; contacts may be under-resolved");
   if (!diag.errors.empty()) throw SceneError(diag.errors);

@@ -25,6 +25,7 @@ RunOutput::RunOutput(const std::string& dir, Simulation& sim, bool snapshots) : 
   ensure_directory(dir_);
   if (!snapshots || sim.scene().snapshot_every <= 0) return;
   ensure_directory(dir_ + "/snapshots");
+  snapshots_ = true;
   sim.set_snapshot_hook([this](double t, const ParticleView& v) { write_snapshot(t, v); });
   write_snapshot(0.0, sim.backend().host_view());
 }
@@ -34,6 +35,7 @@ void RunOutput::write_snapshot(double time, const ParticleView& v) {
   std::snprintf(name, sizeof name, "snapshot_%06d.vtu", snapshot_index_++);
   write_vtu(dir_ + "/snapshots/" + name, v, time);
   pvd_.add(time, std::string("snapshots/") + name);
+  last_snapshot_time_ = time;
   pvd_.write(dir_ + "/snapshots.pvd");
   write_timeseries();
 }
@@ -42,7 +44,9 @@ void RunOutput::write_timeseries() const {
   write_file_atomically(dir_ + "/timeseries.csv", timeseries_csv(sim_.timeseries()));
 }
 
-void RunOutput::write_final(const RunSummary& summary) const {
+void RunOutput::write_final(const RunSummary& summary) {
+  const double now = static_cast<double>(sim_.steps()) * sim_.scene().dt;
+  if (snapshots_ && now > last_snapshot_time_ + 0.5 * sim_.scene().dt) write_snapshot(now, sim_.backend().host_view());
   write_timeseries();
   write_particles_csv(dir_ + "/particles_final.csv", sim_.backend().host_view());
   write_file_atomically(dir_ + "/summary.json", summary_json(summary));

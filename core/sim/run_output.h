@@ -17,7 +17,8 @@ class RunOutput {
 
   // Rewritten whole at every snapshot and at the end, so it is always complete.
   void write_timeseries() const;
-  void write_final(const RunSummary& summary) const;
+  // Also writes a last snapshot of the final state unless one was just written.
+  void write_final(const RunSummary& summary);
 
   const std::string& dir() const { return dir_; }
 
@@ -28,6 +29,8 @@ class RunOutput {
   Simulation& sim_;
   PvdCollection pvd_;
   int snapshot_index_ = 0;
+  bool snapshots_ = false;
+  double last_snapshot_time_ = -1;  // s
 };
 
 std::string timeseries_csv(const std::vector<TimeSeriesRow>& rows);

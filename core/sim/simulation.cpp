@@ -102,7 +102,7 @@ void Simulation::run_until(double t) {
       open_time_ = static_cast<double>(step_) * scene_.dt;
     }
     if (step_ % check_every_ == 0) handle_discharge();
-    if (step_ % sample_every_ == 0 || step_ == end) sample();
+    if (step_ % sample_every_ == 0) sample();
     if (snapshot_every_ && step_ % snapshot_every_ == 0 && snapshot_hook_)
       snapshot_hook_(static_cast<double>(step_) * scene_.dt, backend_->host_view());
   }
@@ -134,6 +134,11 @@ void Simulation::run(double end, const std::function<void(const Progress&)>& pro
       last_step = step_;
     }
   }
+  finish();
+}
+
+void Simulation::finish() {
+  if (series_.empty() || series_.back().time < static_cast<double>(step_) * scene_.dt - 0.5 * scene_.dt) sample();
 }
 
 }  // namespace sg

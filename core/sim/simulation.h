@@ -45,6 +45,9 @@ class Simulation {
   // run_until(end), calling `progress` about every `report_seconds` of wall time.
   void run(double end, const std::function<void(const Progress&)>& progress, double report_seconds = 0.5);
 
+  // Add a time-series row for the current step unless the last row is of it (run() does this).
+  void finish();
+
   Backend& backend() { return *backend_; }
   const Scene& scene() const { return scene_; }
   const TimeStepReport& time_step() const { return time_step_; }

@@ -81,7 +81,11 @@ INSTANTIATE_TEST_SUITE_P(ChungOoi, Test3,
                          ::testing::Values(Test3Case{"al_oxide", NormalForceModel::NonAttractive},
                                            Test3Case{"cast_iron", NormalForceModel::NonAttractive},
                                            Test3Case{"al_oxide", NormalForceModel::Attractive},
-                                           Test3Case{"cast_iron", NormalForceModel::Attractive}));
+                                           Test3Case{"cast_iron", NormalForceModel::Attractive}),
+                         [](const ::testing::TestParamInfo<Test3Case>& i) {
+                           return i.param.material +
+                                  (i.param.model == NormalForceModel::Attractive ? "_attractive" : "_non_attractive");
+                         });
 
 // ---- Test 5: oblique impact, gross sliding --------------------------------------------------------
 class Test5 : public ::testing::TestWithParam<std::string> {};

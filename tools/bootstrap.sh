@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# Sets up a fresh Debian 12 machine for Sandglass, builds it (Release) and runs one job:
+#   tools/bootstrap.sh demo   install what is missing, build, run the default hopper demo
+#   tools/bootstrap.sh test   install what is missing, build, run the whole test suite
+#   tools/bootstrap.sh build  install what is missing and build
+# Packages are installed with apt-get, as root or through sudo. The build goes to build/release.
+set -euo pipefail
+
+job=${1:-}
+case "$job" in demo|test|build) ;; *) echo "usage: $0 demo|test|build" >&2; exit 64 ;; esac
+
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+build="$root/build/release"
+
+# ---- Debian packages ------------------------------------------------------------------------------
+packages=(cmake ninja-build g++ pkg-config
+          libtomlplusplus-dev libcli11-dev libglm-dev libeigen3-dev nlohmann-json3-dev libgtest-dev)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "bootstrap: installing ${missing[*]}"
+  if [ "$(id -u)" -eq 0 ]; then sudo=""
+  elif command -v sudo >/dev/null; then sudo="sudo"
+  else echo "bootstrap: need root or sudo to install: ${missing[*]}" >&2; exit 1
+  fi
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+# ---- build ---------------------------------------------------------------------------------------
+cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$build" --parallel "$(nproc)"
+
+# ---- the job -------------------------------------------------------------------------------------
+case "$job" in
+  demo)
+    "$build/bin/sandglass" run --out "$root/sandglass-output/hopper_default"
+    ;;
+  test)
+    # One test at a time: several tests use all cores through OpenMP, and OpenMP slows down badly
+    # when its threads must share cores with another process.
+    ctest --test-dir "$build" --output-on-failure --timeout 900
+    ;;
+esac
