@@ -72,6 +72,7 @@ TEST(HopperRun, DeletionEmptiesTheHopper) {
   opt.threads = 2;
   Simulation sim(s, "cpu", opt);
   sim.run_until(s.end_time);
+  sim.finish();  // a time-series row for the final step
   const auto& last = sim.timeseries().back();
   EXPECT_EQ(static_cast<std::int64_t>(sim.backend().host_view().count) + last.discharged_grains, 500);
   EXPECT_GT(last.discharged_grains, 50);
