@@ -1,7 +1,23 @@
+# The validation scenes and the Chung & Ooi reference values are compiled into the binary so that
+# `sandglass validate` works from any folder (as the default scene is, see core/CMakeLists.txt).
+file(GLOB SANDGLASS_VALIDATION_SCENES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/assets/scenes/validation/*.toml)
+set(SANDGLASS_VALIDATION_FILES ${SANDGLASS_VALIDATION_SCENES} ${PROJECT_SOURCE_DIR}/tests/data/chung_ooi_reference.toml)
+list(JOIN SANDGLASS_VALIDATION_FILES "|" SANDGLASS_VALIDATION_INPUTS)
+set(SANDGLASS_VALIDATION_EMBED_OUT ${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_validation_files.cpp)
+add_custom_command(
+  OUTPUT ${SANDGLASS_VALIDATION_EMBED_OUT}
+  COMMAND ${CMAKE_COMMAND} "-DINPUTS=${SANDGLASS_VALIDATION_INPUTS}" -DOUTPUT=${SANDGLASS_VALIDATION_EMBED_OUT}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/sandglass/embed_files.cmake
+  DEPENDS ${SANDGLASS_VALIDATION_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/sandglass/embed_files.cmake
+  COMMENT "Embedding the validation scenes and reference values"
+  VERBATIM)
+
 add_executable(sandglass
   sandglass/main.cpp
   sandglass/progress.cpp
-  sandglass/commands.cpp)
+  sandglass/commands.cpp
+  sandglass/validate.cpp
+  ${SANDGLASS_VALIDATION_EMBED_OUT})
 target_include_directories(sandglass PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(sandglass PRIVATE sandglass_core CLI11::CLI11)
+target_link_libraries(sandglass PRIVATE sandglass_core CLI11::CLI11 tomlplusplus::tomlplusplus)
 target_compile_options(sandglass PRIVATE -Wall -Wextra -Wpedantic)

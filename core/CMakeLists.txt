@@ -18,4 +18,16 @@ target_include_directories(sandglass_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sandglass_core
   PUBLIC glm::glm OpenMP::OpenMP_CXX
   PRIVATE tomlplusplus::tomlplusplus Eigen3::Eigen nlohmann_json::nlohmann_json)
-target_compile_options(sandglass_core PRIVATE -Wall -Wextra -Wpedantic)
+target_compile_options(sandglass_core PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic>)
+
+# CUDA backend: the same physics headers, compiled by nvcc into kernels.
+if(SANDGLASS_HAVE_CUDA)
+  file(GLOB SANDGLASS_CUDA_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/backend/cuda/*.cu)
+  target_sources(sandglass_core PRIVATE ${SANDGLASS_CUDA_SOURCES})
+  target_compile_definitions(sandglass_core PUBLIC SANDGLASS_WITH_CUDA)
+  # GLM's defaulted constructors trip nvcc's "annotation ignored" warning 20012; it is harmless.
+  target_compile_options(sandglass_core PRIVATE
+    $<$<COMPILE_LANGUAGE:CUDA>:-Xcudafe=--diag_suppress=20012 -Xcompiler=-Wall --expt-relaxed-constexpr>)
+  set_target_properties(sandglass_core PROPERTIES CUDA_SEPARABLE_COMPILATION OFF)
+  target_link_libraries(sandglass_core PUBLIC CUDA::cudart_static)
+endif()

@@ -5,6 +5,7 @@
 #include <exception>
 
 #include "apps/sandglass/commands.h"
+#include "apps/sandglass/validate.h"
 #include "core/scene/toml_reader.h"
 
 int main(int argc, char** argv) {
@@ -30,11 +31,19 @@ int main(int argc, char** argv) {
 
   CLI::App* default_cmd = app.add_subcommand("default-scene", "Print the embedded default scene (a starting point)");
 
+  sg::app::ValidateArgs validate;
+  CLI::App* validate_cmd =
+      app.add_subcommand("validate", "Run the Chung & Ooi (2011) impact benchmarks against their analytical values");
+  validate_cmd->add_option("--backend", validate.backend, "cpu, cuda or auto (CUDA when a GPU is present)")
+      ->check(CLI::IsMember({"cpu", "cuda", "auto"}));
+  validate_cmd->add_option("--out", validate.out, "Output folder (default sandglass-output/validation)");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*run_cmd) return sg::app::run_command(run);
     if (*check_cmd) return sg::app::check_command(check_scene);
     if (*default_cmd) return sg::app::print_default_scene();
+    if (*validate_cmd) return sg::app::validate_command(validate);
   } catch (const sg::SceneError& e) {
     for (const auto& line : e.errors()) std::fprintf(stderr, "error: %s\n", line.c_str());
     return 2;

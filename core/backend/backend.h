@@ -14,7 +14,8 @@
 namespace sg {
 
 struct BackendOptions {
-  int threads = 0;  // CPU threads (0: OpenMP's default)
+  int threads = 0;          // CPU threads (0: OpenMP's default)
+  std::string precision;    // CUDA backend: "float" (default) or "double"; the CPU backend is always double
 };
 
 // Counters since the backend was made.

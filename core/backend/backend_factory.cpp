@@ -2,20 +2,38 @@
 
 #include "core/backend/backend.h"
 #include "core/backend/cpu/cpu_backend.h"
+#ifdef SANDGLASS_WITH_CUDA
+#include "core/backend/cuda/cuda_backend.h"
+#endif
 
 namespace sg {
 
 bool cuda_available(std::string* reason) {
-  if (reason) *reason = "this build of Sandglass has no CUDA backend yet";
+#ifdef SANDGLASS_WITH_CUDA
+  return cuda_device_usable(reason);
+#else
+  if (reason) *reason = "this build of Sandglass has no CUDA backend (nvcc was not found at configure time)";
   return false;
+#endif
 }
 
 std::unique_ptr<Backend> make_backend(const std::string& kind, const Scene& scene, const BackendOptions& opt) {
-  std::string why;
-  if (kind == "cpu" || (kind == "auto" && !cuda_available(&why))) return std::make_unique<CpuBackend>(scene, opt);
+  if (kind == "cpu") {
+    if (!opt.precision.empty() && opt.precision != "double")
+      throw std::runtime_error("--precision " + opt.precision + ": the CPU backend computes in double only");
+    return std::make_unique<CpuBackend>(scene, opt);
+  }
   if (kind == "cuda" || kind == "auto") {
-    cuda_available(&why);
-    throw std::runtime_error("--backend cuda: not available: " + why);
+    std::string why;
+    if (cuda_available(&why)) {
+#ifdef SANDGLASS_WITH_CUDA
+      return make_cuda_backend(scene, opt);
+#endif
+    }
+    if (kind == "cuda") throw std::runtime_error("--backend cuda: not available: " + why);
+    BackendOptions cpu = opt;
+    cpu.precision.clear();  // auto on a machine without a GPU: the CPU, in double
+    return std::make_unique<CpuBackend>(scene, cpu);
   }
   throw std::runtime_error("unknown backend \"" + kind + "\"; one of cpu, cuda, auto");
 }

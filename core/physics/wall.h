@@ -8,6 +8,11 @@
 //    edges act as well. An optional centred slot of half width `slot_half_width` along u, spanning the
 //    whole v extent, makes it the flat bottom of a hopper with its outlet; while `slot_open` is false the
 //    plate is whole (the closed outlet).
+//  * Disc: a flat round plate, centre `origin`, unit `normal`, radius `half_u`, with an optional centred
+//    round hole of radius `slot_half_width` while `slot_open` (the bottom of a cylindrical silo with its
+//    outlet). Two-sided like the rectangle, so the rim of the hole acts as an edge.
+//  * Cylinder: the inside of an infinite circular cylinder, axis through `origin` along unit `normal`,
+//    radius `half_u`; grains live inside. One-sided: a grain whose centre crossed the wall is pushed back.
 #pragma once
 
 #include "core/physics/contact_law.h"
@@ -15,7 +20,7 @@
 
 namespace sg {
 
-enum class WallKind : int { Plane = 0, Rectangle = 1 };
+enum class WallKind : int { Plane = 0, Rectangle = 1, Disc = 2, Cylinder = 3 };
 
 template <class Real>
 struct Wall {
@@ -24,9 +29,9 @@ struct Wall {
   Vec3<Real> normal{0, 0, 1};   // unit normal (plane: into the domain), dimensionless
   Vec3<Real> axis_u{1, 0, 0};   // rectangle only: first in-plane unit axis
   Vec3<Real> axis_v{0, 1, 0};   // rectangle only: second in-plane unit axis
-  Real half_u = 0;              // rectangle half extent along u, m
+  Real half_u = 0;              // rectangle half extent along u; disc and cylinder radius, m
   Real half_v = 0;              // rectangle half extent along v, m
-  Real slot_half_width = 0;     // half width of the centred outlet slot along u, m (0: no slot)
+  Real slot_half_width = 0;     // half width of the rectangle's slot / radius of the disc's hole, m (0: none)
   bool slot_open = false;       // the slot is a hole only while open
   int material = 0;             // index into the scene's materials
 };
@@ -46,6 +51,19 @@ SG_HD Vec3<Real> rectangle_closest_point(const Wall<Real>& w, const Vec3<Real>& 
   return w.origin + a * w.axis_u + b * w.axis_v;
 }
 
+// Closest point of the disc (an annulus while its hole is open) to p.
+template <class Real>
+SG_HD Vec3<Real> disc_closest_point(const Wall<Real>& w, const Vec3<Real>& p) {
+  const Vec3<Real> rel = p - w.origin;
+  Vec3<Real> q = rel - glm::dot(rel, w.normal) * w.normal;  // in-plane offset from the centre
+  const Real rho = sqrt(glm::dot(q, q));
+  Real target = rho > w.half_u ? w.half_u : rho;
+  if (w.slot_open && w.slot_half_width > Real(0) && target < w.slot_half_width) target = w.slot_half_width;
+  if (rho > Real(0)) q *= target / rho;
+  else q = target * w.axis_u;  // on the axis: any radial direction is as close
+  return w.origin + q;
+}
+
 // Contact of a grain (centre x, velocity v, spin omega, radius r, mass m) with a wall. Returns false
 // when they do not touch.
 template <class Real>
@@ -57,8 +75,15 @@ SG_HD bool grain_wall_contact(const Wall<Real>& w, const Vec3<Real>& x, const Ve
     dist = glm::dot(x - w.origin, w.normal);
     if (dist >= r) return false;
     n = w.normal;
+  } else if (w.kind == WallKind::Cylinder) {
+    const Vec3<Real> rel = x - w.origin;
+    const Vec3<Real> radial = rel - glm::dot(rel, w.normal) * w.normal;
+    const Real rho = sqrt(glm::dot(radial, radial));
+    dist = w.half_u - rho;  // distance from the centre to the wall, inwards
+    if (dist >= r) return false;
+    n = rho > Real(0) ? -radial / rho : w.axis_u;
   } else {
-    const Vec3<Real> d = x - rectangle_closest_point(w, x);
+    const Vec3<Real> d = x - (w.kind == WallKind::Disc ? disc_closest_point(w, x) : rectangle_closest_point(w, x));
     const Real dist2 = glm::dot(d, d);
     if (dist2 >= r * r) return false;
     dist = sqrt(dist2);

@@ -98,13 +98,43 @@ int build_hopper_walls(const HopperSpec& h, std::vector<Wall<double>>& walls) {
   return static_cast<int>(walls.size()) - 1;
 }
 
+int build_silo_walls(const HopperSpec& h, std::vector<Wall<double>>& walls) {
+  Wall<double> side;
+  side.kind = WallKind::Cylinder;
+  side.origin = {0, 0, 0};
+  side.normal = {0, 0, 1};
+  side.axis_u = {1, 0, 0};
+  side.half_u = 0.5 * h.width;
+  side.material = h.wall_material;
+  walls.push_back(side);
+  Wall<double> bottom = side;
+  bottom.kind = WallKind::Disc;
+  bottom.axis_v = {0, 1, 0};
+  bottom.slot_half_width = 0.5 * h.outlet_width;
+  bottom.slot_open = false;
+  bottom.material = h.bottom_material;
+  walls.push_back(bottom);
+  return static_cast<int>(walls.size()) - 1;
+}
+
 bool rain_hopper_grains(const HopperSpec& h, std::uint64_t seed, std::vector<ExplicitGrain>& grains,
                         double& top_z) {
   const double dmax = h.sizes.largest();
   const double s = h.fill_spacing * dmax;
+  const bool silo = h.shape == HopperSpec::Shape::Cylinder;
   const int nx = std::max(1, static_cast<int>(std::floor(h.width / s)));
   const int ny = std::max(1, static_cast<int>(std::floor(h.thickness / s)));
-  const int per_layer = nx * ny;
+  // Lattice sites of one layer: the nx × ny grid, or for a silo the grid sites well inside the circle.
+  const double x0 = -0.5 * (nx - 1) * s;
+  const double y0 = silo ? x0 : 0.5 * h.thickness - 0.5 * (ny - 1) * s;
+  std::vector<std::pair<double, double>> sites;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const double x = x0 + i * s, y = y0 + j * s;
+      if (!silo || std::sqrt(x * x + y * y) <= 0.5 * h.width - s) sites.emplace_back(x, y);
+    }
+  if (sites.empty()) return top_z = h.height + s, false;
+  const int per_layer = static_cast<int>(sites.size());
   const int layers = (h.grain_count + per_layer - 1) / per_layer;
   // Jitter of up to ±(s − dmax)/2 keeps neighbours apart while breaking the lattice's symmetry.
   const double jitter = 0.5 * (s - dmax);
@@ -113,43 +143,45 @@ bool rain_hopper_grains(const HopperSpec& h, std::uint64_t seed, std::vector<Exp
   if (top_z > h.height) return false;
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> jit(-jitter, jitter);
-  const double x0 = -0.5 * (nx - 1) * s;
-  const double y0 = 0.5 * h.thickness - 0.5 * (ny - 1) * s;
   std::vector<ExplicitGrain> out;
   out.reserve(h.grain_count);
   for (int k = 0; static_cast<int>(out.size()) < h.grain_count; ++k)
-    for (int j = 0; j < ny && static_cast<int>(out.size()) < h.grain_count; ++j)
-      for (int i = 0; i < nx && static_cast<int>(out.size()) < h.grain_count; ++i) {
-        ExplicitGrain g;
-        g.radius = 0.5 * sample_diameter(h.sizes, rng);
-        // A single row or column is centred between its walls, which may be closer than s.
-        const double jy = ny > 1 ? jit(rng) : 0.0;
-        const double jx = nx > 1 ? jit(rng) : 0.0;
-        g.position = {x0 + i * s + jx, y0 + j * s + jy, 0.5 * s + k * s + jit(rng)};
-        g.material = h.grain_material;
-        out.push_back(g);
-      }
+    for (const auto& [x, y] : sites) {
+      if (static_cast<int>(out.size()) == h.grain_count) break;
+      ExplicitGrain g;
+      g.radius = 0.5 * sample_diameter(h.sizes, rng);
+      // A single row or column is centred between its walls, which may be closer than s.
+      const double jy = ny > 1 ? jit(rng) : 0.0;
+      const double jx = nx > 1 ? jit(rng) : 0.0;
+      g.position = {x + jx, y + jy, 0.5 * s + k * s + jit(rng)};
+      g.material = h.grain_material;
+      out.push_back(g);
+    }
   grains.insert(grains.end(), out.begin(), out.end());
   return true;
 }
 
-void read_hopper(TomlReader& top, Scene& s, const std::map<std::string, int>& materials) {
-  const toml::table* ht = top.table("hopper");
+void read_hopper(TomlReader& top, Scene& s, const std::map<std::string, int>& materials, HopperSpec::Shape shape) {
+  const bool silo = shape == HopperSpec::Shape::Cylinder;
+  const std::string section = silo ? "silo" : "hopper";
+  const toml::table* ht = top.table(section);
   const toml::table* gt = top.table("grains");
-  if (!ht) top.require(false, "hopper", "missing [hopper] table for a scene of type \"hopper\"");
-  if (!gt) top.require(false, "grains", "missing [grains] table for a scene of type \"hopper\"");
+  if (!ht) top.require(false, section, "missing [" + section + "] table for a scene of type \"" + section + "\"");
+  if (!gt) top.require(false, "grains", "missing [grains] table for a scene of type \"" + section + "\"");
   if (!ht || !gt) return;
   HopperSpec h;
-  TomlReader r(*ht, "hopper", top.diagnostics());
-  h.width = r.required_number("width", "m");
-  h.thickness = r.required_number("thickness", "m");
+  h.shape = shape;
+  TomlReader r(*ht, section, top.diagnostics());
+  const std::string width_key = silo ? "diameter" : "width", outlet_key = silo ? "outlet_diameter" : "outlet_width";
+  h.width = r.required_number(width_key, "m");
+  h.thickness = silo ? h.width : r.required_number("thickness", "m");
   h.height = r.required_number("height", "m");
-  h.outlet_width = r.required_number("outlet_width", "m");
-  r.require(h.width > 0, "width", "must be > 0 m");
-  r.require(h.thickness > 0, "thickness", "must be > 0 m");
+  h.outlet_width = r.required_number(outlet_key, "m");
+  r.require(h.width > 0, width_key, "must be > 0 m");
+  if (!silo) r.require(h.thickness > 0, "thickness", "must be > 0 m");
   r.require(h.height > 0, "height", "must be > 0 m");
-  r.require(h.outlet_width > 0, "outlet_width", "must be > 0 m");
-  r.require(h.outlet_width < h.width, "outlet_width", "must be smaller than hopper.width");
+  r.require(h.outlet_width > 0, outlet_key, "must be > 0 m");
+  r.require(h.outlet_width < h.width, outlet_key, "must be smaller than " + section + "." + width_key);
   h.wall_material = material_key(r, "wall_material", materials, "");
   h.bottom_material = material_key(r, "bottom_material", materials, r.string("wall_material", ""));
   h.settle_time = r.number("settle_time", h.settle_time, "s");
@@ -176,7 +208,7 @@ void read_hopper(TomlReader& top, Scene& s, const std::map<std::string, int>& ma
     g.require(false, "material", "material \"" + gm.name + "\" cannot be a grain material (rigid or no density)");
   const double dmax = h.sizes.largest();
   r.require(h.thickness >= dmax, "thickness", "must be at least the largest grain diameter");
-  r.require(h.width >= 2 * dmax, "width", "must be at least two grain diameters");
+  r.require(h.width >= 2 * dmax, width_key, "must be at least two grain diameters");
   h.removal_depth = depth.value_or(3.0 * dmax);
   if (depth) r.require(*depth > 0, "removal_depth", "must be > 0 m");
   if (!top.diagnostics().errors.empty()) return;
@@ -185,12 +217,12 @@ void read_hopper(TomlReader& top, Scene& s, const std::map<std::string, int>& ma
   if (!rain_hopper_grains(h, s.seed, s.grains, top_z)) {
     std::ostringstream m;
     m << "grains.count = " << h.grain_count << " needs a rain column " << top_z
-      << " m high at fill_spacing " << h.fill_spacing << "; raise hopper.height, widen the hopper or "
-      << "lower grains.count";
+      << " m high at fill_spacing " << h.fill_spacing << "; raise " << section << ".height, widen the "
+      << section << " or lower grains.count";
     r.require(false, "height", m.str());
     return;
   }
-  s.outlet_wall = build_hopper_walls(h, s.walls);
+  s.outlet_wall = silo ? build_silo_walls(h, s.walls) : build_hopper_walls(h, s.walls);
   s.removal_below_z = -h.removal_depth;
   s.hopper = h;
 }

@@ -11,13 +11,16 @@
 
 namespace sg {
 
-// Read [hopper] and [grains] of a hopper scene, append the hopper's walls to s.walls (setting
-// s.outlet_wall) and its initial grains to s.grains.
-void read_hopper(TomlReader& top, Scene& s, const std::map<std::string, int>& materials);
+// Read [hopper] (or [silo]) and [grains], append the walls to s.walls (setting s.outlet_wall) and the
+// initial grains to s.grains.
+void read_hopper(TomlReader& top, Scene& s, const std::map<std::string, int>& materials, HopperSpec::Shape shape);
 
 // Walls of a hopper: side planes x = ±L/2, front/back planes y = 0 and y = W, and the bottom plate
 // z = 0 with the outlet slot |x| < D0/2 (closed). Appends to walls; returns the bottom's index.
 int build_hopper_walls(const HopperSpec& h, std::vector<Wall<double>>& walls);
+// Walls of a silo: the cylinder of diameter `width` about the z axis and the bottom disc z = 0 with the
+// round outlet of diameter D0 (closed). Appends to walls; returns the bottom's index.
+int build_silo_walls(const HopperSpec& h, std::vector<Wall<double>>& walls);
 
 // Draw one diameter from the distribution, m.
 double sample_diameter(const SizeDistribution& d, std::mt19937_64& rng);

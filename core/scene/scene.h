@@ -38,7 +38,10 @@ struct SizeDistribution {
 
 // The quasi-2D flat-bottomed hopper of the seed paper: x across the width L, y through the thickness W
 // (front and back walls), z up; the bottom is z = 0 with a centred outlet slot of width D0 along x.
+// Shape Cylinder is the 3D flat-bottomed cylindrical silo: axis z through x = y = 0, `width` is its
+// diameter, `outlet_width` the diameter of the round outlet, `thickness` is unused (= width).
 struct HopperSpec {
+  enum class Shape { Quasi2D, Cylinder } shape = Shape::Quasi2D;
   double width = 0;           // L, m
   double thickness = 0;       // W, m
   double height = 0;          // H, m (walls reach this high; grains are recycled to just below it)
@@ -58,7 +61,8 @@ struct HopperSpec {
 struct Scene {
   std::string name;
   std::string source_path;  // file the scene came from ("<embedded>" for the built-in one)
-  enum class Type { Hopper, Particles } type = Type::Particles;
+  enum class Type { Hopper, Particles } type = Type::Particles;  // Hopper: quasi-2D hopper or silo
+  bool silo = false;  // scene.type = "silo" (a Hopper of shape Cylinder)
   std::uint64_t seed = 1;
 
   // [time]

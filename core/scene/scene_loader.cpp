@@ -43,9 +43,10 @@ void read_scene_section(TomlReader& top, Scene& s) {
   }
   TomlReader r(*t, "scene", top.diagnostics());
   s.name = r.string("name", s.name);
-  if (!r.has("type")) r.require(false, "type", "missing; one of \"hopper\", \"particles\"");
-  const std::string type = r.choice("type", "particles", {"hopper", "particles"});
-  s.type = type == "hopper" ? Scene::Type::Hopper : Scene::Type::Particles;
+  if (!r.has("type")) r.require(false, "type", "missing; one of \"hopper\", \"silo\", \"particles\"");
+  const std::string type = r.choice("type", "particles", {"hopper", "silo", "particles"});
+  s.type = type == "particles" ? Scene::Type::Particles : Scene::Type::Hopper;
+  s.silo = type == "silo";
   const long long seed = r.integer("seed", 1);
   r.require(seed >= 0, "seed", "must be ≥ 0");
   s.seed = static_cast<std::uint64_t>(seed);
@@ -261,7 +262,7 @@ LoadedScene parse_document(const toml::table& doc, const std::string& source, Di
   read_flow_section(top, s);
   read_walls(top, s, index);
   if (s.type == Scene::Type::Hopper) {
-    read_hopper(top, s, index.by_name);
+    read_hopper(top, s, index.by_name, s.silo ? HopperSpec::Shape::Cylinder : HopperSpec::Shape::Quasi2D);
   } else {
     read_particles(top, s, index);
     if (s.grains.empty() && diag.errors.empty())

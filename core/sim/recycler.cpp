@@ -30,8 +30,17 @@ std::vector<Vec3d> place_at_top(const ParticleView& v, const std::vector<std::si
     for (int attempt = 0;; ++attempt) {
       // Every 32 failed tries the band moves up by a diameter, so a place is always found.
       const double lo = band_lo + (attempt / 32) * dmax;
-      p.x = -0.5 * h.width + r + unit(rng) * (h.width - 2 * r);
-      p.y = r + unit(rng) * std::max(0.0, h.thickness - 2 * r);
+      if (h.shape == HopperSpec::Shape::Cylinder) {
+        // Uniform in the disc of radius R − r (rejection from its square).
+        const double reach = 0.5 * h.width - r;
+        do {
+          p.x = reach * (2 * unit(rng) - 1);
+          p.y = reach * (2 * unit(rng) - 1);
+        } while (p.x * p.x + p.y * p.y > reach * reach);
+      } else {
+        p.x = -0.5 * h.width + r + unit(rng) * (h.width - 2 * r);
+        p.y = r + unit(rng) * std::max(0.0, h.thickness - 2 * r);
+      }
       p.z = lo + r + unit(rng) * 2.0 * dmax;
       bool free = true;
       for (const Ball& b : obstacles) {

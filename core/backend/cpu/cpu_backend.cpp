@@ -155,8 +155,9 @@ void CpuBackend::advance(std::uint64_t steps) {
 
 void CpuBackend::set_slot_open(int wall, bool open) {
   if (wall < 0 || wall >= static_cast<int>(walls_.size())) throw std::out_of_range("set_slot_open: no such wall");
+  // The new geometry acts from the next force evaluation on. Forces are not re-evaluated here: that
+  // would advance every tangential spring a second time in this step.
   walls_[wall].slot_open = open;
-  compute_forces();  // forces at the current positions must see the new geometry
 }
 
 void CpuBackend::relocate_grains(const std::vector<std::size_t>& index, const std::vector<Vec3d>& position) {
@@ -166,13 +167,15 @@ void CpuBackend::relocate_grains(const std::vector<std::size_t>& index, const st
     state_.x[i] = position[k].x, state_.y[i] = position[k].y, state_.z[i] = position[k].z;
     state_.vx[i] = state_.vy[i] = state_.vz[i] = 0;
     state_.wx[i] = state_.wy[i] = state_.wz[i] = 0;
+    // A grain placed at a free spot feels only gravity until the next force evaluation.
+    state_.fx[i] = state_.mass[i] * gravity_.x, state_.fy[i] = state_.mass[i] * gravity_.y;
+    state_.fz[i] = state_.mass[i] * gravity_.z;
+    state_.tx[i] = state_.ty[i] = state_.tz[i] = 0;
+    state_.contacts[i] = 0;
     for (std::size_t w = 0; w < nw; ++w) wall_spring_[i * nw + w] = Vec3d{0, 0, 0};
     reset_[i] = 1;
   }
-  if (!index.empty()) {
-    rebuild();
-    compute_forces();
-  }
+  if (!index.empty()) force_rebuild_ = true;
 }
 
 void CpuBackend::remove_grains(const std::vector<char>& keep) {
@@ -196,7 +199,6 @@ void CpuBackend::remove_grains(const std::vector<char>& keep) {
   list_ = std::move(old);
   reset_.assign(state_.size(), 0);
   rebuild();
-  compute_forces();
 }
 
 }  // namespace sg

@@ -255,13 +255,13 @@ TEST(SceneErrors, MissingSceneTable) {
 TEST(SceneErrors, MissingSceneType) {
   const std::string text = edited(kHopper, "type = \"hopper\"\n", "");
   EXPECT_TRUE(rejected(text, line_of(text, "[scene]"), "scene.type",
-                       {"missing", "one of \"hopper\", \"particles\""}));
+                       {"missing", "one of \"hopper\", \"silo\", \"particles\""}));
 }
 
 TEST(SceneErrors, BadSceneType) {
   const std::string text = edited(kHopper, "type = \"hopper\"", "type = \"funnel\"");
   EXPECT_TRUE(rejected(text, line_of(text, "\"funnel\""), "scene.type",
-                       {"\"funnel\" is not allowed", "one of \"hopper\", \"particles\""}));
+                       {"\"funnel\" is not allowed", "one of \"hopper\", \"silo\", \"particles\""}));
 }
 
 TEST(SceneErrors, MissingTimeTable) {

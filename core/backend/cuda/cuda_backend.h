@@ -1,0 +1,19 @@
+// The CUDA backend: same physics as the CPU backend (core/physics), particle state in device arrays.
+// This header has no CUDA types, so the rest of core can include it in any build.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "core/backend/backend.h"
+
+namespace sg {
+
+// Make a CUDA backend in the precision of opt.precision ("float" or "double"). Throws with the reason
+// when no GPU can be used.
+std::unique_ptr<Backend> make_cuda_backend(const Scene& scene, const BackendOptions& opt);
+
+// Whether a CUDA device can be used (with the reason when not).
+bool cuda_device_usable(std::string* reason);
+
+}  // namespace sg

@@ -1,0 +1,112 @@
+// CUDA backend against the CPU backend (the same physics source, so the same answers), on a GPU.
+// Every test skips, with the reason, where no usable GPU is present (CI).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+#include "core/backend/backend.h"
+#include "core/scene/scene_loader.h"
+#include "support/paths.h"
+
+namespace sg {
+namespace {
+
+#define SKIP_WITHOUT_GPU()                                    \
+  do {                                                        \
+    std::string why;                                          \
+    if (!cuda_available(&why)) GTEST_SKIP() << why;           \
+  } while (0)
+
+Scene settling() {
+  return load_scene_file(test::source_dir() + "/tests/data/scenes/settling_2000.toml").scene;
+}
+
+std::unique_ptr<Backend> backend(const std::string& kind, const Scene& s, const std::string& precision = "") {
+  BackendOptions opt;
+  opt.threads = 2;
+  opt.precision = precision;
+  return make_backend(kind, s, opt);
+}
+
+// Largest distance between the same grain (by id) in two states, in units of the grain's diameter.
+double max_position_difference(const ParticleView& a, const ParticleView& b) {
+  std::map<int, std::size_t> at;
+  for (std::size_t i = 0; i < b.count; ++i) at[b.id[i]] = i;
+  double worst = 0;
+  for (std::size_t i = 0; i < a.count; ++i) {
+    const std::size_t j = at.at(a.id[i]);
+    const double d = std::sqrt(std::pow(a.x[i] - b.x[j], 2) + std::pow(a.y[i] - b.y[j], 2) + std::pow(a.z[i] - b.z[j], 2));
+    worst = std::max(worst, d / (2 * a.radius[i]));
+  }
+  return worst;
+}
+
+TEST(CudaBackend, DoubleMatchesCpuOn2000GrainSettling) {
+  SKIP_WITHOUT_GPU();
+  const Scene s = settling();
+  auto cpu = backend("cpu", s), gpu = backend("cuda", s, "double");
+  EXPECT_EQ(gpu->name(), "cuda-double");
+  // Compare every 500 steps: any divergence is the different summation order of the contact sums
+  // (the GPU reorders grains by cell), amplified by the packing's chaos; it must stay tiny.
+  for (int k = 1; k <= 4; ++k) {
+    cpu->advance(500);
+    gpu->advance(500);
+    const double diff = max_position_difference(cpu->host_view(), gpu->host_view());
+    RecordProperty("max_diff_over_d_after_" + std::to_string(500 * k), std::to_string(diff));
+    std::printf("after %d steps: max |x_cpu - x_gpu| = %.3g d\n", 500 * k, diff);
+    EXPECT_LT(diff, 1e-9) << "after " << 500 * k << " steps";
+  }
+  EXPECT_GT(gpu->counters().neighbor_rebuilds, 2u);
+}
+
+TEST(CudaBackend, FloatStaysCloseToDouble) {
+  SKIP_WITHOUT_GPU();
+  const Scene s = settling();
+  auto f = backend("cuda", s, "float"), d = backend("cuda", s, "double");
+  f->advance(1000);
+  d->advance(1000);
+  const double diff = max_position_difference(f->host_view(), d->host_view());
+  std::printf("float vs double after 1000 steps: %.3g d\n", diff);
+  EXPECT_LT(diff, 1e-3);
+}
+
+// A skin of 1.5 d gives ~40 partners per grain: the list must grow past its first capacity (16) and
+// still give the CPU's answer.
+TEST(CudaBackend, NeighbourOverflowGrowsTheListAndStaysExact) {
+  SKIP_WITHOUT_GPU();
+  Scene s = settling();
+  s.neighbor_skin = 1.5;
+  auto cpu = backend("cpu", s), gpu = backend("cuda", s, "double");
+  cpu->advance(300);
+  gpu->advance(300);
+  EXPECT_LT(max_position_difference(cpu->host_view(), gpu->host_view()), 1e-9);
+}
+
+TEST(CudaBackend, RecycleAndDeleteCommandsMatchCpu) {
+  SKIP_WITHOUT_GPU();
+  const Scene s = settling();
+  auto cpu = backend("cpu", s), gpu = backend("cuda", s, "double");
+  cpu->advance(200);
+  gpu->advance(200);
+  // Move grain id 7 and delete ids 0..99, through each backend's own index order.
+  for (Backend* b : {cpu.get(), gpu.get()}) {
+    ParticleView v = b->host_view();
+    std::size_t grain150 = 0;
+    for (std::size_t i = 0; i < v.count; ++i)
+      if (v.id[i] == 150) grain150 = i;
+    b->relocate_grains({grain150}, {Vec3d{0.0, 0.006, 0.25}});
+    b->advance(10);
+    v = b->host_view();  // indices may have changed (the GPU reorders at rebuilds)
+    std::vector<char> keep(v.count, 1);
+    for (std::size_t i = 0; i < v.count; ++i)
+      if (v.id[i] < 100) keep[i] = 0;
+    b->remove_grains(keep);
+    b->advance(200);
+  }
+  ASSERT_EQ(gpu->host_view().count, 1900u);
+  EXPECT_LT(max_position_difference(cpu->host_view(), gpu->host_view()), 1e-9);
+}
+
+}  // namespace
+}  // namespace sg
