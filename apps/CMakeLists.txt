@@ -1,6 +1,8 @@
-# The validation scenes and the Chung & Ooi reference values are compiled into the binary so that
-# `sandglass validate` works from any folder (as the default scene is, see core/CMakeLists.txt).
-file(GLOB SANDGLASS_VALIDATION_SCENES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/assets/scenes/validation/*.toml)
+# The validation and benchmark scenes and the Chung & Ooi reference values are compiled into the
+# binary so that `sandglass validate` and `sandglass bench` work from any folder (as the default scene
+# is, see core/CMakeLists.txt).
+file(GLOB SANDGLASS_VALIDATION_SCENES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/assets/scenes/validation/*.toml
+  ${PROJECT_SOURCE_DIR}/assets/scenes/bench/*.toml)
 set(SANDGLASS_VALIDATION_FILES ${SANDGLASS_VALIDATION_SCENES} ${PROJECT_SOURCE_DIR}/tests/data/chung_ooi_reference.toml)
 list(JOIN SANDGLASS_VALIDATION_FILES "|" SANDGLASS_VALIDATION_INPUTS)
 set(SANDGLASS_VALIDATION_EMBED_OUT ${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_validation_files.cpp)
@@ -17,6 +19,7 @@ add_executable(sandglass
   sandglass/progress.cpp
   sandglass/commands.cpp
   sandglass/validate.cpp
+  sandglass/bench_command.cpp
   ${SANDGLASS_VALIDATION_EMBED_OUT})
 target_include_directories(sandglass PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(sandglass PRIVATE sandglass_core CLI11::CLI11 tomlplusplus::tomlplusplus)

@@ -27,13 +27,16 @@ run() {  # name, command...
 
 run gpu-tests "$build/bin/sandglass_tests" --gtest_filter='Cuda*:*Gpu*:*gpu*'
 run all-tests "$build/bin/sandglass_tests"
-if "$build/bin/sandglass" bench --help >/dev/null 2>&1; then
-  run bench "$build/bin/sandglass" bench --backend cuda --json "$out/bench.json"
-fi
+run validate-double "$build/bin/sandglass" validate --backend cuda --precision double --out "$out/validate-double"
+run validate-float "$build/bin/sandglass" validate --backend cuda --precision float --out "$out/validate-float"
+run bench "$build/bin/sandglass" bench --backend cuda --json "$out/bench.json"
+[ "${PROFILE:-0}" = 1 ] && SANDGLASS_PROFILE=1 run bench-profile "$build/bin/sandglass" bench --backend cuda --only silo_1m/settled
 
 echo
 echo "== GPU check: $(cat "$out/gpu.txt") =="
 printf '%s\n' "${status[@]}"
 grep -h "max |x_cpu - x_gpu|\|float vs double" "$out/gpu-tests.log" | sed 's/^/  /'
-[ -f "$out/bench.log" ] && grep -A50 "^scene" "$out/bench.log" | sed 's/^/  /'
+for v in validate-double validate-float; do grep -iE "^(summary|result|passed|failed)|cases" "$out/$v.log" | tail -2 | sed "s/^/  $v: /"; done
+[ -f "$out/bench.log" ] && grep -B1 -A50 "^scene" "$out/bench.log" | sed 's/^/  /'
+[ -f "$out/bench-profile.log" ] && grep -A50 "^scene" "$out/bench-profile.log" | sed 's/^/  profile: /'
 exit 0

@@ -81,6 +81,7 @@ int run_command(const RunArgs& a) {
 
   BackendOptions opt;
   opt.threads = a.threads > 0 ? a.threads : omp_get_max_threads();
+  opt.precision = a.precision;
   Simulation sim(scene, a.backend, opt);
   print_scene_header(sim.scene(), sim.time_step());
   std::printf("backend      %s, %d threads\noutput       %s\n", sim.backend().name().c_str(), opt.threads, out.c_str());

@@ -13,6 +13,7 @@ struct RunArgs {
   std::optional<double> time;    // override of time.end_time, s
   int threads = 0;               // CPU threads; 0 = all cores
   bool snapshots = true;
+  std::string precision;         // CUDA: float | double ("" = float)
 };
 
 int run_command(const RunArgs& args);

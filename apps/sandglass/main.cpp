@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <exception>
 
+#include "apps/sandglass/bench_command.h"
 #include "apps/sandglass/commands.h"
 #include "apps/sandglass/validate.h"
 #include "core/scene/toml_reader.h"
@@ -23,6 +24,8 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   run_cmd->add_option("--threads", run.threads, "CPU threads (default: all cores)")->check(CLI::Range(1, 4096));
   run_cmd->add_flag("!--no-snapshots", run.snapshots, "Do not write VTK snapshots");
+  run_cmd->add_option("--precision", run.precision, "CUDA backend: float (default) or double; the CPU is double")
+      ->check(CLI::IsMember({"float", "double"}));
 
   std::string check_scene;
   CLI::App* check_cmd = app.add_subcommand("check", "Validate a scene and print its derived quantities");
@@ -37,6 +40,21 @@ int main(int argc, char** argv) {
   validate_cmd->add_option("--backend", validate.backend, "cpu, cuda or auto (CUDA when a GPU is present)")
       ->check(CLI::IsMember({"cpu", "cuda", "auto"}));
   validate_cmd->add_option("--out", validate.out, "Output folder (default sandglass-output/validation)");
+  validate_cmd->add_option("--precision", validate.precision, "CUDA backend: float (default) or double")
+      ->check(CLI::IsMember({"float", "double"}));
+
+  sg::app::BenchArgs bench;
+  CLI::App* bench_cmd = app.add_subcommand("bench", "Time the standard benchmark scenes, one row each");
+  bench_cmd->add_option("--backend", bench.backend, "cpu, cuda or auto (CUDA when a GPU is present)")
+      ->check(CLI::IsMember({"cpu", "cuda", "auto"}));
+  bench_cmd->add_option("--precision", bench.precision, "CUDA backend: float (default) or double")
+      ->check(CLI::IsMember({"float", "double"}));
+  bench_cmd->add_option("--json", bench.json, "Also write the rows as JSON to this file");
+  bench_cmd->add_option("--threads", bench.threads, "CPU threads (default: all cores)")->check(CLI::Range(1, 4096));
+  bench_cmd->add_option("--scale", bench.scale,
+                        "Multiply the steps of each case (default 1 on a GPU, 0.01 on the CPU)")
+      ->check(CLI::PositiveNumber);
+  bench_cmd->add_option("--only", bench.only, "Run only the cases whose name contains this text");
 
   CLI11_PARSE(app, argc, argv);
   try {
@@ -44,6 +62,7 @@ int main(int argc, char** argv) {
     if (*check_cmd) return sg::app::check_command(check_scene);
     if (*default_cmd) return sg::app::print_default_scene();
     if (*validate_cmd) return sg::app::validate_command(validate);
+    if (*bench_cmd) return sg::app::bench_command(bench);
   } catch (const sg::SceneError& e) {
     for (const auto& line : e.errors()) std::fprintf(stderr, "error: %s\n", line.c_str());
     return 2;

@@ -210,8 +210,9 @@ const char* law_name(NormalForceModel m) {
 struct Context {
   const Reference& ref;
   std::string backend;
+  BackendOptions options;
   Rows& out;
-  ImpactRecord run(const Scene& s) const { return run_impact(s, backend); }
+  ImpactRecord run(const Scene& s) const { return run_impact(s, backend, options); }
 };
 
 // Tests 1 (two spheres) and 2 (sphere on a rigid plane): elastic normal impact against Hertz theory.
@@ -464,6 +465,7 @@ int validate_command(const ValidateArgs& args) {
   {
     BackendOptions opt;
     opt.threads = 1;
+    opt.precision = args.precision;
     const auto probe = make_backend(args.backend, validation_scene("chung_ooi_1_glass.toml"), opt);
     std::printf("validation   Chung & Ooi (2011) impact tests 1, 2, 3, 5, 6, 7 on the %s backend\n",
                 probe->name().c_str());
@@ -473,7 +475,10 @@ int validate_command(const ValidateArgs& args) {
 
   Rows rows;
   std::vector<CurvePoint> curve;
-  const Context cx{ref, args.backend, rows};
+  BackendOptions opt;
+  opt.threads = 1;
+  opt.precision = args.precision;
+  const Context cx{ref, args.backend, opt, rows};
   hertz_test(cx, "1", {"glass", "limestone"}, true);
   hertz_test(cx, "2", {"al_alloy", "mg_alloy"}, false);
   test3(cx);

@@ -10,6 +10,7 @@ namespace sg::app {
 struct ValidateArgs {
   std::string backend = "auto";  // cpu | cuda | auto (CUDA when a GPU is present)
   std::string out;               // output folder; empty = sandglass-output/validation
+  std::string precision;         // CUDA: float (default) | double
 };
 
 // Exit code of a validation in which at least one checked case is out of its tolerance.

@@ -33,6 +33,8 @@ class Backend {
   virtual void advance(std::uint64_t steps) = 0;
   // Simulated time, s.
   virtual double time() const = 0;
+  // Grains in the simulation now.
+  virtual std::size_t grain_count() const = 0;
 
   // Read-only state in host memory (the CUDA backend copies it down first; do this only for output).
   virtual ParticleView host_view() = 0;
@@ -45,6 +47,15 @@ class Backend {
   virtual void remove_grains(const std::vector<char>& keep) = 0;
 
   virtual BackendCounters counters() const = 0;
+
+  // Grains whose centre is below z (index and mass). The default reads the host view; the CUDA
+  // backend finds them on the device and copies only those.
+  virtual void grains_below(double z, std::vector<std::size_t>& index, std::vector<double>& mass);
+
+  // Seconds of device time spent in advance() so far, measured with CUDA events (−1: not a GPU).
+  virtual double device_seconds() const { return -1.0; }
+  // Time per phase of the step, when the backend measures it (CUDA with SANDGLASS_PROFILE=1).
+  virtual std::vector<std::pair<std::string, double>> phase_seconds() const { return {}; }
 };
 
 // "cpu", "cuda" or "auto" (CUDA when built with it and a GPU is present, else CPU). Throws
@@ -53,5 +64,8 @@ std::unique_ptr<Backend> make_backend(const std::string& kind, const Scene& scen
 
 // Whether this build has the CUDA backend and a usable GPU (with the reason when not).
 bool cuda_available(std::string* reason);
+
+// What a backend of this kind runs on: the GPU's name, or the CPU model and core count.
+std::string compute_device_description(const Backend& b);
 
 }  // namespace sg

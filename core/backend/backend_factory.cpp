@@ -1,3 +1,4 @@
+#include <fstream>
 #include <stdexcept>
 
 #include "core/backend/backend.h"
@@ -7,6 +8,28 @@
 #endif
 
 namespace sg {
+
+void Backend::grains_below(double z, std::vector<std::size_t>& index, std::vector<double>& mass) {
+  const ParticleView v = host_view();
+  index.clear(), mass.clear();
+  for (std::size_t i = 0; i < v.count; ++i)
+    if (v.z[i] < z) index.push_back(i), mass.push_back(v.mass[i]);
+}
+
+std::string compute_device_description(const Backend& b) {
+#ifdef SANDGLASS_WITH_CUDA
+  if (b.name().rfind("cuda", 0) == 0) return cuda_device_name();
+#endif
+  std::ifstream info("/proc/cpuinfo");
+  std::string line, model = "unknown CPU";
+  int cores = 0;
+  while (std::getline(info, line)) {
+    if (line.rfind("model name", 0) == 0 && model == "unknown CPU") model = line.substr(line.find(':') + 2);
+    if (line.rfind("processor", 0) == 0) ++cores;
+  }
+  (void)b;
+  return model + ", " + std::to_string(cores) + " cores";
+}
 
 bool cuda_available(std::string* reason) {
 #ifdef SANDGLASS_WITH_CUDA

@@ -125,35 +125,49 @@ bool rain_hopper_grains(const HopperSpec& h, std::uint64_t seed, std::vector<Exp
   const int nx = std::max(1, static_cast<int>(std::floor(h.width / s)));
   const int ny = std::max(1, static_cast<int>(std::floor(h.thickness / s)));
   // Lattice sites of one layer: the nx × ny grid, or for a silo the grid sites well inside the circle.
+  // A staggered lattice shifts every other layer by half a spacing (where the walls leave room) and
+  // stacks layers s/√2 apart, so that each grain sits in the hollow of those below (bcc, dense).
   const double x0 = -0.5 * (nx - 1) * s;
   const double y0 = silo ? x0 : 0.5 * h.thickness - 0.5 * (ny - 1) * s;
-  std::vector<std::pair<double, double>> sites;
-  for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) {
-      const double x = x0 + i * s, y = y0 + j * s;
-      if (!silo || std::sqrt(x * x + y * y) <= 0.5 * h.width - s) sites.emplace_back(x, y);
-    }
-  if (sites.empty()) return top_z = h.height + s, false;
-  const int per_layer = static_cast<int>(sites.size());
-  const int layers = (h.grain_count + per_layer - 1) / per_layer;
+  const bool staggered = h.lattice == HopperSpec::Lattice::Staggered;
+  auto layer_sites = [&](double dx, double dy) {
+    std::vector<std::pair<double, double>> sites;
+    for (int j = 0; j < ny + 1; ++j)
+      for (int i = 0; i < nx + 1; ++i) {
+        const double x = x0 + i * s + dx, y = y0 + j * s + dy;
+        const bool inside = silo ? std::sqrt(x * x + y * y) <= 0.5 * h.width - s
+                                 : (std::abs(x) <= 0.5 * h.width - 0.5 * s || nx == 1) &&
+                                       ((y >= 0.5 * s - 1e-12 && y <= h.thickness - 0.5 * s + 1e-12) || ny == 1);
+        if (inside && (i < nx || dx > 0) && (j < ny || dy > 0)) sites.emplace_back(x, y);
+      }
+    return sites;
+  };
+  const std::vector<std::pair<double, double>> even = layer_sites(0, 0);
+  const std::vector<std::pair<double, double>> odd =
+      staggered ? layer_sites(nx > 1 ? 0.5 * s : 0.0, ny > 1 ? 0.5 * s : 0.0) : even;
+  if (even.empty() || odd.empty()) return top_z = h.height + s, false;
+  const double dz = staggered ? s / std::sqrt(2.0) : s;
+  const int pair = static_cast<int>(even.size() + odd.size());
+  const int layers = 2 * (h.grain_count / pair) + (h.grain_count % pair == 0 ? 0
+                                                   : (h.grain_count % pair <= static_cast<int>(even.size()) ? 1 : 2));
   // Jitter of up to ±(s − dmax)/2 keeps neighbours apart while breaking the lattice's symmetry.
-  const double jitter = 0.5 * (s - dmax);
+  const double jitter = 0.5 * (s - dmax) * (staggered ? 0.5 : 1.0);
   // Highest grain top the jitter allows.
-  top_z = 0.5 * s + (layers - 1) * s + jitter + 0.5 * dmax;
+  top_z = 0.5 * s + (layers - 1) * dz + jitter + 0.5 * dmax;
   if (top_z > h.height) return false;
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> jit(-jitter, jitter);
   std::vector<ExplicitGrain> out;
   out.reserve(h.grain_count);
   for (int k = 0; static_cast<int>(out.size()) < h.grain_count; ++k)
-    for (const auto& [x, y] : sites) {
+    for (const auto& [x, y] : (k % 2 ? odd : even)) {
       if (static_cast<int>(out.size()) == h.grain_count) break;
       ExplicitGrain g;
       g.radius = 0.5 * sample_diameter(h.sizes, rng);
       // A single row or column is centred between its walls, which may be closer than s.
       const double jy = ny > 1 ? jit(rng) : 0.0;
       const double jx = nx > 1 ? jit(rng) : 0.0;
-      g.position = {x + jx, y + jy, 0.5 * s + k * s + jit(rng)};
+      g.position = {x + jx, y + jy, 0.5 * s + k * dz + jit(rng)};
       g.material = h.grain_material;
       out.push_back(g);
     }
@@ -188,6 +202,8 @@ void read_hopper(TomlReader& top, Scene& s, const std::map<std::string, int>& ma
   r.require(h.settle_time >= 0, "settle_time", "must be ≥ 0 s");
   h.fill_spacing = r.number("fill_spacing", h.fill_spacing, "largest diameters");
   r.require(h.fill_spacing >= 1.01 && h.fill_spacing <= 3, "fill_spacing", "must be in [1.01, 3] diameters");
+  const std::string lattice = r.choice("fill_lattice", "cubic", {"cubic", "staggered"});
+  h.lattice = lattice == "staggered" ? HopperSpec::Lattice::Staggered : HopperSpec::Lattice::Cubic;
   const std::string discharge = r.choice("discharge", "recycle", {"recycle", "delete"});
   h.discharge = discharge == "delete" ? HopperSpec::Discharge::Delete : HopperSpec::Discharge::Recycle;
   const auto depth = r.optional_number("removal_depth", "m");

@@ -52,6 +52,9 @@ struct HopperSpec {
   int wall_material = 0;      // side, front and back walls
   int bottom_material = 0;    // the bottom plate
   double fill_spacing = 1.2;  // lattice spacing of the initial rain, in largest diameters
+  // Cubic: layers straight above each other, s apart. Staggered: every other layer shifted by s/2 and
+  // layers s/√2 apart (bcc): a dense start, as for benchmarks of settled packings.
+  enum class Lattice { Cubic, Staggered } lattice = Lattice::Cubic;
   double settle_time = 0.4;   // s with the outlet closed before it opens
   enum class Discharge { Recycle, Delete } discharge = Discharge::Recycle;
   double removal_depth = 0;   // grains below z = −removal_depth leave the hopper, m

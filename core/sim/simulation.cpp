@@ -62,19 +62,17 @@ void Simulation::sample() {
 
 void Simulation::handle_discharge() {
   if (!scene_.removal_below_z) return;
-  const double z_cut = *scene_.removal_below_z;
-  const ParticleView v = backend_->host_view();
   std::vector<std::size_t> gone;
-  for (std::size_t i = 0; i < v.count; ++i)
-    if (v.z[i] < z_cut) gone.push_back(i);
+  std::vector<double> mass;
+  backend_->grains_below(*scene_.removal_below_z, gone, mass);
   if (gone.empty()) return;
-  for (std::size_t i : gone) discharged_mass_ += v.mass[i];
+  for (double m : mass) discharged_mass_ += m;
   discharged_grains_ += static_cast<std::int64_t>(gone.size());
   if (scene_.hopper && scene_.hopper->discharge == HopperSpec::Discharge::Recycle) {
-    const std::vector<Vec3d> spots = place_at_top(v, gone, *scene_.hopper, rng_);
+    const std::vector<Vec3d> spots = place_at_top(backend_->host_view(), gone, *scene_.hopper, rng_);
     backend_->relocate_grains(gone, spots);
   } else {
-    std::vector<char> keep(v.count, 1);
+    std::vector<char> keep(backend_->grain_count(), 1);
     for (std::size_t i : gone) keep[i] = 0;
     backend_->remove_grains(keep);
   }
@@ -90,7 +88,7 @@ void Simulation::run_until(double t) {
     if (scene_.outlet_wall >= 0 && !outlet_open_ && open_step_ > step_) next = std::min(next, open_step_);
     const std::uint64_t n = next - step_;
     const auto t0 = Clock::now();
-    const std::size_t grains = backend_->host_view().count;
+    const std::size_t grains = backend_->grain_count();
     backend_->advance(n);
     step_seconds_ += seconds_since(t0);
     particle_steps_ += static_cast<double>(n) * static_cast<double>(grains);

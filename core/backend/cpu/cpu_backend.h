@@ -15,6 +15,7 @@ class CpuBackend final : public Backend {
   std::string name() const override { return "cpu"; }
   void advance(std::uint64_t steps) override;
   double time() const override { return time_; }
+  std::size_t grain_count() const override { return state_.size(); }
   ParticleView host_view() override { return make_host_view(state_); }
   void set_slot_open(int wall, bool open) override;
   void relocate_grains(const std::vector<std::size_t>& index, const std::vector<Vec3d>& position) override;

@@ -2,6 +2,7 @@
 #include "core/backend/cuda/cuda_backend.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <numeric>
@@ -49,11 +50,20 @@ template <class Real>
 class CudaBackend final : public Backend {
  public:
   CudaBackend(const Scene& scene, const BackendOptions& opt);
-  ~CudaBackend() override { cudaStreamDestroy(stream_); }
+  ~CudaBackend() override {
+    cudaEventDestroy(start_);
+    cudaEventDestroy(stop_);
+    cudaFreeHost(host_flags_);
+    cudaStreamDestroy(stream_);
+  }
 
   std::string name() const override { return std::string("cuda-") + (sizeof(Real) == 4 ? "float" : "double"); }
   void advance(std::uint64_t steps) override;
   double time() const override { return time_; }
+  std::size_t grain_count() const override { return static_cast<std::size_t>(n_); }
+  void grains_below(double z, std::vector<std::size_t>& index, std::vector<double>& mass) override;
+  double device_seconds() const override { return device_seconds_; }
+  std::vector<std::pair<std::string, double>> phase_seconds() const override;
   ParticleView host_view() override;
   void set_slot_open(int wall, bool open) override;
   void relocate_grains(const std::vector<std::size_t>& index, const std::vector<Vec3d>& position) override;
@@ -99,6 +109,18 @@ class CudaBackend final : public Backend {
   ParticleState host_;
   BackendCounters counters_;
   cudaStream_t stream_ = nullptr;
+
+  // Timing: advance() is bracketed by CUDA events. With SANDGLASS_PROFILE=1 the stream is also
+  // synchronised after each phase and the phase's wall time added up (slower, but a true breakdown).
+  cudaEvent_t start_ = nullptr, stop_ = nullptr;
+  double device_seconds_ = 0;
+  bool profile_ = false;
+  enum Phase { kKickDrift, kRebuildCheck, kRebuild, kForces, kPhases };
+  double phase_total_[kPhases] = {};
+  std::chrono::steady_clock::time_point phase_start_;
+  void phase_done(int phase);
+  DeviceBuffer<std::int32_t> below_index_;
+  DeviceBuffer<int> below_count_;
 };
 
 template <class Real>
@@ -122,6 +144,10 @@ CudaBackend<Real>::CudaBackend(const Scene& scene, const BackendOptions&)
       clamp_normal_(scene.normal_model == NormalForceModel::NonAttractive),
       dt_seconds_(scene.dt) {
   SG_CUDA(cudaStreamCreateWithFlags(&stream_, cudaStreamNonBlocking));
+  SG_CUDA(cudaEventCreate(&start_));
+  SG_CUDA(cudaEventCreate(&stop_));
+  const char* prof = std::getenv("SANDGLASS_PROFILE");
+  profile_ = prof && *prof && std::string(prof) != "0";
   SG_CUDA(cudaMallocHost(reinterpret_cast<void**>(&host_flags_), 2 * sizeof(int)));
   // Upload the grains.
   std::vector<Real> h[kReals];
@@ -199,17 +225,69 @@ void CudaBackend<Real>::compute_forces() {
 }
 
 template <class Real>
+void CudaBackend<Real>::phase_done(int phase) {
+  if (!profile_) return;
+  SG_CUDA(cudaStreamSynchronize(stream_));
+  const auto now = std::chrono::steady_clock::now();
+  phase_total_[phase] += std::chrono::duration<double>(now - phase_start_).count();
+  phase_start_ = now;
+}
+
+template <class Real>
+std::vector<std::pair<std::string, double>> CudaBackend<Real>::phase_seconds() const {
+  if (!profile_) return {};
+  return {{"kick+drift", phase_total_[kKickDrift]}, {"rebuild check (flag to host)", phase_total_[kRebuildCheck]},
+          {"neighbour rebuild (sort, reorder, list)", phase_total_[kRebuild]}, {"forces", phase_total_[kForces]}};
+}
+
+template <class Real>
 void CudaBackend<Real>::advance(std::uint64_t steps) {
+  if (steps == 0) return;
   const Real half = Real(0.5) * dt_;
+  SG_CUDA(cudaEventRecord(start_, stream_));
+  phase_start_ = std::chrono::steady_clock::now();
   for (std::uint64_t k = 0; k < steps; ++k) {
     // The closing half kick of the previous step and the opening one of this step share one force.
     cuda::launch_kick_drift(grains(), k == 0 ? half : dt_, dt_, Real(0.5) * skin_, flags_.data(), stream_);
-    if (force_rebuild_ || read_flag(flags_.data())) rebuild(nullptr);
+    phase_done(kKickDrift);
+    const bool rebuild_due = force_rebuild_ || read_flag(flags_.data());
+    phase_done(kRebuildCheck);
+    if (rebuild_due) {
+      rebuild(nullptr);
+      phase_done(kRebuild);
+    }
     compute_forces();
+    phase_done(kForces);
     time_ += dt_seconds_;
     ++counters_.steps;
   }
-  if (steps) cuda::launch_kick_drift(grains(), half, Real(0), skin_, flags_.data(), stream_);
+  cuda::launch_kick_drift(grains(), half, Real(0), skin_, flags_.data(), stream_);
+  phase_done(kKickDrift);
+  SG_CUDA(cudaEventRecord(stop_, stream_));
+  SG_CUDA(cudaEventSynchronize(stop_));
+  float ms = 0;
+  SG_CUDA(cudaEventElapsedTime(&ms, start_, stop_));
+  device_seconds_ += 1e-3 * ms;
+}
+
+template <class Real>
+void CudaBackend<Real>::grains_below(double z, std::vector<std::size_t>& index, std::vector<double>& mass) {
+  index.clear(), mass.clear();
+  below_index_.resize(std::max(n_, 1));
+  below_count_.resize(1);
+  below_count_.zero(stream_);
+  cuda::launch_find_below(grains(), static_cast<Real>(z), below_index_.data(), below_count_.data(), stream_);
+  const int k = read_flag(below_count_.data());
+  if (k == 0) return;
+  std::vector<std::int32_t> idx(k);
+  SG_CUDA(cudaMemcpy(idx.data(), below_index_.data(), k * sizeof(std::int32_t), cudaMemcpyDeviceToHost));
+  std::sort(idx.begin(), idx.end());  // the device found them in no particular order
+  for (std::int32_t i : idx) {
+    Real m;
+    SG_CUDA(cudaMemcpy(&m, real_[16].data() + i, sizeof(Real), cudaMemcpyDeviceToHost));
+    index.push_back(static_cast<std::size_t>(i));
+    mass.push_back(static_cast<double>(m));
+  }
 }
 
 // Sort the grains by cell (or, for a removal, keep `keep_order`'s grains in that order), gather every
@@ -408,6 +486,17 @@ bool cuda_device_usable(std::string* reason) {
     return false;
   }
   return true;
+}
+
+std::string cuda_device_name() {
+  int dev = 0;
+  cudaDeviceProp p{};
+  if (cudaGetDevice(&dev) != cudaSuccess || cudaGetDeviceProperties(&p, dev) != cudaSuccess) {
+    cudaGetLastError();
+    return "";
+  }
+  return std::string(p.name) + ", " + std::to_string(p.totalGlobalMem >> 30) + " GiB, sm_" +
+         std::to_string(p.major) + std::to_string(p.minor) + ", " + std::to_string(p.multiProcessorCount) + " SMs";
 }
 
 std::unique_ptr<Backend> make_cuda_backend(const Scene& scene, const BackendOptions& opt) {

@@ -16,4 +16,7 @@ std::unique_ptr<Backend> make_cuda_backend(const Scene& scene, const BackendOpti
 // Whether a CUDA device can be used (with the reason when not).
 bool cuda_device_usable(std::string* reason);
 
+// Name, memory and compute capability of the current CUDA device ("" when none).
+std::string cuda_device_name();
+
 }  // namespace sg

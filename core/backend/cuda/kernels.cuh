@@ -90,6 +90,9 @@ void launch_gather(const T* in, T* out, const std::int32_t* order, int n, int ro
 }  // namespace sg::cuda
 
 namespace sg::cuda {
+// Indices of the grains with z < z_cut, appended at *count (any order).
+template <class Real>
+void launch_find_below(const Grains<Real>& g, Real z_cut, std::int32_t* index, int* count, cudaStream_t s);
 // Put grains idx[0..k) at rest at (px, py, pz), feeling only gravity, history to be dropped.
 template <class Real>
 void launch_relocate(const Grains<Real>& g, const std::int32_t* idx, const Real* pos, int k, Vec3<Real> gravity,

@@ -131,3 +131,22 @@ template void launch_relocate<float>(const Grains<float>&, const std::int32_t*, 
 template void launch_relocate<double>(const Grains<double>&, const std::int32_t*, const double*, int, Vec3<double>,
                                       Vec3<double>*, int, cudaStream_t);
 }  // namespace sg::cuda
+
+namespace sg::cuda {
+namespace {
+template <class Real>
+__global__ void find_below_kernel(Grains<Real> g, Real z_cut, std::int32_t* index, int* count) {
+  const int i = blockIdx.x * blockDim.x + threadIdx.x;
+  if (i < g.n && g.z[i] < z_cut) index[atomicAdd(count, 1)] = i;
+}
+}  // namespace
+
+template <class Real>
+void launch_find_below(const Grains<Real>& g, Real z_cut, std::int32_t* index, int* count, cudaStream_t s) {
+  if (g.n == 0) return;
+  find_below_kernel<<<(g.n + 255) / 256, 256, 0, s>>>(g, z_cut, index, count);
+  SG_CUDA_LAUNCHED("find_below_kernel");
+}
+template void launch_find_below<float>(const Grains<float>&, float, std::int32_t*, int*, cudaStream_t);
+template void launch_find_below<double>(const Grains<double>&, double, std::int32_t*, int*, cudaStream_t);
+}  // namespace sg::cuda

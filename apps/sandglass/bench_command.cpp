@@ -1,0 +1,40 @@
+#include "apps/sandglass/bench_command.h"
+
+#include <omp.h>
+
+#include <cstdio>
+#include <stdexcept>
+
+#include "apps/sandglass/embedded_files.h"
+#include "core/io/atomic_file.h"
+#include "core/sim/bench.h"
+
+namespace sg::app {
+
+int bench_command(const BenchArgs& a) {
+  BackendOptions opt;
+  opt.threads = a.threads > 0 ? a.threads : omp_get_max_threads();
+  opt.precision = a.precision;
+  std::string why;
+  const bool gpu = a.backend == "cuda" || (a.backend == "auto" && cuda_available(&why));
+  // On the CPU the 1M-grain cases run 1 % of the GPU's steps, so that the table takes minutes.
+  const double scale = a.scale.value_or(gpu ? 1.0 : 0.01);
+  auto text = [](const std::string& name) {
+    const char* t = embedded_file(name);
+    if (!t) throw std::runtime_error("bench: scene " + name + " is not embedded in this binary");
+    return std::string(t);
+  };
+  std::vector<BenchRow> rows;
+  std::string device;
+  for (const BenchCase& c : standard_bench_cases(text, scale)) {
+    if (!a.only.empty() && c.name.find(a.only) == std::string::npos) continue;
+    std::fprintf(stderr, "bench: %s ...\n", c.name.c_str());
+    rows.push_back(run_bench_case(c, a.backend, opt));
+    device = rows.back().device;
+  }
+  std::printf("device: %s\n%s", device.c_str(), bench_table(rows).c_str());
+  if (!a.json.empty()) write_file_atomically(a.json, bench_json(rows, device));
+  return 0;
+}
+
+}  // namespace sg::app

@@ -1,0 +1,20 @@
+// `sandglass bench`: the standard benchmark scenes on one backend, printed as a table (and JSON).
+#pragma once
+
+#include <optional>
+#include <string>
+
+namespace sg::app {
+
+struct BenchArgs {
+  std::string backend = "auto";
+  std::string precision;      // CUDA: float (default) | double
+  std::string json;           // also write JSON here
+  int threads = 0;            // CPU threads, 0 = all
+  std::optional<double> scale;  // step multiplier; default 1 (GPU) or 0.01 (CPU)
+  std::string only;           // substring filter on case names
+};
+
+int bench_command(const BenchArgs& a);
+
+}  // namespace sg::app

@@ -1,0 +1,108 @@
+#include "core/sim/bench.h"
+
+#include <chrono>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "core/scene/embedded_scene.h"
+#include "core/scene/scene_loader.h"
+#include "core/sim/simulation.h"
+
+namespace sg {
+
+std::vector<BenchCase> standard_bench_cases(const std::function<std::string(const std::string&)>& scene_text,
+                                            double scale) {
+  auto steps = [scale](long n) { return std::max(10L, static_cast<long>(n * scale)); };
+  std::vector<BenchCase> cases;
+  BenchCase def;
+  def.name = "hopper_default/discharging";
+  def.scene_name = "hopper_default.toml";
+  def.scene_text = embedded_default_scene();
+  def.mode = BenchCase::Mode::AsScene;
+  def.warmup_time = 0.6;  // settled (0.5 s) and 0.1 s into the discharge
+  def.timed_steps = steps(20000);
+  cases.push_back(def);
+  for (const char* scene : {"wide_hopper_1m", "silo_1m"})
+    for (auto mode : {BenchCase::Mode::Settled, BenchCase::Mode::Discharging}) {
+      BenchCase c;
+      c.name = std::string(scene) + (mode == BenchCase::Mode::Settled ? "/settled" : "/discharging");
+      c.scene_name = std::string(scene) + ".toml";
+      c.scene_text = scene_text(c.scene_name);
+      c.mode = mode;
+      c.warmup_steps = steps(2000);
+      c.timed_steps = steps(2000);
+      cases.push_back(c);
+    }
+  return cases;
+}
+
+BenchRow run_bench_case(const BenchCase& c, const std::string& backend, const BackendOptions& opt) {
+  Scene scene = load_scene_string(c.scene_text, "<embedded " + c.scene_name + ">").scene;
+  // Settled: the outlet stays shut; discharging: it is open from the start.
+  if (c.mode == BenchCase::Mode::Settled && scene.hopper) scene.hopper->settle_time = 1e9;
+  if (c.mode == BenchCase::Mode::Discharging && scene.hopper) scene.hopper->settle_time = 0;
+  scene.timeseries_every = 1e9;  // no samples inside the timed part
+  Simulation sim(scene, backend, opt);
+  const double warm = c.mode == BenchCase::Mode::AsScene ? c.warmup_time : c.warmup_steps * scene.dt;
+  sim.run_until(warm);
+  const auto before = sim.backend().counters();
+  const double dev0 = sim.backend().device_seconds();
+  const double ps0 = sim.particle_steps();
+  const auto t0 = std::chrono::steady_clock::now();
+  sim.run_until(warm + c.timed_steps * scene.dt);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  BenchRow r;
+  r.scene = c.name;
+  r.backend = sim.backend().name();
+  r.precision = r.backend == "cuda-float" ? "float" : "double";
+  r.device = compute_device_description(sim.backend());
+  r.grains = static_cast<long long>(sim.backend().grain_count());
+  r.steps = static_cast<long long>(sim.backend().counters().steps - before.steps);
+  r.wall_seconds = wall;
+  if (dev0 >= 0) r.device_seconds = sim.backend().device_seconds() - dev0;
+  r.particle_steps_per_second = (sim.particle_steps() - ps0) / wall;
+  r.neighbor_rebuilds = static_cast<long long>(sim.backend().counters().neighbor_rebuilds - before.neighbor_rebuilds);
+  const ParticleView v = sim.backend().host_view();
+  double contacts = 0;
+  for (std::size_t i = 0; i < v.count; ++i) contacts += v.contacts[i];
+  r.mean_contacts = v.count ? contacts / static_cast<double>(v.count) : 0.0;
+  r.phases = sim.backend().phase_seconds();
+  return r;
+}
+
+std::string bench_table(const std::vector<BenchRow>& rows) {
+  std::string out;
+  char line[512];
+  std::snprintf(line, sizeof line, "%-30s %9s %-12s %-9s %7s %9s %9s %14s %9s %9s\n", "scene", "N", "backend",
+                "precision", "steps", "wall s", "device s", "particle-st/s", "rebuilds", "contacts");
+  out += line;
+  for (const auto& r : rows) {
+    std::snprintf(line, sizeof line, "%-30s %9lld %-12s %-9s %7lld %9.3f %9.3f %14.4g %9lld %9.2f\n", r.scene.c_str(),
+                  r.grains, r.backend.c_str(), r.precision.c_str(), r.steps, r.wall_seconds, r.device_seconds,
+                  r.particle_steps_per_second, r.neighbor_rebuilds, r.mean_contacts);
+    out += line;
+    for (const auto& [phase, s] : r.phases) {
+      std::snprintf(line, sizeof line, "    %-40s %9.3f s\n", phase.c_str(), s);
+      out += line;
+    }
+  }
+  return out;
+}
+
+std::string bench_json(const std::vector<BenchRow>& rows, const std::string& device) {
+  nlohmann::ordered_json j;
+  j["device"] = device;
+  for (const auto& r : rows) {
+    nlohmann::ordered_json row;
+    row["scene"] = r.scene, row["grains"] = r.grains, row["backend"] = r.backend, row["precision"] = r.precision;
+    row["steps"] = r.steps, row["wall_seconds"] = r.wall_seconds, row["device_seconds"] = r.device_seconds;
+    row["particle_steps_per_second"] = r.particle_steps_per_second;
+    row["neighbor_rebuilds"] = r.neighbor_rebuilds, row["mean_contacts_per_grain"] = r.mean_contacts;
+    for (const auto& [phase, s] : r.phases) row["phase_seconds"][phase] = s;
+    j["rows"].push_back(row);
+  }
+  return j.dump(2) + "\n";
+}
+
+}  // namespace sg
