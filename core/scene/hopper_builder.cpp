@@ -201,7 +201,8 @@ void read_hopper(TomlReader& top, Scene& s, const std::map<std::string, int>& ma
   h.settle_time = r.number("settle_time", h.settle_time, "s");
   r.require(h.settle_time >= 0, "settle_time", "must be ≥ 0 s");
   h.fill_spacing = r.number("fill_spacing", h.fill_spacing, "largest diameters");
-  r.require(h.fill_spacing >= 1.01 && h.fill_spacing <= 3, "fill_spacing", "must be in [1.01, 3] diameters");
+  // 1 is a touching lattice (no jitter): the dense start of the benchmark scenes.
+  r.require(h.fill_spacing >= 1.0 && h.fill_spacing <= 3, "fill_spacing", "must be in [1, 3] diameters");
   const std::string lattice = r.choice("fill_lattice", "cubic", {"cubic", "staggered"});
   h.lattice = lattice == "staggered" ? HopperSpec::Lattice::Staggered : HopperSpec::Lattice::Cubic;
   const std::string discharge = r.choice("discharge", "recycle", {"recycle", "delete"});

@@ -626,9 +626,9 @@ TEST(SceneErrors, NegativeOutletWidth) {
 }
 
 TEST(SceneErrors, FillSpacingOutOfRange) {
-  const std::string text = edited(kHopper, "wall_material", "fill_spacing = 1.0\nwall_material");
+  const std::string text = edited(kHopper, "wall_material", "fill_spacing = 0.99\nwall_material");
   EXPECT_TRUE(rejected(text, line_of(text, "fill_spacing"), "hopper.fill_spacing",
-                       {"must be in [1.01, 3] diameters"}));
+                       {"must be in [1, 3] diameters"}));
 }
 
 TEST(SceneErrors, BadDischargeChoice) {
