@@ -83,6 +83,11 @@ class CudaBackend final : public Backend {
   DeviceBuffer<std::int32_t> int_[kInts];
   DeviceBuffer<std::uint8_t> reset_;
   DeviceBuffer<Vec3<Real>> wall_spring_;          // (n_walls x n)
+  // Scratch of the reorder (see rebuild()).
+  DeviceBuffer<Real> scratch_real_;
+  DeviceBuffer<std::int32_t> scratch_int_;
+  DeviceBuffer<std::uint8_t> scratch_u8_;
+  DeviceBuffer<Vec3<Real>> scratch_wall_;
   ListBuffers<Real> list_, next_list_;
   bool have_list_ = false;
 
@@ -304,28 +309,27 @@ void CudaBackend<Real>::rebuild(const std::vector<std::int32_t>* keep_order) {
                                     cudaMemcpyHostToDevice, s));
   }
   // 2. Gather the per-grain arrays (from_n of them) into the order `order` (count of them).
+  // Each array is gathered into a scratch buffer that then takes its place; the old storage becomes
+  // the scratch of the next array, so no allocation happens unless the grain count changed.
   auto gather_all = [&](const std::int32_t* order, int from_n, int count) {
-    DeviceBuffer<Real> rtmp(count);
     for (auto& a : real_) {
-      cuda::launch_gather(a.data(), rtmp.data(), order, count, 1, s);
-      a.swap(rtmp);
-      rtmp.resize(count);
+      scratch_real_.resize(count);
+      cuda::launch_gather(a.data(), scratch_real_.data(), order, count, 1, s);
+      a.swap(scratch_real_);
     }
-    DeviceBuffer<std::int32_t> itmp(count);
     for (auto& a : int_) {
-      cuda::launch_gather(a.data(), itmp.data(), order, count, 1, s);
-      a.swap(itmp);
-      itmp.resize(count);
+      scratch_int_.resize(count);
+      cuda::launch_gather(a.data(), scratch_int_.data(), order, count, 1, s);
+      a.swap(scratch_int_);
     }
-    DeviceBuffer<std::uint8_t> utmp(count);
-    cuda::launch_gather(reset_.data(), utmp.data(), order, count, 1, s);
-    reset_.swap(utmp);
-    DeviceBuffer<Vec3<Real>> wtmp(walls_.size() * count);
+    scratch_u8_.resize(count);
+    cuda::launch_gather(reset_.data(), scratch_u8_.data(), order, count, 1, s);
+    reset_.swap(scratch_u8_);
     // Wall springs: row w of the array is at w * from_n; gather each row.
+    scratch_wall_.resize(walls_.size() * count);
     for (std::size_t w = 0; w < walls_.size(); ++w)
-      cuda::launch_gather(wall_spring_.data() + w * from_n, wtmp.data() + w * count, order, count, 1, s);
-    wall_spring_.swap(wtmp);
-    SG_CUDA(cudaStreamSynchronize(s));  // the temporaries die at scope end
+      cuda::launch_gather(wall_spring_.data() + w * from_n, scratch_wall_.data() + w * count, order, count, 1, s);
+    wall_spring_.swap(scratch_wall_);
   };
 
   // Bounding box → grid (cells no smaller than 2 r_max + skin, at most ~2n + 8 of them).

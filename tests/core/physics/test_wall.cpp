@@ -76,5 +76,37 @@ TEST(Wall, SurfaceVelocityIncludesSpin) {
   EXPECT_NEAR(c.relative_velocity.x, -0.1, 1e-15);
 }
 
+TEST(Wall, CylinderHoldsGrainsInsideAndPushesInwards) {
+  Wall<double> c;
+  c.kind = WallKind::Cylinder;
+  c.origin = {0, 0, 0};
+  c.normal = {0, 0, 1};
+  c.half_u = 0.1;
+  ContactPoint<double> k;
+  EXPECT_FALSE(touch(c, {0.05, 0, 0.3}, 0.01, k));
+  ASSERT_TRUE(touch(c, {0, 0.095, -2.0}, 0.01, k));  // infinite along its axis
+  EXPECT_NEAR(k.overlap, 0.005, 1e-15);
+  EXPECT_NEAR(k.normal.y, -1.0, 1e-15);
+  ASSERT_TRUE(touch(c, {0.08, 0.08, 0}, 0.01, k));  // centre outside: still pushed back in
+  EXPECT_NEAR(k.overlap, 0.01 - (0.1 - std::sqrt(2 * 0.08 * 0.08)), 1e-15);
+}
+
+TEST(Wall, DiscHoleOpensOnlyWhenTheOutletIsOpen) {
+  Wall<double> d;
+  d.kind = WallKind::Disc;
+  d.origin = {0, 0, 0};
+  d.normal = {0, 0, 1};
+  d.half_u = 0.1;
+  d.slot_half_width = 0.02;
+  ContactPoint<double> k;
+  ASSERT_TRUE(touch(d, {0, 0, 0.008}, 0.01, k));  // closed: a whole plate
+  EXPECT_NEAR(k.overlap, 0.002, 1e-15);
+  d.slot_open = true;
+  EXPECT_FALSE(touch(d, {0, 0, 0.008}, 0.01, k));  // open: over the hole
+  ASSERT_TRUE(touch(d, {0.0, 0.016, 0.004}, 0.01, k));  // at the rim
+  EXPECT_NEAR(k.overlap, 0.01 - std::sqrt(0.004 * 0.004 + 0.004 * 0.004), 1e-15);
+  EXPECT_FALSE(touch(d, {0.0, 0.2, 0.004}, 0.01, k));  // beyond the edge of the disc
+}
+
 }  // namespace
 }  // namespace sg
