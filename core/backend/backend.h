@@ -16,7 +16,13 @@ namespace sg {
 struct BackendOptions {
   int threads = 0;          // CPU threads (0: OpenMP's default)
   std::string precision;    // CUDA backend: "float" (default) or "double"; the CPU backend is always double
+  // Use the force loop specialised for what the scene needs (frictionless: no springs, no spin). Off
+  // only to test that the specialised loops give the general one's answer.
+  bool specialise = true;
 };
+
+// True when every grain–grain and grain–wall pair of the scene has μ = 0.
+bool scene_is_frictionless(const Scene& scene);
 
 // Counters since the backend was made.
 struct BackendCounters {

@@ -1,5 +1,6 @@
 #include <fstream>
 #include <stdexcept>
+#include <vector>
 
 #include "core/backend/backend.h"
 #include "core/backend/cpu/cpu_backend.h"
@@ -29,6 +30,20 @@ std::string compute_device_description(const Backend& b) {
   }
   (void)b;
   return model + ", " + std::to_string(cores) + " cores";
+}
+
+bool scene_is_frictionless(const Scene& s) {
+  const std::size_t n = s.materials.size();
+  std::vector<char> used(n, 0);
+  for (const auto& g : s.grains) used[g.material] = 1;
+  for (std::size_t a = 0; a < n; ++a) {
+    if (!used[a]) continue;
+    for (std::size_t b = 0; b < n; ++b)
+      if (used[b] && s.pair_mu(static_cast<int>(a), static_cast<int>(b)) != 0.0) return false;
+    for (const auto& w : s.walls)
+      if (s.pair_mu(static_cast<int>(a), w.material) != 0.0) return false;
+  }
+  return true;
 }
 
 bool cuda_available(std::string* reason) {

@@ -45,21 +45,27 @@ struct ContactForce {
   Real normal_force;  // N
 };
 
+// The normal force of the contact, N (> 0 repulsive): (4/3)E*√R* δ^{3/2} − γ_n v_n, optionally ≥ 0.
+// It is all a frictionless contact needs; hertz_mindlin() adds the tangential part to it.
+template <class Real>
+SG_HD Real hertz_normal_force(const ContactPoint<Real>& c, const PairMaterial<Real>& m, bool clamp_normal) {
+  const Real stiff_n = Real(2) * m.effective_youngs * sqrt(c.effective_radius * c.overlap);  // S_n, N/m
+  // −2√(5/6) = −1.8257418583505538
+  const Real damp_n = Real(-1.8257418583505538) * m.damping_beta * sqrt(stiff_n * c.effective_mass);
+  // (4/3)E*√R* δ^{3/2} = (2/3) S_n δ.
+  Real f_n = Real(2) / Real(3) * stiff_n * c.overlap - damp_n * glm::dot(c.relative_velocity, c.normal);
+  if (clamp_normal && f_n < Real(0)) f_n = Real(0);
+  return f_n;
+}
+
 // Evaluate the contact and advance its tangential spring `spring` (m) by one step dt (s).
 template <class Real>
 SG_HD ContactForce<Real> hertz_mindlin(const ContactPoint<Real>& c, const PairMaterial<Real>& m,
                                         Vec3<Real>& spring, Real dt, bool clamp_normal) {
-  const Real sqrt_rd = sqrt(c.effective_radius * c.overlap);
-  const Real stiff_n = Real(2) * m.effective_youngs * sqrt_rd;  // S_n, N/m
-  const Real stiff_t = Real(8) * m.effective_shear * sqrt_rd;   // S_t, N/m
-  // −2√(5/6) = −1.8257418583505538
-  const Real damp_n = Real(-1.8257418583505538) * m.damping_beta * sqrt(stiff_n * c.effective_mass);
+  const Real stiff_t = Real(8) * m.effective_shear * sqrt(c.effective_radius * c.overlap);  // S_t, N/m
   const Real damp_t = Real(-1.8257418583505538) * m.damping_beta * sqrt(stiff_t * c.effective_mass);
-
-  // Normal part: (4/3)E*√R* δ^{3/2} = (2/3) S_n δ.
+  const Real f_n = hertz_normal_force(c, m, clamp_normal);
   const Real v_n = glm::dot(c.relative_velocity, c.normal);
-  Real f_n = Real(2) / Real(3) * stiff_n * c.overlap - damp_n * v_n;
-  if (clamp_normal && f_n < Real(0)) f_n = Real(0);
 
   // Tangential spring: project the stored spring onto the current tangent plane keeping its length
   // (the contact frame turns as the grains roll), then integrate the tangential slip.

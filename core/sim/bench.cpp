@@ -33,6 +33,11 @@ std::vector<BenchCase> standard_bench_cases(const std::function<std::string(cons
       c.timed_steps = steps(2000);
       cases.push_back(c);
     }
+  // The frictionless specialisation, on the silo at rest.
+  BenchCase fl = cases[3];
+  fl.name = "silo_1m/settled-frictionless";
+  fl.frictionless = true;
+  cases.push_back(fl);
   return cases;
 }
 
@@ -42,6 +47,10 @@ BenchRow run_bench_case(const BenchCase& c, const std::string& backend, const Ba
   if (c.mode == BenchCase::Mode::Settled && scene.hopper) scene.hopper->settle_time = 1e9;
   if (c.mode == BenchCase::Mode::Discharging && scene.hopper) scene.hopper->settle_time = 0;
   scene.timeseries_every = 1e9;  // no samples inside the timed part
+  if (c.frictionless) {
+    for (auto& m : scene.materials) m.friction = 0;
+    for (auto& mu : scene.pair_friction) mu = 0;
+  }
   Simulation sim(scene, backend, opt);
   const double warm = c.mode == BenchCase::Mode::AsScene ? c.warmup_time : c.warmup_steps * scene.dt;
   sim.run_until(warm);

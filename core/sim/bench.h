@@ -17,6 +17,7 @@ struct BenchCase {
   double warmup_time = 0;  // simulated seconds before timing (AsScene) …
   long warmup_steps = 0;   // … or steps (Settled, Discharging)
   long timed_steps = 0;
+  bool frictionless = false;  // set μ = 0 everywhere (the specialised force loop runs)
 };
 
 struct BenchRow {

@@ -55,6 +55,7 @@ CpuBackend::CpuBackend(const Scene& scene, const BackendOptions& opt)
           scene.normal_model);
     }
   wall_spring_.assign(n * walls_.size(), Vec3d{0, 0, 0});
+  frictionless_ = opt.specialise && scene_is_frictionless(scene);
   reset_.assign(n, 0);
   rebuild();
   compute_forces();
@@ -68,8 +69,15 @@ void CpuBackend::rebuild() {
   ++counters_.neighbor_rebuilds;
 }
 
-// Each grain sums the forces of its own contacts in list order: no shared writes.
 void CpuBackend::compute_forces() {
+  if (frictionless_) compute_forces_as<false>();
+  else compute_forces_as<true>();
+}
+
+// Each grain sums the forces of its own contacts in list order: no shared writes. Without friction
+// only the normal force acts: no spring is read or written and spins do not enter.
+template <bool kFriction>
+void CpuBackend::compute_forces_as() {
   ParticleState& s = state_;
   const std::int64_t n = static_cast<std::int64_t>(s.size());
   const std::size_t nw = walls_.size();
@@ -83,18 +91,29 @@ void CpuBackend::compute_forces() {
     for (std::int64_t k = list_.offset[i]; k < list_.offset[i + 1]; ++k) {
       const std::int32_t j = list_.partner[k];
       ContactPoint<double> c;
+      const PairMaterial<double>& pm = grain_pairs_[mat_i * n_materials_ + s.material[j]];
+      if constexpr (!kFriction) {
+        if (grain_grain_contact(xi, vi, Vec3d{0, 0, 0}, ri, mi, Vec3d{s.x[j], s.y[j], s.z[j]},
+                                Vec3d{s.vx[j], s.vy[j], s.vz[j]}, Vec3d{0, 0, 0}, s.radius[j], s.mass[j], c))
+          force += hertz_normal_force(c, pm, clamp_normal_) * c.normal, ++contacts;
+        continue;
+      }
       if (!grain_grain_contact(xi, vi, wi, ri, mi, Vec3d{s.x[j], s.y[j], s.z[j]},
                                Vec3d{s.vx[j], s.vy[j], s.vz[j]}, Vec3d{s.wx[j], s.wy[j], s.wz[j]},
                                s.radius[j], s.mass[j], c)) {
         list_.spring[k] = Vec3d{0, 0, 0};  // the contact opened: its history is dropped
         continue;
       }
-      const auto f = hertz_mindlin(c, grain_pairs_[mat_i * n_materials_ + s.material[j]], list_.spring[k], dt_,
-                                   clamp_normal_);
+      const auto f = hertz_mindlin(c, pm, list_.spring[k], dt_, clamp_normal_);
       force += f.force, torque += f.torque, ++contacts;
     }
     for (std::size_t w = 0; w < nw; ++w) {
       ContactPoint<double> c;
+      if constexpr (!kFriction) {
+        if (grain_wall_contact(walls_[w], xi, vi, Vec3d{0, 0, 0}, ri, mi, c))
+          force += hertz_normal_force(c, wall_pairs_[mat_i * nw + w], clamp_normal_) * c.normal, ++contacts;
+        continue;
+      }
       Vec3d& spring = wall_spring_[i * nw + w];
       if (!grain_wall_contact(walls_[w], xi, vi, wi, ri, mi, c)) {
         spring = Vec3d{0, 0, 0};

@@ -24,6 +24,8 @@ class CpuBackend final : public Backend {
 
  private:
   void compute_forces();
+  template <bool kFriction>
+  void compute_forces_as();
   void rebuild();
   void kick(double half_dt);
   double drift_and_max_displacement2();
@@ -37,6 +39,7 @@ class CpuBackend final : public Backend {
   double dt_ = 0;
   double skin_ = 0;              // absolute Verlet skin, m
   bool clamp_normal_ = false;
+  bool frictionless_ = false;    // the scene has μ = 0 everywhere: springs and spin are skipped
   int threads_ = 1;
   double time_ = 0;
 

@@ -107,6 +107,7 @@ class CudaBackend final : public Backend {
   Real dt_, skin_, max_radius_ = 0;
   Vec3<Real> gravity_;
   bool clamp_normal_;
+  bool frictionless_ = false;  // scene has μ = 0 everywhere: the normal-only kernel runs
   double time_ = 0;
   double dt_seconds_ = 0;  // dt in double, for the clock
   bool force_rebuild_ = false;
@@ -141,7 +142,7 @@ cuda::Grains<Real> CudaBackend<Real>::grains() {
 }
 
 template <class Real>
-CudaBackend<Real>::CudaBackend(const Scene& scene, const BackendOptions&)
+CudaBackend<Real>::CudaBackend(const Scene& scene, const BackendOptions& opt)
     : n_(static_cast<int>(scene.grains.size())),
       n_materials_(static_cast<int>(scene.materials.size())),
       dt_(static_cast<Real>(scene.dt)),
@@ -202,6 +203,7 @@ CudaBackend<Real>::CudaBackend(const Scene& scene, const BackendOptions&)
                                                            scene.pair_mu(a, b), scene.normal_model);
     }
   wall_pairs_.upload(wp);
+  frictionless_ = opt.specialise && scene_is_frictionless(scene);
   wall_spring_.resize(walls_.size() * n_);
   wall_spring_.zero(stream_);
   bounds_.resize(6);
@@ -226,6 +228,7 @@ void CudaBackend<Real>::compute_forces() {
   p.n_materials = n_materials_, p.grain_pairs = grain_pairs_.data();
   p.n_walls = static_cast<int>(walls_.size()), p.walls = walls_dev_.data(), p.wall_pairs = wall_pairs_.data();
   p.wall_spring = wall_spring_.data();
+  p.frictionless = frictionless_;
   cuda::launch_forces(grains(), list_.view(), p, stream_);
 }
 

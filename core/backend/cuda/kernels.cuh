@@ -49,6 +49,7 @@ struct ForceParams {
   const Wall<Real>* walls;
   const PairMaterial<Real>* wall_pairs;   // [mi * n_walls + w]
   Vec3<Real>* wall_spring;                // [w * n + i]
+  bool frictionless;                      // μ = 0 everywhere: launch the normal-force-only kernel
 };
 
 // ---- step kernels (step_kernels.cu) --------------------------------------------------------------

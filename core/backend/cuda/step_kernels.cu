@@ -31,7 +31,9 @@ __global__ void kick_drift_kernel(Grains<Real> g, Real kick_dt, Real drift_dt, R
 }
 
 // One thread per grain sums its contacts in list order: no atomics, same order as the CPU backend.
-template <class Real>
+// kFriction = false is the specialisation for frictionless scenes: only the normal force, no spring
+// traffic, no spins read.
+template <class Real, bool kFriction>
 __global__ void forces_kernel(Grains<Real> g, Neighbors<Real> nb, ForceParams<Real> p) {
   const int i = blockIdx.x * blockDim.x + threadIdx.x;
   if (i >= g.n) return;
@@ -47,6 +49,14 @@ __global__ void forces_kernel(Grains<Real> g, Neighbors<Real> nb, ForceParams<Re
     const int j = nb.partner[e];
     // read the partner's state (MEM: 11 words, mostly from L1/L2: partners are neighbours in memory)
     ContactPoint<Real> c;
+    const PairMaterial<Real>& pm = p.grain_pairs[mat_i * p.n_materials + g.material[j]];
+    if constexpr (!kFriction) {
+      const Vec3<Real> none{0, 0, 0};
+      if (grain_grain_contact(xi, vi, none, ri, mi, Vec3<Real>{g.x[j], g.y[j], g.z[j]},
+                              Vec3<Real>{g.vx[j], g.vy[j], g.vz[j]}, none, g.radius[j], g.mass[j], c))
+        force += hertz_normal_force(c, pm, p.clamp_normal) * c.normal, ++contacts;
+      continue;
+    }
     if (!grain_grain_contact(xi, vi, wi, ri, mi, Vec3<Real>{g.x[j], g.y[j], g.z[j]},
                              Vec3<Real>{g.vx[j], g.vy[j], g.vz[j]}, Vec3<Real>{g.wx[j], g.wy[j], g.wz[j]},
                              g.radius[j], g.mass[j], c)) {
@@ -54,12 +64,17 @@ __global__ void forces_kernel(Grains<Real> g, Neighbors<Real> nb, ForceParams<Re
       continue;
     }
     Vec3<Real> spring = nb.spring[e];
-    const auto f = hertz_mindlin(c, p.grain_pairs[mat_i * p.n_materials + g.material[j]], spring, p.dt, p.clamp_normal);
+    const auto f = hertz_mindlin(c, pm, spring, p.dt, p.clamp_normal);
     nb.spring[e] = spring;
     force += f.force, torque += f.torque, ++contacts;
   }
   for (int w = 0; w < p.n_walls; ++w) {
     ContactPoint<Real> c;
+    if constexpr (!kFriction) {
+      if (grain_wall_contact(p.walls[w], xi, vi, Vec3<Real>{0, 0, 0}, ri, mi, c))
+        force += hertz_normal_force(c, p.wall_pairs[mat_i * p.n_walls + w], p.clamp_normal) * c.normal, ++contacts;
+      continue;
+    }
     Vec3<Real>* spring = p.wall_spring + static_cast<std::size_t>(w) * n + i;
     if (!grain_wall_contact(p.walls[w], xi, vi, wi, ri, mi, c)) {
       *spring = Vec3<Real>{0, 0, 0};
@@ -87,7 +102,8 @@ void launch_kick_drift(const Grains<Real>& g, Real kick_dt, Real drift_dt, Real 
 template <class Real>
 void launch_forces(const Grains<Real>& g, const Neighbors<Real>& nb, const ForceParams<Real>& p, cudaStream_t s) {
   if (g.n == 0) return;
-  forces_kernel<<<blocks_for(g.n), kBlock, 0, s>>>(g, nb, p);
+  if (p.frictionless) forces_kernel<Real, false><<<blocks_for(g.n), kBlock, 0, s>>>(g, nb, p);
+  else forces_kernel<Real, true><<<blocks_for(g.n), kBlock, 0, s>>>(g, nb, p);
   SG_CUDA_LAUNCHED("forces_kernel");
 }
 

@@ -106,5 +106,23 @@ TEST(CpuBackend, BitIdenticalForOneAndTwoThreads) {
   EXPECT_TRUE(same_state(b.host_view(), c.host_view()));
 }
 
+// The frictionless specialisation (no springs, no spins) gives the general loop's answer to the bit.
+// (The grains start without spin: spin cannot change a normal force, but the general loop's ω × r terms
+// leave rounding-level traces in v_n that the specialised loop does not have.)
+TEST(CpuBackend, FrictionlessSpecialisationEqualsGeneralLoop) {
+  Scene s = cloud(400, 9);
+  for (auto& mu : s.pair_friction) mu = 0;
+  for (auto& g : s.grains) g.angular_velocity = {0, 0, 0};
+  ASSERT_TRUE(scene_is_frictionless(s));
+  BackendOptions special, general;
+  special.threads = general.threads = 2;
+  general.specialise = false;
+  CpuBackend a(s, special), b(s, general);
+  a.advance(1500);
+  b.advance(1500);
+  EXPECT_TRUE(same_state(a.host_view(), b.host_view()));
+  EXPECT_GT(a.counters().neighbor_rebuilds, 1u);
+}
+
 }  // namespace
 }  // namespace sg

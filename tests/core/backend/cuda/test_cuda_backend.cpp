@@ -108,5 +108,22 @@ TEST(CudaBackend, RecycleAndDeleteCommandsMatchCpu) {
   EXPECT_LT(max_position_difference(cpu->host_view(), gpu->host_view()), 1e-9);
 }
 
+// The frictionless kernel (no springs, no spins) against the CPU's general loop, in double.
+TEST(CudaBackend, FrictionlessKernelMatchesCpu) {
+  SKIP_WITHOUT_GPU();
+  Scene s = settling();
+  for (auto& mu : s.pair_friction) mu = 0;
+  ASSERT_TRUE(scene_is_frictionless(s));
+  BackendOptions general;
+  general.threads = 2;
+  general.specialise = false;
+  auto cpu = make_backend("cpu", s, general), gpu = backend("cuda", s, "double");
+  cpu->advance(1000);
+  gpu->advance(1000);
+  const double diff = max_position_difference(cpu->host_view(), gpu->host_view());
+  std::printf("frictionless kernel vs CPU after 1000 steps: %.3g d\n", diff);
+  EXPECT_LT(diff, 1e-9);
+}
+
 }  // namespace
 }  // namespace sg
