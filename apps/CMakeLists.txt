@@ -19,6 +19,7 @@ add_executable(sandglass
   sandglass/progress.cpp
   sandglass/commands.cpp
   sandglass/validate.cpp
+  sandglass/validate_cases.cpp
   sandglass/bench_command.cpp
   ${SANDGLASS_VALIDATION_EMBED_OUT})
 target_include_directories(sandglass PRIVATE ${PROJECT_SOURCE_DIR})
