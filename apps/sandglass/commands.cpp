@@ -101,7 +101,8 @@ int run_command(const RunArgs& a) {
   std::printf("discharged   %lld grains, %.5g kg\n", static_cast<long long>(summary.discharged_grains),
               summary.discharged_mass);
   print_flow(summary);
-  std::printf("wrote        %s/{summary.json, timeseries.csv, particles_final.csv%s}\n", out.c_str(),
+  std::printf("wrote        %s/{summary.json, timeseries.csv, particles_final.csv%s%s}\n", out.c_str(),
+              sim.fields() && sim.fields()->snapshots() ? ", fields.csv" : "",
               a.snapshots && scene.snapshot_every > 0 ? ", snapshots.pvd, snapshots/*.vtu" : "");
   return 0;
 }

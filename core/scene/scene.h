@@ -60,7 +60,18 @@ struct HopperSpec {
   double removal_depth = 0;   // grains below z = −removal_depth leave the hopper, m
 };
 
-// What to do with grains that fall below the removal plane.
+// Time-averaged fields near the outlet (core/stats/fields.h), sampled over the steady window.
+struct StatisticsSpec {
+  bool enabled = true;              // hopper and silo scenes; particles scenes have no outlet
+  double sample_every = 0.002;      // s between snapshots
+  double cell_size = 1.0;           // cell edge, in largest grain diameters
+  std::vector<double> epsilons{0.05, 0.1, 0.2};  // free-fall tolerances ε, |a − g| < ε|g|
+  double epsilon = 0.1;             // the ε of the free-fall arch (must be one of epsilons)
+  double level = 0.5;               // λ: the arch is the iso-line free-fall fraction = λ
+  double height = 0;                // top of the grid above the bottom, m (0: min(H, 10 D0))
+  double min_samples = 20;          // cells with fewer grain-samples are masked
+};
+
 struct Scene {
   std::string name;
   std::string source_path;  // file the scene came from ("<embedded>" for the built-in one)
@@ -87,6 +98,9 @@ struct Scene {
 
   // [flow]
   double steady_after = 0.3;      // s after the outlet opens before the flow-rate window starts
+
+  // [statistics]
+  StatisticsSpec statistics;
 
   std::vector<Material> materials;
   // Pair restitution and friction, indexed [a * materials.size() + b] (symmetric).

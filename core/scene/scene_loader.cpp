@@ -107,6 +107,34 @@ void read_flow_section(TomlReader& top, Scene& s) {
   r.finish();
 }
 
+void read_statistics_section(TomlReader& top, Scene& s) {
+  const toml::table* t = top.table("statistics");
+  if (!t) return;
+  TomlReader r(*t, "statistics", top.diagnostics());
+  StatisticsSpec& st = s.statistics;
+  st.enabled = r.boolean("enabled", st.enabled);
+  st.sample_every = r.number("sample_every", st.sample_every, "s");
+  r.require(st.sample_every > 0, "sample_every", "must be > 0 s");
+  st.cell_size = r.number("cell_size", st.cell_size, "largest grain diameters");
+  r.require(st.cell_size >= 0.25 && st.cell_size <= 20, "cell_size", "must be in [0.25, 20] diameters");
+  st.epsilons = r.number_list("epsilons", st.epsilons, "dimensionless");
+  bool in_range = true;
+  for (double e : st.epsilons) in_range = in_range && e > 0 && e < 10;
+  r.require(in_range, "epsilons", "every ε must be in (0, 10)");
+  st.epsilon = r.number("epsilon", st.epsilon, "dimensionless");
+  bool listed = false;
+  for (double e : st.epsilons) listed = listed || e == st.epsilon;
+  if (!listed && st.epsilon > 0) st.epsilons.push_back(st.epsilon);
+  r.require(st.epsilon > 0, "epsilon", "must be > 0");
+  st.level = r.number("level", st.level, "dimensionless");
+  r.require(st.level > 0 && st.level < 1, "level", "must be in (0, 1)");
+  st.height = r.number("height", st.height, "m");
+  r.require(st.height >= 0, "height", "must be ≥ 0 m (0: min(H, 10 D0))");
+  st.min_samples = r.number("min_samples", st.min_samples, "grain-samples");
+  r.require(st.min_samples >= 1, "min_samples", "must be ≥ 1");
+  r.finish();
+}
+
 void read_materials(TomlReader& top, Scene& s, MaterialIndex& index) {
   const auto tables = top.table_array("materials");
   if (tables.empty()) top.require(false, "materials", "missing; at least one [[materials]] entry is required");
@@ -260,6 +288,7 @@ LoadedScene parse_document(const toml::table& doc, const std::string& source, Di
   read_output_section(top, s);
   read_physics_section(top, s);
   read_flow_section(top, s);
+  read_statistics_section(top, s);
   read_walls(top, s, index);
   if (s.type == Scene::Type::Hopper) {
     read_hopper(top, s, index.by_name, s.silo ? HopperSpec::Shape::Cylinder : HopperSpec::Shape::Quasi2D);

@@ -179,6 +179,25 @@ Vec3<double> TomlReader::vec3(const std::string& key, const Vec3<double>& fallba
   return optional_vec3(key, unit).value_or(fallback);
 }
 
+std::vector<double> TomlReader::number_list(const std::string& key, const std::vector<double>& fallback,
+                                            const std::string& unit) {
+  const toml::node* n = node(key);
+  if (!n) return fallback;
+  const toml::array* a = n->as_array();
+  std::vector<double> out;
+  bool ok = a && !a->empty();
+  for (std::size_t i = 0; ok && i < a->size(); ++i) {
+    const toml::node& e = *a->get(i);
+    ok = (e.is_integer() || e.is_floating_point()) && std::isfinite(*e.value<double>());
+    if (ok) out.push_back(*e.value<double>());
+  }
+  if (!ok) {
+    diag_.error(line_of(key), path(key), "expected a non-empty array of finite numbers (" + unit + ")");
+    return fallback;
+  }
+  return out;
+}
+
 const toml::table* TomlReader::table(const std::string& key) {
   const toml::node* n = node(key);
   if (!n) return nullptr;

@@ -60,6 +60,9 @@ class TomlReader {
   std::string choice(const std::string& key, const std::string& fallback,
                      const std::vector<std::string>& allowed);
   Vec3<double> vec3(const std::string& key, const Vec3<double>& fallback, const std::string& unit);
+  // A non-empty array of finite numbers.
+  std::vector<double> number_list(const std::string& key, const std::vector<double>& fallback,
+                                  const std::string& unit);
   std::optional<Vec3<double>> optional_vec3(const std::string& key, const std::string& unit);
 
   // Sub-tables and arrays of tables (nullptr / empty when absent; a wrong type is an error).

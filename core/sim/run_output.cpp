@@ -49,6 +49,7 @@ void RunOutput::write_final(const RunSummary& summary) {
   if (snapshots_ && now > last_snapshot_time_ + 0.5 * sim_.scene().dt) write_snapshot(now, sim_.backend().host_view());
   write_timeseries();
   write_particles_csv(dir_ + "/particles_final.csv", sim_.backend().host_view());
+  if (sim_.fields() && sim_.fields()->snapshots() > 0) write_file_atomically(dir_ + "/fields.csv", fields_csv(*sim_.fields()));
   write_file_atomically(dir_ + "/summary.json", summary_json(summary));
 }
 

@@ -27,7 +27,26 @@ Simulation::Simulation(const Scene& scene, const std::string& backend_kind, cons
   // Discharged grains are looked for every simulated millisecond: they fall a few mm in that time,
   // far less than the removal depth below the outlet.
   check_every_ = std::max<std::uint64_t>(1, steps_for(1e-3));
+  if (scene_.hopper && scene_.statistics.enabled) {
+    fields_ = std::make_unique<FieldAccumulator>(statistics_grid(scene_), scene_.gravity, scene_.statistics.epsilons);
+    fields_every_ = std::max<std::uint64_t>(1, steps_for(scene_.statistics.sample_every));
+  }
   sample();
+}
+
+FieldGrid statistics_grid(const Scene& s) {
+  const HopperSpec& h = *s.hopper;
+  FieldGrid g;
+  g.axisymmetric = h.shape == HopperSpec::Shape::Cylinder;
+  g.cell = s.statistics.cell_size * h.sizes.largest();
+  g.thickness = h.thickness;
+  const double span = g.axisymmetric ? 0.5 * h.width : h.width;
+  g.u0 = g.axisymmetric ? 0.0 : -0.5 * h.width;
+  g.nu = std::max(1, static_cast<int>(std::ceil(span / g.cell - 1e-9)));
+  g.z0 = -h.removal_depth;
+  const double top = s.statistics.height > 0 ? s.statistics.height : std::min(h.height, 10.0 * h.outlet_width);
+  g.nz = std::max(1, static_cast<int>(std::ceil((top - g.z0) / g.cell - 1e-9)));
+  return g;
 }
 
 std::uint64_t Simulation::steps_for(double t) const {
@@ -84,7 +103,7 @@ void Simulation::run_until(double t) {
     // Next step at which something is due.
     auto next_multiple = [this](std::uint64_t every) { return every ? (step_ / every + 1) * every : UINT64_MAX; };
     std::uint64_t next = std::min({end, next_multiple(sample_every_), next_multiple(snapshot_every_),
-                                   next_multiple(check_every_)});
+                                   next_multiple(check_every_), next_multiple(fields_every_)});
     if (scene_.outlet_wall >= 0 && !outlet_open_ && open_step_ > step_) next = std::min(next, open_step_);
     const std::uint64_t n = next - step_;
     const auto t0 = Clock::now();
@@ -101,6 +120,10 @@ void Simulation::run_until(double t) {
     }
     if (step_ % check_every_ == 0) handle_discharge();
     if (step_ % sample_every_ == 0) sample();
+    // Fields are averaged over the steady window only.
+    if (fields_every_ && step_ % fields_every_ == 0 && outlet_open_ &&
+        static_cast<double>(step_) * scene_.dt >= open_time_ + scene_.steady_after)
+      fields_->add(backend_->host_view());
     if (snapshot_every_ && step_ % snapshot_every_ == 0 && snapshot_hook_)
       snapshot_hook_(static_cast<double>(step_) * scene_.dt, backend_->host_view());
   }

@@ -12,6 +12,7 @@
 #include "core/backend/backend.h"
 #include "core/scene/scene.h"
 #include "core/scene/time_step.h"
+#include "core/stats/fields.h"
 
 namespace sg {
 
@@ -58,6 +59,8 @@ class Simulation {
   double step_seconds() const { return step_seconds_; }     // wall time inside the backend, s
   std::int64_t initial_grains() const { return initial_grains_; }
   void set_snapshot_hook(SnapshotHook hook) { snapshot_hook_ = std::move(hook); }
+  // Time-averaged fields over the steady window (null when the scene has no statistics).
+  const FieldAccumulator* fields() const { return fields_.get(); }
 
   // Grains counted as in the hopper for `v` (centre above z = 0 for hoppers; all otherwise).
   std::int64_t grains_in_hopper(const ParticleView& v) const;
@@ -84,6 +87,12 @@ class Simulation {
   double step_seconds_ = 0;
   std::int64_t initial_grains_ = 0;
   std::vector<TimeSeriesRow> series_;
+  std::unique_ptr<FieldAccumulator> fields_;
+  std::uint64_t fields_every_ = 0;  // steps between field snapshots (0: none)
 };
+
+// The statistics grid of a hopper or silo scene: across the whole width (x) or radius (r), from the
+// removal plane to statistics.height (default min(H, 10 D0)), cells of statistics.cell_size diameters.
+FieldGrid statistics_grid(const Scene& scene);
 
 }  // namespace sg

@@ -1,0 +1,68 @@
+// Time-averaged fields on a grid near the outlet (Lin et al. 2014): mean velocity, speed, packing
+// fraction, contacts per grain, the share of free-falling grains (for several ε at once) and of grains
+// without contacts, with the sample counts that let sparse cells be masked.
+//
+// Quasi-2D hoppers use an x–z grid through the whole thickness; 3D silos an axisymmetric r–z grid
+// (r = distance from the axis). A grain counts in the cell of its centre; it is free-falling when its
+// acceleration a = F/m is within ε|g| of gravity, |a − g| < ε|g| (F includes gravity, so a contact-free
+// grain has a = g exactly).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/physics/hd.h"
+#include "core/state/particle_state.h"
+
+namespace sg {
+
+struct FieldGrid {
+  bool axisymmetric = false;  // r–z (silo) instead of x–z
+  double u0 = 0, z0 = 0;      // lower corner: x (or r = 0) and z of the grid, m
+  double cell = 0;            // cell edge, m
+  int nu = 0, nz = 0;         // cells along x (or r) and z
+  double thickness = 0;       // quasi-2D: hopper thickness W, m (cell volume = cell² W)
+  double u_centre(int i) const { return u0 + (i + 0.5) * cell; }
+  double z_centre(int k) const { return z0 + (k + 0.5) * cell; }
+  double cell_volume(int i) const;  // m³
+};
+
+struct CellAverages {
+  double samples = 0;          // grain-samples that fell in the cell
+  double snapshots = 0;        // snapshots taken (same for every cell)
+  double vx = 0, vz = 0;       // mean velocity (vx: radial velocity for r–z grids), m/s
+  double speed = 0;            // mean |v|, m/s
+  double packing_fraction = 0; // mean solid fraction of the cell
+  double contacts = 0;         // mean contacts per grain
+  std::vector<double> free_fall;  // share of free-falling grains, one per ε
+  double no_contact = 0;       // share of grains without contacts
+};
+
+class FieldAccumulator {
+ public:
+  FieldAccumulator(const FieldGrid& grid, Vec3<double> gravity, std::vector<double> epsilons);
+
+  // Add one snapshot of the grains (host view).
+  void add(const ParticleView& v);
+  std::size_t snapshots() const { return static_cast<std::size_t>(snapshots_); }
+
+  const FieldGrid& grid() const { return grid_; }
+  const std::vector<double>& epsilons() const { return eps_; }
+  CellAverages cell(int i, int k) const;
+
+ private:
+  struct Sums {
+    double n = 0, vx = 0, vz = 0, speed = 0, volume = 0, contacts = 0, no_contact = 0;
+    std::vector<double> free_fall;
+  };
+  FieldGrid grid_;
+  Vec3<double> gravity_;
+  std::vector<double> eps_;
+  std::vector<Sums> sums_;
+  double snapshots_ = 0;
+};
+
+// fields.csv: one row per cell, with every average and the sample count.
+std::string fields_csv(const FieldAccumulator& f);
+
+}  // namespace sg
