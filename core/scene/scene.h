@@ -70,6 +70,7 @@ struct StatisticsSpec {
   double level = 0.5;               // λ: the arch is the iso-line free-fall fraction = λ
   double height = 0;                // top of the grid above the bottom, m (0: min(H, 10 D0))
   double min_samples = 20;          // cells with fewer grain-samples are masked
+  double contact_level = 1.0;       // the contact-number arch: iso-line contacts per grain = this
 };
 
 struct Scene {

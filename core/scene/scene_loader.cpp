@@ -132,6 +132,8 @@ void read_statistics_section(TomlReader& top, Scene& s) {
   r.require(st.height >= 0, "height", "must be ≥ 0 m (0: min(H, 10 D0))");
   st.min_samples = r.number("min_samples", st.min_samples, "grain-samples");
   r.require(st.min_samples >= 1, "min_samples", "must be ≥ 1");
+  st.contact_level = r.number("contact_level", st.contact_level, "contacts per grain");
+  r.require(st.contact_level > 0, "contact_level", "must be > 0");
   r.finish();
 }
 

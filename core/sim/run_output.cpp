@@ -4,6 +4,9 @@
 
 #include "core/io/atomic_file.h"
 #include "core/io/particles_csv.h"
+#include "core/stats/arch.h"
+
+#include <cmath>
 
 namespace sg {
 
@@ -49,7 +52,16 @@ void RunOutput::write_final(const RunSummary& summary) {
   if (snapshots_ && now > last_snapshot_time_ + 0.5 * sim_.scene().dt) write_snapshot(now, sim_.backend().host_view());
   write_timeseries();
   write_particles_csv(dir_ + "/particles_final.csv", sim_.backend().host_view());
-  if (sim_.fields() && sim_.fields()->snapshots() > 0) write_file_atomically(dir_ + "/fields.csv", fields_csv(*sim_.fields()));
+  if (sim_.fields() && sim_.fields()->snapshots() > 0) {
+    const Scene& sc = sim_.scene();
+    const double half = 0.5 * sc.hopper->outlet_width;
+    write_file_atomically(dir_ + "/fields.csv", fields_csv(*sim_.fields()));
+    const auto arches = find_arches(*sim_.fields(), sc.statistics, half);
+    write_file_atomically(dir_ + "/arch.csv", arch_csv(arches, half));
+    write_file_atomically(dir_ + "/centerline.csv",
+                          centerline_csv(*sim_.fields(), sc.statistics, arches[0].height,
+                                         std::sqrt(glm::dot(sc.gravity, sc.gravity))));
+  }
   write_file_atomically(dir_ + "/summary.json", summary_json(summary));
 }
 

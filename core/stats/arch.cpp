@@ -1,0 +1,116 @@
+#include "core/stats/arch.h"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+namespace sg {
+
+namespace {
+double value_of(const CellAverages& c, FieldKind kind, int eps) {
+  switch (kind) {
+    case FieldKind::FreeFall: return c.free_fall[eps];
+    case FieldKind::Contacts: return c.contacts;
+    case FieldKind::VerticalVelocity: return c.vz;
+  }
+  return 0.0;
+}
+
+int epsilon_index(const FieldAccumulator& f, double epsilon) {
+  for (std::size_t e = 0; e < f.epsilons().size(); ++e)
+    if (f.epsilons()[e] == epsilon) return static_cast<int>(e);
+  return 0;
+}
+}  // namespace
+
+Grid2D field_grid(const FieldAccumulator& f, FieldKind kind, int eps, double min_samples) {
+  const FieldGrid& g = f.grid();
+  Grid2D out;
+  out.cell = g.cell;
+  out.z0 = g.z0;
+  out.nz = g.nz;
+  const bool mirror = g.axisymmetric;
+  out.nx = mirror ? 2 * g.nu : g.nu;
+  out.x0 = mirror ? -g.nu * g.cell : g.u0;
+  out.value.assign(static_cast<std::size_t>(out.nx) * out.nz, 0.0);
+  out.valid.assign(out.value.size(), 0);
+  for (int k = 0; k < g.nz; ++k)
+    for (int i = 0; i < g.nu; ++i) {
+      const CellAverages c = f.cell(i, k);
+      const double v = value_of(c, kind, eps);
+      const char ok = c.samples >= min_samples;
+      const int cols[2] = {mirror ? g.nu + i : i, mirror ? g.nu - 1 - i : -1};
+      for (int col : cols) {
+        if (col < 0) continue;
+        out.value[static_cast<std::size_t>(k) * out.nx + col] = v;
+        out.valid[static_cast<std::size_t>(k) * out.nx + col] = ok;
+      }
+    }
+  return out;
+}
+
+std::vector<ArchResult> find_arches(const FieldAccumulator& f, const StatisticsSpec& spec, double half) {
+  std::vector<ArchResult> out;
+  const int eps = epsilon_index(f, spec.epsilon);
+  const struct { const char* name; FieldKind kind; double level; } defs[] = {
+      {"free_fall", FieldKind::FreeFall, spec.level},
+      {"contact_number", FieldKind::Contacts, spec.contact_level}};
+  for (const auto& d : defs) {
+    ArchResult r;
+    r.definition = d.name;
+    r.level = d.level;
+    const Grid2D grid = field_grid(f, d.kind, eps, spec.min_samples);
+    r.arch = arch_spanning_outlet(iso_lines(grid, d.level), half, 0.0, grid.cell);
+    r.height = r.arch ? height_at_centre(*r.arch) : std::numeric_limits<double>::quiet_NaN();
+    out.push_back(r);
+  }
+  return out;
+}
+
+std::string arch_csv(const std::vector<ArchResult>& arches, double half) {
+  std::string out = "definition,level,height_m,x_m,z_m\n";
+  char line[160];
+  for (const auto& a : arches) {
+    if (!a.arch) {
+      std::snprintf(line, sizeof line, "%s,%.6g,nan,nan,nan\n", a.definition.c_str(), a.level);
+      out += line;
+      continue;
+    }
+    for (const auto& p : a.arch->points) {
+      std::snprintf(line, sizeof line, "%s,%.6g,%.6g,%.6g,%.6g\n", a.definition.c_str(), a.level, a.height, p.x, p.z);
+      out += line;
+    }
+  }
+  for (const auto& p : ideal_arch(half, 41).points) {
+    std::snprintf(line, sizeof line, "ideal_semicircle,0,%.6g,%.6g,%.6g\n", half, p.x, p.z);
+    out += line;
+  }
+  return out;
+}
+
+std::string centerline_csv(const FieldAccumulator& f, const StatisticsSpec& spec, double h, double gravity) {
+  const FieldGrid& g = f.grid();
+  // The centre column: the cell containing x = 0 (or the innermost ring, r–z).
+  const int i = g.axisymmetric ? 0 : std::min(g.nu - 1, std::max(0, static_cast<int>(std::floor(-g.u0 / g.cell))));
+  const int eps = epsilon_index(f, spec.epsilon);
+  // v_z at the arch, interpolated between the cells around z = h.
+  double v_arch = std::numeric_limits<double>::quiet_NaN();
+  for (int k = 0; k + 1 < g.nz && std::isfinite(h); ++k)
+    if (g.z_centre(k) <= h && g.z_centre(k + 1) > h) {
+      const double t = (h - g.z_centre(k)) / g.cell;
+      v_arch = (1 - t) * f.cell(i, k).vz + t * f.cell(i, k + 1).vz;
+    }
+  std::string out = "z_m,samples,mean_vz_m_s,free_fall_fraction,free_fall_prediction_vz_m_s\n";
+  char line[160];
+  for (int k = 0; k < g.nz; ++k) {
+    const CellAverages c = f.cell(i, k);
+    const double z = g.z_centre(k);
+    double pred = std::numeric_limits<double>::quiet_NaN();
+    if (std::isfinite(v_arch) && z < h) pred = -std::sqrt(v_arch * v_arch + 2 * gravity * (h - z));
+    std::snprintf(line, sizeof line, "%.6g,%.0f,%.6g,%.6g,%.6g\n", z, c.samples, c.vz, c.free_fall[eps], pred);
+    out += line;
+  }
+  return out;
+}
+
+}  // namespace sg

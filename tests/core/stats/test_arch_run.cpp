@@ -1,0 +1,77 @@
+// The free-fall arch from real (short) hopper runs: the fields have the right signs, the arch spans the
+// outlet, and it is higher for a wider outlet.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "core/scene/scene_loader.h"
+#include "core/sim/simulation.h"
+#include "core/stats/arch.h"
+#include "support/paths.h"
+
+namespace sg {
+namespace {
+
+// small_hopper.toml with 900 grains (a bed ~10 D0 deep) and outlet width D0 (m), run for 0.9 s
+// (settled 0.15 s, fields from 0.25 s on).
+struct HopperOutletRun {
+  Scene scene;
+  std::unique_ptr<Simulation> sim;
+};
+HopperOutletRun run_with_outlet(const std::string& outlet) {
+  std::ifstream in(test::source_dir() + "/tests/data/scenes/small_hopper.toml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string s = text.str();
+  s.replace(s.find("outlet_width = 0.024"), 20, "outlet_width = " + outlet);
+  s.replace(s.find("count = 500"), 11, "count = 900");
+  HopperOutletRun r;
+  r.scene = load_scene_string(s, "small_hopper.toml").scene;
+  r.scene.end_time = 0.9;
+  BackendOptions opt;
+  opt.threads = 2;
+  r.sim = std::make_unique<Simulation>(r.scene, "cpu", opt);
+  r.sim->run_until(r.scene.end_time);
+  return r;
+}
+
+TEST(ArchRun, FieldsHaveTheRightSignsAndTheArchGrowsWithTheOutlet) {
+  double heights[2];
+  const char* outlets[2] = {"0.016", "0.024"};  // 4 d and 6 d
+  for (int o = 0; o < 2; ++o) {
+    const HopperOutletRun r = run_with_outlet(outlets[o]);
+    const FieldAccumulator* f = r.sim->fields();
+    ASSERT_NE(f, nullptr);
+    ASSERT_GT(f->snapshots(), 100u);
+    const FieldGrid& g = f->grid();
+    const double half = 0.5 * r.scene.hopper->outlet_width;
+    // Downward flow above the outlet.
+    const int centre = static_cast<int>(std::floor(-g.u0 / g.cell));
+    const int just_above = static_cast<int>(std::floor((0.5 * g.cell - g.z0) / g.cell));
+    // Beside the outlet, on the bottom: the stagnant zone.
+    const int beside = static_cast<int>(std::floor((half + 3 * g.cell - g.u0) / g.cell));
+    EXPECT_LT(f->cell(centre, just_above).vz, -0.05) << "D0 = " << outlets[o];
+    // Free-falling grains are most common just above the outlet.
+    const int e = 1;  // ε = 0.1
+    EXPECT_GT(f->cell(centre, just_above).free_fall[e], 0.5) << "D0 = " << outlets[o];
+    EXPECT_LT(f->cell(beside, just_above).free_fall[e], 0.2) << "D0 = " << outlets[o];
+    EXPECT_GT(std::abs(f->cell(centre, just_above).vz), 5 * std::abs(f->cell(beside, just_above).vz));
+    // The arch spans the outlet.
+    const auto arches = find_arches(*f, r.scene.statistics, half);
+    ASSERT_TRUE(arches[0].arch.has_value()) << "no free-fall arch for D0 = " << outlets[o];
+    double xmin = 1, xmax = -1;
+    for (const auto& p : arches[0].arch->points) xmin = std::min(xmin, p.x), xmax = std::max(xmax, p.x);
+    EXPECT_LE(xmin, -0.8 * half);
+    EXPECT_GE(xmax, 0.8 * half);
+    heights[o] = arches[0].height;
+    EXPECT_GT(heights[o], 0.0);
+    std::printf("D0 = %s m: free-fall arch h = %.4g m (h/D0 = %.3f)\n", outlets[o], heights[o],
+                heights[o] / r.scene.hopper->outlet_width);
+  }
+  EXPECT_GT(heights[1], heights[0]);
+}
+
+}  // namespace
+}  // namespace sg
