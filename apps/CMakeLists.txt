@@ -21,6 +21,7 @@ add_executable(sandglass
   sandglass/validate.cpp
   sandglass/validate_cases.cpp
   sandglass/bench_command.cpp
+  sandglass/sweep_command.cpp
   ${SANDGLASS_VALIDATION_EMBED_OUT})
 target_include_directories(sandglass PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(sandglass PRIVATE sandglass_core CLI11::CLI11 tomlplusplus::tomlplusplus)

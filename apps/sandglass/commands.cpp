@@ -102,7 +102,7 @@ int run_command(const RunArgs& a) {
               summary.discharged_mass);
   print_flow(summary);
   std::printf("wrote        %s/{summary.json, timeseries.csv, particles_final.csv%s%s}\n", out.c_str(),
-              sim.fields() && sim.fields()->snapshots() ? ", fields.csv" : "",
+              sim.fields() && sim.fields()->snapshots() ? ", fields.csv, arch.csv, centerline.csv" : "",
               a.snapshots && scene.snapshot_every > 0 ? ", snapshots.pvd, snapshots/*.vtu" : "");
   return 0;
 }

@@ -6,6 +6,7 @@
 
 #include "apps/sandglass/bench_command.h"
 #include "apps/sandglass/commands.h"
+#include "apps/sandglass/sweep_command.h"
 #include "apps/sandglass/validate.h"
 #include "core/scene/toml_reader.h"
 
@@ -56,6 +57,19 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   bench_cmd->add_option("--only", bench.only, "Run only the cases whose name contains this text");
 
+  sg::app::SweepArgs sweep;
+  CLI::App* sweep_cmd = app.add_subcommand("sweep", "One run per outlet width, then the Beverloo fit");
+  sweep_cmd->add_option("scene", sweep.scene, "Hopper or silo scene (TOML); omit for the embedded default")
+      ->check(CLI::ExistingFile);
+  sweep_cmd->add_option("--outlet", sweep.outlets, "Outlet widths: 4d,6d,8d (grain diameters) or metres")->required();
+  sweep_cmd->add_option("--backend", sweep.backend, "cpu, cuda or auto")->check(CLI::IsMember({"cpu", "cuda", "auto"}));
+  sweep_cmd->add_option("--precision", sweep.precision, "CUDA backend: float (default) or double")
+      ->check(CLI::IsMember({"float", "double"}));
+  sweep_cmd->add_option("--out", sweep.out, "Output folder (default sandglass-output/<scene>-sweep)");
+  sweep_cmd->add_option("--threads", sweep.threads, "CPU threads (default: all cores)")->check(CLI::Range(1, 4096));
+  sweep_cmd->add_option("--time", sweep.time, "Simulated time of each run, s (default: the scene's)")
+      ->check(CLI::PositiveNumber);
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*run_cmd) return sg::app::run_command(run);
@@ -63,6 +77,7 @@ int main(int argc, char** argv) {
     if (*default_cmd) return sg::app::print_default_scene();
     if (*validate_cmd) return sg::app::validate_command(validate);
     if (*bench_cmd) return sg::app::bench_command(bench);
+    if (*sweep_cmd) return sg::app::sweep_command(sweep);
   } catch (const sg::SceneError& e) {
     for (const auto& line : e.errors()) std::fprintf(stderr, "error: %s\n", line.c_str());
     return 2;

@@ -1,0 +1,127 @@
+#include "apps/sandglass/sweep_command.h"
+
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+
+#include "core/io/atomic_file.h"
+#include "core/scene/embedded_scene.h"
+#include "core/scene/scene_loader.h"
+#include "core/sim/run_output.h"
+#include "core/sim/run_summary.h"
+#include "core/stats/arch.h"
+#include "core/stats/beverloo.h"
+
+namespace sg::app {
+
+namespace {
+
+// "4d,6d,0.03" → widths in m ("d" = largest grain diameter).
+std::vector<double> parse_outlets(const std::string& list, double d) {
+  std::vector<double> out;
+  std::stringstream in(list);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    const bool in_d = !item.empty() && item.back() == 'd';
+    std::size_t used = 0;
+    double v = 0;
+    try {
+      v = std::stod(in_d ? item.substr(0, item.size() - 1) : item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != item.size() - (in_d ? 1 : 0) || !(v > 0))
+      throw std::runtime_error("--outlet: \"" + item + "\" is not a width; give e.g. 4d,6d (grain diameters) or 0.016 (m)");
+    out.push_back(in_d ? v * d : v);
+  }
+  if (out.size() < 3) throw std::runtime_error("--outlet: give at least 3 widths for the Beverloo fit");
+  return out;
+}
+
+// Bulk density: mean solid fraction × grain density over the well-sampled cells of the bed, leaving
+// out the two cell rows on the bottom plate (wall layering) and the column above the outlet (dilated
+// flow); cells below a solid fraction of 0.3 (the loose surface, the jet) are not bulk either.
+double bulk_density(const FieldAccumulator& f, const Scene& s) {
+  const FieldGrid& g = f.grid();
+  double sum = 0;
+  int n = 0;
+  for (int k = 0; k < g.nz; ++k)
+    for (int i = 0; i < g.nu; ++i) {
+      const CellAverages c = f.cell(i, k);
+      if (g.z_centre(k) > 2 * g.cell && std::abs(g.u_centre(i)) > s.hopper->outlet_width &&
+          c.samples >= s.statistics.min_samples * 5 && c.packing_fraction > 0.3)
+        sum += c.packing_fraction, ++n;
+    }
+  return n ? sum / n * s.materials[s.hopper->grain_material].density : 0.0;
+}
+
+}  // namespace
+
+int sweep_command(const SweepArgs& a) {
+  const LoadedScene base = a.scene.empty() ? load_scene_string(embedded_default_scene(), "<embedded hopper_default.toml>")
+                                           : load_scene_file(a.scene);
+  if (!base.scene.hopper) throw std::runtime_error("sweep: " + base.scene.source_path + " is not a hopper or silo scene");
+  const HopperSpec& h = *base.scene.hopper;
+  const double d = h.sizes.largest();
+  const std::vector<double> widths = parse_outlets(a.outlets, d);
+  const std::string out = a.out.empty() ? "sandglass-output/" + base.scene.name + "-sweep" : a.out;
+  ensure_directory(out);
+  BackendOptions opt;
+  opt.threads = a.threads > 0 ? a.threads : omp_get_max_threads();
+  opt.precision = a.precision;
+
+  std::vector<OutletRate> rates;
+  double rho_sum = 0;
+  std::string table = "outlet_width_m,outlet_over_d,flow_rate_kg_s,uncertainty_kg_s,bulk_density_kg_m3,"
+                      "free_fall_arch_h_m,h_over_D0,contact_arch_h_m\n";
+  for (double w : widths) {
+    Scene s = base.scene;
+    s.hopper->outlet_width = w;
+    s.walls[s.outlet_wall].slot_half_width = 0.5 * w;
+    if (a.time > 0) s.end_time = a.time;
+    char dir[64];
+    std::snprintf(dir, sizeof dir, "/outlet_%.3gd", w / d);
+    std::fprintf(stderr, "sweep: D0 = %.4g m (%.3g d) ...\n", w, w / d);
+    const auto t0 = std::chrono::steady_clock::now();
+    Simulation sim(s, a.backend, opt);
+    RunOutput output(out + dir, sim, false);
+    sim.run(s.end_time, nullptr);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const RunSummary sum = summarize_run(sim, wall, opt.threads, {});
+    output.write_final(sum);
+    if (!sum.flow_rate.valid) throw std::runtime_error("sweep: no steady flow rate for D0 = " + std::to_string(w) + ": " + sum.flow_rate.note);
+    const double rho = sim.fields() ? bulk_density(*sim.fields(), s) : 0.0;
+    const auto arches = sim.fields() ? find_arches(*sim.fields(), s.statistics, 0.5 * w) : std::vector<ArchResult>{};
+    const double hff = arches.empty() ? NAN : arches[0].height, hc = arches.size() > 1 ? arches[1].height : NAN;
+    rates.push_back({w, sum.flow_rate.rate, sum.flow_rate.uncertainty});
+    rho_sum += rho;
+    char line[256];
+    std::snprintf(line, sizeof line, "%.6g,%.4g,%.6g,%.3g,%.5g,%.5g,%.4g,%.5g\n", w, w / d, sum.flow_rate.rate,
+                  sum.flow_rate.uncertainty, rho, hff, hff / w, hc);
+    table += line;
+    std::printf("D0 = %.3g d: W = %.5g ± %.2g kg/s, rho_b = %.5g kg/m3, h = %.4g m (h/D0 = %.3f)\n", w / d,
+                sum.flow_rate.rate, sum.flow_rate.uncertainty, rho, hff, hff / w);
+    std::fflush(stdout);
+  }
+  write_file_atomically(out + "/sweep.csv", table);
+  BeverlooLaw law;
+  law.bulk_density = rho_sum / static_cast<double>(widths.size());
+  law.thickness = h.thickness;
+  law.diameter = d;
+  law.gravity = std::sqrt(glm::dot(base.scene.gravity, base.scene.gravity));
+  law.three_d = h.shape == HopperSpec::Shape::Cylinder;
+  const BeverlooFit fit = fit_beverloo(rates, law);
+  write_file_atomically(out + "/beverloo.csv", beverloo_csv(rates, fit, law));
+  write_file_atomically(out + "/beverloo.json", beverloo_json(rates, fit, law));
+  std::printf("Beverloo     %s: C = %.4g ± %.2g, k = %.4g ± %.2g (chi2/dof = %.3g); free exponent b = %.4g ± %.2g\n",
+              law.equation().c_str(), fit.C, fit.C_err, fit.k, fit.k_err, fit.dof ? fit.chi2 / fit.dof : 0.0,
+              fit.b_free, fit.b_free_err);
+  std::printf("wrote        %s/{sweep.csv, beverloo.csv, beverloo.json, outlet_*/}\n", out.c_str());
+  return 0;
+}
+
+}  // namespace sg::app
