@@ -2,10 +2,8 @@
 // benchmarks in validation.csv, and the test-5 curve in chung_ooi_test5_curve.csv.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-
 #include <cmath>
-#include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <set>
@@ -13,32 +11,10 @@
 #include <string>
 #include <vector>
 
-#include "support/paths.h"
+#include "support/cli.h"
 
 namespace sg {
 namespace {
-
-struct Result {
-  int code;
-  std::string output;  // stdout and stderr
-};
-
-Result sandglass(const std::string& args) {
-  const std::string cmd = test::cli_path() + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  Result r{-1, {}};
-  char buf[4096];
-  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) r.output.append(buf, n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-std::string temp_dir(const std::string& name) {
-  const std::string d = ::testing::TempDir() + "sandglass_validate_" + name;
-  std::system(("rm -rf '" + d + "'").c_str());
-  return d;
-}
 
 // A CSV file (no quoted fields) as rows of named columns.
 using CsvRow = std::map<std::string, std::string>;
@@ -108,18 +84,18 @@ bool matches(const CsvRow& r, const Required& q) {
 class Validate : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    out_ = new std::string(temp_dir("cpu"));
-    result_ = new Result(sandglass("validate --backend cpu --out " + *out_));
+    out_ = new std::string(test::fresh_temp_dir("validate_cpu"));
+    result_ = new test::CliResult(test::run_sandglass("validate --backend cpu --out " + *out_));
   }
   static void TearDownTestSuite() {
     delete out_;
     delete result_;
   }
   static std::string* out_;
-  static Result* result_;
+  static test::CliResult* result_;
 };
 std::string* Validate::out_ = nullptr;
-Result* Validate::result_ = nullptr;
+test::CliResult* Validate::result_ = nullptr;
 
 TEST_F(Validate, ExitsZeroAndSaysEveryCasePasses) {
   EXPECT_EQ(result_->code, 0) << result_->output;
@@ -197,10 +173,11 @@ TEST_F(Validate, Test5CurveCoversSlidingAndSticking) {
 }
 
 TEST(ValidateCli, BadFlagsAreRejected) {
-  EXPECT_NE(sandglass("validate --backend gpu").code, 0);
-  EXPECT_NE(sandglass("validate --no-such-flag").code, 0);
+  EXPECT_NE(test::run_sandglass("validate --backend gpu").code, 0);
+  EXPECT_NE(test::run_sandglass("validate --no-such-flag").code, 0);
   // Without a GPU the CUDA backend says why instead of validating the CPU.
-  const Result r = sandglass("validate --backend cuda --out " + temp_dir("cuda"));
+  const test::CliResult r =
+      test::run_sandglass("validate --backend cuda --out " + test::fresh_temp_dir("validate_cuda"));
   if (r.code == 1) EXPECT_NE(r.output.find("--backend cuda: not available"), std::string::npos) << r.output;
 }
 

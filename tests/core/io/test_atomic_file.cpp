@@ -14,30 +14,15 @@
 #include <string>
 #include <vector>
 
+#include "support/temp_dir_test.h"
+
 namespace sg {
 namespace {
 
 namespace fs = std::filesystem;
 
-// Each test works in its own empty directory under the GoogleTest temp dir, removed afterwards.
-class AtomicFileTest : public ::testing::Test {
+class AtomicFileTest : public test::TempDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::path(::testing::TempDir()) /
-           ("sandglass_" + std::string(info->test_suite_name()) + "_" + info->name() + "_" +
-            std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::permissions(dir_, fs::perms::owner_all, fs::perm_options::add, ec);
-    fs::remove_all(dir_, ec);
-  }
-
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-
   // Names of the entries in the test directory, sorted: shows any temp file left behind.
   std::vector<std::string> entries() const {
     std::vector<std::string> names;
@@ -51,8 +36,6 @@ class AtomicFileTest : public ::testing::Test {
     std::ifstream in(p, std::ios::binary);
     return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   }
-
-  fs::path dir_;
 };
 
 // The message of the std::runtime_error that f throws; a test failure if it throws none.

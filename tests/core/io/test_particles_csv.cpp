@@ -1,7 +1,6 @@
 #include "core/io/particles_csv.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdint>
@@ -14,28 +13,15 @@
 #include <string>
 #include <vector>
 
+#include "support/temp_dir_test.h"
+
 namespace sg {
 namespace {
 
 namespace fs = std::filesystem;
 
-class ParticlesCsvTest : public ::testing::Test {
+class ParticlesCsvTest : public test::TempDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::path(::testing::TempDir()) /
-           ("sandglass_" + std::string(info->test_suite_name()) + "_" + info->name() + "_" +
-            std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-
   // The file's lines, without their '\n'.
   static std::vector<std::string> lines(const std::string& p) {
     std::ifstream in(p, std::ios::binary);
@@ -43,8 +29,6 @@ class ParticlesCsvTest : public ::testing::Test {
     for (std::string line; std::getline(in, line);) out.push_back(line);
     return out;
   }
-
-  fs::path dir_;
 };
 
 std::vector<std::string> split(const std::string& line) {

@@ -1,7 +1,6 @@
 #include "core/io/vtu_writer.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdint>
@@ -15,35 +14,19 @@
 #include <vector>
 
 #include "core/io/atomic_file.h"
+#include "support/temp_dir_test.h"
 
 namespace sg {
 namespace {
 
 namespace fs = std::filesystem;
 
-class VtuWriterTest : public ::testing::Test {
+class VtuWriterTest : public test::TempDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::path(::testing::TempDir()) /
-           ("sandglass_" + std::string(info->test_suite_name()) + "_" + info->name() + "_" +
-            std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-
   static std::string read(const std::string& p) {
     std::ifstream in(p, std::ios::binary);
     return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   }
-
-  fs::path dir_;
 };
 
 // Three grains with values that expose lost precision, swapped components or a wrong row order:
