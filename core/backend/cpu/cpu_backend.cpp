@@ -1,4 +1,5 @@
 #include "core/backend/cpu/cpu_backend.h"
+#include "core/backend/pair_tables.h"
 
 #include <omp.h>
 
@@ -40,20 +41,8 @@ CpuBackend::CpuBackend(const Scene& scene, const BackendOptions& opt)
   }
   skin_ = scene.neighbor_skin * dmax;
 
-  grain_pairs_.resize(static_cast<std::size_t>(n_materials_) * n_materials_);
-  for (int a = 0; a < n_materials_; ++a)
-    for (int b = 0; b < n_materials_; ++b)
-      grain_pairs_[a * n_materials_ + b] = make_pair_material<double>(
-          scene.materials[a], scene.materials[b], scene.pair_e(a, b), scene.pair_mu(a, b),
-          scene.normal_model);
-  wall_pairs_.resize(static_cast<std::size_t>(n_materials_) * walls_.size());
-  for (int a = 0; a < n_materials_; ++a)
-    for (std::size_t w = 0; w < walls_.size(); ++w) {
-      const int b = walls_[w].material;
-      wall_pairs_[a * walls_.size() + w] = make_pair_material<double>(
-          scene.materials[a], scene.materials[b], scene.pair_e(a, b), scene.pair_mu(a, b),
-          scene.normal_model);
-    }
+  grain_pairs_ = grain_pair_table<double>(scene);
+  wall_pairs_ = wall_pair_table<double>(scene);
   wall_spring_.assign(n * walls_.size(), Vec3d{0, 0, 0});
   frictionless_ = opt.specialise && scene_is_frictionless(scene);
   reset_.assign(n, 0);

@@ -1,6 +1,7 @@
 // CudaBackend<Real>: set-up, the step sequence, host views and commands (the rebuild is in
 // cuda_rebuild.cu), and the factory.
 #include "core/backend/cuda/cuda_backend_impl.cuh"
+#include "core/backend/pair_tables.h"
 
 namespace sg {
 
@@ -67,12 +68,7 @@ CudaBackend<Real>::CudaBackend(const Scene& scene, const BackendOptions& opt)
   skin_ = static_cast<Real>(scene.neighbor_skin * dmax);
 
   // Pair tables and walls, computed on the host exactly as for the CPU backend.
-  std::vector<PairMaterial<Real>> gp(static_cast<std::size_t>(n_materials_) * n_materials_);
-  for (int a = 0; a < n_materials_; ++a)
-    for (int b = 0; b < n_materials_; ++b)
-      gp[a * n_materials_ + b] = make_pair_material<Real>(scene.materials[a], scene.materials[b], scene.pair_e(a, b),
-                                                          scene.pair_mu(a, b), scene.normal_model);
-  grain_pairs_.upload(gp);
+  grain_pairs_.upload(grain_pair_table<Real>(scene));
   for (const auto& w : scene.walls) {
     Wall<Real> d;
     d.kind = w.kind, d.origin = Vec3<Real>(w.origin), d.normal = Vec3<Real>(w.normal);
@@ -82,14 +78,7 @@ CudaBackend<Real>::CudaBackend(const Scene& scene, const BackendOptions& opt)
     walls_.push_back(d);
   }
   walls_dev_.upload(walls_);
-  std::vector<PairMaterial<Real>> wp(static_cast<std::size_t>(n_materials_) * walls_.size());
-  for (int a = 0; a < n_materials_; ++a)
-    for (std::size_t w = 0; w < walls_.size(); ++w) {
-      const int b = walls_[w].material;
-      wp[a * walls_.size() + w] = make_pair_material<Real>(scene.materials[a], scene.materials[b], scene.pair_e(a, b),
-                                                           scene.pair_mu(a, b), scene.normal_model);
-    }
-  wall_pairs_.upload(wp);
+  wall_pairs_.upload(wall_pair_table<Real>(scene));
   frictionless_ = opt.specialise && scene_is_frictionless(scene);
   wall_spring_.resize(walls_.size() * n_);
   wall_spring_.zero(stream_);
