@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/scene/scene.h"
+#include "core/state/grain_instance.h"
 #include "core/state/particle_state.h"
 
 namespace sg {
@@ -57,6 +58,12 @@ class Backend {
   // Grains whose centre is below z (index and mass). The default reads the host view; the CUDA
   // backend finds them on the device and copies only those.
   virtual void grains_below(double z, std::vector<std::size_t>& index, std::vector<double>& mass);
+
+  // Write grain_count() render records into `dst`, which lives in `space` (host memory, or device
+  // memory such as a CUDA-mapped OpenGL buffer). gravity is the scene's, m/s². The default packs the
+  // host view; the CUDA backend packs on the device, so Device costs no host copy. Backends that
+  // cannot write device memory throw std::runtime_error for MemorySpace::Device.
+  virtual void pack_instances(GrainInstance* dst, MemorySpace space, Vec3d gravity);
 
   // Seconds of device time spent in advance() so far, measured with CUDA events (−1: not a GPU).
   virtual double device_seconds() const { return -1.0; }

@@ -1,0 +1,19 @@
+// What the renderer needs of one grain, packed by the backend (on the device for CUDA, so that a
+// frame needs no host copy): 32 bytes, float, in the backend's current grain order.
+#pragma once
+
+#include <cstdint>
+
+namespace sg {
+
+struct GrainInstance {
+  float x, y, z;      // centre, m
+  float radius;       // m
+  float vx, vy, vz;   // velocity, m/s
+  // |a − g| / |g| with a = F/m the grain's acceleration at the last force evaluation (F includes
+  // gravity). The statistics' free-fall test is free_fall_deviation < ε; 0 for a contact-free grain.
+  float free_fall_deviation;
+};
+static_assert(sizeof(GrainInstance) == 32, "GrainInstance is uploaded as a 32-byte vertex attribute record");
+
+}  // namespace sg
