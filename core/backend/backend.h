@@ -10,6 +10,7 @@
 
 #include "core/scene/scene.h"
 #include "core/state/grain_instance.h"
+#include "core/stats/grain_sample.h"
 #include "core/state/particle_state.h"
 
 namespace sg {
@@ -20,6 +21,14 @@ struct BackendOptions {
   // Use the force loop specialised for what the scene needs (frictionless: no springs, no spin). Off
   // only to test that the specialised loops give the general one's answer.
   bool specialise = true;
+  // CUDA: run the steps between events inside one CUDA graph launch (no host round trip per step).
+  // Off (or SANDGLASS_CUDA_GRAPH=0): one 4-byte read back per step decides the rebuild; the same
+  // kernels in the same order, so both give the same bits (tested).
+  bool cuda_graph = true;
+  // Tests only (CUDA): start the neighbour list with one entry per grain and grow it, on overflow, to
+  // exactly the count that overflowed, with no headroom, so that later rebuilds overflow again and
+  // exercise the recovery inside the graph.
+  bool tight_list = false;
 };
 
 // True when every grain–grain and grain–wall pair of the scene has μ = 0.
@@ -29,6 +38,25 @@ bool scene_is_frictionless(const Scene& scene);
 struct BackendCounters {
   std::uint64_t steps = 0;
   std::uint64_t neighbor_rebuilds = 0;
+  std::uint64_t list_growths = 0;    // CUDA: neighbour-list capacity grown after an overflow
+  std::uint64_t graph_captures = 0;  // CUDA: step graphs captured (again after each buffer reallocation)
+};
+
+// Sums over all grains for a time-series row.
+struct StateTotals {
+  double kinetic_translational = 0;  // Σ ½ m v², J
+  double kinetic_rotational = 0;     // Σ ½ I ω², J (I = 2/5 m r²)
+  double contacts = 0;               // Σ contacts (grains + walls)
+  std::int64_t above = 0;            // grains whose centre is above the level asked for
+};
+
+// The grains near the top of the fill (recycling places grains among them): the highest grain top
+// (z + r) and every grain whose top is within `depth` of it.
+struct TopLayer {
+  double highest_top = 0;            // m (0 when there are no grains)
+  std::vector<std::size_t> index;    // backend order
+  std::vector<Vec3d> centre;         // m
+  std::vector<double> radius;        // m
 };
 
 class Backend {
@@ -55,9 +83,24 @@ class Backend {
 
   virtual BackendCounters counters() const = 0;
 
-  // Grains whose centre is below z (index and mass). The default reads the host view; the CUDA
+  // Grains whose centre is below z (index, mass, radius). The default reads the host view; the CUDA
   // backend finds them on the device and copies only those.
-  virtual void grains_below(double z, std::vector<std::size_t>& index, std::vector<double>& mass);
+  virtual void grains_below(double z, std::vector<std::size_t>& index, std::vector<double>& mass,
+                            std::vector<double>& radius);
+  // Totals for a time-series row; `above` counts centres above z_level. The CUDA backend reduces on
+  // the device (deterministically) and copies five numbers.
+  virtual StateTotals totals(double z_level);
+  // The top layer (see TopLayer). The CUDA backend selects it on the device and copies only it.
+  virtual TopLayer top_layer(double depth);
+
+  // Field sampling on the backend's side, for backends that can keep the sums where the grains are
+  // (CUDA: on the device, so a sample copies nothing to the host). Adds one snapshot to the backend's
+  // sums and returns true, or returns false when this backend has no such path (the caller then
+  // samples host_view()). Sums are in grain_sample.h's layout, one free-fall count per ε.
+  virtual bool sample_fields(const FieldGridParams& grid, Vec3d gravity, const std::vector<double>& epsilons);
+  // Move the sums gathered by sample_fields (cells x (kFieldSumsFixed + ε count)) into `sums` and the
+  // snapshot count into `snapshots`, and zero them; false when there are none.
+  virtual bool take_field_sums(std::vector<double>& sums, double& snapshots);
 
   // Write grain_count() render records into `dst`, which lives in `space` (host memory, or device
   // memory such as a CUDA-mapped OpenGL buffer). gravity is the scene's, m/s². The default packs the

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <stdexcept>
@@ -11,12 +12,40 @@
 
 namespace sg {
 
-void Backend::grains_below(double z, std::vector<std::size_t>& index, std::vector<double>& mass) {
+void Backend::grains_below(double z, std::vector<std::size_t>& index, std::vector<double>& mass,
+                           std::vector<double>& radius) {
   const ParticleView v = host_view();
-  index.clear(), mass.clear();
+  index.clear(), mass.clear(), radius.clear();
   for (std::size_t i = 0; i < v.count; ++i)
-    if (v.z[i] < z) index.push_back(i), mass.push_back(v.mass[i]);
+    if (v.z[i] < z) index.push_back(i), mass.push_back(v.mass[i]), radius.push_back(v.radius[i]);
 }
+
+StateTotals Backend::totals(double z_level) {
+  const ParticleView v = host_view();
+  StateTotals t;
+  for (std::size_t i = 0; i < v.count; ++i) {
+    const double v2 = v.vx[i] * v.vx[i] + v.vy[i] * v.vy[i] + v.vz[i] * v.vz[i];
+    const double w2 = v.wx[i] * v.wx[i] + v.wy[i] * v.wy[i] + v.wz[i] * v.wz[i];
+    t.kinetic_translational += 0.5 * v.mass[i] * v2;
+    t.kinetic_rotational += 0.5 * 0.4 * v.mass[i] * v.radius[i] * v.radius[i] * w2;
+    t.contacts += v.contacts[i];
+    t.above += v.z[i] > z_level;
+  }
+  return t;
+}
+
+TopLayer Backend::top_layer(double depth) {
+  const ParticleView v = host_view();
+  TopLayer t;
+  for (std::size_t i = 0; i < v.count; ++i) t.highest_top = std::max(t.highest_top, v.z[i] + v.radius[i]);
+  for (std::size_t i = 0; i < v.count; ++i)
+    if (v.z[i] + v.radius[i] >= t.highest_top - depth)
+      t.index.push_back(i), t.centre.push_back({v.x[i], v.y[i], v.z[i]}), t.radius.push_back(v.radius[i]);
+  return t;
+}
+
+bool Backend::sample_fields(const FieldGridParams&, Vec3d, const std::vector<double>&) { return false; }
+bool Backend::take_field_sums(std::vector<double>&, double&) { return false; }
 
 void Backend::pack_instances(GrainInstance* dst, MemorySpace space, Vec3d gravity) {
   if (space != MemorySpace::Host)

@@ -2,30 +2,31 @@
 
 #include <algorithm>
 #include <cmath>
+#include <unordered_set>
 
 namespace sg {
 
-std::vector<Vec3d> place_at_top(const ParticleView& v, const std::vector<std::size_t>& movers,
-                                const HopperSpec& h, std::mt19937_64& rng) {
+std::vector<Vec3d> place_at_top(const TopLayer& top, const std::vector<std::size_t>& movers,
+                                const std::vector<double>& mover_radius, const HopperSpec& h, std::mt19937_64& rng) {
   const double dmax = h.sizes.largest();
-  std::vector<char> moving(v.count, 0);
-  for (std::size_t i : movers) moving[i] = 1;
-  // Top of the pile among the grains that stay.
+  const std::unordered_set<std::size_t> moving(movers.begin(), movers.end());
+  // Top of the pile among the grains that stay (movers are below the outlet, never the highest).
   double surface = 0;
-  for (std::size_t i = 0; i < v.count; ++i)
-    if (!moving[i]) surface = std::max(surface, v.z[i] + v.radius[i]);
+  for (std::size_t k = 0; k < top.index.size(); ++k)
+    if (!moving.count(top.index[k])) surface = std::max(surface, top.centre[k].z + top.radius[k]);
   double band_lo = std::max(h.height - 3.0 * dmax, surface + 0.5 * dmax);
   // Obstacles: grains that stay and reach into the band (+ the ones placed so far).
   struct Ball { Vec3d c; double r; };
   std::vector<Ball> obstacles;
-  for (std::size_t i = 0; i < v.count; ++i)
-    if (!moving[i] && v.z[i] + v.radius[i] > band_lo - dmax) obstacles.push_back({{v.x[i], v.y[i], v.z[i]}, v.radius[i]});
+  for (std::size_t k = 0; k < top.index.size(); ++k)
+    if (!moving.count(top.index[k]) && top.centre[k].z + top.radius[k] > band_lo - dmax)
+      obstacles.push_back({top.centre[k], top.radius[k]});
 
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   std::vector<Vec3d> out;
   out.reserve(movers.size());
-  for (std::size_t i : movers) {
-    const double r = v.radius[i];
+  for (std::size_t m = 0; m < movers.size(); ++m) {
+    const double r = mover_radius[m];
     Vec3d p{0, 0, 0};
     for (int attempt = 0;; ++attempt) {
       // Every 32 failed tries the band moves up by a diameter, so a place is always found.

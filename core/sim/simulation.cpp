@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "core/sim/recycler.h"
 
@@ -61,35 +62,43 @@ std::int64_t Simulation::grains_in_hopper(const ParticleView& v) const {
 }
 
 void Simulation::sample() {
-  const ParticleView v = backend_->host_view();
+  // Grains in the hopper: centre above the bottom (z = 0) for hoppers, all grains otherwise.
+  const StateTotals t = backend_->totals(scene_.hopper ? 0.0 : -std::numeric_limits<double>::infinity());
   TimeSeriesRow row;
   row.time = static_cast<double>(step_) * scene_.dt;
-  row.grains_in_hopper = grains_in_hopper(v);
+  row.grains_in_hopper = t.above;
   row.discharged_grains = discharged_grains_;
   row.discharged_mass = discharged_mass_;
-  double contacts = 0;
-  for (std::size_t i = 0; i < v.count; ++i) {
-    const double v2 = v.vx[i] * v.vx[i] + v.vy[i] * v.vy[i] + v.vz[i] * v.vz[i];
-    const double w2 = v.wx[i] * v.wx[i] + v.wy[i] * v.wy[i] + v.wz[i] * v.wz[i];
-    row.kinetic_translational += 0.5 * v.mass[i] * v2;
-    row.kinetic_rotational += 0.5 * 0.4 * v.mass[i] * v.radius[i] * v.radius[i] * w2;
-    contacts += v.contacts[i];
-  }
-  row.mean_contacts = v.count ? contacts / static_cast<double>(v.count) : 0.0;
+  row.kinetic_translational = t.kinetic_translational;
+  row.kinetic_rotational = t.kinetic_rotational;
+  const std::size_t n = backend_->grain_count();
+  row.mean_contacts = n ? t.contacts / static_cast<double>(n) : 0.0;
   series_.push_back(row);
+}
+
+void Simulation::sample_fields() {
+  const Vec3d g = scene_.gravity;
+  if (!backend_->sample_fields(fields_->grid().params(), g, fields_->epsilons())) fields_->add(backend_->host_view());
+}
+
+void Simulation::collect_fields() {
+  std::vector<double> sums;
+  double snapshots = 0;
+  if (fields_ && backend_->take_field_sums(sums, snapshots)) fields_->add_sums(sums, snapshots);
 }
 
 void Simulation::handle_discharge() {
   if (!scene_.removal_below_z) return;
   std::vector<std::size_t> gone;
-  std::vector<double> mass;
-  backend_->grains_below(*scene_.removal_below_z, gone, mass);
+  std::vector<double> mass, radius;
+  backend_->grains_below(*scene_.removal_below_z, gone, mass, radius);
   if (gone.empty()) return;
   for (double m : mass) discharged_mass_ += m;
   discharged_grains_ += static_cast<std::int64_t>(gone.size());
   if (scene_.hopper && scene_.hopper->discharge == HopperSpec::Discharge::Recycle) {
-    const std::vector<Vec3d> spots = place_at_top(backend_->host_view(), gone, *scene_.hopper, rng_);
-    backend_->relocate_grains(gone, spots);
+    const HopperSpec& h = *scene_.hopper;
+    const TopLayer top = backend_->top_layer(recycling_layer_depth(h));
+    backend_->relocate_grains(gone, place_at_top(top, gone, radius, h, rng_));
   } else {
     std::vector<char> keep(backend_->grain_count(), 1);
     for (std::size_t i : gone) keep[i] = 0;
@@ -123,7 +132,7 @@ void Simulation::run_until(double t) {
     // Fields are averaged over the steady window only.
     if (fields_every_ && step_ % fields_every_ == 0 && outlet_open_ &&
         static_cast<double>(step_) * scene_.dt >= open_time_ + scene_.steady_after)
-      fields_->add(backend_->host_view());
+      sample_fields();
     if (snapshot_every_ && step_ % snapshot_every_ == 0 && snapshot_hook_)
       snapshot_hook_(static_cast<double>(step_) * scene_.dt, backend_->host_view());
   }
@@ -159,6 +168,7 @@ void Simulation::run(double end, const std::function<void(const Progress&)>& pro
 }
 
 void Simulation::finish() {
+  collect_fields();
   if (series_.empty() || series_.back().time < static_cast<double>(step_) * scene_.dt - 0.5 * scene_.dt) sample();
 }
 

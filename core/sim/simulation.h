@@ -59,7 +59,8 @@ class Simulation {
   double step_seconds() const { return step_seconds_; }     // wall time inside the backend, s
   std::int64_t initial_grains() const { return initial_grains_; }
   void set_snapshot_hook(SnapshotHook hook) { snapshot_hook_ = std::move(hook); }
-  // Time-averaged fields over the steady window (null when the scene has no statistics).
+  // Time-averaged fields over the steady window (null when the scene has no statistics); complete
+  // after finish() (a GPU backend keeps its sums on the device until then).
   const FieldAccumulator* fields() const { return fields_.get(); }
 
   // Grains counted as in the hopper for `v` (centre above z = 0 for hoppers; all otherwise).
@@ -69,6 +70,8 @@ class Simulation {
   std::uint64_t steps_for(double t) const;
   void handle_discharge();
   void sample();
+  void sample_fields();   // one field snapshot, on the backend's side when it can
+  void collect_fields();  // move the backend's field sums into fields_
 
   Scene scene_;
   TimeStepReport time_step_;

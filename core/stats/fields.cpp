@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
+#include <string>
 
 namespace sg {
 
@@ -17,47 +19,49 @@ double FieldGrid::cell_volume(int i) const {
 
 FieldAccumulator::FieldAccumulator(const FieldGrid& grid, Vec3<double> gravity, std::vector<double> epsilons)
     : grid_(grid), gravity_(gravity), eps_(std::move(epsilons)) {
-  sums_.resize(static_cast<std::size_t>(grid_.nu) * grid_.nz);
-  for (auto& s : sums_) s.free_fall.assign(eps_.size(), 0.0);
+  sums_.assign(static_cast<std::size_t>(grid_.nu) * grid_.nz * sums_per_cell(), 0.0);
 }
 
 void FieldAccumulator::add(const ParticleView& v) {
   const double g = std::sqrt(glm::dot(gravity_, gravity_));
+  const FieldGridParams grid = grid_.params();
+  const std::size_t stride = static_cast<std::size_t>(sums_per_cell());
   for (std::size_t p = 0; p < v.count; ++p) {
-    const double u = grid_.axisymmetric ? std::hypot(v.x[p], v.y[p]) : v.x[p];
-    const int i = static_cast<int>(std::floor((u - grid_.u0) / grid_.cell));
-    const int k = static_cast<int>(std::floor((v.z[p] - grid_.z0) / grid_.cell));
-    if (i < 0 || i >= grid_.nu || k < 0 || k >= grid_.nz) continue;
-    Sums& s = sums_[static_cast<std::size_t>(k) * grid_.nu + i];
-    // In r–z the horizontal velocity is the radial one.
-    double vu = v.vx[p];
-    if (grid_.axisymmetric) vu = u > 0 ? (v.x[p] * v.vx[p] + v.y[p] * v.vy[p]) / u : 0.0;
-    s.n += 1;
-    s.vx += vu;
-    s.vz += v.vz[p];
-    s.speed += std::sqrt(v.vx[p] * v.vx[p] + v.vy[p] * v.vy[p] + v.vz[p] * v.vz[p]);
-    s.volume += 4.0 / 3.0 * kPi * v.radius[p] * v.radius[p] * v.radius[p];
-    s.contacts += v.contacts[p];
-    s.no_contact += v.contacts[p] == 0;
-    const Vec3<double> a_minus_g = Vec3<double>{v.fx[p], v.fy[p], v.fz[p]} / v.mass[p] - gravity_;
-    const double dev = std::sqrt(glm::dot(a_minus_g, a_minus_g));
-    for (std::size_t e = 0; e < eps_.size(); ++e) s.free_fall[e] += dev < eps_[e] * g;
+    const GrainSample s{v.x[p],  v.y[p],  v.z[p],    v.vx[p],     v.vy[p],     v.vz[p],
+                        v.fx[p], v.fy[p], v.fz[p],   v.mass[p],   v.radius[p], v.contacts[p]};
+    double vu = 0, one[kFieldSumsFixed];
+    const int c = field_cell(grid, s, &vu);
+    if (c < 0) continue;
+    double* sum = sums_.data() + static_cast<std::size_t>(c) * stride;
+    field_sums_of(s, vu, one);
+    for (int q = 0; q < kFieldSumsFixed; ++q) sum[q] += one[q];
+    const double dev = free_fall_deviation(s, gravity_, g);
+    for (std::size_t e = 0; e < eps_.size(); ++e) sum[kFieldSumsFixed + e] += dev < eps_[e];
   }
   snapshots_ += 1;
 }
 
+void FieldAccumulator::add_sums(const std::vector<double>& cell_sums, double snapshots) {
+  if (cell_sums.size() != sums_.size())
+    throw std::invalid_argument("FieldAccumulator::add_sums: " + std::to_string(cell_sums.size()) +
+                                " values for a grid of " + std::to_string(sums_.size()));
+  for (std::size_t q = 0; q < sums_.size(); ++q) sums_[q] += cell_sums[q];
+  snapshots_ += snapshots;
+}
+
 CellAverages FieldAccumulator::cell(int i, int k) const {
-  const Sums& s = sums_[static_cast<std::size_t>(k) * grid_.nu + i];
+  const double* s = sums_.data() + (static_cast<std::size_t>(k) * grid_.nu + i) * sums_per_cell();
+  const double n = s[kSumGrains];
   CellAverages c;
-  c.samples = s.n;
+  c.samples = n;
   c.snapshots = snapshots_;
   c.free_fall.assign(eps_.size(), 0.0);
-  if (snapshots_ > 0) c.packing_fraction = s.volume / (grid_.cell_volume(i) * snapshots_);
-  if (s.n == 0) return c;
-  c.vx = s.vx / s.n, c.vz = s.vz / s.n, c.speed = s.speed / s.n;
-  c.contacts = s.contacts / s.n;
-  c.no_contact = s.no_contact / s.n;
-  for (std::size_t e = 0; e < eps_.size(); ++e) c.free_fall[e] = s.free_fall[e] / s.n;
+  if (snapshots_ > 0) c.packing_fraction = s[kSumVolume] / (grid_.cell_volume(i) * snapshots_);
+  if (n == 0) return c;
+  c.vx = s[kSumVu] / n, c.vz = s[kSumVz] / n, c.speed = s[kSumSpeed] / n;
+  c.contacts = s[kSumContacts] / n;
+  c.no_contact = s[kSumNoContact] / n;
+  for (std::size_t e = 0; e < eps_.size(); ++e) c.free_fall[e] = s[kFieldSumsFixed + e] / n;
   return c;
 }
 

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/physics/hd.h"
+#include "core/stats/grain_sample.h"
 #include "core/state/particle_state.h"
 
 namespace sg {
@@ -25,6 +26,7 @@ struct FieldGrid {
   double u_centre(int i) const { return u0 + (i + 0.5) * cell; }
   double z_centre(int k) const { return z0 + (k + 0.5) * cell; }
   double cell_volume(int i) const;  // m³
+  FieldGridParams params() const { return {axisymmetric ? 1 : 0, u0, z0, cell, nu, nz}; }
 };
 
 struct CellAverages {
@@ -44,6 +46,11 @@ class FieldAccumulator {
 
   // Add one snapshot of the grains (host view).
   void add(const ParticleView& v);
+  // Add sums made elsewhere (the CUDA backend samples on the device): cells x sums_per_cell() values
+  // in the layout of grain_sample.h (FieldSum order, then one free-fall count per ε), over
+  // `snapshots` snapshots.
+  void add_sums(const std::vector<double>& cell_sums, double snapshots);
+  int sums_per_cell() const { return kFieldSumsFixed + static_cast<int>(eps_.size()); }
   std::size_t snapshots() const { return static_cast<std::size_t>(snapshots_); }
 
   const FieldGrid& grid() const { return grid_; }
@@ -51,14 +58,10 @@ class FieldAccumulator {
   CellAverages cell(int i, int k) const;
 
  private:
-  struct Sums {
-    double n = 0, vx = 0, vz = 0, speed = 0, volume = 0, contacts = 0, no_contact = 0;
-    std::vector<double> free_fall;
-  };
   FieldGrid grid_;
   Vec3<double> gravity_;
   std::vector<double> eps_;
-  std::vector<Sums> sums_;
+  std::vector<double> sums_;  // (cells x sums_per_cell())
   double snapshots_ = 0;
 };
 

@@ -23,8 +23,8 @@ cuda::Grains<Real> CudaBackend<Real>::grains() {
   g.n = n_;
   Real** r[kReals] = {&g.x, &g.y, &g.z, &g.vx, &g.vy, &g.vz, &g.wx, &g.wy, &g.wz, &g.fx,
                       &g.fy, &g.fz, &g.tx, &g.ty, &g.tz, &g.radius, &g.mass, &g.x_ref, &g.y_ref, &g.z_ref};
-  for (int a = 0; a < kReals; ++a) *r[a] = real_[a].data();
-  g.material = int_[0].data(), g.id = int_[1].data(), g.contacts = int_[2].data();
+  for (int a = 0; a < kReals; ++a) *r[a] = real(a);
+  g.material = ints_.data(), g.id = ints_.data() + n_, g.contacts = ints_.data() + 2 * static_cast<std::size_t>(n_);
   g.reset = reset_.data();
   return g;
 }
@@ -42,12 +42,14 @@ CudaBackend<Real>::CudaBackend(const Scene& scene, const BackendOptions& opt)
   SG_CUDA(cudaEventCreate(&stop_));
   const char* prof = std::getenv("SANDGLASS_PROFILE");
   profile_ = prof && *prof && std::string(prof) != "0";
-  SG_CUDA(cudaMallocHost(reinterpret_cast<void**>(&host_flags_), 2 * sizeof(int)));
+  const char* graph = std::getenv("SANDGLASS_CUDA_GRAPH");
+  use_graph_ = opt.cuda_graph && !profile_ && !cuda::debug_sync_enabled() && !(graph && std::string(graph) == "0");
+  tight_list_ = opt.tight_list;
+  // Control words and, after them, the staged step count of the graph (2 more words).
+  SG_CUDA(cudaMallocHost(reinterpret_cast<void**>(&host_flags_), (kFlagWords + 2) * sizeof(int)));
   // Upload the grains.
-  std::vector<Real> h[kReals];
-  std::vector<std::int32_t> hi[kInts];
-  for (auto& v : h) v.resize(n_);
-  for (auto& v : hi) v.resize(n_);
+  std::vector<Real> h(static_cast<std::size_t>(kReals) * n_);
+  std::vector<std::int32_t> hi(static_cast<std::size_t>(kInts) * n_);
   double dmax = 0;
   for (int i = 0; i < n_; ++i) {
     const ExplicitGrain& gr = scene.grains[i];
@@ -56,12 +58,12 @@ CudaBackend<Real>::CudaBackend(const Scene& scene, const BackendOptions& opt)
                                  gr.velocity.z, gr.angular_velocity.x, gr.angular_velocity.y, gr.angular_velocity.z,
                                  m * scene.gravity.x, m * scene.gravity.y, m * scene.gravity.z, 0, 0, 0, gr.radius, m,
                                  gr.position.x, gr.position.y, gr.position.z};
-    for (int a = 0; a < kReals; ++a) h[a][i] = static_cast<Real>(vals[a]);
-    hi[0][i] = gr.material, hi[1][i] = i, hi[2][i] = 0;
+    for (int a = 0; a < kReals; ++a) h[static_cast<std::size_t>(a) * n_ + i] = static_cast<Real>(vals[a]);
+    hi[i] = gr.material, hi[n_ + i] = i, hi[2 * static_cast<std::size_t>(n_) + i] = 0;
     dmax = std::max(dmax, 2.0 * gr.radius);
   }
-  for (int a = 0; a < kReals; ++a) real_[a].upload(h[a]);
-  for (int a = 0; a < kInts; ++a) int_[a].upload(hi[a]);
+  reals_.upload(h);
+  ints_.upload(hi);
   reset_.resize(n_);
   reset_.zero(stream_);
   max_radius_ = static_cast<Real>(0.5 * dmax);
@@ -82,9 +84,9 @@ CudaBackend<Real>::CudaBackend(const Scene& scene, const BackendOptions& opt)
   frictionless_ = opt.specialise && scene_is_frictionless(scene);
   wall_spring_.resize(walls_.size() * n_);
   wall_spring_.zero(stream_);
-  bounds_.resize(6);
-  flags_.resize(2);
+  flags_.resize(kFlagWords);
   flags_.zero(stream_);
+  size_scratch();
   rebuild(nullptr);
   compute_forces();
   SG_CUDA(cudaStreamSynchronize(stream_));
@@ -98,13 +100,19 @@ int CudaBackend<Real>::read_flag(int* device_flag) {
 }
 
 template <class Real>
-void CudaBackend<Real>::compute_forces() {
+void CudaBackend<Real>::kick_drift(Real kick_dt, Real drift_dt) {
+  cuda::launch_kick_drift(grains(), kick_dt, drift_dt, Real(0.5) * skin_, need_rebuild(), stream_);
+}
+
+template <class Real>
+void CudaBackend<Real>::compute_forces(const int* poisoned) {
   cuda::ForceParams<Real> p;
   p.gravity = gravity_, p.dt = dt_, p.clamp_normal = clamp_normal_;
   p.n_materials = n_materials_, p.grain_pairs = grain_pairs_.data();
   p.n_walls = static_cast<int>(walls_.size()), p.walls = walls_dev_.data(), p.wall_pairs = wall_pairs_.data();
   p.wall_spring = wall_spring_.data();
   p.frictionless = frictionless_;
+  p.poisoned = poisoned;
   cuda::launch_forces(grains(), list_.view(), p, stream_);
 }
 
@@ -125,53 +133,43 @@ std::vector<std::pair<std::string, double>> CudaBackend<Real>::phase_seconds() c
 }
 
 template <class Real>
+void CudaBackend<Real>::host_step(Real kick_dt) {
+  kick_drift(kick_dt, dt_);
+  phase_done(kKickDrift);
+  const bool rebuild_due = force_rebuild_ || read_flag(need_rebuild());
+  phase_done(kRebuildCheck);
+  if (rebuild_due) {
+    rebuild(nullptr);
+    phase_done(kRebuild);
+  }
+  compute_forces();
+  phase_done(kForces);
+  time_ += dt_seconds_;
+  ++counters_.steps;
+}
+
+template <class Real>
 void CudaBackend<Real>::advance(std::uint64_t steps) {
   if (steps == 0) return;
   const Real half = Real(0.5) * dt_;
   SG_CUDA(cudaEventRecord(start_, stream_));
   phase_start_ = std::chrono::steady_clock::now();
-  for (std::uint64_t k = 0; k < steps; ++k) {
-    // The closing half kick of the previous step and the opening one of this step share one force.
-    cuda::launch_kick_drift(grains(), k == 0 ? half : dt_, dt_, Real(0.5) * skin_, flags_.data(), stream_);
-    phase_done(kKickDrift);
-    const bool rebuild_due = force_rebuild_ || read_flag(flags_.data());
-    phase_done(kRebuildCheck);
-    if (rebuild_due) {
-      rebuild(nullptr);
-      phase_done(kRebuild);
-    }
-    compute_forces();
-    phase_done(kForces);
-    time_ += dt_seconds_;
-    ++counters_.steps;
+  // The first step on the host: it applies a rebuild that a command asked for, and its kick is the
+  // opening half kick. The closing half kick of each step is fused with the next step's opening one.
+  host_step(half);
+  std::uint64_t left = steps - 1;
+  if (use_graph_) {
+    while (left > 0) left = graph_steps(left);
+  } else {
+    for (; left > 0; --left) host_step(dt_);
   }
-  cuda::launch_kick_drift(grains(), half, Real(0), skin_, flags_.data(), stream_);
+  kick_drift(half, Real(0));
   phase_done(kKickDrift);
   SG_CUDA(cudaEventRecord(stop_, stream_));
   SG_CUDA(cudaEventSynchronize(stop_));
   float ms = 0;
   SG_CUDA(cudaEventElapsedTime(&ms, start_, stop_));
   device_seconds_ += 1e-3 * ms;
-}
-
-template <class Real>
-void CudaBackend<Real>::grains_below(double z, std::vector<std::size_t>& index, std::vector<double>& mass) {
-  index.clear(), mass.clear();
-  below_index_.resize(std::max(n_, 1));
-  below_count_.resize(1);
-  below_count_.zero(stream_);
-  cuda::launch_find_below(grains(), static_cast<Real>(z), below_index_.data(), below_count_.data(), stream_);
-  const int k = read_flag(below_count_.data());
-  if (k == 0) return;
-  std::vector<std::int32_t> idx(k);
-  SG_CUDA(cudaMemcpy(idx.data(), below_index_.data(), k * sizeof(std::int32_t), cudaMemcpyDeviceToHost));
-  std::sort(idx.begin(), idx.end());  // the device found them in no particular order
-  for (std::int32_t i : idx) {
-    Real m;
-    SG_CUDA(cudaMemcpy(&m, real_[16].data() + i, sizeof(Real), cudaMemcpyDeviceToHost));
-    index.push_back(static_cast<std::size_t>(i));
-    mass.push_back(static_cast<double>(m));
-  }
 }
 
 template <class Real>
@@ -184,13 +182,16 @@ ParticleView CudaBackend<Real>::host_view() {
                                     &host_.wx, &host_.wy, &host_.wz, &host_.fx, &host_.fy,     &host_.fz,
                                     &host_.tx, &host_.ty, &host_.tz, &host_.radius, &host_.mass};
     std::vector<Real> tmp;
-    for (int a = 0; a < 17; ++a) {
-      real_[a].download(tmp);
-      std::copy(tmp.begin(), tmp.end(), dst[a]->begin());
-    }
-    int_[0].download(host_.material);
-    int_[1].download(host_.id);
-    int_[2].download(host_.contacts);
+    reals_.download(tmp);
+    for (int a = 0; a < 17; ++a)
+      std::copy(tmp.begin() + static_cast<std::ptrdiff_t>(a) * n_, tmp.begin() + static_cast<std::ptrdiff_t>(a + 1) * n_,
+                dst[a]->begin());
+    std::vector<std::int32_t> ti;
+    ints_.download(ti);
+    std::vector<std::int32_t>* dsti[kInts] = {&host_.material, &host_.id, &host_.contacts};
+    for (int a = 0; a < kInts; ++a)
+      std::copy(ti.begin() + static_cast<std::ptrdiff_t>(a) * n_, ti.begin() + static_cast<std::ptrdiff_t>(a + 1) * n_,
+                dsti[a]->begin());
     host_copy_step_ = counters_.steps;
   }
   return make_host_view(host_);

@@ -43,6 +43,7 @@ class CudaBackend final : public Backend {
  public:
   CudaBackend(const Scene& scene, const BackendOptions& opt);
   ~CudaBackend() override {
+    release_graph();
     cudaEventDestroy(start_);
     cudaEventDestroy(stop_);
     cudaFreeHost(host_flags_);
@@ -53,7 +54,13 @@ class CudaBackend final : public Backend {
   void advance(std::uint64_t steps) override;
   double time() const override { return time_; }
   std::size_t grain_count() const override { return static_cast<std::size_t>(n_); }
-  void grains_below(double z, std::vector<std::size_t>& index, std::vector<double>& mass) override;
+  void grains_below(double z, std::vector<std::size_t>& index, std::vector<double>& mass,
+                    std::vector<double>& radius) override;
+  void pack_instances(GrainInstance* dst, MemorySpace space, Vec3d gravity) override;
+  StateTotals totals(double z_level) override;
+  TopLayer top_layer(double depth) override;
+  bool sample_fields(const FieldGridParams& grid, Vec3d gravity, const std::vector<double>& epsilons) override;
+  bool take_field_sums(std::vector<double>& sums, double& snapshots) override;
   double device_seconds() const override { return device_seconds_; }
   std::vector<std::pair<std::string, double>> phase_seconds() const override;
   ParticleView host_view() override;
@@ -61,21 +68,48 @@ class CudaBackend final : public Backend {
   void relocate_grains(const std::vector<std::size_t>& index, const std::vector<Vec3d>& position) override;
   void remove_grains(const std::vector<char>& keep) override;
   BackendCounters counters() const override { return counters_; }
+  bool uses_graph() const { return use_graph_; }
 
  private:
   cuda::Grains<Real> grains();
+  Real* real(int row) { return reals_.data() + static_cast<std::size_t>(row) * n_; }
+  // Size every scratch array, the cell arrays and the CUB temporary storage for n_ grains, so that a
+  // rebuild allocates nothing (required inside a CUDA graph).
+  void size_scratch();
+  // The neighbour rebuild as device work only (no host sync, no allocation, fixed pointers): the cell
+  // sort, the gather of every per-grain array into cell order, cell ranges, the list build into
+  // next_list_ and, with copy = kCopyList, its copy into list_. `pre_map` (device, may be null) maps
+  // the current grains to the rows of list_ (old_n of them) when a removal reordered them first.
+  // Returns the row map it used (device).
+  const std::int32_t* rebuild_device(const std::int32_t* pre_map, int old_n, int copy);
+  // A rebuild driven from the host (between steps or in the stepwise path): rebuild_device, then
+  // grow the list if it overflowed (see finish_overflowed_rebuild).
   void rebuild(const std::vector<std::int32_t>* keep_order);
-  void compute_forces();
+  // After a build that overflowed (*poisoned): grow next_list_, build again from list_ until it
+  // fits, make it list_. `map`: the list_ row of each grain.
+  void finish_overflowed_rebuild(const std::int32_t* map, int old_n);
+  void compute_forces(const int* poisoned = nullptr);
   int read_flag(int* device_flag);
+  // Copy the control words to host_flags_ (synchronises) and add new device rebuilds to counters_.
+  void read_flags();
+  void kick_drift(Real kick_dt, Real drift_dt);
+  // One step with the rebuild decided on the host (one 4-byte read back): the path of the first step
+  // of each advance(), of SANDGLASS_CUDA_GRAPH=0, profiling and debug mode.
+  void host_step(Real kick_dt);
+  // Run up to `steps` full steps in the captured graph; returns how many are left (> 0 only after a
+  // list overflow, which it has repaired).
+  std::uint64_t graph_steps(std::uint64_t steps);
+  void capture_graph();
+  void release_graph();
 
-  // Per-grain arrays, in this fixed order; gathered together on reorder.
+  // Per-grain arrays, rows of n_ in one allocation each, gathered together on reorder.
   static constexpr int kReals = 20;  // x y z vx vy vz wx wy wz fx fy fz tx ty tz radius mass xr yr zr
   static constexpr int kInts = 3;    // material id contacts
-  DeviceBuffer<Real> real_[kReals];
-  DeviceBuffer<std::int32_t> int_[kInts];
-  DeviceBuffer<std::uint8_t> reset_;
+  DeviceBuffer<Real> reals_;         // (kReals x n)
+  DeviceBuffer<std::int32_t> ints_;  // (kInts x n)
+  DeviceBuffer<std::uint8_t> reset_;  // (n)
   DeviceBuffer<Vec3<Real>> wall_spring_;          // (n_walls x n)
-  // Scratch of the reorder (see rebuild()).
+  // Scratch of the reorder: the gather writes here and is copied back, so that pointers never change.
   DeviceBuffer<Real> scratch_real_;
   DeviceBuffer<std::int32_t> scratch_int_;
   DeviceBuffer<std::uint8_t> scratch_u8_;
@@ -85,11 +119,32 @@ class CudaBackend final : public Backend {
 
   // Neighbour-search scratch.
   DeviceBuffer<std::uint32_t> keys_, keys_sorted_;
-  DeviceBuffer<std::int32_t> order_, order_sorted_, cell_start_, cell_end_;
-  DeviceBuffer<unsigned char> temp_;
+  DeviceBuffer<std::int32_t> order_, order_sorted_, cell_start_, cell_end_, composed_map_;
+  DeviceBuffer<unsigned char> bounds_temp_, sort_temp_;
+  std::size_t bounds_temp_bytes_ = 0, sort_temp_bytes_ = 0;
+  int key_bits_ = 1, max_cells_ = 0;
+  DeviceBuffer<cuda::CellGridGeometry> grid_;
   DeviceBuffer<Real> bounds_;
-  DeviceBuffer<int> flags_;  // [0] need rebuild, [1] largest overflowing partner count
+  // Device control words: [0] rebuild needed, [1] largest overflowing partner count, [2] poisoned
+  // (a build overflowed inside the graph), [3] rebuilds done (unsigned), [4..5] steps left (u64).
+  static constexpr int kFlagWords = 6;
+  DeviceBuffer<int> flags_;
+  DeviceBuffer<std::int32_t> removal_map_;  // a removal's kept grains (old indices), in order
   int* host_flags_ = nullptr;  // pinned mirror of flags_
+  int* need_rebuild() { return flags_.data(); }
+  int* max_count() { return flags_.data() + 1; }
+  int* poisoned() { return flags_.data() + 2; }
+  unsigned* rebuild_count() { return reinterpret_cast<unsigned*>(flags_.data() + 3); }
+  unsigned long long* steps_left() { return reinterpret_cast<unsigned long long*>(flags_.data() + 4); }
+  unsigned rebuilds_seen_ = 0;  // device rebuild count already added to counters_
+
+  // The step graph: WHILE(steps left) { kick+drift; IF(rebuild needed) {rebuild}; forces }. Captured
+  // for a fixed set of buffers: layout_ changes whenever a buffer is reallocated, and the graph is
+  // captured again when it no longer matches.
+  bool use_graph_ = true;
+  bool tight_list_ = false;  // BackendOptions::tight_list
+  cudaGraphExec_t graph_exec_ = nullptr;
+  std::uint64_t layout_ = 0, graph_layout_ = ~0ULL;
 
   DeviceBuffer<PairMaterial<Real>> grain_pairs_, wall_pairs_;
   DeviceBuffer<Wall<Real>> walls_dev_;
@@ -117,8 +172,20 @@ class CudaBackend final : public Backend {
   double phase_total_[kPhases] = {};
   std::chrono::steady_clock::time_point phase_start_;
   void phase_done(int phase);
-  DeviceBuffer<std::int32_t> below_index_;
-  DeviceBuffer<int> below_count_;
+  // Sampling (cuda_sampling.cu): selections, reductions, field sums kept on the device.
+  // Indices of the grains `find` selects, sorted, with `rows` consecutive per-grain rows from `first_row`
+  // gathered for them (values[r * k + j] for the j-th index).
+  template <class Find>
+  void select_grains(Find&& find, int first_row, int rows, std::vector<std::int32_t>& index,
+                     std::vector<Real>& values);
+  DeviceBuffer<std::int32_t> select_index_;
+  DeviceBuffer<int> select_count_;
+  DeviceBuffer<Real> select_values_;
+  DeviceBuffer<double> partial_, totals_out_;
+  DeviceBuffer<double> field_sums_, field_eps_;
+  double field_snapshots_ = 0;
+  double highest_top_ = 0;  // max(z + r) at the last totals(), m
+  DeviceBuffer<GrainInstance> instances_;  // host-space pack_instances goes through here
 };
 
 

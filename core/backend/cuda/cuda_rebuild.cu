@@ -1,136 +1,163 @@
-// CudaBackend<Real>::rebuild: bounding box, cell sort, reorder of every per-grain array, Verlet list
-// build with springs carried by partner id, growth of the list on overflow.
+// CudaBackend<Real>'s neighbour rebuild: the device-only sequence (bounding box, grid, cell sort, reorder
+// of every per-grain array, Verlet list build with springs carried by partner id) that the step graph
+// captures, and the host-driven rebuilds around it (removals, growth of the list on overflow).
 #include "core/backend/cuda/cuda_backend_impl.cuh"
 
 namespace sg::cuda_detail {
 
-// Sort the grains by cell (or, for a removal, keep `keep_order`'s grains in that order), gather every
-// per-grain array into the new order and build the Verlet list, carrying springs by partner id.
+namespace {
+// Gather `rows` rows of n into `order` and copy the result back, so that the buffer keeps its address.
+template <class T>
+void gather_in_place(DeviceBuffer<T>& buf, DeviceBuffer<T>& scratch, int n, int rows, const std::int32_t* order,
+                     cudaStream_t s) {
+  if (n == 0 || rows == 0) return;
+  cuda::launch_gather(buf.data(), n, scratch.data(), n, order, rows, s);
+  SG_CUDA(cudaMemcpyAsync(buf.data(), scratch.data(), sizeof(T) * n * rows, cudaMemcpyDeviceToDevice, s));
+}
+// Gather `rows` rows of old_n into new rows of n (a removal): the buffer is reallocated.
+template <class T>
+void gather_resize(DeviceBuffer<T>& buf, DeviceBuffer<T>& scratch, int old_n, int n, int rows,
+                   const std::int32_t* order, cudaStream_t s) {
+  scratch.resize(static_cast<std::size_t>(n) * rows);
+  cuda::launch_gather(buf.data(), old_n, scratch.data(), n, order, rows, s);
+  buf.swap(scratch);
+}
+}  // namespace
+
+template <class Real>
+void CudaBackend<Real>::size_scratch() {
+  const int n1 = std::max(n_, 1);
+  const int nw = static_cast<int>(walls_.size());
+  scratch_real_.resize(static_cast<std::size_t>(kReals) * n_);
+  scratch_int_.resize(static_cast<std::size_t>(kInts) * n_);
+  scratch_u8_.resize(n_);
+  scratch_wall_.resize(static_cast<std::size_t>(nw) * n_);
+  for (auto* b : {&keys_, &keys_sorted_}) b->resize(n1);
+  for (auto* b : {&order_, &order_sorted_, &composed_map_}) b->resize(n1);
+  max_cells_ = cuda::max_grid_cells(n_);
+  cell_start_.resize(max_cells_), cell_end_.resize(max_cells_);
+  key_bits_ = 1;
+  while ((1LL << key_bits_) < max_cells_) ++key_bits_;
+  grid_.resize(1);
+  bounds_.resize(6);
+  // CUB's temporary storage for this n (the sizes depend only on n and the key bits).
+  cuda::launch_bounds(grains(), bounds_.data(), nullptr, bounds_temp_bytes_, stream_);
+  bounds_temp_.resize(std::max<std::size_t>(bounds_temp_bytes_, 1));
+  cuda::sort_by_cell(keys_.data(), keys_sorted_.data(), order_.data(), order_sorted_.data(), n_, key_bits_, nullptr,
+                     sort_temp_bytes_, stream_);
+  sort_temp_.resize(std::max<std::size_t>(sort_temp_bytes_, 1));
+  ++layout_;
+}
+
+template <class Real>
+const std::int32_t* CudaBackend<Real>::rebuild_device(const std::int32_t* pre_map, int old_n, int copy) {
+  cudaStream_t s = stream_;
+  const cuda::Grains<Real> g = grains();
+  // 1. Grid from the bounding box, cell keys, sort by cell.
+  std::size_t bytes = bounds_temp_bytes_;
+  cuda::launch_bounds(g, bounds_.data(), bounds_temp_.data(), bytes, s);
+  cuda::launch_grid_geometry(bounds_.data(), max_radius_, skin_, n_, grid_.data(), s);
+  cuda::launch_cell_keys(g, grid_.data(), keys_.data(), order_.data(), s);
+  bytes = sort_temp_bytes_;
+  cuda::sort_by_cell(keys_.data(), keys_sorted_.data(), order_.data(), order_sorted_.data(), n_, key_bits_,
+                     sort_temp_.data(), bytes, s);
+  // 2. Every per-grain array into cell order (locality for the force loop).
+  const std::int32_t* order = order_sorted_.data();
+  gather_in_place(reals_, scratch_real_, n_, kReals, order, s);
+  gather_in_place(ints_, scratch_int_, n_, kInts, order, s);
+  gather_in_place(reset_, scratch_u8_, n_, 1, order, s);
+  gather_in_place(wall_spring_, scratch_wall_, n_, static_cast<int>(walls_.size()), order, s);
+  // The row of list_ that each grain had: the sort's order, composed with a removal's if there was one.
+  const std::int32_t* map = have_list_ ? order : nullptr;
+  if (pre_map) {
+    cuda::launch_gather(pre_map, n_, composed_map_.data(), n_, order, 1, s);
+    map = composed_map_.data();
+  }
+  // 3. Cell ranges and the list.
+  SG_CUDA(cudaMemsetAsync(cell_start_.data(), 0xff, sizeof(std::int32_t) * max_cells_, s));
+  SG_CUDA(cudaMemsetAsync(cell_end_.data(), 0, sizeof(std::int32_t) * max_cells_, s));
+  cuda::launch_cell_ranges(keys_sorted_.data(), n_, cell_start_.data(), cell_end_.data(), s);
+  SG_CUDA(cudaMemsetAsync(max_count(), 0, sizeof(int), s));
+  cuda::launch_build_list(g, grid_.data(), cell_start_.data(), cell_end_.data(), skin_, list_.view(), old_n, map,
+                          next_list_.view(), max_count(), s);
+  cuda::launch_finish_rebuild(g, next_list_.view(), list_.view(), copy, max_count(), poisoned(), flags_.data(),
+                              rebuild_count(), s);
+  return map;
+}
+
 template <class Real>
 void CudaBackend<Real>::rebuild(const std::vector<std::int32_t>* keep_order) {
   const int old_n = n_;
-  cudaStream_t s = stream_;
-  // 1. The new order: given (removal), or by cell of the current positions.
-  order_sorted_.resize(std::max(old_n, 1));
-  if (keep_order) {
+  const std::int32_t* pre_map = nullptr;
+  if (keep_order) {  // a removal: keep these grains, in this order, then sort as usual
+    removal_map_.upload(*keep_order);
     n_ = static_cast<int>(keep_order->size());
-    if (n_) SG_CUDA(cudaMemcpyAsync(order_sorted_.data(), keep_order->data(), n_ * sizeof(std::int32_t),
-                                    cudaMemcpyHostToDevice, s));
+    const std::int32_t* order = removal_map_.data();
+    gather_resize(reals_, scratch_real_, old_n, n_, kReals, order, stream_);
+    gather_resize(ints_, scratch_int_, old_n, n_, kInts, order, stream_);
+    gather_resize(reset_, scratch_u8_, old_n, n_, 1, order, stream_);
+    gather_resize(wall_spring_, scratch_wall_, old_n, n_, static_cast<int>(walls_.size()), order, stream_);
+    size_scratch();
+    pre_map = order;
   }
-  // 2. Gather the per-grain arrays (from_n of them) into the order `order` (count of them).
-  // Each array is gathered into a scratch buffer that then takes its place; the old storage becomes
-  // the scratch of the next array, so no allocation happens unless the grain count changed.
-  auto gather_all = [&](const std::int32_t* order, int from_n, int count) {
-    for (auto& a : real_) {
-      scratch_real_.resize(count);
-      cuda::launch_gather(a.data(), scratch_real_.data(), order, count, 1, s);
-      a.swap(scratch_real_);
-    }
-    for (auto& a : int_) {
-      scratch_int_.resize(count);
-      cuda::launch_gather(a.data(), scratch_int_.data(), order, count, 1, s);
-      a.swap(scratch_int_);
-    }
-    scratch_u8_.resize(count);
-    cuda::launch_gather(reset_.data(), scratch_u8_.data(), order, count, 1, s);
-    reset_.swap(scratch_u8_);
-    // Wall springs: row w of the array is at w * from_n; gather each row.
-    scratch_wall_.resize(walls_.size() * count);
-    for (std::size_t w = 0; w < walls_.size(); ++w)
-      cuda::launch_gather(wall_spring_.data() + w * from_n, scratch_wall_.data() + w * count, order, count, 1, s);
-    wall_spring_.swap(scratch_wall_);
-  };
-
-  // Bounding box → grid (cells no smaller than 2 r_max + skin, at most ~2n + 8 of them).
-  auto make_grid = [&]() {
-    cuda::CellGridGeometry grid{};
-    std::size_t temp_bytes = 0;
-    cuda::launch_bounds(grains(), bounds_.data(), nullptr, temp_bytes, s);
-    if (temp_.size() < temp_bytes) temp_.resize(temp_bytes);
-    temp_bytes = temp_.size();
-    cuda::launch_bounds(grains(), bounds_.data(), temp_.data(), temp_bytes, s);
-    Real b[6];
-    SG_CUDA(cudaMemcpyAsync(b, bounds_.data(), sizeof b, cudaMemcpyDeviceToHost, s));
-    SG_CUDA(cudaStreamSynchronize(s));
-    if (n_ == 0) b[0] = b[1] = b[2] = b[3] = b[4] = b[5] = 0;
-    const double ext[3] = {double(b[3] - b[0]), double(b[4] - b[1]), double(b[5] - b[2])};
-    double cell = 2.0 * double(max_radius_) + double(skin_);
-    const double max_cells = 2.0 * n_ + 8.0;
-    auto cells_for = [&](double c) {
-      return (std::floor(ext[0] / c) + 1) * (std::floor(ext[1] / c) + 1) * (std::floor(ext[2] / c) + 1);
-    };
-    while (cells_for(cell) > max_cells) cell *= 1.26;
-    for (int a = 0; a < 3; ++a) {
-      grid.origin[a] = static_cast<float>(b[a]);
-      grid.dims[a] = static_cast<int>(std::floor(ext[a] / cell)) + 1;
-    }
-    grid.cell_size = static_cast<float>(cell);
-    return grid;
-  };
-
-  if (keep_order) gather_all(order_sorted_.data(), old_n, n_);
-  // After a removal the list's rows still follow the old numbering: the build maps them through
-  // `map_to_old`, which composes the removal order with the cell sort below.
-  std::vector<std::int32_t> removal_map;
-  if (keep_order) removal_map = *keep_order;
-
-  const cuda::CellGridGeometry grid = make_grid();
-  const std::size_t cells = static_cast<std::size_t>(grid.dims[0]) * grid.dims[1] * grid.dims[2];
-  int key_bits = 1;
-  while ((std::size_t(1) << key_bits) < cells) ++key_bits;
-  keys_.resize(std::max(n_, 1)), keys_sorted_.resize(std::max(n_, 1));
-  order_.resize(std::max(n_, 1)), order_sorted_.resize(std::max(n_, 1));
-  cuda::launch_cell_keys(grains(), grid, keys_.data(), order_.data(), s);
-  std::size_t sort_bytes = 0;
-  cuda::sort_by_cell(keys_.data(), keys_sorted_.data(), order_.data(), order_sorted_.data(), n_, key_bits, nullptr,
-                     sort_bytes, s);
-  if (temp_.size() < sort_bytes) temp_.resize(sort_bytes);
-  sort_bytes = temp_.size();
-  cuda::sort_by_cell(keys_.data(), keys_sorted_.data(), order_.data(), order_sorted_.data(), n_, key_bits,
-                     temp_.data(), sort_bytes, s);
-  gather_all(order_sorted_.data(), n_, n_);
-
-  // Index of each new grain in the numbering of the current list.
-  DeviceBuffer<std::int32_t> to_old;
-  const std::int32_t* map = order_sorted_.data();
-  if (keep_order) {
-    to_old.upload(removal_map);
-    DeviceBuffer<std::int32_t> composed(std::max(n_, 1));
-    cuda::launch_gather(to_old.data(), composed.data(), order_sorted_.data(), n_, 1, s);
-    to_old.swap(composed);
-    SG_CUDA(cudaStreamSynchronize(s));
-    map = to_old.data();
+  // The list is built into next_list_; it is copied into list_ when both have the same shape, else
+  // the two are swapped (first build, removal).
+  const int n1 = std::max(n_, 1), capacity = std::max(list_.capacity, tight_list_ ? 1 : 16);
+  if (next_list_.capacity != capacity || next_list_.count.size() != static_cast<std::size_t>(n1)) {
+    next_list_.allocate(n1, capacity);
+    ++layout_;
   }
-
-  cell_start_.resize(cells), cell_end_.resize(cells);
-  SG_CUDA(cudaMemsetAsync(cell_start_.data(), 0xff, cells * sizeof(std::int32_t), s));
-  SG_CUDA(cudaMemsetAsync(cell_end_.data(), 0, cells * sizeof(std::int32_t), s));
-  cuda::launch_cell_ranges(keys_sorted_.data(), n_, cell_start_.data(), cell_end_.data(), s);
-
-  // Build; on overflow grow the capacity and build again (the old list is untouched until the swap).
-  int capacity = std::max(list_.capacity, 16);
-  for (;;) {
-    if (next_list_.capacity != capacity || next_list_.count.size() != static_cast<std::size_t>(std::max(n_, 1)))
-      next_list_.allocate(std::max(n_, 1), capacity);
-    SG_CUDA(cudaMemsetAsync(flags_.data() + 1, 0, sizeof(int), s));
-    cuda::launch_build_list(grains(), grid, cell_start_.data(), cell_end_.data(), skin_, list_.view(), old_n,
-                            have_list_ ? map : nullptr, next_list_.view(), flags_.data() + 1, s);
-    const int overflow = read_flag(flags_.data() + 1);
-    if (overflow <= capacity) break;
-    capacity = overflow + overflow / 4 + 4;
+  const bool same_shape = have_list_ && !keep_order && list_.capacity == capacity;
+  const std::int32_t* map = rebuild_device(pre_map, old_n, same_shape ? cuda::kCopyList : cuda::kNoCopy);
+  read_flags();
+  if (host_flags_[2]) {
+    finish_overflowed_rebuild(map, old_n);
+  } else if (!same_shape) {
+    std::swap(list_, next_list_);
+    next_list_.allocate(n1, list_.capacity);
+    ++layout_;
   }
-  std::swap(list_, next_list_);
   have_list_ = true;
-  for (int a = 0; a < 3; ++a)  // reference positions for the displacement check
-    SG_CUDA(cudaMemcpyAsync(real_[17 + a].data(), real_[a].data(), n_ * sizeof(Real), cudaMemcpyDeviceToDevice, s));
-  reset_.zero(s);
-  SG_CUDA(cudaMemsetAsync(flags_.data(), 0, sizeof(int), s));
   force_rebuild_ = false;
-  ++counters_.neighbor_rebuilds;
 }
 
+template <class Real>
+void CudaBackend<Real>::finish_overflowed_rebuild(const std::int32_t* map, int old_n) {
+  const int n1 = std::max(n_, 1);
+  for (;;) {
+    const int need = host_flags_[1];
+    next_list_.allocate(n1, tight_list_ ? need : need + need / 4 + 4);
+    ++counters_.list_growths;
+    SG_CUDA(cudaMemsetAsync(max_count(), 0, 2 * sizeof(int), stream_));  // max count and poisoned
+    cuda::launch_build_list(grains(), grid_.data(), cell_start_.data(), cell_end_.data(), skin_, list_.view(), old_n,
+                            map, next_list_.view(), max_count(), stream_);
+    cuda::launch_finish_rebuild(grains(), next_list_.view(), list_.view(), cuda::kNoCopy, max_count(), poisoned(),
+                                flags_.data(), rebuild_count(), stream_);
+    read_flags();
+    if (!host_flags_[2]) break;
+  }
+  std::swap(list_, next_list_);
+  next_list_.allocate(n1, list_.capacity);
+  ++layout_;
+}
 
-template void CudaBackend<float>::rebuild(const std::vector<std::int32_t>*);
-template void CudaBackend<double>::rebuild(const std::vector<std::int32_t>*);
+template <class Real>
+void CudaBackend<Real>::read_flags() {
+  SG_CUDA(cudaMemcpyAsync(host_flags_, flags_.data(), kFlagWords * sizeof(int), cudaMemcpyDeviceToHost, stream_));
+  SG_CUDA(cudaStreamSynchronize(stream_));
+  const unsigned done = static_cast<unsigned>(host_flags_[3]);
+  counters_.neighbor_rebuilds += done - rebuilds_seen_;
+  rebuilds_seen_ = done;
+}
+
+#define SG_REBUILD_MEMBERS(R)                                                                      \
+  template void CudaBackend<R>::size_scratch();                                                   \
+  template const std::int32_t* CudaBackend<R>::rebuild_device(const std::int32_t*, int, int);     \
+  template void CudaBackend<R>::rebuild(const std::vector<std::int32_t>*);                        \
+  template void CudaBackend<R>::finish_overflowed_rebuild(const std::int32_t*, int);              \
+  template void CudaBackend<R>::read_flags();
+SG_REBUILD_MEMBERS(float)
+SG_REBUILD_MEMBERS(double)
+#undef SG_REBUILD_MEMBERS
 
 }  // namespace sg::cuda_detail

@@ -50,6 +50,9 @@ struct ForceParams {
   const PairMaterial<Real>* wall_pairs;   // [mi * n_walls + w]
   Vec3<Real>* wall_spring;                // [w * n + i]
   bool frictionless;                      // μ = 0 everywhere: launch the normal-force-only kernel
+  // Inside a CUDA graph: when *poisoned is set (a list build overflowed) the kernel does nothing, so
+  // that the host can finish the step with a larger list. Null outside graphs.
+  const int* poisoned = nullptr;
 };
 
 // ---- step kernels (step_kernels.cu) --------------------------------------------------------------
@@ -67,11 +70,19 @@ struct CellGridGeometry {
   float cell_size;  // m
   int dims[3];
 };
+// The largest number of cells a grid may have for n grains (~2n + 8): it bounds the cell arrays and
+// the sort's key bits, so that a rebuild needs no allocation and no host round trip.
+__host__ __device__ inline int max_grid_cells(int n) { return 2 * n + 8; }
 // Bounding box of the positions: lo, hi written to out[0..2], out[3..5] (device), using temp storage.
 template <class Real>
 void launch_bounds(const Grains<Real>& g, Real* out, void* temp, std::size_t& temp_bytes, cudaStream_t s);
+// Grid from the bounding box (device): cells no smaller than 2 r_max + skin, enlarged by 1.26 until
+// there are at most max_grid_cells(n). One thread; written to *grid on the device.
 template <class Real>
-void launch_cell_keys(const Grains<Real>& g, CellGridGeometry grid, std::uint32_t* keys, std::int32_t* order,
+void launch_grid_geometry(const Real* bounds, Real max_radius, Real skin, int n, CellGridGeometry* grid,
+                          cudaStream_t s);
+template <class Real>
+void launch_cell_keys(const Grains<Real>& g, const CellGridGeometry* grid, std::uint32_t* keys, std::int32_t* order,
                       cudaStream_t s);
 void sort_by_cell(std::uint32_t* keys_in, std::uint32_t* keys_out, std::int32_t* order_in, std::int32_t* order_out,
                   int n, int key_bits, void* temp, std::size_t& temp_bytes, cudaStream_t s);
@@ -81,12 +92,22 @@ void launch_cell_ranges(const std::uint32_t* sorted_keys, int n, std::int32_t* c
 // order) by partner id. *overflow gets the largest partner count when it exceeds the capacity.
 // `order[i]` is the index grain i had when `old` was built (old_n grains then); null: no old list.
 template <class Real>
-void launch_build_list(const Grains<Real>& g, CellGridGeometry grid, const std::int32_t* cell_start,
+void launch_build_list(const Grains<Real>& g, const CellGridGeometry* grid, const std::int32_t* cell_start,
                        const std::int32_t* cell_end, Real skin, const Neighbors<Real>& old, int old_n,
                        const std::int32_t* order, const Neighbors<Real>& out, int* max_count, cudaStream_t s);
-// out[i] = in[order[i]] for `rows` rows of n (column-major rows: row r at r * n).
+// out[r * out_n + i] = in[r * in_n + order[i]] for i < out_n and `rows` rows (row r of an array of
+// rows x n is at r * n).
 template <class T>
-void launch_gather(const T* in, T* out, const std::int32_t* order, int n, int rows, cudaStream_t s);
+void launch_gather(const T* in, int in_n, T* out, int out_n, const std::int32_t* order, int rows, cudaStream_t s);
+inline constexpr int kNoCopy = 0, kCopyList = 1;
+// Close a rebuild: if *max_count (the largest overflowing partner count) exceeds built.capacity, set
+// *poisoned and change nothing else (the host grows the list and builds again). Otherwise, with
+// copy = kCopyList, copy `built` into `list` (same capacity and n), and in any case store the reference
+// positions, clear the reset flags and the rebuild request flags[0], and count the rebuild.
+template <class Real>
+void launch_finish_rebuild(const Grains<Real>& g, const Neighbors<Real>& built, const Neighbors<Real>& list,
+                           int copy, const int* max_count, int* poisoned, int* flags, unsigned* rebuilds,
+                           cudaStream_t s);
 
 }  // namespace sg::cuda
 
@@ -98,4 +119,35 @@ void launch_find_below(const Grains<Real>& g, Real z_cut, std::int32_t* index, i
 template <class Real>
 void launch_relocate(const Grains<Real>& g, const std::int32_t* idx, const Real* pos, int k, Vec3<Real> gravity,
                      Vec3<Real>* wall_spring, int n_walls, cudaStream_t s);
+
+// ---- step control inside a CUDA graph (step_graph_kernels.cu) ---------------------------------------
+// Sets the IF condition of the rebuild to *need_rebuild.
+void launch_decide_rebuild(const int* need_rebuild, cudaGraphConditionalHandle rebuild_if, cudaStream_t s);
+// Ends one step of the WHILE loop: if *poisoned, stops the loop with *steps_left unchanged (the
+// poisoned step is not done); else decrements *steps_left and continues while it is > 0.
+void launch_step_end(unsigned long long* steps_left, const int* poisoned, cudaGraphConditionalHandle loop,
+                     cudaStream_t s);
+}  // namespace sg::cuda
+
+#include "core/state/grain_instance.h"
+#include "core/stats/grain_sample.h"
+
+namespace sg::cuda {
+// ---- sampling without a host copy of the state (sample_kernels.cu) ----------------------------------
+// Render records of every grain into dst (device memory, e.g. a mapped OpenGL buffer).
+template <class Real>
+void launch_pack_instances(const Grains<Real>& g, GrainInstance* dst, Vec3<double> gravity, cudaStream_t s);
+// Reductions over all grains, in a fixed order (the same bits every run): out[0] Σ ½mv², out[1] Σ ½Iω²,
+// out[2] Σ contacts, out[3] grains with z > z_level, out[4] max(z + r) (−∞ without grains). `partial`
+// holds reduction_blocks(n) x 5 doubles.
+int reduction_blocks(int n);
+template <class Real>
+void launch_totals(const Grains<Real>& g, double z_level, double* partial, double* out, cudaStream_t s);
+// Indices of the grains with z + r >= min_top, appended at *count (any order).
+template <class Real>
+void launch_find_top(const Grains<Real>& g, double min_top, std::int32_t* index, int* count, cudaStream_t s);
+// One field snapshot added to sums (cells x (kFieldSumsFixed + n_eps)) with double atomics.
+template <class Real>
+void launch_sample_fields(const Grains<Real>& g, FieldGridParams grid, Vec3<double> gravity, const double* eps,
+                          int n_eps, double* sums, cudaStream_t s);
 }  // namespace sg::cuda

@@ -36,7 +36,7 @@ __global__ void kick_drift_kernel(Grains<Real> g, Real kick_dt, Real drift_dt, R
 template <class Real, bool kFriction>
 __global__ void forces_kernel(Grains<Real> g, Neighbors<Real> nb, ForceParams<Real> p) {
   const int i = blockIdx.x * blockDim.x + threadIdx.x;
-  if (i >= g.n) return;
+  if (i >= g.n || (p.poisoned && *p.poisoned)) return;
   const int n = g.n;
   const Vec3<Real> xi{g.x[i], g.y[i], g.z[i]}, vi{g.vx[i], g.vy[i], g.vz[i]}, wi{g.wx[i], g.wy[i], g.wz[i]};
   const Real ri = g.radius[i], mi = g.mass[i];

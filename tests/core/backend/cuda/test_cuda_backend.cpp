@@ -7,16 +7,11 @@
 
 #include "core/backend/backend.h"
 #include "core/scene/scene_loader.h"
+#include "support/gpu_skip.h"
 #include "support/paths.h"
 
 namespace sg {
 namespace {
-
-#define SKIP_WITHOUT_GPU()                                    \
-  do {                                                        \
-    std::string why;                                          \
-    if (!cuda_available(&why)) GTEST_SKIP() << why;           \
-  } while (0)
 
 Scene settling() {
   return load_scene_file(test::source_dir() + "/tests/data/scenes/settling_2000.toml").scene;
@@ -123,6 +118,84 @@ TEST(CudaBackend, FrictionlessKernelMatchesCpu) {
   const double diff = max_position_difference(cpu->host_view(), gpu->host_view());
   std::printf("frictionless kernel vs CPU after 1000 steps: %.3g d\n", diff);
   EXPECT_LT(diff, 1e-9);
+}
+
+// Float positions lose resolution away from the origin: the same settling run, shifted by X along x,
+// in float against double. Prints the table docs/benchmarks.md quotes; asserts only the near-origin
+// bound: the chaos of the packing amplifies the rounding of positions (ulp(|x|)), so the divergence
+// from double grows with |x| (measured: docs/benchmarks.md).
+TEST(CudaBackend, FloatPositionErrorAgainstDistanceFromOrigin) {
+  SKIP_WITHOUT_GPU();
+  std::printf("offset_m  float_vs_double_after_1000_steps_over_d  float_ulp_over_d\n");
+  for (double offset : {0.0, 0.5, 2.0, 8.0, 32.0}) {
+    Scene s = settling();
+    for (auto& g : s.grains) g.position.x += offset;
+    for (auto& w : s.walls) w.origin.x += offset;
+    auto f = backend("cuda", s, "float"), d = backend("cuda", s, "double");
+    f->advance(1000);
+    d->advance(1000);
+    const double diff = max_position_difference(f->host_view(), d->host_view());
+    const double d_grain = 2 * s.grains[0].radius;
+    const double ulp = std::nextafter(float(offset + 0.06), 1e9f) - float(offset + 0.06);
+    std::printf("%8.2f  %.3g  %.3g\n", offset, diff, ulp / d_grain);
+    if (offset == 0.0) EXPECT_LT(diff, 1e-3);
+  }
+}
+
+// Exact equality of two states grain by grain (same order: the same kernels ran in the same order).
+void expect_same_bits(const ParticleView& a, const ParticleView& b) {
+  ASSERT_EQ(a.count, b.count);
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < a.count; ++i)
+    differ += a.id[i] != b.id[i] || a.x[i] != b.x[i] || a.y[i] != b.y[i] || a.z[i] != b.z[i] ||
+              a.vx[i] != b.vx[i] || a.vz[i] != b.vz[i] || a.wy[i] != b.wy[i];
+  EXPECT_EQ(differ, 0u) << "grains whose state differs between the graph and the stepwise path";
+}
+
+// The step graph (one launch per advance, rebuilds decided on the device) against the stepwise path
+// (one read back per step): the same kernels in the same order, so the same bits, in both precisions
+// and for advance() runs of any length.
+TEST(CudaBackend, StepGraphGivesTheStepwiseBits) {
+  SKIP_WITHOUT_GPU();
+  const Scene s = settling();
+  for (const char* precision : {"float", "double"}) {
+    BackendOptions graph, stepwise;
+    graph.precision = stepwise.precision = precision;
+    stepwise.cuda_graph = false;
+    auto a = make_backend("cuda", s, graph), b = make_backend("cuda", s, stepwise);
+    for (std::uint64_t n : {1u, 2u, 7u, 64u, 500u, 1426u}) a->advance(n), b->advance(n);
+    expect_same_bits(a->host_view(), b->host_view());
+    EXPECT_EQ(a->counters().steps, 2000u);
+    EXPECT_EQ(a->counters().neighbor_rebuilds, b->counters().neighbor_rebuilds);
+    EXPECT_GT(a->counters().neighbor_rebuilds, 2u);
+    EXPECT_GE(a->counters().graph_captures, 1u);
+    EXPECT_EQ(b->counters().graph_captures, 0u);
+    std::printf("%s: %llu rebuilds, %llu graph captures\n", precision,
+                static_cast<unsigned long long>(a->counters().neighbor_rebuilds),
+                static_cast<unsigned long long>(a->counters().graph_captures));
+  }
+}
+
+// With no headroom in the list, builds inside the graph overflow as the fill packs: the step is
+// poisoned, the host grows the list and finishes it, and the run still gives the CPU's answer.
+TEST(CudaBackend, ListOverflowInsideTheGraphIsRepaired) {
+  SKIP_WITHOUT_GPU();
+  // Spread the fill upwards (z × 1.6 from the bottom): the grains fall and pack, so grains gain
+  // partners after the first build.
+  Scene s = settling();
+  for (auto& g : s.grains) g.position.z *= 1.6;
+  BackendOptions tight;
+  tight.precision = "double";
+  tight.tight_list = true;
+  auto gpu = make_backend("cuda", s, tight), cpu = backend("cpu", s);
+  const std::uint64_t growths_at_start = gpu->counters().list_growths;
+  gpu->advance(2000);
+  cpu->advance(2000);
+  std::printf("list growths: %llu at construction, %llu during 2000 steps\n",
+              static_cast<unsigned long long>(growths_at_start),
+              static_cast<unsigned long long>(gpu->counters().list_growths - growths_at_start));
+  EXPECT_GT(gpu->counters().list_growths, growths_at_start) << "no overflow happened inside the graph";
+  EXPECT_LT(max_position_difference(cpu->host_view(), gpu->host_view()), 1e-9);
 }
 
 }  // namespace

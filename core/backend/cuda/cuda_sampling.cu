@@ -1,0 +1,143 @@
+// CudaBackend<Real>'s sampling: grains below the removal plane, the top layer for recycling, the
+// time-series totals, the field sums and the render records, each computed on the device; only the
+// selected grains or a few numbers cross to the host.
+#include "core/backend/cuda/cuda_backend_impl.cuh"
+
+namespace sg::cuda_detail {
+
+template <class Real>
+template <class Find>
+void CudaBackend<Real>::select_grains(Find&& find, int first_row, int rows, std::vector<std::int32_t>& index,
+                                      std::vector<Real>& values) {
+  select_index_.resize(std::max(n_, 1));
+  select_count_.resize(1);
+  select_count_.zero(stream_);
+  find(select_index_.data(), select_count_.data());
+  const int k = read_flag(select_count_.data());
+  index.assign(k, 0);
+  values.assign(static_cast<std::size_t>(k) * rows, Real(0));
+  if (k == 0) return;
+  select_values_.resize(static_cast<std::size_t>(k) * rows);
+  cuda::launch_gather(real(first_row), n_, select_values_.data(), k, select_index_.data(), rows, stream_);
+  SG_CUDA(cudaMemcpyAsync(index.data(), select_index_.data(), k * sizeof(std::int32_t), cudaMemcpyDeviceToHost,
+                          stream_));
+  SG_CUDA(cudaMemcpyAsync(values.data(), select_values_.data(), values.size() * sizeof(Real), cudaMemcpyDeviceToHost,
+                          stream_));
+  SG_CUDA(cudaStreamSynchronize(stream_));
+  // The device found them in no particular order: sort by index, so that callers see backend order.
+  std::vector<int> by(k);
+  std::iota(by.begin(), by.end(), 0);
+  std::sort(by.begin(), by.end(), [&](int a, int b) { return index[a] < index[b]; });
+  std::vector<std::int32_t> si(k);
+  std::vector<Real> sv(values.size());
+  for (int j = 0; j < k; ++j) {
+    si[j] = index[by[j]];
+    for (int r = 0; r < rows; ++r) sv[static_cast<std::size_t>(r) * k + j] = values[static_cast<std::size_t>(r) * k + by[j]];
+  }
+  index.swap(si), values.swap(sv);
+}
+
+template <class Real>
+void CudaBackend<Real>::grains_below(double z, std::vector<std::size_t>& index, std::vector<double>& mass,
+                                     std::vector<double>& radius) {
+  std::vector<std::int32_t> idx;
+  std::vector<Real> rm;  // rows 15 (radius) and 16 (mass)
+  select_grains([&](std::int32_t* out, int* count) { cuda::launch_find_below(grains(), Real(z), out, count, stream_); },
+                15, 2, idx, rm);
+  const std::size_t k = idx.size();
+  index.assign(idx.begin(), idx.end());
+  radius.assign(rm.begin(), rm.begin() + k);
+  mass.assign(rm.begin() + k, rm.end());
+}
+
+template <class Real>
+TopLayer CudaBackend<Real>::top_layer(double depth) {
+  TopLayer t;
+  const StateTotals all = totals(0.0);  // also leaves max(z + r) in host_totals_
+  (void)all;
+  t.highest_top = n_ ? highest_top_ : 0.0;
+  if (n_ == 0) return t;
+  std::vector<std::int32_t> idx;
+  std::vector<Real> xyz, r;
+  const double min_top = highest_top_ - depth;
+  select_grains([&](std::int32_t* out, int* count) { cuda::launch_find_top(grains(), min_top, out, count, stream_); },
+                0, 3, idx, xyz);
+  // Radius of the same grains (row 15), in the same sorted order.
+  select_grains([&](std::int32_t* out, int* count) { cuda::launch_find_top(grains(), min_top, out, count, stream_); },
+                15, 1, idx, r);
+  const std::size_t k = idx.size();
+  for (std::size_t j = 0; j < k; ++j) {
+    t.index.push_back(static_cast<std::size_t>(idx[j]));
+    t.centre.push_back({double(xyz[j]), double(xyz[k + j]), double(xyz[2 * k + j])});
+    t.radius.push_back(double(r[j]));
+  }
+  return t;
+}
+
+template <class Real>
+StateTotals CudaBackend<Real>::totals(double z_level) {
+  partial_.resize(5 * static_cast<std::size_t>(cuda::reduction_blocks(n_)));
+  totals_out_.resize(5);
+  cuda::launch_totals(grains(), z_level, partial_.data(), totals_out_.data(), stream_);
+  double h[5];
+  SG_CUDA(cudaMemcpyAsync(h, totals_out_.data(), sizeof h, cudaMemcpyDeviceToHost, stream_));
+  SG_CUDA(cudaStreamSynchronize(stream_));
+  highest_top_ = h[4];
+  StateTotals t;
+  t.kinetic_translational = h[0], t.kinetic_rotational = h[1], t.contacts = h[2];
+  t.above = static_cast<std::int64_t>(h[3]);
+  return t;
+}
+
+template <class Real>
+bool CudaBackend<Real>::sample_fields(const FieldGridParams& grid, Vec3d gravity, const std::vector<double>& eps) {
+  const std::size_t size = static_cast<std::size_t>(grid.nu) * grid.nz * (kFieldSumsFixed + eps.size());
+  if (field_sums_.size() != size) {  // first sample (or a new grid): start from zero
+    field_sums_.resize(size);
+    field_sums_.zero(stream_);
+    field_snapshots_ = 0;
+  }
+  field_eps_.upload(eps);
+  cuda::launch_sample_fields(grains(), grid, gravity, field_eps_.data(), static_cast<int>(eps.size()),
+                             field_sums_.data(), stream_);
+  field_snapshots_ += 1;
+  return true;
+}
+
+template <class Real>
+bool CudaBackend<Real>::take_field_sums(std::vector<double>& sums, double& snapshots) {
+  if (field_sums_.size() == 0 || field_snapshots_ == 0) return false;
+  SG_CUDA(cudaStreamSynchronize(stream_));
+  field_sums_.download(sums);
+  snapshots = field_snapshots_;
+  field_sums_.zero(stream_);
+  field_snapshots_ = 0;
+  return true;
+}
+
+template <class Real>
+void CudaBackend<Real>::pack_instances(GrainInstance* dst, MemorySpace space, Vec3d gravity) {
+  if (space == MemorySpace::Device) {
+    cuda::launch_pack_instances(grains(), dst, gravity, stream_);
+    SG_CUDA(cudaStreamSynchronize(stream_));  // the caller (OpenGL) reads dst next
+    return;
+  }
+  instances_.resize(std::max(n_, 1));
+  cuda::launch_pack_instances(grains(), instances_.data(), gravity, stream_);
+  SG_CUDA(cudaMemcpyAsync(dst, instances_.data(), n_ * sizeof(GrainInstance), cudaMemcpyDeviceToHost, stream_));
+  SG_CUDA(cudaStreamSynchronize(stream_));
+}
+
+#define SG_SAMPLING_MEMBERS(R)                                                                                   \
+  template void CudaBackend<R>::grains_below(double, std::vector<std::size_t>&, std::vector<double>&,             \
+                                             std::vector<double>&);                                              \
+  template TopLayer CudaBackend<R>::top_layer(double);                                                          \
+  template StateTotals CudaBackend<R>::totals(double);                                                          \
+  template bool CudaBackend<R>::sample_fields(const FieldGridParams&, Vec3d, const std::vector<double>&);       \
+  template bool CudaBackend<R>::take_field_sums(std::vector<double>&, double&);                                 \
+  template void CudaBackend<R>::pack_instances(GrainInstance*, MemorySpace, Vec3d);
+SG_SAMPLING_MEMBERS(float)
+SG_SAMPLING_MEMBERS(double)
+#undef SG_SAMPLING_MEMBERS
+
+}  // namespace sg::cuda_detail

@@ -1,0 +1,139 @@
+// Sampling kernels: render records, time-series totals, the top layer for recycling and the field
+// sums, all computed where the grains are, so that a sample copies a few numbers rather than the state.
+// The per-grain formulas are those of core/stats/grain_sample.h, shared with the host accumulators.
+#include "core/backend/cuda/kernels.cuh"
+
+namespace sg::cuda {
+
+namespace {
+constexpr int kBlock = 256;
+constexpr int kTotals = 5;
+
+template <class Real>
+__device__ GrainSample sample_of(const Grains<Real>& g, int i) {
+  return GrainSample{double(g.x[i]),  double(g.y[i]),  double(g.z[i]),    double(g.vx[i]),     double(g.vy[i]),
+                     double(g.vz[i]), double(g.fx[i]), double(g.fy[i]),   double(g.fz[i]),     double(g.mass[i]),
+                     double(g.radius[i]), g.contacts[i]};
+}
+
+template <class Real>
+__global__ void pack_instances_kernel(Grains<Real> g, GrainInstance* dst, Vec3<double> gravity, double g_norm) {
+  const int i = blockIdx.x * blockDim.x + threadIdx.x;
+  if (i >= g.n) return;
+  // read 11 words, write 8 floats (MEM: 32 bytes out)
+  const GrainSample s = sample_of(g, i);
+  dst[i] = GrainInstance{float(s.x),  float(s.y),  float(s.z),  float(s.radius),
+                         float(s.vx), float(s.vy), float(s.vz),
+                         g_norm > 0 ? float(free_fall_deviation(s, gravity, g_norm)) : 0.0f};
+}
+
+// Block-level tree reduction in shared memory: a fixed order, hence the same bits every run.
+template <class Real>
+__global__ void totals_kernel(Grains<Real> g, double z_level, double* partial) {
+  __shared__ double acc[kTotals][kBlock];
+  const int t = threadIdx.x, i = blockIdx.x * blockDim.x + t;
+  double v[kTotals] = {0, 0, 0, 0, -INFINITY};
+  if (i < g.n) {
+    const double m = g.mass[i], r = g.radius[i];
+    const double vx = g.vx[i], vy = g.vy[i], vz = g.vz[i], wx = g.wx[i], wy = g.wy[i], wz = g.wz[i];
+    v[0] = 0.5 * m * (vx * vx + vy * vy + vz * vz);
+    v[1] = 0.5 * 0.4 * m * r * r * (wx * wx + wy * wy + wz * wz);
+    v[2] = g.contacts[i];
+    v[3] = double(g.z[i]) > z_level ? 1.0 : 0.0;
+    v[4] = double(g.z[i]) + r;
+  }
+  for (int q = 0; q < kTotals; ++q) acc[q][t] = v[q];
+  __syncthreads();
+  for (int stride = kBlock / 2; stride > 0; stride /= 2) {
+    if (t < stride) {
+      for (int q = 0; q < 4; ++q) acc[q][t] += acc[q][t + stride];
+      acc[4][t] = fmax(acc[4][t], acc[4][t + stride]);
+    }
+    __syncthreads();
+  }
+  if (t == 0)
+    for (int q = 0; q < kTotals; ++q) partial[blockIdx.x * kTotals + q] = acc[q][0];
+}
+
+// One thread sums the block partials in block order.
+__global__ void totals_final_kernel(const double* partial, int blocks, double* out) {
+  double v[kTotals] = {0, 0, 0, 0, -INFINITY};
+  for (int b = 0; b < blocks; ++b) {
+    for (int q = 0; q < 4; ++q) v[q] += partial[b * kTotals + q];
+    v[4] = fmax(v[4], partial[b * kTotals + 4]);
+  }
+  for (int q = 0; q < kTotals; ++q) out[q] = v[q];
+}
+
+template <class Real>
+__global__ void find_top_kernel(Grains<Real> g, double min_top, std::int32_t* index, int* count) {
+  const int i = blockIdx.x * blockDim.x + threadIdx.x;
+  if (i < g.n && double(g.z[i]) + double(g.radius[i]) >= min_top) index[atomicAdd(count, 1)] = i;
+}
+
+template <class Real>
+__global__ void sample_fields_kernel(Grains<Real> g, FieldGridParams grid, Vec3<double> gravity, double g_norm,
+                                     const double* eps, int n_eps, double* sums) {
+  const int i = blockIdx.x * blockDim.x + threadIdx.x;
+  if (i >= g.n) return;
+  const GrainSample s = sample_of(g, i);
+  double vu = 0;
+  const int c = field_cell(grid, s, &vu);
+  if (c < 0) return;
+  double one[kFieldSumsFixed];
+  field_sums_of(s, vu, one);
+  double* sum = sums + static_cast<std::size_t>(c) * (kFieldSumsFixed + n_eps);
+  for (int q = 0; q < kFieldSumsFixed; ++q) atomicAdd(sum + q, one[q]);
+  const double dev = free_fall_deviation(s, gravity, g_norm);
+  for (int e = 0; e < n_eps; ++e)
+    if (dev < eps[e]) atomicAdd(sum + kFieldSumsFixed + e, 1.0);
+}
+
+int blocks_for(int n) { return (n + kBlock - 1) / kBlock; }
+}  // namespace
+
+int reduction_blocks(int n) { return n > 0 ? blocks_for(n) : 1; }
+
+template <class Real>
+void launch_pack_instances(const Grains<Real>& g, GrainInstance* dst, Vec3<double> gravity, cudaStream_t s) {
+  if (g.n == 0) return;
+  pack_instances_kernel<<<blocks_for(g.n), kBlock, 0, s>>>(g, dst, gravity, sqrt(glm::dot(gravity, gravity)));
+  SG_CUDA_LAUNCHED("pack_instances_kernel");
+}
+
+template <class Real>
+void launch_totals(const Grains<Real>& g, double z_level, double* partial, double* out, cudaStream_t s) {
+  const int blocks = reduction_blocks(g.n);
+  totals_kernel<<<blocks, kBlock, 0, s>>>(g, z_level, partial);
+  SG_CUDA_LAUNCHED("totals_kernel");
+  totals_final_kernel<<<1, 1, 0, s>>>(partial, blocks, out);
+  SG_CUDA_LAUNCHED("totals_final_kernel");
+}
+
+template <class Real>
+void launch_find_top(const Grains<Real>& g, double min_top, std::int32_t* index, int* count, cudaStream_t s) {
+  if (g.n == 0) return;
+  find_top_kernel<<<blocks_for(g.n), kBlock, 0, s>>>(g, min_top, index, count);
+  SG_CUDA_LAUNCHED("find_top_kernel");
+}
+
+template <class Real>
+void launch_sample_fields(const Grains<Real>& g, FieldGridParams grid, Vec3<double> gravity, const double* eps,
+                          int n_eps, double* sums, cudaStream_t s) {
+  if (g.n == 0) return;
+  sample_fields_kernel<<<blocks_for(g.n), kBlock, 0, s>>>(g, grid, gravity, sqrt(glm::dot(gravity, gravity)), eps,
+                                                          n_eps, sums);
+  SG_CUDA_LAUNCHED("sample_fields_kernel");
+}
+
+#define SG_SAMPLING(R)                                                                                         \
+  template void launch_pack_instances<R>(const Grains<R>&, GrainInstance*, Vec3<double>, cudaStream_t);       \
+  template void launch_totals<R>(const Grains<R>&, double, double*, double*, cudaStream_t);                   \
+  template void launch_find_top<R>(const Grains<R>&, double, std::int32_t*, int*, cudaStream_t);              \
+  template void launch_sample_fields<R>(const Grains<R>&, FieldGridParams, Vec3<double>, const double*, int,  \
+                                        double*, cudaStream_t);
+SG_SAMPLING(float)
+SG_SAMPLING(double)
+#undef SG_SAMPLING
+
+}  // namespace sg::cuda

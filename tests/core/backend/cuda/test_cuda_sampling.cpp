@@ -1,0 +1,129 @@
+// The CUDA backend's on-device sampling (totals, top layer, grains below, field sums, render records)
+// against the host-view implementations of the Backend base class applied to the same GPU state.
+// Skips, with the reason, where no usable GPU is present (CI).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#ifdef SANDGLASS_WITH_CUDA
+#include <cuda_runtime.h>
+#endif
+
+#include "core/backend/backend.h"
+#include "core/scene/scene_loader.h"
+#include "core/sim/simulation.h"
+#include "core/stats/fields.h"
+#include "support/gpu_skip.h"
+#include "support/paths.h"
+
+namespace sg {
+namespace {
+
+std::unique_ptr<Backend> settled_gpu() {
+  const Scene s = load_scene_file(test::source_dir() + "/tests/data/scenes/settling_2000.toml").scene;
+  BackendOptions opt;
+  opt.precision = "double";
+  auto b = make_backend("cuda", s, opt);
+  b->advance(1500);
+  return b;
+}
+
+TEST(CudaSampling, TotalsMatchTheHostView) {
+  SKIP_WITHOUT_GPU();
+  auto b = settled_gpu();
+  const StateTotals d = b->totals(0.05), h = b->Backend::totals(0.05);
+  EXPECT_NEAR(d.kinetic_translational, h.kinetic_translational, 1e-12 * h.kinetic_translational);
+  EXPECT_NEAR(d.kinetic_rotational, h.kinetic_rotational, 1e-12 * h.kinetic_rotational);
+  EXPECT_EQ(d.contacts, h.contacts);
+  EXPECT_EQ(d.above, h.above);
+  EXPECT_GT(h.above, 0);
+  const StateTotals again = b->totals(0.05);
+  EXPECT_EQ(again.kinetic_translational, d.kinetic_translational) << "the device reduction is not deterministic";
+}
+
+TEST(CudaSampling, TopLayerAndGrainsBelowMatchTheHostView) {
+  SKIP_WITHOUT_GPU();
+  auto b = settled_gpu();
+  const TopLayer d = b->top_layer(0.006), h = b->Backend::top_layer(0.006);
+  EXPECT_DOUBLE_EQ(d.highest_top, h.highest_top);
+  ASSERT_EQ(d.index, h.index);
+  ASSERT_GT(d.index.size(), 3u);
+  for (std::size_t k = 0; k < d.index.size(); ++k) {
+    EXPECT_EQ(d.centre[k].z, h.centre[k].z);
+    EXPECT_EQ(d.radius[k], h.radius[k]);
+  }
+  std::vector<std::size_t> di, hi;
+  std::vector<double> dm, hm, dr, hr;
+  b->grains_below(0.01, di, dm, dr);
+  b->Backend::grains_below(0.01, hi, hm, hr);
+  EXPECT_EQ(di, hi);
+  EXPECT_EQ(dm, hm);
+  EXPECT_EQ(dr, hr);
+  EXPECT_FALSE(di.empty());
+}
+
+TEST(CudaSampling, FieldSumsMatchTheHostAccumulator) {
+  SKIP_WITHOUT_GPU();
+  auto b = settled_gpu();
+  FieldGrid grid;
+  grid.u0 = -0.06, grid.z0 = 0, grid.cell = 0.004, grid.nu = 30, grid.nz = 20, grid.thickness = 0.012;
+  const Vec3d g{0, 0, -9.81};
+  FieldAccumulator host(grid, g, {0.05, 0.1, 0.5}), device(grid, g, {0.05, 0.1, 0.5});
+  for (int k = 0; k < 3; ++k) {
+    host.add(b->host_view());
+    ASSERT_TRUE(b->sample_fields(grid.params(), g, host.epsilons()));
+    b->advance(50);
+  }
+  std::vector<double> sums;
+  double snapshots = 0;
+  ASSERT_TRUE(b->take_field_sums(sums, snapshots));
+  EXPECT_EQ(snapshots, 3.0);
+  device.add_sums(sums, snapshots);
+  double grains = 0;
+  for (int k = 0; k < grid.nz; ++k)
+    for (int i = 0; i < grid.nu; ++i) {
+      const CellAverages a = host.cell(i, k), c = device.cell(i, k);
+      grains += a.samples;
+      ASSERT_EQ(a.samples, c.samples);
+      EXPECT_NEAR(a.vz, c.vz, 1e-12);
+      EXPECT_NEAR(a.packing_fraction, c.packing_fraction, 1e-12);
+      EXPECT_NEAR(a.contacts, c.contacts, 1e-12);
+      for (std::size_t e = 0; e < a.free_fall.size(); ++e) EXPECT_NEAR(a.free_fall[e], c.free_fall[e], 1e-12);
+    }
+  EXPECT_GT(grains, 1000);
+  EXPECT_FALSE(b->take_field_sums(sums, snapshots)) << "the sums were not cleared";
+}
+
+#ifdef SANDGLASS_WITH_CUDA
+TEST(CudaSampling, RenderRecordsOnTheDeviceMatchTheHostPack) {
+  SKIP_WITHOUT_GPU();
+  auto b = settled_gpu();
+  const std::size_t n = b->grain_count();
+  std::vector<GrainInstance> host(n), from_device(n);
+  b->Backend::pack_instances(host.data(), MemorySpace::Host, {0, 0, -9.81});
+  GrainInstance* dev = nullptr;
+  ASSERT_EQ(cudaMalloc(&dev, n * sizeof(GrainInstance)), cudaSuccess);
+  b->pack_instances(dev, MemorySpace::Device, {0, 0, -9.81});
+  ASSERT_EQ(cudaMemcpy(from_device.data(), dev, n * sizeof(GrainInstance), cudaMemcpyDeviceToHost), cudaSuccess);
+  cudaFree(dev);
+  for (std::size_t i = 0; i < n; ++i) {
+    ASSERT_EQ(host[i].x, from_device[i].x);
+    ASSERT_EQ(host[i].vz, from_device[i].vz);
+    ASSERT_NEAR(host[i].free_fall_deviation, from_device[i].free_fall_deviation, 1e-6);
+  }
+}
+
+#endif
+
+// A recycling hopper run on the GPU samples its fields on the device: they must be there after finish().
+TEST(CudaSampling, HopperRunGetsItsFieldsFromTheDevice) {
+  SKIP_WITHOUT_GPU();
+  Scene s = load_scene_file(test::source_dir() + "/tests/data/scenes/small_hopper.toml").scene;
+  Simulation sim(s, "cuda", BackendOptions{});
+  sim.run(s.end_time, nullptr);
+  ASSERT_NE(sim.fields(), nullptr);
+  EXPECT_GT(sim.fields()->snapshots(), 0u);
+  EXPECT_GT(sim.timeseries().back().discharged_grains, 0);
+}
+
+}  // namespace
+}  // namespace sg
