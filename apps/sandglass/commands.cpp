@@ -9,6 +9,7 @@
 #include "apps/sandglass/progress.h"
 #include "core/scene/embedded_scene.h"
 #include "core/scene/scene_loader.h"
+#include "core/sim/instability_output.h"
 #include "core/sim/run_output.h"
 #include "core/sim/run_summary.h"
 #include "core/sim/simulation.h"
@@ -50,6 +51,16 @@ void print_flow(const RunSummary& r) {
     std::printf("flow rate    not measured: %s\n", r.flow_rate.note.c_str());
 }
 
+// A run stopped by a failed stability check: keep what it has, say where, exit kExitUnstable.
+int report_instability(const std::string& out, Simulation& sim, const RunOutput& output, const InstabilityError& e) {
+  output.write_timeseries();
+  const std::string csv = write_instability(out, sim, e);
+  std::fprintf(stderr, "error: unstable run stopped at %s\n", e.what());
+  std::fprintf(stderr, "       last good state (step %llu, t = %.9g s) written to %s; details in %s/instability.json\n",
+               static_cast<unsigned long long>(e.last_good_step()), e.last_good_time(), csv.c_str(), out.c_str());
+  return kExitUnstable;
+}
+
 }  // namespace
 
 int check_command(const std::string& path) {
@@ -89,7 +100,12 @@ int run_command(const RunArgs& a) {
 
   RunOutput output(out, sim, a.snapshots);
   ProgressPrinter printer(stderr_is_terminal());
-  sim.run(scene.end_time, [&printer](const Progress& p) { printer(p); });
+  try {
+    sim.run(scene.end_time, [&printer](const Progress& p) { printer(p); });
+  } catch (const InstabilityError& e) {
+    printer.finish();
+    return report_instability(out, sim, output, e);
+  }
   printer.finish();
 
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -9,6 +9,7 @@
 #include "apps/sandglass/sweep_command.h"
 #include "apps/sandglass/validate.h"
 #include "core/scene/toml_reader.h"
+#include "core/sim/instability_output.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"Sandglass: DEM of granular discharge from hoppers and silos"};
@@ -81,6 +82,9 @@ int main(int argc, char** argv) {
   } catch (const sg::SceneError& e) {
     for (const auto& line : e.errors()) std::fprintf(stderr, "error: %s\n", line.c_str());
     return 2;
+  } catch (const sg::InstabilityError& e) {
+    std::fprintf(stderr, "error: unstable run stopped at %s\n", e.what());
+    return sg::kExitUnstable;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/backend/health.h"
 #include "core/scene/scene.h"
 #include "core/state/grain_instance.h"
 #include "core/state/particle_state.h"
@@ -65,10 +66,25 @@ class Backend {
   // cannot write device memory throw std::runtime_error for MemorySpace::Device.
   virtual void pack_instances(GrainInstance* dst, MemorySpace space, Vec3d gravity);
 
+  // Stability check of the current state: every check of core/physics/stability.h over every grain
+  // (its neighbours and the walls in `limits`), and the energy sums of the report. Runs between steps
+  // at the driver's cadence, so it must cost far less than a step. The default scans the host view
+  // with a neighbour list built for it; the CPU backend reuses its own list, the CUDA backend runs
+  // it on the device and copies back only the report.
+  virtual HealthReport check_health(const HealthLimits& limits);
+  // Keep the current state as the last good one (after a passing check). The default copies the host
+  // view; the CUDA backend keeps a device-side copy, so that no host copy is made per check.
+  virtual void keep_checkpoint();
+  // The state kept by the last keep_checkpoint(), in host memory (count 0 if none was kept).
+  virtual ParticleView checkpoint_view();
+
   // Seconds of device time spent in advance() so far, measured with CUDA events (−1: not a GPU).
   virtual double device_seconds() const { return -1.0; }
   // Time per phase of the step, when the backend measures it (CUDA with SANDGLASS_PROFILE=1).
   virtual std::vector<std::pair<std::string, double>> phase_seconds() const { return {}; }
+
+ protected:
+  ParticleState checkpoint_;  // the default keep_checkpoint()'s copy
 };
 
 // "cpu", "cuda" or "auto" (CUDA when built with it and a GPU is present, else CPU). Throws

@@ -73,6 +73,16 @@ struct StatisticsSpec {
   double contact_level = 1.0;       // the contact-number arch: iso-line contacts per grain = this
 };
 
+// Stability detection (core/sim/health_monitor.h): what is checked, how often, and the limits.
+struct StabilitySpec {
+  bool enabled = true;
+  double check_every = 1e-3;      // s of simulated time between checks
+  double max_overlap = 0.25;      // grain–grain / grain–wall overlap limit, fraction of the (smaller) radius
+  double domain_margin = 5.0;     // added around the domain's bounding box, largest grain diameters
+  double speed_factor = 2.0;      // limit = this × the fastest fall the domain allows
+  double energy_tolerance = 0.05; // E_kin + E_pot may exceed the energy budget by this fraction
+};
+
 struct Scene {
   std::string name;
   std::string source_path;  // file the scene came from ("<embedded>" for the built-in one)
@@ -102,6 +112,9 @@ struct Scene {
 
   // [statistics]
   StatisticsSpec statistics;
+
+  // [stability]
+  StabilitySpec stability;
 
   std::vector<Material> materials;
   // Pair restitution and friction, indexed [a * materials.size() + b] (symmetric).

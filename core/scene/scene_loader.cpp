@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "core/scene/hopper_builder.h"
+#include "core/scene/stability_section.h"
 #include "core/scene/time_step.h"
 
 namespace sg {
@@ -291,6 +292,7 @@ LoadedScene parse_document(const toml::table& doc, const std::string& source, Di
   read_physics_section(top, s);
   read_flow_section(top, s);
   read_statistics_section(top, s);
+  read_stability_section(top, s);
   read_walls(top, s, index);
   if (s.type == Scene::Type::Hopper) {
     read_hopper(top, s, index.by_name, s.silo ? HopperSpec::Shape::Cylinder : HopperSpec::Shape::Quasi2D);

@@ -28,16 +28,6 @@ double overlap(const Scene& scene, const ParticleView& v) {
   return deepest;
 }
 
-void copy_state(const ParticleView& a, ParticleState& out) {
-  out.resize(a.count);
-  for (std::size_t i = 0; i < a.count; ++i) {
-    out.x[i] = a.x[i], out.y[i] = a.y[i], out.z[i] = a.z[i];
-    out.vx[i] = a.vx[i], out.vy[i] = a.vy[i], out.vz[i] = a.vz[i];
-    out.wx[i] = a.wx[i], out.wy[i] = a.wy[i], out.wz[i] = a.wz[i];
-    out.radius[i] = a.radius[i], out.mass[i] = a.mass[i];
-    out.material[i] = a.material[i], out.id[i] = a.id[i];
-  }
-}
 
 }  // namespace
 
@@ -65,7 +55,7 @@ ImpactRecord run_impact(const Scene& scene, const std::string& backend_kind, con
         rec.contact_time = (k - 1) * dt + dt * prev / (prev - d) - t_start;
         rec.separated = true;
         backend->advance(3);  // no force acts any more: these steps only carry the grains apart
-        copy_state(backend->host_view(), rec.after);
+        rec.after = copy_of(backend->host_view());
         return rec;
       }
     }

@@ -18,7 +18,7 @@ struct ImpactRecord {
   double contact_time = 0;  // from the interpolated first to the last zero crossing of the overlap, s
   bool separated = false;   // the contact began and ended within the scene's end_time
   ParticleState after;      // positions, velocities, spins, radii and masses a few steps after separation
-                            // (empty unless `separated`); forces and torques are not copied
+                            // (empty unless `separated`); torques are not copied
 };
 
 // Step `scene` until its one contact has closed again, or until scene.end_time. The contact is

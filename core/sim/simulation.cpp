@@ -16,7 +16,7 @@ double seconds_since(Clock::time_point t0) {
 }  // namespace
 
 Simulation::Simulation(const Scene& scene, const std::string& backend_kind, const BackendOptions& opt)
-    : scene_(scene), time_step_(compute_time_step(scene)), rng_(scene.seed ^ 0x9e3779b97f4a7c15ULL) {
+    : scene_(scene), time_step_(compute_time_step(scene)), rng_(scene.seed ^ 0x9e3779b97f4a7c15ULL), health_(scene) {
   scene_.dt = time_step_.dt;
   backend_ = make_backend(backend_kind, scene_, opt);
   initial_grains_ = static_cast<std::int64_t>(scene_.grains.size());
@@ -31,6 +31,8 @@ Simulation::Simulation(const Scene& scene, const std::string& backend_kind, cons
     fields_ = std::make_unique<FieldAccumulator>(statistics_grid(scene_), scene_.gravity, scene_.statistics.epsilons);
     fields_every_ = std::max<std::uint64_t>(1, steps_for(scene_.statistics.sample_every));
   }
+  if (health_.enabled()) health_every_ = std::max<std::uint64_t>(1, steps_for(scene_.stability.check_every));
+  health_.check(*backend_, 0, 0.0);
   sample();
 }
 
@@ -88,7 +90,9 @@ void Simulation::handle_discharge() {
   for (double m : mass) discharged_mass_ += m;
   discharged_grains_ += static_cast<std::int64_t>(gone.size());
   if (scene_.hopper && scene_.hopper->discharge == HopperSpec::Discharge::Recycle) {
-    const std::vector<Vec3d> spots = place_at_top(backend_->host_view(), gone, *scene_.hopper, rng_);
+    const ParticleView view = backend_->host_view();
+    const std::vector<Vec3d> spots = place_at_top(view, gone, *scene_.hopper, rng_);
+    health_.on_relocation(view, gone, spots);
     backend_->relocate_grains(gone, spots);
   } else {
     std::vector<char> keep(backend_->grain_count(), 1);
@@ -103,7 +107,8 @@ void Simulation::run_until(double t) {
     // Next step at which something is due.
     auto next_multiple = [this](std::uint64_t every) { return every ? (step_ / every + 1) * every : UINT64_MAX; };
     std::uint64_t next = std::min({end, next_multiple(sample_every_), next_multiple(snapshot_every_),
-                                   next_multiple(check_every_), next_multiple(fields_every_)});
+                                   next_multiple(check_every_), next_multiple(fields_every_),
+                                   next_multiple(health_every_)});
     if (scene_.outlet_wall >= 0 && !outlet_open_ && open_step_ > step_) next = std::min(next, open_step_);
     const std::uint64_t n = next - step_;
     const auto t0 = Clock::now();
@@ -115,10 +120,12 @@ void Simulation::run_until(double t) {
 
     if (scene_.outlet_wall >= 0 && !outlet_open_ && step_ >= open_step_) {
       backend_->set_slot_open(scene_.outlet_wall, true);
+      health_.set_slot_open(scene_.outlet_wall, true);
       outlet_open_ = true;
       open_time_ = static_cast<double>(step_) * scene_.dt;
     }
     if (step_ % check_every_ == 0) handle_discharge();
+    if (health_every_ && step_ % health_every_ == 0) health_.check(*backend_, step_, static_cast<double>(step_) * scene_.dt);
     if (step_ % sample_every_ == 0) sample();
     // Fields are averaged over the steady window only.
     if (fields_every_ && step_ % fields_every_ == 0 && outlet_open_ &&
@@ -159,6 +166,8 @@ void Simulation::run(double end, const std::function<void(const Progress&)>& pro
 }
 
 void Simulation::finish() {
+  // The last steps since the last check are checked too.
+  if (health_every_ && step_ % health_every_ != 0) health_.check(*backend_, step_, static_cast<double>(step_) * scene_.dt);
   if (series_.empty() || series_.back().time < static_cast<double>(step_) * scene_.dt - 0.5 * scene_.dt) sample();
 }
 

@@ -12,6 +12,7 @@
 #include "core/backend/backend.h"
 #include "core/scene/scene.h"
 #include "core/scene/time_step.h"
+#include "core/sim/health_monitor.h"
 #include "core/stats/fields.h"
 
 namespace sg {
@@ -41,7 +42,9 @@ class Simulation {
  public:
   Simulation(const Scene& scene, const std::string& backend_kind, const BackendOptions& opt);
 
-  // Advance to simulated time `t` (rounded to whole steps), applying every event on the way.
+  // Advance to simulated time `t` (rounded to whole steps), applying every event on the way. Every
+  // stability.check_every the state is checked; a violation throws InstabilityError (the backend's
+  // checkpoint_view() then holds the state of the last passing check).
   void run_until(double t);
   // run_until(end), calling `progress` about every `report_seconds` of wall time.
   void run(double end, const std::function<void(const Progress&)>& progress, double report_seconds = 0.5);
@@ -61,6 +64,7 @@ class Simulation {
   void set_snapshot_hook(SnapshotHook hook) { snapshot_hook_ = std::move(hook); }
   // Time-averaged fields over the steady window (null when the scene has no statistics).
   const FieldAccumulator* fields() const { return fields_.get(); }
+  const HealthMonitor& health() const { return health_; }
 
   // Grains counted as in the hopper for `v` (centre above z = 0 for hoppers; all otherwise).
   std::int64_t grains_in_hopper(const ParticleView& v) const;
@@ -89,6 +93,8 @@ class Simulation {
   std::vector<TimeSeriesRow> series_;
   std::unique_ptr<FieldAccumulator> fields_;
   std::uint64_t fields_every_ = 0;  // steps between field snapshots (0: none)
+  HealthMonitor health_;
+  std::uint64_t health_every_ = 0;  // steps between stability checks (0: none)
 };
 
 // The statistics grid of a hopper or silo scene: across the whole width (x) or radius (r), from the

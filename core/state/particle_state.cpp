@@ -1,5 +1,7 @@
 #include "core/state/particle_state.h"
 
+#include <algorithm>
+
 namespace sg {
 
 namespace {
@@ -39,6 +41,20 @@ ParticleView make_host_view(const ParticleState& s) {
   v.radius = s.radius.data(); v.mass = s.mass.data();
   v.material = s.material.data(); v.id = s.id.data(); v.contacts = s.contacts.data();
   return v;
+}
+
+ParticleState copy_of(const ParticleView& v) {
+  ParticleState s;
+  s.resize(v.count);
+  const std::size_t n = v.count;
+  auto copy = [n](auto* dst, const auto* src) { std::copy(src, src + n, dst); };
+  copy(s.x.data(), v.x), copy(s.y.data(), v.y), copy(s.z.data(), v.z);
+  copy(s.vx.data(), v.vx), copy(s.vy.data(), v.vy), copy(s.vz.data(), v.vz);
+  copy(s.wx.data(), v.wx), copy(s.wy.data(), v.wy), copy(s.wz.data(), v.wz);
+  copy(s.fx.data(), v.fx), copy(s.fy.data(), v.fy), copy(s.fz.data(), v.fz);
+  copy(s.radius.data(), v.radius), copy(s.mass.data(), v.mass);
+  copy(s.material.data(), v.material), copy(s.id.data(), v.id), copy(s.contacts.data(), v.contacts);
+  return s;
 }
 
 }  // namespace sg

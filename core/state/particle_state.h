@@ -47,4 +47,7 @@ struct ParticleView {
 // View of a host-side state.
 ParticleView make_host_view(const ParticleState& s);
 
+// A copy of host view `v` (torques, which a view does not carry, are zero).
+ParticleState copy_of(const ParticleView& v);
+
 }  // namespace sg

@@ -21,6 +21,10 @@ class CpuBackend final : public Backend {
   void relocate_grains(const std::vector<std::size_t>& index, const std::vector<Vec3d>& position) override;
   void remove_grains(const std::vector<char>& keep) override;
   BackendCounters counters() const override { return counters_; }
+  // Scans the state in place with the backend's own Verlet list (every overlapping pair is in it).
+  HealthReport check_health(const HealthLimits& limits) override {
+    return scan_health(host_view(), list_, limits, threads_);
+  }
 
  private:
   void compute_forces();

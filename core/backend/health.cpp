@@ -1,0 +1,115 @@
+#include "core/backend/health.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace sg {
+
+namespace {
+
+// Every per-grain check of grain i, in the order of HealthIssue: the first that fails.
+GrainVerdict<double> check_one(const ParticleView& v, const NeighborList& list, const HealthLimits& lim,
+                               std::int64_t i) {
+  const Vec3<double> x{v.x[i], v.y[i], v.z[i]};
+  GrainVerdict<double> out = check_grain_alone(x, Vec3<double>{v.vx[i], v.vy[i], v.vz[i]},
+                                               Vec3<double>{v.wx[i], v.wy[i], v.wz[i]}, lim.domain_lo, lim.domain_hi,
+                                               lim.max_speed);
+  if (!out.ok()) return out;
+  const double r = v.radius[i];
+  // A wall crossing is worse than an overlap: look for both over all walls, report the worse.
+  GrainVerdict<double> wall_verdict;
+  for (std::size_t w = 0; w < lim.walls.size(); ++w) {
+    const GrainVerdict<double> c = check_grain_wall(lim.walls[w], static_cast<int>(w), x, r, lim.max_overlap_fraction);
+    if (!c.ok() && (wall_verdict.ok() || c.issue < wall_verdict.issue)) wall_verdict = c;
+  }
+  if (!wall_verdict.ok()) return wall_verdict;
+  if (list.offset.size() != v.count + 1) return out;
+  for (std::int64_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
+    const std::int32_t j = list.partner[k];
+    out = check_grain_pair(x, r, Vec3<double>{v.x[j], v.y[j], v.z[j]}, v.radius[j], j, lim.max_overlap_fraction);
+    if (!out.ok()) return out;
+  }
+  return out;
+}
+
+}  // namespace
+
+const char* health_issue_name(HealthIssue issue) {
+  switch (issue) {
+    case HealthIssue::None: return "healthy";
+    case HealthIssue::NonFinite: return "non-finite state (NaN or Inf in position, velocity or spin)";
+    case HealthIssue::OutsideDomain: return "grain outside the domain";
+    case HealthIssue::TooFast: return "speed beyond the fastest fall the domain allows";
+    case HealthIssue::InsideWall: return "grain centre inside a wall";
+    case HealthIssue::WallOverlap: return "grain-wall overlap beyond the limit";
+    case HealthIssue::GrainOverlap: return "grain-grain overlap beyond the limit";
+    case HealthIssue::EnergyGrowth: return "energy growing without a source";
+  }
+  return "unknown";
+}
+
+std::string describe(const HealthReport& r) {
+  char buf[512];
+  const char* unit = "";
+  switch (r.issue) {
+    case HealthIssue::OutsideDomain: case HealthIssue::InsideWall: unit = " m"; break;
+    case HealthIssue::TooFast: unit = " m/s"; break;
+    case HealthIssue::WallOverlap: case HealthIssue::GrainOverlap: unit = " of the radius"; break;
+    case HealthIssue::EnergyGrowth: unit = " J"; break;
+    default: break;
+  }
+  int n = std::snprintf(buf, sizeof buf, "step %llu, t = %.9g s: %s", static_cast<unsigned long long>(r.step), r.time,
+                        health_issue_name(r.issue));
+  if (r.grain_id >= 0)
+    n += std::snprintf(buf + n, sizeof buf - n, ", %sgrain id %d at (%.6g, %.6g, %.6g) m",
+                       r.issue == HealthIssue::EnergyGrowth ? "fastest " : "", r.grain_id, r.position.x, r.position.y,
+                       r.position.z);
+  if (r.issue == HealthIssue::GrainOverlap)
+    n += std::snprintf(buf + n, sizeof buf - n, " with grain id %d", r.other_id);
+  if (r.issue == HealthIssue::WallOverlap || r.issue == HealthIssue::InsideWall)
+    n += std::snprintf(buf + n, sizeof buf - n, " with wall %d", r.other_id);
+  if (r.issue != HealthIssue::NonFinite && r.issue != HealthIssue::None)
+    std::snprintf(buf + n, sizeof buf - n, ": %.6g%s, limit %.6g%s", r.value, unit, r.limit, unit);
+  return buf;
+}
+
+HealthReport scan_health(const ParticleView& v, const NeighborList& list, const HealthLimits& lim, int threads) {
+  const std::int64_t n = static_cast<std::int64_t>(v.count);
+  std::int64_t first_bad = n;
+  double kinetic = 0, potential = 0, mass = 0, max_v2 = 0;
+  const Vec3<double> g = lim.gravity;
+#pragma omp parallel for schedule(static) num_threads(threads) reduction(min : first_bad) \
+    reduction(+ : kinetic, potential, mass) reduction(max : max_v2)
+  for (std::int64_t i = 0; i < n; ++i) {
+    const double m = v.mass[i], r = v.radius[i];
+    const double v2 = v.vx[i] * v.vx[i] + v.vy[i] * v.vy[i] + v.vz[i] * v.vz[i];
+    const double w2 = v.wx[i] * v.wx[i] + v.wy[i] * v.wy[i] + v.wz[i] * v.wz[i];
+    kinetic += 0.5 * m * v2 + 0.2 * m * r * r * w2;  // I = (2/5) m r²
+    potential -= m * (g.x * v.x[i] + g.y * v.y[i] + g.z * v.z[i]);
+    mass += m;
+    max_v2 = std::max(max_v2, v2);
+    if (i < first_bad && !check_one(v, list, lim, i).ok()) first_bad = std::min(first_bad, i);
+  }
+  HealthReport rep;
+  rep.kinetic_energy = kinetic, rep.potential_energy = potential, rep.total_mass = mass;
+  for (std::int64_t i = 0; i < n; ++i)
+    if (v.vx[i] * v.vx[i] + v.vy[i] * v.vy[i] + v.vz[i] * v.vz[i] == max_v2) {
+      rep.fastest_id = v.id[i], rep.fastest_speed = std::sqrt(max_v2);
+      rep.fastest_position = Vec3<double>{v.x[i], v.y[i], v.z[i]};
+      break;
+    }
+  if (first_bad == n) return rep;
+  const GrainVerdict<double> bad = check_one(v, list, lim, first_bad);
+  rep.issue = bad.issue;
+  rep.grain_id = v.id[first_bad];
+  rep.value = bad.value, rep.limit = bad.limit;
+  rep.position = Vec3<double>{v.x[first_bad], v.y[first_bad], v.z[first_bad]};
+  if (bad.issue == HealthIssue::GrainOverlap) rep.other_id = v.id[bad.other];
+  else rep.other_id = bad.other;
+  return rep;
+}
+
+}  // namespace sg

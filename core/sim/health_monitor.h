@@ -1,0 +1,75 @@
+// Stability detection for a run: the limits a scene implies, the energy budget, and the error a
+// violation raises. Simulation owns one and calls it at the scene's stability.check_every.
+//
+// Energy: with gravity as the only field and walls at rest, nothing but the driver adds energy, so
+// E = E_kin + E_pot(gravity) can never exceed its start value plus what recycling injects (a grain
+// lifted from below the outlet to the top, at rest). Contacts only store and dissipate. E_pot is
+// measured from the lowest point of the domain box, so every grain's share is ≥ 0 and deleting grains
+// only lowers E. The check: E ≤ (1 + energy_tolerance) × budget + a floor of one diameter's fall of
+// the whole mass × tolerance. (Elastic energy stored in contacts is not in E; it came from the budget.)
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <vector>
+
+#include "core/backend/backend.h"
+#include "core/scene/scene.h"
+
+namespace sg {
+
+// The limits of `scene`: the domain box (hopper/silo walls, or the reach of the explicit grains over
+// end_time) with its margin, the speed of the fastest fall through it × speed_factor, the overlap
+// limit, the walls and gravity.
+HealthLimits health_limits(const Scene& scene);
+
+// Thrown by Simulation when a check fails. what() is describe(report).
+class InstabilityError : public std::runtime_error {
+ public:
+  InstabilityError(const HealthReport& report, std::uint64_t last_good_step, double last_good_time);
+  const HealthReport& report() const { return report_; }
+  std::uint64_t last_good_step() const { return last_good_step_; }
+  double last_good_time() const { return last_good_time_; }  // s
+
+ private:
+  HealthReport report_;
+  std::uint64_t last_good_step_;
+  double last_good_time_;
+};
+
+class HealthMonitor {
+ public:
+  explicit HealthMonitor(const Scene& scene);
+
+  bool enabled() const { return enabled_; }
+  const HealthLimits& limits() const { return limits_; }
+  void set_slot_open(int wall, bool open) { limits_.walls.at(wall).slot_open = open; }
+
+  // Energy that moving grains `index` of `v` to `spots` at rest adds, Σ m (−g)·(x_new − x_old) − E_kin,
+  // goes into the budget; the domain grows to include the spots (with the margin).
+  void on_relocation(const ParticleView& v, const std::vector<std::size_t>& index, const std::vector<Vec3d>& spots);
+
+  // Check the backend's state. The first call sets the energy budget. Passing: the backend keeps the
+  // state as its checkpoint. Failing: throws InstabilityError naming the last passing check.
+  void check(Backend& backend, std::uint64_t step, double time);
+
+  // E_kin + E_pot (from the domain's lowest point) of the last check, and the budget, J.
+  double last_energy() const { return last_energy_; }
+  double energy_budget() const { return budget_; }
+  std::uint64_t checks() const { return checks_; }
+
+ private:
+  bool enabled_ = false;
+  HealthLimits limits_;
+  double tolerance_ = 0;
+  double lowest_potential_per_kg_ = 0;  // g·c at the box corner c lowest along g, J/kg
+  double diameter_ = 0;                 // largest grain diameter, m
+  double margin_ = 0;                   // domain margin, m
+  double speed_factor_ = 1;
+  double budget_ = 0, last_energy_ = 0;  // J
+  std::uint64_t checks_ = 0;
+  std::uint64_t good_step_ = 0;
+  double good_time_ = 0;
+};
+
+}  // namespace sg
