@@ -2,6 +2,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -117,6 +118,10 @@ int run_command(const RunArgs& a) {
   std::printf("discharged   %lld grains, %.5g kg\n", static_cast<long long>(summary.discharged_grains),
               summary.discharged_mass);
   print_flow(summary);
+  if (sim.health().enabled())
+    std::printf("stability    %llu checks, healthy; %.3g s in checks = %.2f %% of the step time\n",
+                static_cast<unsigned long long>(sim.health().checks()), sim.health().seconds(),
+                100.0 * sim.health().seconds() / std::max(1e-12, sim.step_seconds()));
   std::printf("wrote        %s/{summary.json, timeseries.csv, particles_final.csv%s%s}\n", out.c_str(),
               sim.fields() && sim.fields()->snapshots() ? ", fields.csv, arch.csv, centerline.csv" : "",
               a.snapshots && scene.snapshot_every > 0 ? ", snapshots.pvd, snapshots/*.vtu" : "");

@@ -1,6 +1,7 @@
 #include "core/sim/health_monitor.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 namespace sg {
@@ -90,6 +91,7 @@ void HealthMonitor::on_relocation(const ParticleView& v, const std::vector<std::
 
 void HealthMonitor::check(Backend& backend, std::uint64_t step, double time) {
   if (!enabled_) return;
+  const auto t0 = std::chrono::steady_clock::now();
   HealthReport rep = backend.check_health(limits_);
   rep.step = step, rep.time = time;
   const double energy = rep.kinetic_energy + rep.potential_energy + rep.total_mass * lowest_potential_per_kg_;
@@ -106,6 +108,7 @@ void HealthMonitor::check(Backend& backend, std::uint64_t step, double time) {
   if (!rep.ok()) throw InstabilityError(rep, good_step_, good_time_);
   backend.keep_checkpoint();
   good_step_ = step, good_time_ = time;
+  seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 }  // namespace sg

@@ -57,6 +57,7 @@ class HealthMonitor {
   double last_energy() const { return last_energy_; }
   double energy_budget() const { return budget_; }
   std::uint64_t checks() const { return checks_; }
+  double seconds() const { return seconds_; }  // wall time spent in checks and checkpoints, s
 
  private:
   bool enabled_ = false;
@@ -68,6 +69,7 @@ class HealthMonitor {
   double speed_factor_ = 1;
   double budget_ = 0, last_energy_ = 0;  // J
   std::uint64_t checks_ = 0;
+  double seconds_ = 0;
   std::uint64_t good_step_ = 0;
   double good_time_ = 0;
 };
