@@ -12,12 +12,19 @@
 
 namespace sg {
 
-void Backend::grains_below(double z, std::vector<std::size_t>& index, std::vector<double>& mass,
-                           std::vector<double>& radius) {
+GrainSelection Backend::grains_below(double z) {
   const ParticleView v = host_view();
-  index.clear(), mass.clear(), radius.clear();
-  for (std::size_t i = 0; i < v.count; ++i)
-    if (v.z[i] < z) index.push_back(i), mass.push_back(v.mass[i]), radius.push_back(v.radius[i]);
+  GrainSelection s;
+  for (std::size_t i = 0; i < v.count; ++i) {
+    if (!(v.z[i] < z)) continue;
+    s.index.push_back(i);
+    s.centre.push_back({v.x[i], v.y[i], v.z[i]});
+    s.velocity.push_back({v.vx[i], v.vy[i], v.vz[i]});
+    s.spin.push_back({v.wx[i], v.wy[i], v.wz[i]});
+    s.radius.push_back(v.radius[i]);
+    s.mass.push_back(v.mass[i]);
+  }
+  return s;
 }
 
 StateTotals Backend::totals(double z_level) {

@@ -173,25 +173,30 @@ void CudaBackend<Real>::advance(std::uint64_t steps) {
 }
 
 template <class Real>
+void CudaBackend<Real>::download_state(const DeviceBuffer<Real>& reals, const DeviceBuffer<std::int32_t>& ints,
+                                       int n, ParticleState& out) {
+  out.resize(n);
+  std::vector<double>* dst[17] = {&out.x,  &out.y,  &out.z,  &out.vx, &out.vy, &out.vz,     &out.wx,  &out.wy, &out.wz,
+                                  &out.fx, &out.fy, &out.fz, &out.tx, &out.ty, &out.tz, &out.radius, &out.mass};
+  std::vector<Real> tmp;
+  reals.download(tmp);
+  for (int a = 0; a < 17; ++a)
+    std::copy(tmp.begin() + static_cast<std::ptrdiff_t>(a) * n, tmp.begin() + static_cast<std::ptrdiff_t>(a + 1) * n,
+              dst[a]->begin());
+  std::vector<std::int32_t> ti;
+  ints.download(ti);
+  std::vector<std::int32_t>* dsti[kInts] = {&out.material, &out.id, &out.contacts};
+  for (int a = 0; a < kInts; ++a)
+    std::copy(ti.begin() + static_cast<std::ptrdiff_t>(a) * n, ti.begin() + static_cast<std::ptrdiff_t>(a + 1) * n,
+              dsti[a]->begin());
+}
+
+template <class Real>
 ParticleView CudaBackend<Real>::host_view() {
   // One download per state: repeated views between steps reuse it.
   if (host_copy_step_ != counters_.steps || host_.size() != static_cast<std::size_t>(n_)) {
     SG_CUDA(cudaStreamSynchronize(stream_));
-    host_.resize(n_);
-    std::vector<double>* dst[17] = {&host_.x,  &host_.y,  &host_.z,  &host_.vx, &host_.vy,     &host_.vz,
-                                    &host_.wx, &host_.wy, &host_.wz, &host_.fx, &host_.fy,     &host_.fz,
-                                    &host_.tx, &host_.ty, &host_.tz, &host_.radius, &host_.mass};
-    std::vector<Real> tmp;
-    reals_.download(tmp);
-    for (int a = 0; a < 17; ++a)
-      std::copy(tmp.begin() + static_cast<std::ptrdiff_t>(a) * n_, tmp.begin() + static_cast<std::ptrdiff_t>(a + 1) * n_,
-                dst[a]->begin());
-    std::vector<std::int32_t> ti;
-    ints_.download(ti);
-    std::vector<std::int32_t>* dsti[kInts] = {&host_.material, &host_.id, &host_.contacts};
-    for (int a = 0; a < kInts; ++a)
-      std::copy(ti.begin() + static_cast<std::ptrdiff_t>(a) * n_, ti.begin() + static_cast<std::ptrdiff_t>(a + 1) * n_,
-                dsti[a]->begin());
+    download_state(reals_, ints_, n_, host_);
     host_copy_step_ = counters_.steps;
   }
   return make_host_view(host_);

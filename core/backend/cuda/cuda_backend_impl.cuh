@@ -54,13 +54,15 @@ class CudaBackend final : public Backend {
   void advance(std::uint64_t steps) override;
   double time() const override { return time_; }
   std::size_t grain_count() const override { return static_cast<std::size_t>(n_); }
-  void grains_below(double z, std::vector<std::size_t>& index, std::vector<double>& mass,
-                    std::vector<double>& radius) override;
+  GrainSelection grains_below(double z) override;
   void pack_instances(GrainInstance* dst, MemorySpace space, Vec3d gravity) override;
   StateTotals totals(double z_level) override;
   TopLayer top_layer(double depth) override;
   bool sample_fields(const FieldGridParams& grid, Vec3d gravity, const std::vector<double>& epsilons) override;
   bool take_field_sums(std::vector<double>& sums, double& snapshots) override;
+  HealthReport check_health(const HealthLimits& limits) override;
+  void keep_checkpoint() override;
+  ParticleView checkpoint_view() override;
   double device_seconds() const override { return device_seconds_; }
   std::vector<std::pair<std::string, double>> phase_seconds() const override;
   ParticleView host_view() override;
@@ -186,6 +188,19 @@ class CudaBackend final : public Backend {
   double field_snapshots_ = 0;
   double highest_top_ = 0;  // max(z + r) at the last totals(), m
   DeviceBuffer<GrainInstance> instances_;  // host-space pack_instances goes through here
+  // Stability check (cuda_health.cu) and the last good state, kept on the device.
+  DeviceBuffer<Wall<double>> health_walls_;
+  DeviceBuffer<unsigned long long> health_keys_;
+  DeviceBuffer<int> health_scratch_;
+  DeviceBuffer<cuda::HealthResult> health_result_;
+  DeviceBuffer<Real> checkpoint_reals_;
+  DeviceBuffer<std::int32_t> checkpoint_ints_;
+  int checkpoint_n_ = 0;
+  bool have_checkpoint_ = false;
+  ParticleState checkpoint_host_;
+  // Rows of `reals` and `ints` (n grains each) into a host state.
+  static void download_state(const DeviceBuffer<Real>& reals, const DeviceBuffer<std::int32_t>& ints, int n,
+                             ParticleState& out);
 };
 
 

@@ -38,16 +38,23 @@ void CudaBackend<Real>::select_grains(Find&& find, int first_row, int rows, std:
 }
 
 template <class Real>
-void CudaBackend<Real>::grains_below(double z, std::vector<std::size_t>& index, std::vector<double>& mass,
-                                     std::vector<double>& radius) {
+GrainSelection CudaBackend<Real>::grains_below(double z) {
   std::vector<std::int32_t> idx;
-  std::vector<Real> rm;  // rows 15 (radius) and 16 (mass)
+  std::vector<Real> rows;  // rows 0..16: x y z, v, ω, F, T, radius, mass
   select_grains([&](std::int32_t* out, int* count) { cuda::launch_find_below(grains(), Real(z), out, count, stream_); },
-                15, 2, idx, rm);
+                0, 17, idx, rows);
   const std::size_t k = idx.size();
-  index.assign(idx.begin(), idx.end());
-  radius.assign(rm.begin(), rm.begin() + k);
-  mass.assign(rm.begin() + k, rm.end());
+  auto at = [&](int row, std::size_t j) { return double(rows[row * k + j]); };
+  GrainSelection s;
+  for (std::size_t j = 0; j < k; ++j) {
+    s.index.push_back(static_cast<std::size_t>(idx[j]));
+    s.centre.push_back({at(0, j), at(1, j), at(2, j)});
+    s.velocity.push_back({at(3, j), at(4, j), at(5, j)});
+    s.spin.push_back({at(6, j), at(7, j), at(8, j)});
+    s.radius.push_back(at(15, j));
+    s.mass.push_back(at(16, j));
+  }
+  return s;
 }
 
 template <class Real>
@@ -129,8 +136,7 @@ void CudaBackend<Real>::pack_instances(GrainInstance* dst, MemorySpace space, Ve
 }
 
 #define SG_SAMPLING_MEMBERS(R)                                                                                   \
-  template void CudaBackend<R>::grains_below(double, std::vector<std::size_t>&, std::vector<double>&,             \
-                                             std::vector<double>&);                                              \
+  template GrainSelection CudaBackend<R>::grains_below(double);                                                 \
   template TopLayer CudaBackend<R>::top_layer(double);                                                          \
   template StateTotals CudaBackend<R>::totals(double);                                                          \
   template bool CudaBackend<R>::sample_fields(const FieldGridParams&, Vec3d, const std::vector<double>&);       \

@@ -151,3 +151,28 @@ template <class Real>
 void launch_sample_fields(const Grains<Real>& g, FieldGridParams grid, Vec3<double> gravity, const double* eps,
                           int n_eps, double* sums, cudaStream_t s);
 }  // namespace sg::cuda
+
+namespace sg::cuda {
+// ---- stability check (health_kernels.cu) ------------------------------------------------------------
+struct HealthParams {
+  Vec3<double> lo, hi;        // domain box incl. margin, m
+  double max_speed;           // m/s
+  double max_overlap_fraction;
+  const Wall<double>* walls;  // device copy of the limits' walls
+  int n_walls;
+  Vec3<double> gravity;       // m/s²
+};
+struct HealthResult {
+  double sums[4];        // Σ kinetic (incl. rotation), Σ −m g·x, Σ m, max v²
+  int bad, fastest;      // indices (−1: none)
+  int issue, other;      // HealthIssue of `bad`; wall index or partner id
+  double value, limit;
+  int id[2];             // stable ids of bad and fastest
+  double position[2][3];
+};
+// The check of every grain; the result is written to *out (device). `partial` holds
+// reduction_blocks(n) x 4 doubles, `keys` reduction_blocks(n) words; `first_bad` is one int of scratch.
+template <class Real>
+void launch_health(const Grains<Real>& g, const Neighbors<Real>& nb, const HealthParams& p, double* partial,
+                   unsigned long long* keys, int* first_bad, HealthResult* out, cudaStream_t s);
+}  // namespace sg::cuda

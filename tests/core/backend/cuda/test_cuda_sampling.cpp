@@ -51,14 +51,14 @@ TEST(CudaSampling, TopLayerAndGrainsBelowMatchTheHostView) {
     EXPECT_EQ(d.centre[k].z, h.centre[k].z);
     EXPECT_EQ(d.radius[k], h.radius[k]);
   }
-  std::vector<std::size_t> di, hi;
-  std::vector<double> dm, hm, dr, hr;
-  b->grains_below(0.01, di, dm, dr);
-  b->Backend::grains_below(0.01, hi, hm, hr);
-  EXPECT_EQ(di, hi);
-  EXPECT_EQ(dm, hm);
-  EXPECT_EQ(dr, hr);
-  EXPECT_FALSE(di.empty());
+  const GrainSelection dev = b->grains_below(0.01), host = b->Backend::grains_below(0.01);
+  EXPECT_EQ(dev.index, host.index);
+  EXPECT_EQ(dev.mass, host.mass);
+  EXPECT_EQ(dev.radius, host.radius);
+  EXPECT_EQ(dev.centre, host.centre);
+  EXPECT_EQ(dev.velocity, host.velocity);
+  EXPECT_EQ(dev.spin, host.spin);
+  EXPECT_FALSE(dev.index.empty());
 }
 
 TEST(CudaSampling, FieldSumsMatchTheHostAccumulator) {
