@@ -45,6 +45,7 @@ endif()
 
 add_subdirectory(core)
 add_subdirectory(apps)
+add_subdirectory(render/movie)
 
 if(SANDGLASS_TESTS)
   find_package(GTest REQUIRED)               # libgtest-dev

@@ -1,10 +1,19 @@
 # One GoogleTest binary; the folders mirror the source layout (tests/core/physics ↔ core/physics, …).
 file(GLOB_RECURSE SANDGLASS_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp)
+# The movie tests need the encoder (built when FFmpeg's development files are found) and, at run time,
+# the ffmpeg and ffprobe programs (tools/bootstrap.sh installs both).
+if(NOT SANDGLASS_HAVE_MOVIE)
+  list(FILTER SANDGLASS_TEST_SOURCES EXCLUDE REGEX "/render/movie/|/apps/test_movie_flags\\.cpp$")
+endif()
 add_executable(sandglass_tests ${SANDGLASS_TEST_SOURCES})
 target_include_directories(sandglass_tests PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sandglass_tests PRIVATE sandglass_core GTest::gtest GTest::gtest_main
   tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+if(SANDGLASS_HAVE_MOVIE)
+  target_link_libraries(sandglass_tests PRIVATE sandglass_movie CLI11::CLI11)
+endif()
 target_compile_definitions(sandglass_tests PRIVATE
   SANDGLASS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SANDGLASS_CLI="$<TARGET_FILE:sandglass>")

@@ -28,7 +28,7 @@ std::string reason(int err) {
 }  // namespace
 
 AtomicFile::AtomicFile(const std::string& path)
-    : path_(path), temp_path_(path + ".tmp." + std::to_string(static_cast<long>(::getpid()))) {
+    : path_(path), temp_path_(temp_path_beside(path)) {
   if (path.empty()) throw std::runtime_error("cannot write a file with an empty path");
   errno = 0;
   out_.open(temp_path_, std::ios::out | std::ios::binary | std::ios::trunc);
@@ -57,12 +57,19 @@ void AtomicFile::commit() {
     fail("cannot write", path_, err);
   }
 
-  if (std::rename(temp_path_.c_str(), path_.c_str()) != 0) {
-    err = errno;
-    std::remove(temp_path_.c_str());
-    fail("cannot rename '" + temp_path_ + "' onto", path_, err);
-  }
+  rename_onto(temp_path_, path_);
   committed_ = true;
+}
+
+std::string temp_path_beside(const std::string& path) {
+  return path + ".tmp." + std::to_string(static_cast<long>(::getpid()));
+}
+
+void rename_onto(const std::string& temp_path, const std::string& path) {
+  if (std::rename(temp_path.c_str(), path.c_str()) == 0) return;
+  const int err = errno;
+  std::remove(temp_path.c_str());
+  fail("cannot rename '" + temp_path + "' onto", path, err);
 }
 
 void write_file_atomically(const std::string& path, const std::string& contents) {

@@ -47,6 +47,14 @@ class AtomicFile {
   bool committed_ = false;
 };
 
+// The temporary file beside `path` that AtomicFile (and any other atomic writer, such as the movie
+// encoder, which writes through its own file I/O) fills before the rename: `<path>.tmp.<pid>`.
+std::string temp_path_beside(const std::string& path);
+
+// Renames `temp_path` onto `path`, replacing any file there; on failure removes `temp_path` and throws
+// std::runtime_error naming both paths and the system's reason.
+void rename_onto(const std::string& temp_path, const std::string& path);
+
 // Writes `contents` (bytes, no newline translation) to `path` through an AtomicFile.
 void write_file_atomically(const std::string& path, const std::string& contents);
 
