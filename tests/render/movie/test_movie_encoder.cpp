@@ -76,7 +76,9 @@ TEST_F(MovieEncoderTest, WritesAnH264Mp4ThatFfprobeReadsWithTheRightFramesAndDur
   EXPECT_EQ(m.avg_frame_rate, "30/1");
   EXPECT_EQ(m.color_space, "bt709");  // the tags that tell players how to turn it back into RGB
   EXPECT_EQ(m.color_range, "tv");
-  EXPECT_NEAR(m.duration_s, 1.5, 1.0 / 30);
+  // 45 frames of 1/30 s each: exactly 1.5 s, the last frame included (a last frame of no duration
+  // would give 1.467 s, within one frame of 1.5 but not right).
+  EXPECT_NEAR(m.duration_s, 1.5, 1e-3);
 
   // faststart: the index (moov) comes before the frames (mdat).
   const std::vector<std::string> boxes = test::top_level_boxes(s.path);
