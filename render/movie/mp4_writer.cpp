@@ -156,7 +156,7 @@ void Mp4Writer::encode(AVFrame* frame) {
     r = avcodec_receive_packet(codec_, packet_);
     if (r == AVERROR(EAGAIN) || r == AVERROR_EOF) return;
     if (r < 0) fail("H.264 encoding failed", r);
-    packet_->duration = 1;  // one tick of 1/fps: the last frame lasts as long as the others
+    packet_->duration = 1;  // one tick of 1/fps, said rather than left to the muxer to guess for the last frame
     av_packet_rescale_ts(packet_, codec_->time_base, stream_->time_base);
     packet_->stream_index = stream_->index;
     r = av_interleaved_write_frame(format_, packet_);  // takes the packet's data, leaves it blank
