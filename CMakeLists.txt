@@ -4,6 +4,7 @@ project(Sandglass VERSION 0.1.0 LANGUAGES CXX)
 # ---- options -------------------------------------------------------------------------------------
 option(SANDGLASS_TESTS "Build the GoogleTest suite" ON)
 option(SANDGLASS_CUDA "Build the CUDA backend when nvcc is found" ON)
+option(SANDGLASS_OSMESA "Offer OSMesa as a fallback OpenGL platform of the renderer (libosmesa6-dev)" ON)
 set(SANDGLASS_CUDA_ARCHITECTURES "90" CACHE STRING "CUDA architectures to build for (90 = H100/H200)")
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -43,7 +44,20 @@ if(SANDGLASS_CUDA)
   endif()
 endif()
 
+# ---- OSMesa: optional fallback OpenGL platform of the renderer ------------------------------------
+set(SANDGLASS_HAVE_OSMESA OFF)
+if(SANDGLASS_OSMESA)
+  find_library(SANDGLASS_OSMESA_LIBRARY NAMES OSMesa)
+  find_path(SANDGLASS_OSMESA_INCLUDE GL/osmesa.h)
+  if(SANDGLASS_OSMESA_LIBRARY AND SANDGLASS_OSMESA_INCLUDE)
+    set(SANDGLASS_HAVE_OSMESA ON)
+  else()
+    message(STATUS "Sandglass: OSMesa not found (libosmesa6-dev), the renderer offers EGL only")
+  endif()
+endif()
+
 add_subdirectory(core)
+add_subdirectory(render)
 add_subdirectory(apps)
 
 if(SANDGLASS_TESTS)

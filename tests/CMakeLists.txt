@@ -1,9 +1,9 @@
 # One GoogleTest binary; the folders mirror the source layout (tests/core/physics ↔ core/physics, …).
 file(GLOB_RECURSE SANDGLASS_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
 add_executable(sandglass_tests ${SANDGLASS_TEST_SOURCES})
 target_include_directories(sandglass_tests PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sandglass_tests PRIVATE sandglass_core GTest::gtest GTest::gtest_main
+target_link_libraries(sandglass_tests PRIVATE sandglass_core sandglass_render GTest::gtest GTest::gtest_main
   tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 target_compile_definitions(sandglass_tests PRIVATE
   SANDGLASS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

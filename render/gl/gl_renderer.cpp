@@ -1,0 +1,266 @@
+#include "render/gl/gl_renderer.h"
+
+#include <glm/gtc/type_ptr.hpp>
+
+#include <stdexcept>
+
+#include "render/gl/shaders.h"
+#include "render/gl/text_pass.h"
+
+namespace sg::render {
+
+namespace {
+void set_matrix(const GlApi& gl, GLuint program, const char* name, const glm::dmat4& m) {
+  const glm::mat4 f(m);
+  gl.UniformMatrix4fv(gl.GetUniformLocation(program, name), 1, GL_FALSE, glm::value_ptr(f));
+}
+GLint uniform(const GlApi& gl, GLuint program, const char* name) { return gl.GetUniformLocation(program, name); }
+}  // namespace
+
+GlRenderer::GlRenderer(GlContext& context) : context_(context), gl_(context.gl()) {
+  grain_program_ = build_program(gl_, "grain", kGrainVertexShader, kGrainFragmentShader);
+  mesh_program_ = build_program(gl_, "wall", kMeshVertexShader, kMeshFragmentShader);
+  heat_program_ = build_program(gl_, "heat map", kHeatMapVertexShader, kHeatMapFragmentShader);
+  overlay_program_ = build_program(gl_, "overlay", kOverlayVertexShader, kOverlayFragmentShader);
+
+  // Grains: two vec4 attributes per instance from the 32-byte GrainInstance.
+  gl_.GenVertexArrays(1, &grain_vao_);
+  gl_.GenBuffers(1, &instance_vbo_);
+  instance_buffer(1024);
+
+  // Walls: position, normal, RGBA8 colour.
+  gl_.GenVertexArrays(1, &mesh_vao_);
+  gl_.GenBuffers(1, &mesh_vbo_);
+  gl_.BindVertexArray(mesh_vao_);
+  gl_.BindBuffer(GL_ARRAY_BUFFER, mesh_vbo_);
+  const auto mesh_stride = GLsizei(sizeof(MeshVertex));
+  gl_.EnableVertexAttribArray(0);
+  gl_.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, mesh_stride, reinterpret_cast<void*>(offsetof(MeshVertex, x)));
+  gl_.EnableVertexAttribArray(1);
+  gl_.VertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, mesh_stride, reinterpret_cast<void*>(offsetof(MeshVertex, nx)));
+  gl_.EnableVertexAttribArray(2);
+  gl_.VertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, mesh_stride, reinterpret_cast<void*>(offsetof(MeshVertex, colour)));
+
+  // Overlay: pixel position and RGBA8 colour (no texture coordinates: u_textured is off).
+  gl_.GenVertexArrays(1, &overlay_vao_);
+  gl_.GenBuffers(1, &overlay_vbo_);
+  gl_.BindVertexArray(overlay_vao_);
+  gl_.BindBuffer(GL_ARRAY_BUFFER, overlay_vbo_);
+  const auto overlay_stride = GLsizei(sizeof(OverlayVertex));
+  gl_.EnableVertexAttribArray(0);
+  gl_.VertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, overlay_stride, reinterpret_cast<void*>(offsetof(OverlayVertex, x)));
+  gl_.EnableVertexAttribArray(2);
+  gl_.VertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, overlay_stride,
+                          reinterpret_cast<void*>(offsetof(OverlayVertex, colour)));
+
+  gl_.GenVertexArrays(1, &empty_vao_);  // the heat map's corners come from gl_VertexID
+  gl_.BindVertexArray(0);
+  gl_.GenTextures(1, &colour_map_texture_);
+  gl_.GenTextures(1, &heat_texture_);
+  text_ = std::make_unique<TextPass>(gl_);
+  check_gl_error(gl_, "renderer set-up");
+}
+
+GlRenderer::~GlRenderer() {
+  text_.reset();
+  const GLuint buffers[] = {instance_vbo_, mesh_vbo_, overlay_vbo_};
+  gl_.DeleteBuffers(3, buffers);
+  const GLuint arrays[] = {grain_vao_, mesh_vao_, empty_vao_, overlay_vao_};
+  gl_.DeleteVertexArrays(4, arrays);
+  const GLuint textures[] = {colour_map_texture_, heat_texture_};
+  gl_.DeleteTextures(2, textures);
+  for (GLuint p : {grain_program_, mesh_program_, heat_program_, overlay_program_}) gl_.DeleteProgram(p);
+  const GLuint fbos[] = {draw_fbo_, resolve_fbo_};
+  gl_.DeleteFramebuffers(2, fbos);
+  const GLuint rbs[] = {draw_colour_, draw_depth_, resolve_colour_};
+  gl_.DeleteRenderbuffers(3, rbs);
+}
+
+unsigned GlRenderer::instance_buffer(std::size_t count) {
+  if (count <= instance_capacity_) return instance_vbo_;
+  const std::size_t capacity = std::max(count, 2 * instance_capacity_);
+  // A new buffer object (not just new storage), so that a CUDA registration of the old one stays valid
+  // until its owner re-registers.
+  gl_.DeleteBuffers(1, &instance_vbo_);
+  gl_.GenBuffers(1, &instance_vbo_);
+  gl_.BindVertexArray(grain_vao_);
+  gl_.BindBuffer(GL_ARRAY_BUFFER, instance_vbo_);
+  gl_.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(capacity * sizeof(GrainInstance)), nullptr, GL_DYNAMIC_DRAW);
+  const auto stride = GLsizei(sizeof(GrainInstance));
+  for (GLuint a = 0; a < 2; ++a) {
+    gl_.EnableVertexAttribArray(a);
+    gl_.VertexAttribPointer(a, 4, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(std::size_t(a) * 16));
+    gl_.VertexAttribDivisor(a, 1);
+  }
+  gl_.BindVertexArray(0);
+  instance_capacity_ = capacity;
+  check_gl_error(gl_, "instance buffer allocation");
+  return instance_vbo_;
+}
+
+void GlRenderer::upload_instances(const GrainInstance* grains, std::size_t count) {
+  instance_buffer(count);
+  gl_.BindBuffer(GL_ARRAY_BUFFER, instance_vbo_);
+  if (count) gl_.BufferSubData(GL_ARRAY_BUFFER, 0, GLsizeiptr(count * sizeof(GrainInstance)), grains);
+}
+
+void GlRenderer::ensure_framebuffers(int width, int height, int samples) {
+  if (width == fb_width_ && height == fb_height_ && samples == fb_samples_) return;
+  if (draw_fbo_) {
+    const GLuint fbos[] = {draw_fbo_, resolve_fbo_};
+    gl_.DeleteFramebuffers(2, fbos);
+    const GLuint rbs[] = {draw_colour_, draw_depth_, resolve_colour_};
+    gl_.DeleteRenderbuffers(3, rbs);
+  }
+  const auto attach = [&](GLuint fbo, GLuint& rb, GLenum format, GLenum attachment, int s) {
+    gl_.GenRenderbuffers(1, &rb);
+    gl_.BindRenderbuffer(GL_RENDERBUFFER, rb);
+    gl_.RenderbufferStorageMultisample(GL_RENDERBUFFER, s, format, width, height);
+    gl_.BindFramebuffer(GL_FRAMEBUFFER, fbo);
+    gl_.FramebufferRenderbuffer(GL_FRAMEBUFFER, attachment, GL_RENDERBUFFER, rb);
+  };
+  gl_.GenFramebuffers(1, &draw_fbo_);
+  gl_.GenFramebuffers(1, &resolve_fbo_);
+  const int s = samples > 1 ? samples : 0;
+  attach(draw_fbo_, draw_colour_, GL_RGBA8, GL_COLOR_ATTACHMENT0, s);
+  attach(draw_fbo_, draw_depth_, GL_DEPTH_COMPONENT24, GL_DEPTH_ATTACHMENT, s);
+  if (gl_.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+    throw std::runtime_error("the driver cannot make a " + std::to_string(width) + "x" + std::to_string(height) + " framebuffer with " +
+                             std::to_string(samples) + " samples");
+  attach(resolve_fbo_, resolve_colour_, GL_RGBA8, GL_COLOR_ATTACHMENT0, 0);
+  if (gl_.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+    throw std::runtime_error("the driver cannot make the resolve framebuffer");
+  fb_width_ = width, fb_height_ = height, fb_samples_ = samples;
+}
+
+void GlRenderer::draw(const RenderScene& s, std::size_t count) {
+  ensure_framebuffers(s.width, s.height, s.samples);
+  gl_.BindFramebuffer(GL_FRAMEBUFFER, draw_fbo_);
+  gl_.Viewport(0, 0, s.width, s.height);
+  gl_.ClearColor(s.background.r, s.background.g, s.background.b, 1.0f);
+  gl_.ClearDepth(1.0);
+  gl_.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  gl_.Enable(GL_DEPTH_TEST);
+  gl_.DepthFunc(GL_LESS);
+  gl_.DepthMask(GL_TRUE);
+  gl_.Disable(GL_BLEND);
+  draw_walls(s);
+  draw_heat_map(s);
+  draw_grains(s, count);
+  draw_overlay(s);
+  check_gl_error(gl_, "drawing a frame");
+}
+
+void GlRenderer::draw_walls(const RenderScene& s) {
+  if (s.wall_triangles.empty()) return;
+  gl_.UseProgram(mesh_program_);
+  set_matrix(gl_, mesh_program_, "u_view", s.camera.view);
+  set_matrix(gl_, mesh_program_, "u_projection", s.camera.projection);
+  gl_.Uniform1i(uniform(gl_, mesh_program_, "u_orthographic"), s.camera.orthographic);
+  gl_.BindVertexArray(mesh_vao_);
+  gl_.BindBuffer(GL_ARRAY_BUFFER, mesh_vbo_);
+  gl_.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(s.wall_triangles.size() * sizeof(MeshVertex)), s.wall_triangles.data(),
+                 GL_STREAM_DRAW);
+  gl_.DrawArrays(GL_TRIANGLES, 0, GLsizei(s.wall_triangles.size()));
+}
+
+void GlRenderer::draw_heat_map(const RenderScene& s) {
+  if (!s.heat_map || s.heat_map->nx <= 0 || s.heat_map->nz <= 0) return;
+  const HeatMapLayer& h = *s.heat_map;
+  gl_.ActiveTexture(GL_TEXTURE0);
+  gl_.BindTexture(GL_TEXTURE_2D, heat_texture_);
+  gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  gl_.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, h.nx, h.nz, 0, GL_RGBA, GL_UNSIGNED_BYTE, h.texels.data());
+  gl_.UseProgram(heat_program_);
+  set_matrix(gl_, heat_program_, "u_view", s.camera.view);
+  set_matrix(gl_, heat_program_, "u_projection", s.camera.projection);
+  gl_.Uniform3f(uniform(gl_, heat_program_, "u_origin"), h.origin.x, h.origin.y, h.origin.z);
+  gl_.Uniform3f(uniform(gl_, heat_program_, "u_edge_u"), h.edge_u.x, h.edge_u.y, h.edge_u.z);
+  gl_.Uniform3f(uniform(gl_, heat_program_, "u_edge_v"), h.edge_v.x, h.edge_v.y, h.edge_v.z);
+  gl_.Uniform1i(uniform(gl_, heat_program_, "u_field"), 0);
+  gl_.Enable(GL_BLEND);
+  gl_.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  gl_.BindVertexArray(empty_vao_);
+  gl_.DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+  gl_.Disable(GL_BLEND);
+}
+
+void GlRenderer::draw_grains(const RenderScene& s, std::size_t count) {
+  if (count == 0) return;
+  if (count > instance_capacity_) throw std::logic_error("GlRenderer::draw: more grains than the instance buffer holds");
+  const GrainStyle& g = s.grains;
+  if (colour_map_loaded_ != int(g.colour_map)) {
+    const std::vector<unsigned char> lut = colour_map_rgba8(g.colour_map, 256);
+    gl_.ActiveTexture(GL_TEXTURE0);
+    gl_.BindTexture(GL_TEXTURE_2D, colour_map_texture_);
+    gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    gl_.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, 256, 1, 0, GL_RGBA, GL_UNSIGNED_BYTE, lut.data());
+    colour_map_loaded_ = int(g.colour_map);
+  }
+  gl_.UseProgram(grain_program_);
+  set_matrix(gl_, grain_program_, "u_view", s.camera.view);
+  set_matrix(gl_, grain_program_, "u_projection", s.camera.projection);
+  gl_.Uniform1i(uniform(gl_, grain_program_, "u_orthographic"), s.camera.orthographic);
+  gl_.Uniform2f(uniform(gl_, grain_program_, "u_speed_range"), float(g.speed_range.min), float(g.speed_range.max));
+  gl_.Uniform1i(uniform(gl_, grain_program_, "u_highlight"), g.highlight_free_fall);
+  gl_.Uniform1f(uniform(gl_, grain_program_, "u_epsilon"), g.free_fall_epsilon);
+  gl_.Uniform3f(uniform(gl_, grain_program_, "u_highlight_colour"), g.highlight.r, g.highlight.g, g.highlight.b);
+  gl_.Uniform4f(uniform(gl_, grain_program_, "u_light"), g.ambient, g.diffuse, g.specular, g.shininess);
+  gl_.Uniform1i(uniform(gl_, grain_program_, "u_colour_map"), 0);
+  gl_.ActiveTexture(GL_TEXTURE0);
+  gl_.BindTexture(GL_TEXTURE_2D, colour_map_texture_);
+  gl_.BindVertexArray(grain_vao_);
+  gl_.DrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(count));
+}
+
+void GlRenderer::draw_overlay(const RenderScene& s) {
+  gl_.Disable(GL_DEPTH_TEST);
+  gl_.Enable(GL_BLEND);
+  gl_.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  gl_.UseProgram(overlay_program_);
+  gl_.Uniform2f(uniform(gl_, overlay_program_, "u_size"), float(s.width), float(s.height));
+  gl_.Uniform1i(uniform(gl_, overlay_program_, "u_textured"), 0);
+  if (!s.overlay_triangles.empty()) {
+    gl_.BindVertexArray(overlay_vao_);
+    gl_.BindBuffer(GL_ARRAY_BUFFER, overlay_vbo_);
+    gl_.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(s.overlay_triangles.size() * sizeof(OverlayVertex)),
+                   s.overlay_triangles.data(), GL_STREAM_DRAW);
+    gl_.DrawArrays(GL_TRIANGLES, 0, GLsizei(s.overlay_triangles.size()));
+  }
+  text_->draw(s.labels, s.width, s.height, overlay_program_);
+  gl_.Disable(GL_BLEND);
+}
+
+RgbaImage GlRenderer::read_pixels() {
+  if (!draw_fbo_) throw std::logic_error("GlRenderer::read_pixels before draw");
+  gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, draw_fbo_);
+  gl_.BindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo_);
+  gl_.BlitFramebuffer(0, 0, fb_width_, fb_height_, 0, 0, fb_width_, fb_height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, resolve_fbo_);
+  RgbaImage img;
+  img.width = fb_width_, img.height = fb_height_;
+  img.pixels.resize(std::size_t(fb_width_) * fb_height_ * 4);
+  gl_.PixelStorei(GL_PACK_ALIGNMENT, 1);
+  gl_.ReadPixels(0, 0, fb_width_, fb_height_, GL_RGBA, GL_UNSIGNED_BYTE, img.pixels.data());
+  check_gl_error(gl_, "reading the frame back");
+  // GL's rows start at the bottom; images here start at the top.
+  const std::size_t row = std::size_t(fb_width_) * 4;
+  std::vector<std::uint8_t> tmp(row);
+  for (int y = 0; y < fb_height_ / 2; ++y) {
+    std::uint8_t* a = &img.pixels[std::size_t(y) * row];
+    std::uint8_t* b = &img.pixels[std::size_t(fb_height_ - 1 - y) * row];
+    std::copy(a, a + row, tmp.data());
+    std::copy(b, b + row, a);
+    std::copy(tmp.data(), tmp.data() + row, b);
+  }
+  return img;
+}
+
+}  // namespace sg::render

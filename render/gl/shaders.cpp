@@ -1,0 +1,178 @@
+#include "render/gl/shaders.h"
+
+#include <stdexcept>
+#include <vector>
+
+namespace sg::render {
+
+const char* const kGrainVertexShader = R"(#version 450 core
+layout(location = 0) in vec4 centre_radius;   // m
+layout(location = 1) in vec4 velocity_dev;    // m/s, free_fall_deviation
+uniform mat4 u_view, u_projection;
+uniform bool u_orthographic;
+uniform vec2 u_speed_range;                   // m/s
+uniform bool u_highlight;
+uniform float u_epsilon;
+uniform vec3 u_highlight_colour;
+uniform sampler2D u_colour_map;               // 256 × 1
+out vec3 v_centre;                            // eye space
+out vec3 v_position;                          // eye space point of the billboard
+flat out float v_radius;
+flat out vec3 v_colour;
+const vec2 kCorner[4] = vec2[](vec2(-1, -1), vec2(1, -1), vec2(-1, 1), vec2(1, 1));
+void main() {
+  v_centre = (u_view * vec4(centre_radius.xyz, 1.0)).xyz;
+  v_radius = centre_radius.w;
+  // A perspective silhouette is a little larger than the radius off the view axis.
+  float grow = u_orthographic ? 1.05 : 1.5;
+  v_position = v_centre + vec3(kCorner[gl_VertexID] * v_radius * grow, 0.0);
+  gl_Position = u_projection * vec4(v_position, 1.0);
+  float t = clamp((length(velocity_dev.xyz) - u_speed_range.x) / (u_speed_range.y - u_speed_range.x), 0.0, 1.0);
+  v_colour = (u_highlight && velocity_dev.w < u_epsilon) ? u_highlight_colour
+           : texture(u_colour_map, vec2((t * 255.0 + 0.5) / 256.0, 0.5)).rgb;
+}
+)";
+
+const char* const kGrainFragmentShader = R"(#version 450 core
+in vec3 v_centre;
+in vec3 v_position;
+flat in float v_radius;
+flat in vec3 v_colour;
+uniform mat4 u_projection;
+uniform bool u_orthographic;
+uniform vec4 u_light;   // ambient, diffuse, specular, shininess
+out vec4 frag_colour;
+void main() {
+  // The ray through this fragment: along −z (orthographic) or from the eye at the origin.
+  vec3 origin = u_orthographic ? vec3(v_position.xy, v_centre.z + 2.0 * v_radius) : vec3(0.0);
+  vec3 dir = u_orthographic ? vec3(0.0, 0.0, -1.0) : normalize(v_position);
+  vec3 oc = origin - v_centre;
+  float b = dot(oc, dir);
+  float h = b * b - (dot(oc, oc) - v_radius * v_radius);
+  if (h < 0.0) discard;
+  vec3 hit = origin + (-b - sqrt(h)) * dir;
+  vec3 n = (hit - v_centre) / v_radius;
+  float nl = max(dot(n, -dir), 0.0);   // headlight: the light comes from the eye, so l = h = −dir
+  vec3 c = v_colour * (u_light.x + u_light.y * nl) + vec3(u_light.z * pow(nl, u_light.w));
+  vec4 clip = u_projection * vec4(hit, 1.0);
+  gl_FragDepth = 0.5 * clip.z / clip.w + 0.5;
+  frag_colour = vec4(c, 1.0);
+}
+)";
+
+const char* const kMeshVertexShader = R"(#version 450 core
+layout(location = 0) in vec3 position;  // m
+layout(location = 1) in vec3 normal;
+layout(location = 2) in vec4 colour;
+uniform mat4 u_view, u_projection;
+out vec3 v_eye_position;
+out vec3 v_normal;
+out vec4 v_colour;
+void main() {
+  vec4 eye = u_view * vec4(position, 1.0);
+  v_eye_position = eye.xyz;
+  v_normal = mat3(u_view) * normal;
+  v_colour = colour;
+  gl_Position = u_projection * eye;
+}
+)";
+
+const char* const kMeshFragmentShader = R"(#version 450 core
+in vec3 v_eye_position;
+in vec3 v_normal;
+in vec4 v_colour;
+uniform bool u_orthographic;
+out vec4 frag_colour;
+void main() {
+  vec3 l = u_orthographic ? vec3(0.0, 0.0, 1.0) : normalize(-v_eye_position);
+  float nl = abs(dot(normalize(v_normal), l));   // plates are seen from both sides
+  frag_colour = vec4(v_colour.rgb * (0.45 + 0.55 * nl), v_colour.a);
+}
+)";
+
+const char* const kHeatMapVertexShader = R"(#version 450 core
+uniform mat4 u_view, u_projection;
+uniform vec3 u_origin, u_edge_u, u_edge_v;   // m
+out vec2 v_uv;
+const vec2 kCorner[4] = vec2[](vec2(0, 0), vec2(1, 0), vec2(0, 1), vec2(1, 1));
+void main() {
+  v_uv = kCorner[gl_VertexID];
+  vec3 p = u_origin + v_uv.x * u_edge_u + v_uv.y * u_edge_v;
+  gl_Position = u_projection * u_view * vec4(p, 1.0);
+}
+)";
+
+const char* const kHeatMapFragmentShader = R"(#version 450 core
+in vec2 v_uv;
+uniform sampler2D u_field;
+out vec4 frag_colour;
+void main() {
+  frag_colour = texture(u_field, v_uv);
+  if (frag_colour.a == 0.0) discard;   // masked cell: keep the wall behind it
+}
+)";
+
+const char* const kOverlayVertexShader = R"(#version 450 core
+layout(location = 0) in vec2 position;  // px from the top-left corner
+layout(location = 1) in vec2 uv;
+layout(location = 2) in vec4 colour;
+uniform vec2 u_size;                     // image, px
+out vec2 v_uv;
+out vec4 v_colour;
+void main() {
+  v_uv = uv;
+  v_colour = colour;
+  gl_Position = vec4(position.x / u_size.x * 2.0 - 1.0, 1.0 - position.y / u_size.y * 2.0, 0.0, 1.0);
+}
+)";
+
+const char* const kOverlayFragmentShader = R"(#version 450 core
+in vec2 v_uv;
+in vec4 v_colour;
+uniform bool u_textured;
+uniform sampler2D u_texture;
+out vec4 frag_colour;
+void main() {
+  frag_colour = u_textured ? v_colour * texture(u_texture, v_uv) : v_colour;
+}
+)";
+
+namespace {
+GLuint compile(const GlApi& gl, const char* name, GLenum kind, const char* source) {
+  const GLuint s = gl.CreateShader(kind);
+  gl.ShaderSource(s, 1, &source, nullptr);
+  gl.CompileShader(s);
+  GLint ok = 0;
+  gl.GetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    std::vector<char> log(4096);
+    gl.GetShaderInfoLog(s, GLsizei(log.size()), nullptr, log.data());
+    gl.DeleteShader(s);
+    throw std::runtime_error(std::string(name) + (kind == GL_VERTEX_SHADER ? " vertex" : " fragment") +
+                             " shader does not compile: " + log.data());
+  }
+  return s;
+}
+}  // namespace
+
+GLuint build_program(const GlApi& gl, const char* name, const char* vertex_source, const char* fragment_source) {
+  const GLuint vs = compile(gl, name, GL_VERTEX_SHADER, vertex_source);
+  const GLuint fs = compile(gl, name, GL_FRAGMENT_SHADER, fragment_source);
+  const GLuint p = gl.CreateProgram();
+  gl.AttachShader(p, vs);
+  gl.AttachShader(p, fs);
+  gl.LinkProgram(p);
+  gl.DeleteShader(vs);
+  gl.DeleteShader(fs);
+  GLint ok = 0;
+  gl.GetProgramiv(p, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    std::vector<char> log(4096);
+    gl.GetProgramInfoLog(p, GLsizei(log.size()), nullptr, log.data());
+    gl.DeleteProgram(p);
+    throw std::runtime_error(std::string(name) + " program does not link: " + log.data());
+  }
+  return p;
+}
+
+}  // namespace sg::render

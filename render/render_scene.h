@@ -1,0 +1,77 @@
+// The plain description of one frame that the GL renderer draws (stage 2 of 2, after MuJoCo): cameras,
+// wall triangles, colouring rules for the grains, a heat-map layer and 2D overlays in pixels. Nothing
+// here touches OpenGL, so stage 1 (scene_builder.h) is tested without a GPU. The grains themselves are
+// not in it: they come as GrainInstance records, from host memory or filled straight into GPU memory.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "render/camera.h"
+#include "render/colour_map.h"
+
+namespace sg::render {
+
+struct Rgba8 {
+  std::uint8_t r = 0, g = 0, b = 0, a = 255;
+};
+Rgba8 to_rgba8(const Rgb& c, float alpha = 1.0f);
+
+// A lit triangle vertex in the scene frame (walls).
+struct MeshVertex {
+  float x, y, z;     // m
+  float nx, ny, nz;  // unit normal, for the headlight
+  Rgba8 colour;
+};
+
+// A vertex of the 2D overlay (colour bar, contour, HUD panel), in pixels from the top-left corner.
+struct OverlayVertex {
+  float x, y;  // px
+  Rgba8 colour;
+};
+
+struct TextLabel {
+  enum class Anchor { Left, Right, Centre } anchor = Anchor::Left;  // which side of the text x is
+  float x = 0, y = 0;    // anchor point: the top of the text, px
+  float size = 16;       // font height, px
+  Rgba8 colour{255, 255, 255, 255};
+  std::string text;      // UTF-8
+};
+
+// How grains are coloured: speed |v| through a colour map over `speed_range`, or the highlight colour
+// for free-falling grains (GrainInstance::free_fall_deviation < free_fall_epsilon, as in the statistics).
+struct GrainStyle {
+  ColourMap colour_map = ColourMap::Viridis;
+  ColourRange speed_range{0, 1};     // m/s
+  bool highlight_free_fall = true;
+  float free_fall_epsilon = 0.1f;    // ε of the free-fall test
+  Rgb highlight{1.0f, 0.1f, 0.75f};  // magenta: in neither viridis nor turbo
+  // Headlight shading: colour × (ambient + diffuse n·l) + specular (n·l)^shininess, white.
+  float ambient = 0.35f, diffuse = 0.65f, specular = 0.2f, shininess = 24.0f;
+};
+
+// A field drawn as a textured rectangle behind the grains, one texel per grid cell (RGBA8, rows from
+// the bottom of the rectangle up; masked cells are transparent).
+struct HeatMapLayer {
+  glm::vec3 origin{0.0f};  // lower-left corner of cell (0, 0), m
+  glm::vec3 edge_u{0.0f};  // the whole grid's extent along x, m
+  glm::vec3 edge_v{0.0f};  // and along z, m
+  int nx = 0, nz = 0;
+  std::vector<std::uint8_t> texels;  // nz × nx × 4
+};
+
+struct RenderScene {
+  int width = 1280, height = 720;  // px
+  int samples = 4;                 // multisampling (1: none)
+  Rgb background{0.07f, 0.075f, 0.09f};
+  Camera camera;
+  GrainStyle grains;
+  std::vector<MeshVertex> wall_triangles;  // 3 per triangle
+  std::optional<HeatMapLayer> heat_map;
+  std::vector<OverlayVertex> overlay_triangles;  // 3 per triangle, drawn over everything in order
+  std::vector<TextLabel> labels;                 // drawn last
+};
+
+}  // namespace sg::render

@@ -1,0 +1,199 @@
+#include "render/scene_builder.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "render/overlay_geometry.h"
+#include "render/wall_mesh.h"
+
+namespace sg::render {
+
+Rgba8 to_rgba8(const Rgb& c, float alpha) {
+  const auto byte = [](float v) { return static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)); };
+  return {byte(c.r), byte(c.g), byte(c.b), byte(alpha)};
+}
+
+SceneGeometry scene_geometry(const Scene& scene, const GrainInstance* grains, std::size_t count) {
+  SceneGeometry g;
+  g.name = scene.name;
+  g.walls = scene.walls;
+  g.free_fall_epsilon = scene.statistics.epsilon;
+  if (scene.hopper) {
+    const HopperSpec& h = *scene.hopper;
+    const double below = std::min(h.removal_depth, 0.25 * h.height);
+    if (h.shape == HopperSpec::Shape::Cylinder) {
+      g.bounds = {{-0.5 * h.width, -0.5 * h.width, -below}, {0.5 * h.width, 0.5 * h.width, h.height}};
+      g.three_dimensional = true;
+    } else {
+      g.bounds = {{-0.5 * h.width, 0, -below}, {0.5 * h.width, h.thickness, h.height}};
+    }
+    return g;
+  }
+  glm::dvec3 lo(1e300), hi(-1e300);
+  for (std::size_t i = 0; i < count; ++i) {
+    const GrainInstance& q = grains[i];
+    lo = glm::min(lo, glm::dvec3(q.x - q.radius, q.y - q.radius, q.z - q.radius));
+    hi = glm::max(hi, glm::dvec3(q.x + q.radius, q.y + q.radius, q.z + q.radius));
+  }
+  for (const auto& w : scene.walls) {
+    if (w.kind != WallKind::Rectangle) continue;
+    for (double su : {-1.0, 1.0})
+      for (double sv : {-1.0, 1.0}) {
+        const glm::dvec3 p = w.origin + su * w.half_u * w.axis_u + sv * w.half_v * w.axis_v;
+        lo = glm::min(lo, p), hi = glm::max(hi, p);
+      }
+  }
+  if (lo.x > hi.x) lo = glm::dvec3(-0.5), hi = glm::dvec3(0.5);  // nothing to frame: a unit box
+  g.bounds = {lo, hi};
+  const glm::dvec3 s = g.bounds.size();
+  g.three_dimensional = s.y > 0.25 * std::max(s.x, s.z);
+  return g;
+}
+
+std::vector<std::string> ViewOptions::validate() const {
+  std::vector<std::string> e;
+  if (width < 16 || width > 16384 || height < 16 || height > 16384)
+    e.push_back("--size " + std::to_string(width) + "x" + std::to_string(height) + ": each side must be 16 … 16384 px");
+  if (samples < 1 || samples > 16) e.push_back("--samples " + std::to_string(samples) + ": must be 1 … 16");
+  if (speed_range && !(speed_range->max > speed_range->min))
+    e.push_back("--speed-range: the upper bound must be above the lower one");
+  if (!(fov_deg >= 5 && fov_deg <= 120)) e.push_back("--fov: must be 5 … 120 degrees");
+  return e;
+}
+
+double max_speed(const GrainInstance* grains, std::size_t count) {
+  double m2 = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    const GrainInstance& q = grains[i];
+    m2 = std::max(m2, double(q.vx) * q.vx + double(q.vy) * q.vy + double(q.vz) * q.vz);
+  }
+  return std::sqrt(m2);
+}
+
+PixelRect scene_area(const ViewOptions& o) {
+  const double bar_strip = o.colour_bar ? std::max(0.16 * o.width, 90.0) : 0.0;
+  return {0, 0, std::max(o.width - bar_strip, 1.0), double(o.height)};
+}
+
+PixelRect colour_bar_rect(const ViewOptions& o) {
+  const PixelRect area = scene_area(o);
+  const double strip = o.width - area.width;
+  return {area.width + 0.12 * strip, 0.22 * o.height, std::max(0.14 * strip, 8.0), 0.56 * o.height};
+}
+
+namespace {
+
+const Rgba8 kText{235, 235, 240, 255};
+const Rgba8 kArch{255, 255, 255, 255};
+
+void add_colour_bar(const ViewOptions& o, const GrainStyle& style, RenderScene& rs) {
+  const PixelRect bar = colour_bar_rect(o);
+  const float font = float(std::max(12.0, o.height / 40.0));
+  append_colour_bar(bar, style.colour_map, 64, rs.overlay_triangles);
+  rs.labels.push_back({TextLabel::Anchor::Left, float(bar.x), float(bar.y - 2.6 * font), font, kText, "speed"});
+  rs.labels.push_back({TextLabel::Anchor::Left, float(bar.x), float(bar.y - 1.4 * font), font, kText, "m/s"});
+  const ColourRange r = style.speed_range;
+  const std::vector<double> ticks = colour_bar_ticks(r, 5);
+  const double step = ticks.size() > 1 ? ticks[1] - ticks[0] : 1.0;
+  const double tick_len = 0.4 * bar.width;
+  for (double v : ticks) {
+    const double y = bar.y + bar.height * (1 - (v - r.min) / (r.max - r.min));
+    append_rect({bar.x + bar.width, y - 1, tick_len, 2}, kText, rs.overlay_triangles);
+    rs.labels.push_back({TextLabel::Anchor::Left, float(bar.x + bar.width + 1.5 * tick_len), float(y - 0.5 * font),
+                         font, kText, tick_label(v, step)});
+  }
+  if (style.highlight_free_fall) {
+    const double y = bar.y + bar.height + 1.5 * font;
+    append_rect({bar.x, y, bar.width, font}, to_rgba8(style.highlight), rs.overlay_triangles);
+    char text[64];
+    std::snprintf(text, sizeof text, "ε = %g", style.free_fall_epsilon);
+    rs.labels.push_back({TextLabel::Anchor::Left, float(bar.x + bar.width + 0.5 * tick_len), float(y), font, kText, "free fall"});
+    rs.labels.push_back({TextLabel::Anchor::Left, float(bar.x + bar.width + 0.5 * tick_len), float(y + 1.2 * font), font, kText, text});
+  }
+}
+
+void add_hud(const SceneGeometry& g, const ViewOptions& o, const FrameInfo& f, RenderScene& rs) {
+  const float font = float(std::max(12.0, o.height / 36.0));
+  std::vector<std::string> lines{g.name};
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "t = %.3f s", f.time);
+  lines.push_back(buf);
+  if (f.grains_in_hopper) {
+    std::snprintf(buf, sizeof buf, "grains in hopper %lld", *f.grains_in_hopper);
+    lines.push_back(buf);
+  }
+  if (f.flow_rate) {
+    std::snprintf(buf, sizeof buf, "flow rate %.4f kg/s", *f.flow_rate);
+    lines.push_back(buf);
+  }
+  const double pad = 0.5 * font, line = 1.25 * font;
+  append_rect({pad, pad, 12.5 * font, 2 * pad + line * lines.size()}, {0, 0, 0, 150}, rs.overlay_triangles);
+  for (std::size_t i = 0; i < lines.size(); ++i)
+    rs.labels.push_back({TextLabel::Anchor::Left, float(2 * pad), float(2 * pad + line * i), font, kText, lines[i]});
+}
+
+// The field's texels through the colour map over 0 … 1 (free-fall fraction), masked cells transparent.
+HeatMapLayer heat_map_layer(const Grid2D& grid, const Bounds3& bounds, ColourMap map) {
+  HeatMapLayer h;
+  const float y = float(bounds.hi.y - 1e-3 * bounds.size().y);  // just in front of the back wall
+  h.origin = {float(grid.x0), y, float(grid.z0)};
+  h.edge_u = {float(grid.nx * grid.cell), 0, 0};
+  h.edge_v = {0, 0, float(grid.nz * grid.cell)};
+  h.nx = grid.nx, h.nz = grid.nz;
+  h.texels.resize(std::size_t(grid.nx) * grid.nz * 4);
+  for (int k = 0; k < grid.nz; ++k)
+    for (int i = 0; i < grid.nx; ++i) {
+      const bool ok = grid.is_valid(i, k);
+      const Rgba8 c = to_rgba8(sample_colour_map(map, ok ? grid.at(i, k) : 0), ok ? 0.85f : 0.0f);
+      std::uint8_t* t = &h.texels[(std::size_t(k) * grid.nx + i) * 4];
+      t[0] = c.r, t[1] = c.g, t[2] = c.b, t[3] = c.a;
+    }
+  return h;
+}
+
+}  // namespace
+
+RenderScene build_render_scene(const SceneGeometry& g, const ViewOptions& o, const FrameInfo& f, double max_speed_m_s) {
+  RenderScene rs;
+  rs.width = o.width, rs.height = o.height, rs.samples = o.samples;
+  const PixelRect area = scene_area(o);
+  const bool orbit = o.camera == ViewOptions::CameraKind::Orbit ||
+                     (o.camera == ViewOptions::CameraKind::Auto && g.three_dimensional);
+  rs.camera = orbit ? orbit_camera(g.bounds, o.width, o.height, area, o.azimuth_deg, o.elevation_deg, o.fov_deg)
+                    : front_view_camera(g.bounds, o.width, o.height, area);
+
+  rs.grains.colour_map = o.colour_map;
+  rs.grains.speed_range = o.speed_range ? *o.speed_range : auto_range(max_speed_m_s);
+  rs.grains.highlight_free_fall = o.highlight_free_fall;
+  rs.grains.free_fall_epsilon = float(g.free_fall_epsilon);
+
+  // Walls: the direction towards the camera is the inverse view's z axis.
+  const glm::dmat4 inv = glm::inverse(rs.camera.view);
+  const glm::dvec3 to_camera = glm::normalize(glm::dvec3(inv[2]));
+  for (const auto& w : g.walls) append_wall_mesh(w, g.bounds, to_camera, WallStyle{}, rs.wall_triangles);
+
+  if (f.heat_map) rs.heat_map = heat_map_layer(*f.heat_map, g.bounds, ColourMap::Turbo);
+
+  // The arch in the x–z plane through the centre of the bounds (the axis of a silo).
+  if (f.arch && f.arch->points.size() > 1) {
+    std::vector<PixelPoint> px;
+    const double y = orbit ? 0.0 : g.bounds.centre().y;
+    for (const auto& p : f.arch->points) {
+      const glm::dvec3 q = rs.camera.to_pixel({p.x, y, p.z});
+      px.push_back({q.x, q.y});
+    }
+    const double width = o.contour_width_px > 0 ? o.contour_width_px : std::max(2.0, o.height / 240.0);
+    append_thick_polyline(px, width, f.arch->closed, kArch, rs.overlay_triangles);
+  }
+  if (o.colour_bar) add_colour_bar(o, rs.grains, rs);
+  if (o.hud) add_hud(g, o, f, rs);
+  if (f.heat_map && !f.heat_map_title.empty()) {
+    const float font = float(std::max(12.0, o.height / 40.0));
+    rs.labels.push_back({TextLabel::Anchor::Right, float(area.width - 0.5 * font), float(o.height - 1.6 * font), font,
+                         kText, f.heat_map_title});
+  }
+  return rs;
+}
+
+}  // namespace sg::render

@@ -1,0 +1,68 @@
+// Stage 1 of the renderer: simulation quantities → RenderScene (no OpenGL). The app fills FrameInfo
+// from the simulation; the geometry comes from the constant Scene once.
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/scene/scene.h"
+#include "core/state/grain_instance.h"
+#include "core/stats/contour.h"
+#include "render/render_scene.h"
+
+namespace sg::render {
+
+// What the renderer needs of the constant scene.
+struct SceneGeometry {
+  std::string name;
+  std::vector<Wall<double>> walls;
+  Bounds3 bounds;                  // what the camera frames, m
+  bool three_dimensional = false;  // a silo, or an explicit scene that is not thin in y
+  double free_fall_epsilon = 0.1;  // the statistics' ε
+};
+
+// Walls, bounds and ε of `scene`. Hoppers and silos are framed from the outlet's removal plane to the
+// top of the walls; explicit scenes by their grains (`grains`, may be null) and finite walls.
+SceneGeometry scene_geometry(const Scene& scene, const GrainInstance* grains = nullptr, std::size_t count = 0);
+
+// How to draw; every field says its default.
+struct ViewOptions {
+  int width = 1280, height = 720;     // px, 16 … 16384
+  int samples = 4;                    // multisampling, 1 (none) … 16
+  ColourMap colour_map = ColourMap::Viridis;
+  std::optional<ColourRange> speed_range;  // fixed m/s range; none = auto (0 … a nice bound ≥ max speed)
+  bool highlight_free_fall = true;
+  enum class CameraKind { Auto, Front, Orbit } camera = CameraKind::Auto;  // Auto: front for quasi-2D, orbit for 3D
+  double azimuth_deg = 30, elevation_deg = 20, fov_deg = 30;  // orbit camera
+  bool colour_bar = true, hud = true;
+  double contour_width_px = 0;        // 0: height / 240, at least 2 px
+
+  // Problems a user can act on, each naming the option; empty if fine.
+  std::vector<std::string> validate() const;
+};
+
+// What changes from frame to frame.
+struct FrameInfo {
+  double time = 0;                    // s
+  std::optional<long long> grains_in_hopper;
+  std::optional<double> flow_rate;    // kg/s
+  std::optional<Polyline> arch;       // statistical free-fall arch, x–z, m
+  std::optional<Grid2D> heat_map;     // a field to draw behind the grains (e.g. free-fall fraction, 0 … 1)
+  std::string heat_map_title;         // its legend text
+};
+
+// Largest |v| of the instances, m/s (0 for none): the auto speed range.
+double max_speed(const GrainInstance* grains, std::size_t count);
+
+// The frame's description. `max_speed_m_s` is used for the auto range (ignored with a fixed one).
+RenderScene build_render_scene(const SceneGeometry& geometry, const ViewOptions& options, const FrameInfo& frame,
+                               double max_speed_m_s);
+
+// The rectangle the scene is framed in (the colour bar takes a strip on the right).
+PixelRect scene_area(const ViewOptions& options);
+// The colour bar's gradient rectangle.
+PixelRect colour_bar_rect(const ViewOptions& options);
+
+}  // namespace sg::render
