@@ -22,7 +22,9 @@ add_executable(sandglass
   sandglass/validate_cases.cpp
   sandglass/bench_command.cpp
   sandglass/sweep_command.cpp
+  sandglass/render_args.cpp
+  sandglass/render_command.cpp
   ${SANDGLASS_VALIDATION_EMBED_OUT})
 target_include_directories(sandglass PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(sandglass PRIVATE sandglass_core CLI11::CLI11 tomlplusplus::tomlplusplus)
+target_link_libraries(sandglass PRIVATE sandglass_core sandglass_render CLI11::CLI11 tomlplusplus::tomlplusplus)
 target_compile_options(sandglass PRIVATE -Wall -Wextra -Wpedantic)

@@ -12,6 +12,7 @@
 #include "core/sim/run_output.h"
 #include "core/sim/run_summary.h"
 #include "core/sim/simulation.h"
+#include "render/image.h"
 
 namespace sg::app {
 
@@ -48,6 +49,32 @@ void print_flow(const RunSummary& r) {
                 r.flow_rate.window_start, r.flow_rate.window_end, r.flow_rate.note.c_str());
   else
     std::printf("flow rate    not measured: %s\n", r.flow_rate.note.c_str());
+}
+
+// The run in slices ending at each frame time, a frame drawn after each; progress is reported against
+// the whole run.
+void run_with_frames(const RunArgs& a, Simulation& sim, ProgressPrinter& printer) {
+  render::PngFrameSink sink(a.frames);
+  FrameRecorder recorder(a.view, a.every, sim, sink);
+  std::printf("frames       every %.4g s into %s/frame_NNNNNN.png (%s)\n", a.every, a.frames.c_str(),
+              recorder.description().c_str());
+  std::fflush(stdout);
+  const double end = sim.scene().end_time;
+  const auto start = std::chrono::steady_clock::now();
+  const auto report = [&](const Progress& p) {
+    Progress whole = p;
+    whole.end_time = end;
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    whole.eta_seconds = p.time > 0 ? elapsed * (end - p.time) / p.time : 0.0;
+    printer(whole);
+  };
+  recorder.capture_due();  // t = 0
+  while (recorder.next_time() <= end + 0.5 * sim.scene().dt) {
+    sim.run(recorder.next_time(), report);
+    recorder.capture_due();
+  }
+  if (double(sim.steps()) * sim.scene().dt < end - 0.5 * sim.scene().dt) sim.run(end, report);
+  std::printf("frames       %d written to %s\n", recorder.frames(), a.frames.c_str());
 }
 
 }  // namespace
@@ -89,7 +116,11 @@ int run_command(const RunArgs& a) {
 
   RunOutput output(out, sim, a.snapshots);
   ProgressPrinter printer(stderr_is_terminal());
-  sim.run(scene.end_time, [&printer](const Progress& p) { printer(p); });
+  if (a.frames.empty()) {
+    sim.run(scene.end_time, [&printer](const Progress& p) { printer(p); });
+  } else {
+    run_with_frames(a, sim, printer);
+  }
   printer.finish();
 
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -4,6 +4,8 @@
 #include <optional>
 #include <string>
 
+#include "apps/sandglass/render_args.h"
+
 namespace sg::app {
 
 struct RunArgs {
@@ -14,6 +16,9 @@ struct RunArgs {
   int threads = 0;               // CPU threads; 0 = all cores
   bool snapshots = true;
   std::string precision;         // CUDA: float | double ("" = float)
+  std::string frames;            // --frames DIR: PNG frames every `every` simulated seconds ("" = none)
+  double every = 0;              // s
+  RenderArgs view;               // --size, --colour-map, --gl, …
 };
 
 int run_command(const RunArgs& args);

@@ -6,6 +6,7 @@
 
 #include "apps/sandglass/bench_command.h"
 #include "apps/sandglass/commands.h"
+#include "apps/sandglass/render_command.h"
 #include "apps/sandglass/sweep_command.h"
 #include "apps/sandglass/validate.h"
 #include "core/scene/toml_reader.h"
@@ -27,6 +28,26 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("!--no-snapshots", run.snapshots, "Do not write VTK snapshots");
   run_cmd->add_option("--precision", run.precision, "CUDA backend: float (default) or double; the CPU is double")
       ->check(CLI::IsMember({"float", "double"}));
+  CLI::Option* frames_opt = run_cmd->add_option("--frames", run.frames, "Write PNG frames into this folder (needs --every)");
+  run_cmd->add_option("--every", run.every, "Simulated seconds between frames")->check(CLI::PositiveNumber)->needs(frames_opt);
+  frames_opt->needs(run_cmd->get_option("--every"));
+  sg::app::add_render_options(run_cmd, run.view, true);
+
+  sg::app::RenderCommandArgs render_args;
+  CLI::App* render_cmd = app.add_subcommand("render", "Render a saved snapshot (.vtu) to a PNG");
+  render_cmd->add_option("snapshot", render_args.snapshot, "Snapshot written by sandglass run")->required()->check(CLI::ExistingFile);
+  render_cmd->add_option("-o,--output", render_args.output, "PNG to write")->required();
+  render_cmd->add_option("--scene", render_args.scene, "Scene file for the walls and framing (default: none, frame the grains)")
+      ->check(CLI::ExistingFile);
+  sg::app::add_render_options(render_cmd, render_args.view, false);
+
+  sg::app::BenchRenderArgs bench_render;
+  CLI::App* bench_render_cmd = app.add_subcommand("bench-render", "Frames per second of draw + readback for N synthetic grains");
+  bench_render_cmd->add_option("--grains", bench_render.grains, "Grains (default 100000)")->check(CLI::Range(1L, 100000000L));
+  bench_render_cmd->add_option("--frames", bench_render.frames, "Frames timed (default 30)")->check(CLI::Range(1, 100000));
+  bench_render_cmd->add_option("--backend", bench_render.backend, "cpu (host upload, default) or cuda (CUDA–GL interop)")
+      ->check(CLI::IsMember({"cpu", "cuda"}));
+  sg::app::add_render_options(bench_render_cmd, bench_render.view, false);
 
   std::string check_scene;
   CLI::App* check_cmd = app.add_subcommand("check", "Validate a scene and print its derived quantities");
@@ -78,6 +99,8 @@ int main(int argc, char** argv) {
     if (*validate_cmd) return sg::app::validate_command(validate);
     if (*bench_cmd) return sg::app::bench_command(bench);
     if (*sweep_cmd) return sg::app::sweep_command(sweep);
+    if (*render_cmd) return sg::app::render_command(render_args);
+    if (*bench_render_cmd) return sg::app::bench_render_command(bench_render);
   } catch (const sg::SceneError& e) {
     for (const auto& line : e.errors()) std::fprintf(stderr, "error: %s\n", line.c_str());
     return 2;

@@ -21,15 +21,7 @@ void Backend::grains_below(double z, std::vector<std::size_t>& index, std::vecto
 void Backend::pack_instances(GrainInstance* dst, MemorySpace space, Vec3d gravity) {
   if (space != MemorySpace::Host)
     throw std::runtime_error(name() + " backend: cannot pack render records into device memory");
-  const ParticleView v = host_view();
-  const double g = std::sqrt(gravity.x * gravity.x + gravity.y * gravity.y + gravity.z * gravity.z);
-  for (std::size_t i = 0; i < v.count; ++i) {
-    const double m = v.mass[i];
-    const double ax = v.fx[i] / m - gravity.x, ay = v.fy[i] / m - gravity.y, az = v.fz[i] / m - gravity.z;
-    const double dev = g > 0 ? std::sqrt(ax * ax + ay * ay + az * az) / g : 0.0;
-    dst[i] = GrainInstance{float(v.x[i]), float(v.y[i]), float(v.z[i]), float(v.radius[i]),
-                           float(v.vx[i]), float(v.vy[i]), float(v.vz[i]), float(dev)};
-  }
+  pack_grain_instances(host_view(), gravity, dst);
 }
 
 std::string compute_device_description(const Backend& b) {

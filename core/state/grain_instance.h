@@ -4,6 +4,10 @@
 
 #include <cstdint>
 
+#include <glm/glm.hpp>
+
+#include "core/state/particle_state.h"
+
 namespace sg {
 
 struct GrainInstance {
@@ -15,5 +19,10 @@ struct GrainInstance {
   float free_fall_deviation;
 };
 static_assert(sizeof(GrainInstance) == 32, "GrainInstance is uploaded as a 32-byte vertex attribute record");
+
+// Packs the grains of a host view into `dst` (view.count records); gravity in m/s². A grain of unknown
+// mass (a snapshot read back from a .vtu file carries no mass or force) gets free_fall_deviation = +∞:
+// never counted as free-falling. Throws std::runtime_error for a device view.
+void pack_grain_instances(const ParticleView& view, const glm::dvec3& gravity, GrainInstance* dst);
 
 }  // namespace sg

@@ -1,0 +1,158 @@
+#include "apps/sandglass/render_args.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "core/stats/arch.h"
+#ifdef SANDGLASS_RENDER_CUDA_INTEROP
+#include "render/gl/cuda_instance_buffer.h"
+#endif
+
+namespace sg::app {
+
+void add_render_options(CLI::App* cmd, RenderArgs& a, bool heat_map) {
+  cmd->add_option("--size", a.size, "Frame size WxH in pixels (default 1280x720)");
+  cmd->add_option("--colour-map", a.colour_map, "Speed colour map: viridis (default) or turbo")
+      ->check(CLI::IsMember({"viridis", "turbo"}));
+  cmd->add_option("--speed-range", a.speed_range, "Fixed colour range LO:HI in m/s (default: auto, 0 … max speed)");
+  cmd->add_option("--gl", a.gl, "OpenGL platform: auto, egl-device, egl-surfaceless, osmesa (or SANDGLASS_GL)")
+      ->check(CLI::IsMember({"auto", "egl-device", "egl-surfaceless", "osmesa"}));
+  cmd->add_option("--camera", a.camera, "auto (front for quasi-2D, orbit for 3D), front or orbit")
+      ->check(CLI::IsMember({"auto", "front", "orbit"}));
+  cmd->add_option("--samples", a.samples, "Multisampling, 1 (none) … 16 (default 4)")->check(CLI::Range(1, 16));
+  if (heat_map) cmd->add_flag("--heat-map", a.heat_map, "Draw the free-fall fraction field behind the grains");
+}
+
+void parse_size(const std::string& text, int& width, int& height) {
+  const std::size_t x = text.find('x');
+  std::size_t used_w = 0, used_h = 0;
+  try {
+    if (x == std::string::npos) throw std::invalid_argument("no x");
+    width = std::stoi(text.substr(0, x), &used_w);
+    height = std::stoi(text.substr(x + 1), &used_h);
+  } catch (const std::exception&) {
+    used_w = 0;
+  }
+  if (x == std::string::npos || used_w != x || used_h != text.size() - x - 1)
+    throw std::invalid_argument("--size \"" + text + "\": expected WIDTHxHEIGHT in pixels, e.g. 1920x1080");
+}
+
+render::ViewOptions view_options(const RenderArgs& a) {
+  render::ViewOptions v;
+  parse_size(a.size, v.width, v.height);
+  v.samples = a.samples;
+  v.colour_map = render::parse_colour_map(a.colour_map, "--colour-map");
+  if (!a.speed_range.empty()) {
+    const std::size_t colon = a.speed_range.find(':');
+    char* end = nullptr;
+    render::ColourRange r;
+    bool ok = colon != std::string::npos;
+    if (ok) {
+      r.min = std::strtod(a.speed_range.c_str(), &end);
+      ok = end == a.speed_range.c_str() + colon;
+      r.max = std::strtod(a.speed_range.c_str() + colon + 1, &end);
+      ok = ok && *end == '\0' && colon + 1 < a.speed_range.size();
+    }
+    if (!ok) throw std::invalid_argument("--speed-range \"" + a.speed_range + "\": expected LO:HI in m/s, e.g. 0:1.5");
+    v.speed_range = r;
+  }
+  v.camera = a.camera == "front"   ? render::ViewOptions::CameraKind::Front
+             : a.camera == "orbit" ? render::ViewOptions::CameraKind::Orbit
+                                   : render::ViewOptions::CameraKind::Auto;
+  const std::vector<std::string> problems = v.validate();
+  if (!problems.empty()) throw std::invalid_argument(problems.front());
+  return v;
+}
+
+RenderSession open_render_session(const RenderArgs& a, int cuda_device) {
+  RenderSession s;
+  render::GlContextRequest request;
+  request.platform = render::parse_gl_platform(a.gl, "--gl");
+  request.cuda_device = cuda_device;
+  s.context = render::create_gl_context(request);
+  s.renderer = std::make_unique<render::GlRenderer>(*s.context);
+  return s;
+}
+
+#ifdef SANDGLASS_RENDER_CUDA_INTEROP
+struct FrameRecorder::Interop {
+  explicit Interop(render::GlRenderer& r) : buffer(r) {}
+  render::CudaInstanceBuffer buffer;
+};
+#else
+struct FrameRecorder::Interop {};
+#endif
+
+FrameRecorder::FrameRecorder(const RenderArgs& a, double every, Simulation& sim, render::FrameSink& sink)
+    : view_(view_options(a)), every_(every), sim_(sim), sink_(sink), session_(open_render_session(a)),
+      heat_map_(a.heat_map) {
+  geometry_ = render::scene_geometry(sim.scene());
+#ifdef SANDGLASS_RENDER_CUDA_INTEROP
+  if (sim.backend().name().rfind("cuda", 0) == 0) interop_ = std::make_unique<Interop>(*session_.renderer);
+#endif
+}
+
+FrameRecorder::~FrameRecorder() = default;
+
+std::string FrameRecorder::description() const {
+  return session_.context->description() + (interop_ ? ", grains through CUDA–GL interop" : ", grains uploaded from the host");
+}
+
+render::FrameInfo FrameRecorder::frame_info() const {
+  render::FrameInfo f;
+  f.time = double(sim_.steps()) * sim_.scene().dt;
+  const auto& series = sim_.timeseries();
+  if (!series.empty()) {
+    f.grains_in_hopper = series.back().grains_in_hopper;
+    // Current flow rate: discharged mass over the last 0.1 s (or one frame interval if longer).
+    const double window = std::max(0.1, every_);
+    std::size_t i = series.size() - 1;
+    while (i > 0 && series[i].time > series.back().time - window) --i;
+    const double dt = series.back().time - series[i].time;
+    if (dt > 0 && sim_.outlet_open_time() >= 0) f.flow_rate = (series.back().discharged_mass - series[i].discharged_mass) / dt;
+  }
+  const FieldAccumulator* fields = sim_.fields();
+  const Scene& scene = sim_.scene();
+  if (fields && fields->snapshots() > 0 && scene.hopper) {
+    const StatisticsSpec& spec = scene.statistics;
+    for (const ArchResult& a : find_arches(*fields, spec, 0.5 * scene.hopper->outlet_width))
+      if (a.definition == "free_fall" && a.arch) f.arch = a.arch;
+    if (heat_map_) {
+      int eps = 0;
+      for (std::size_t k = 0; k < spec.epsilons.size(); ++k)
+        if (spec.epsilons[k] == spec.epsilon) eps = int(k);
+      f.heat_map = field_grid(*fields, FieldKind::FreeFall, eps, spec.min_samples);
+      f.heat_map_title = "free-fall fraction (0 … 1, turbo)";
+    }
+  }
+  return f;
+}
+
+void FrameRecorder::capture_due() {
+  const double now = double(sim_.steps()) * sim_.scene().dt;
+  if (now < next_time() - 0.5 * sim_.scene().dt) return;
+  Backend& backend = sim_.backend();
+  const std::size_t n = backend.grain_count();
+  double top_speed = 0;
+#ifdef SANDGLASS_RENDER_CUDA_INTEROP
+  if (interop_) {
+    interop_->buffer.fill(n, [&](GrainInstance* d) { backend.pack_instances(d, MemorySpace::Device, sim_.scene().gravity); });
+    // The grains' speeds stay on the device: the auto range is the free-fall speed over the framed height.
+    if (!view_.speed_range) {
+      const glm::dvec3 g(sim_.scene().gravity.x, sim_.scene().gravity.y, sim_.scene().gravity.z);
+      view_.speed_range = render::auto_range(std::sqrt(2 * glm::length(g) * geometry_.bounds.size().z));
+    }
+  }
+#endif
+  if (!interop_) {
+    host_grains_.resize(n);
+    backend.pack_instances(host_grains_.data(), MemorySpace::Host, sim_.scene().gravity);
+    session_.renderer->upload_instances(host_grains_.data(), n);
+    top_speed = render::max_speed(host_grains_.data(), n);
+  }
+  session_.renderer->draw(render::build_render_scene(geometry_, view_, frame_info(), top_speed), n);
+  sink_.consume(session_.renderer->read_pixels(), now);
+  ++next_index_;
+}
+
+}  // namespace sg::app

@@ -1,0 +1,33 @@
+// `sandglass render SNAPSHOT.vtu -o frame.png` (a saved state as a picture) and `sandglass bench-render`
+// (frames per second of draw + readback for N grains).
+#pragma once
+
+#include <string>
+
+#include "apps/sandglass/render_args.h"
+
+namespace sg::app {
+
+struct RenderCommandArgs {
+  std::string snapshot;   // .vtu written by `sandglass run`
+  std::string output;     // PNG
+  std::string scene;      // optional scene file for the walls and framing
+  RenderArgs view;
+};
+int render_command(const RenderCommandArgs& args);
+
+struct BenchRenderArgs {
+  long grains = 100000;
+  int frames = 30;
+  std::string backend = "cpu";  // cpu: host upload; cuda: CUDA–GL interop (builds with CUDA)
+  RenderArgs view = full_hd();  // --size defaults to 1920x1080 here
+
+  static RenderArgs full_hd() {
+    RenderArgs v;
+    v.size = "1920x1080";
+    return v;
+  }
+};
+int bench_render_command(const BenchRenderArgs& args);
+
+}  // namespace sg::app
