@@ -1,0 +1,115 @@
+// Checks of rendered pixels that survive driver changes: the background, the colour bar against the
+// colour map, a free-falling grain in the highlight colour, the arch contour where it was put.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "render/gl/gl_test_scenes.h"
+
+namespace sg::test {
+namespace {
+
+int channel_distance(const std::uint8_t* p, const render::Rgba8& c) {
+  return std::max({std::abs(p[0] - c.r), std::abs(p[1] - c.g), std::abs(p[2] - c.b)});
+}
+
+TEST(GlChecks, BackgroundWhereNothingIsDrawn) {
+  SG_REQUIRE_RENDERER(renderer);
+  const TestFrame f = hopper_test_frame();
+  const render::RgbaImage img = render_frame(*renderer, f);
+  const render::Rgba8 bg = render::to_rgba8(render::RenderScene{}.background);
+  // The bottom-right corner of the colour-bar strip is empty.
+  EXPECT_LE(channel_distance(img.at(img.width - 2, img.height - 2), bg), 1);
+  EXPECT_EQ(img.at(img.width - 2, img.height - 2)[3], 255);
+}
+
+TEST(GlChecks, ColourBarPixelsFollowTheColourMap) {
+  SG_REQUIRE_RENDERER(renderer);
+  for (render::ColourMap map : {render::ColourMap::Viridis, render::ColourMap::Turbo}) {
+    TestFrame f = hopper_test_frame();
+    f.options.colour_map = map;
+    const render::RgbaImage img = render_frame(*renderer, f);
+    const render::PixelRect bar = render::colour_bar_rect(f.options);
+    const int x = int(bar.x + 0.5 * bar.width);
+    for (double t : {0.05, 0.25, 0.5, 0.75, 0.95}) {
+      const int y = int(bar.y + bar.height * (1 - t));
+      const double t_pixel = 1 - (y + 0.5 - bar.y) / bar.height;  // t at the pixel centre
+      const render::Rgba8 want = render::to_rgba8(render::sample_colour_map(map, t_pixel));
+      EXPECT_LE(channel_distance(img.at(x, y), want), 6) << render::colour_map_name(map) << " at t = " << t;
+    }
+  }
+}
+
+TEST(GlChecks, FreeFallingGrainHasTheHighlightColour) {
+  SG_REQUIRE_RENDERER(renderer);
+  TestFrame f = hopper_test_frame();
+  f.info.arch.reset();
+  f.info.heat_map.reset();
+  // One big free-falling grain in the middle of the hopper and one in contact beside it.
+  const float r = 0.006f;
+  f.grains = {{-0.03f, 0.006f, 0.06f, r, 0, 0, -1.0f, 0.0f}, {0.03f, 0.006f, 0.06f, r, 0, 0, -1.0f, 0.5f}};
+  f.options.speed_range = render::ColourRange{0, 2};
+  const render::RgbaImage img = render_frame(*renderer, f);
+  const render::RenderScene scene = render::build_render_scene(f.geometry, f.options, f.info, 0);
+  const render::GrainStyle& s = scene.grains;
+  // At the centre of the disc the normal faces the headlight: colour × (ambient + diffuse) + specular.
+  const auto lit = [&s](const render::Rgb& c) {
+    const float k = s.ambient + s.diffuse;
+    return render::to_rgba8({c.r * k + s.specular, c.g * k + s.specular, c.b * k + s.specular});
+  };
+  const glm::dvec3 free_px = scene.camera.to_pixel({-0.03, 0.006, 0.06});
+  const glm::dvec3 contact_px = scene.camera.to_pixel({0.03, 0.006, 0.06});
+  EXPECT_LE(channel_distance(img.at(int(free_px.x), int(free_px.y)), lit(s.highlight)), 8);
+  const render::Rgb speed_colour = render::sample_colour_map(s.colour_map, 0.5);
+  EXPECT_LE(channel_distance(img.at(int(contact_px.x), int(contact_px.y)), lit(speed_colour)), 8);
+}
+
+TEST(GlChecks, ArchContourLiesWhereItWasPut) {
+  SG_REQUIRE_RENDERER(renderer);
+  TestFrame f = hopper_test_frame();
+  f.grains.clear();
+  f.info.heat_map.reset();
+  f.options.contour_width_px = 4;
+  // A flat "arch" at z = 0.05 m from x = −0.05 to 0.05 m.
+  Polyline line;
+  line.points = {{-0.05, 0.05}, {0.0, 0.05}, {0.05, 0.05}};
+  f.info.arch = line;
+  const render::RgbaImage img = render_frame(*renderer, f);
+  const render::RenderScene scene = render::build_render_scene(f.geometry, f.options, f.info, 0);
+  const glm::dvec3 on = scene.camera.to_pixel({0.0, 0.006, 0.05});
+  const render::Rgba8 white{255, 255, 255, 255};
+  EXPECT_LE(channel_distance(img.at(int(on.x), int(on.y)), white), 3);
+  EXPECT_GT(channel_distance(img.at(int(on.x), int(on.y) + 6), white), 100);  // 6 px below: not the line
+  EXPECT_GT(channel_distance(img.at(int(on.x), int(on.y) - 6), white), 100);
+  const glm::dvec3 beyond = scene.camera.to_pixel({0.065, 0.006, 0.05});  // past its end
+  EXPECT_GT(channel_distance(img.at(int(beyond.x), int(beyond.y)), white), 100);
+}
+
+TEST(GlContextSelection, UnknownPlatformNameIsRefusedWithTheAllowedOnes) {
+  try {
+    render::parse_gl_platform("vulkan", "--gl");
+    FAIL() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("--gl = \"vulkan\""), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("egl-surfaceless"), std::string::npos);
+  }
+}
+
+TEST(GlContextSelection, EglDeviceWithoutThatCudaDeviceSaysWhy) {
+  // No machine has CUDA device 999: the failure lists the platform and the devices it saw.
+  render::GlContextRequest r;
+  r.platform = render::GlPlatform::EglDevice;
+  r.cuda_device = 999;
+  try {
+    render::create_gl_context(r);
+    FAIL() << "made a context";
+  } catch (const render::GlContextError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("egl-device: "), std::string::npos) << m;
+    EXPECT_EQ(m.find("egl-surfaceless"), std::string::npos) << "an explicit platform is the only one tried: " << m;
+  }
+}
+
+}  // namespace
+}  // namespace sg::test

@@ -1,0 +1,136 @@
+// The GL-free stage: camera framing, wall meshes, overlay geometry and the frame description.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/scene/hopper_builder.h"
+#include "render/overlay_geometry.h"
+#include "render/scene_builder.h"
+#include "render/wall_mesh.h"
+
+namespace sg::render {
+namespace {
+
+Scene small_hopper() {
+  Scene s;
+  s.name = "small";
+  HopperSpec h;
+  h.width = 0.16, h.thickness = 0.012, h.height = 0.3, h.outlet_width = 0.024, h.removal_depth = 0.012;
+  s.hopper = h;
+  s.outlet_wall = build_hopper_walls(h, s.walls);
+  return s;
+}
+
+TEST(Camera, FrontViewFitsTheBoundsIntoTheAreaWithXRightAndZUp) {
+  const Bounds3 b{{-0.08, 0, -0.012}, {0.08, 0.012, 0.3}};
+  const PixelRect area{0, 0, 1000, 600};
+  const Camera c = front_view_camera(b, 1200, 600, area, 0.05);
+  const glm::dvec3 lo = c.to_pixel({-0.08, 0.006, -0.012}), hi = c.to_pixel({0.08, 0.006, 0.3});
+  EXPECT_LT(lo.x, hi.x);  // x to the right
+  EXPECT_GT(lo.y, hi.y);  // z up (pixel y grows downwards)
+  // The taller extent (z) fills the height less the margin: 0.312 m over 600 / 1.1 px.
+  EXPECT_NEAR(lo.y - hi.y, 600 / 1.1, 0.5);
+  const glm::dvec3 centre = c.to_pixel(b.centre());
+  EXPECT_NEAR(centre.x, 500, 1e-6);
+  EXPECT_NEAR(centre.y, 300, 1e-6);
+  // Depth: the front of the box is nearer than its back.
+  EXPECT_LT(c.to_pixel({0, 0, 0.1}).z, c.to_pixel({0, 0.012, 0.1}).z);
+}
+
+TEST(Camera, OrbitCameraKeepsTheBoundingSphereInsideTheArea) {
+  const Bounds3 b{{-0.03, -0.03, -0.01}, {0.03, 0.03, 0.1}};
+  const PixelRect area{0, 0, 800, 600};
+  const Camera c = orbit_camera(b, 1000, 600, area, 30, 20, 30);
+  EXPECT_FALSE(c.orthographic);
+  const glm::dvec3 centre = c.to_pixel(b.centre());
+  EXPECT_NEAR(centre.x, 400, 1e-6);
+  EXPECT_NEAR(centre.y, 300, 1e-6);
+  for (double x : {b.lo.x, b.hi.x})
+    for (double y : {b.lo.y, b.hi.y})
+      for (double z : {b.lo.z, b.hi.z}) {
+        const glm::dvec3 p = c.to_pixel({x, y, z});
+        EXPECT_GT(p.x, 0);
+        EXPECT_LT(p.x, 800);
+        EXPECT_GT(p.y, 0);
+        EXPECT_LT(p.y, 600);
+        EXPECT_GT(p.z, -1);
+        EXPECT_LT(p.z, 1);
+      }
+}
+
+TEST(WallMesh, FrontViewLeavesOutTheFrontWallAndShowsTheClosedGate) {
+  const Scene s = small_hopper();
+  const SceneGeometry g = scene_geometry(s);
+  const glm::dvec3 to_camera(0, -1, 0);
+  const WallStyle style;
+  std::vector<MeshVertex> front, back, bottom_closed, bottom_open;
+  append_wall_mesh(s.walls[2], g.bounds, to_camera, style, front);  // y = 0, normal +y: faces away
+  append_wall_mesh(s.walls[3], g.bounds, to_camera, style, back);
+  EXPECT_TRUE(front.empty());
+  ASSERT_EQ(back.size(), 36u);  // a slab: 6 faces × 2 triangles
+  EXPECT_EQ(back[0].colour.r, style.panel.r);
+  Wall<double> bottom = s.walls[s.outlet_wall];
+  append_wall_mesh(bottom, g.bounds, to_camera, style, bottom_closed);
+  bottom.slot_open = true;
+  append_wall_mesh(bottom, g.bounds, to_camera, style, bottom_open);
+  EXPECT_EQ(bottom_closed.size(), 3 * 36u);  // two plates and the gate
+  EXPECT_EQ(bottom_open.size(), 2 * 36u);
+  EXPECT_EQ(bottom_closed.back().colour.r, style.gate.r);
+  // The open slot: no vertex strictly inside |x| < D0/2.
+  for (const MeshVertex& v : bottom_open) EXPECT_FALSE(std::fabs(v.x) < 0.012 - 1e-6) << v.x;
+}
+
+TEST(OverlayGeometry, ThickPolylineIsTwoTrianglesPerSegmentOfTheGivenWidth) {
+  std::vector<OverlayVertex> out;
+  append_thick_polyline({{10, 50}, {60, 50}, {110, 50}}, 4, false, {255, 255, 255, 255}, out);
+  ASSERT_EQ(out.size(), 2 * 2 * 3u);
+  float ymin = 1e9f, ymax = -1e9f;
+  for (const auto& v : out) ymin = std::min(ymin, v.y), ymax = std::max(ymax, v.y);
+  EXPECT_FLOAT_EQ(ymin, 48.0f);
+  EXPECT_FLOAT_EQ(ymax, 52.0f);
+  // A right-angle corner: the miter reaches √2 × half width from the corner point.
+  out.clear();
+  append_thick_polyline({{0, 0}, {100, 0}, {100, 100}}, 10, false, {255, 255, 255, 255}, out);
+  double far = 0;
+  for (const auto& v : out) {
+    const double d = std::hypot(v.x - 100.0, v.y - 0.0);
+    if (d < 20) far = std::max(far, d);  // the joint's vertices, not the far ends
+  }
+  EXPECT_NEAR(far, 5 * std::sqrt(2.0), 1e-4);
+}
+
+TEST(SceneBuilder, ArchIsProjectedOntoTheFrameAndTheColourBarUsesTheRange) {
+  const SceneGeometry g = scene_geometry(small_hopper());
+  ViewOptions o;
+  o.width = 640, o.height = 360;
+  FrameInfo f;
+  f.time = 1.5;
+  Polyline arch;
+  arch.points = {{-0.012, 0}, {0, 0.012}, {0.012, 0}};
+  f.arch = arch;
+  const RenderScene without = build_render_scene(g, o, FrameInfo{}, 0.8);
+  const RenderScene with = build_render_scene(g, o, f, 0.8);
+  EXPECT_EQ(with.overlay_triangles.size() - without.overlay_triangles.size(), 2 * 2 * 3u);
+  EXPECT_TRUE(with.camera.orthographic);
+  EXPECT_DOUBLE_EQ(with.grains.speed_range.max, 1.0);  // auto: nice bound above 0.8 m/s
+  bool has_time = false, has_units = false;
+  for (const auto& l : with.labels) has_time |= l.text == "t = 1.500 s", has_units |= l.text == "m/s";
+  EXPECT_TRUE(has_time);
+  EXPECT_TRUE(has_units);
+  ViewOptions fixed = o;
+  fixed.speed_range = ColourRange{0, 3};
+  EXPECT_DOUBLE_EQ(build_render_scene(g, fixed, f, 0.8).grains.speed_range.max, 3.0);
+}
+
+TEST(SceneBuilder, ViewOptionsNameTheBadFlag) {
+  ViewOptions o;
+  o.width = 8;
+  o.samples = 32;
+  const auto e = o.validate();
+  ASSERT_EQ(e.size(), 2u);
+  EXPECT_NE(e[0].find("--size 8x720"), std::string::npos);
+  EXPECT_NE(e[1].find("--samples 32"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace sg::render
