@@ -6,6 +6,8 @@
 #include <cstring>
 #include <filesystem>
 
+#include "support/paths.h"
+
 namespace sg::test {
 
 std::string ImageDifference::describe() const {
@@ -55,7 +57,7 @@ render::RgbaImage difference_image(const render::RgbaImage& e, const render::Rgb
 
 std::string check_against_golden(const std::string& name, const render::RgbaImage& actual, const ImageTolerance& t,
                                  const std::string& failure_dir) {
-  const std::string golden = std::string(SANDGLASS_SOURCE_DIR) + "/tests/render/golden/" + name + ".png";
+  const std::string golden = source_dir() + "/tests/render/golden/" + name + ".png";
   const char* bless = std::getenv("SANDGLASS_BLESS");
   if (bless && std::strcmp(bless, "1") == 0) {
     render::write_png(golden, actual);

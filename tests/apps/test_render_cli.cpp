@@ -1,0 +1,69 @@
+// `sandglass run --frames`, `sandglass render` and the renderer's flags, run as a user runs them.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "render/image.h"
+#include "support/cli.h"
+#include "support/paths.h"
+
+namespace sg {
+namespace {
+
+// The CLI picks the platform itself; without one the commands fail, and these tests say why.
+bool gl_works(std::string* why) {
+  const test::CliResult r = test::run_sandglass("bench-render --grains 10 --frames 1 --size 64x64");
+  if (r.code != 0) *why = r.output;
+  return r.code == 0;
+}
+
+TEST(RenderCli, RunWritesFramesAtTheCadenceAndRenderDrawsASnapshot) {
+  std::string why;
+  if (!gl_works(&why)) GTEST_SKIP() << "no OpenGL platform: " << why;
+  const std::string dir = test::fresh_temp_dir("render_cli_frames");
+  const test::CliResult r = test::run_sandglass("run " + test::source_dir() + "/tests/data/scenes/small_hopper.toml --time 0.02 --out " +
+                                                dir + "/out --frames " + dir + "/frames --every 0.01 --size 160x120 --threads 1");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("frames       3 written"), std::string::npos) << r.output;  // t = 0, 0.01, 0.02 s
+  const render::RgbaImage last = render::read_png(dir + "/frames/frame_000002.png");
+  EXPECT_EQ(last.width, 160);
+  EXPECT_EQ(last.height, 120);
+  EXPECT_FALSE(std::filesystem::exists(dir + "/frames/frame_000003.png"));
+
+  const std::string snapshot = dir + "/out/snapshots/snapshot_000000.vtu";
+  ASSERT_TRUE(std::filesystem::exists(snapshot)) << r.output;
+  const test::CliResult s = test::run_sandglass("render " + snapshot + " -o " + dir + "/snap.png --size 200x100 --scene " +
+                                                test::source_dir() + "/tests/data/scenes/small_hopper.toml");
+  ASSERT_EQ(s.code, 0) << s.output;
+  EXPECT_EQ(render::read_png(dir + "/snap.png").width, 200);
+}
+
+TEST(RenderCli, BadFlagsNameTheFlagAndWhatIsAllowed) {
+  const test::CliResult size = test::run_sandglass("bench-render --grains 10 --size 1920");
+  EXPECT_NE(size.code, 0);
+  EXPECT_NE(size.output.find("--size \"1920\": expected WIDTHxHEIGHT"), std::string::npos) << size.output;
+  const test::CliResult range = test::run_sandglass("bench-render --grains 10 --size 64x64 --speed-range 2");
+  EXPECT_NE(range.code, 0);
+  EXPECT_NE(range.output.find("--speed-range \"2\": expected LO:HI"), std::string::npos) << range.output;
+  const test::CliResult gl = test::run_sandglass("bench-render --gl vulkan");
+  EXPECT_NE(gl.code, 0);
+  EXPECT_NE(gl.output.find("--gl"), std::string::npos) << gl.output;
+  const test::CliResult every = test::run_sandglass("run --frames /tmp/x");
+  EXPECT_NE(every.code, 0);
+  EXPECT_NE(every.output.find("--every"), std::string::npos) << every.output;
+}
+
+TEST(RenderCli, AnUnknownSandglassGlIsRefused) {
+  const std::string cmd = "SANDGLASS_GL=metal " + test::cli_path() + " bench-render --grains 10 --size 64x64 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  std::string out;
+  char buf[256];
+  while (fgets(buf, sizeof buf, p)) out += buf;
+  const int code = pclose(p);
+  EXPECT_NE(code, 0);
+  EXPECT_NE(out.find("SANDGLASS_GL = \"metal\": unknown OpenGL platform"), std::string::npos) << out;
+}
+
+}  // namespace
+}  // namespace sg
