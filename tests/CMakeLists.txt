@@ -9,7 +9,7 @@ if(NOT SANDGLASS_HAVE_MOVIE)
 endif()
 add_executable(sandglass_tests ${SANDGLASS_TEST_SOURCES})
 target_include_directories(sandglass_tests PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sandglass_tests PRIVATE sandglass_core GTest::gtest GTest::gtest_main
+target_link_libraries(sandglass_tests PRIVATE sandglass_core sandglass_render GTest::gtest GTest::gtest_main
   tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 if(SANDGLASS_HAVE_MOVIE)
   target_link_libraries(sandglass_tests PRIVATE sandglass_movie CLI11::CLI11)
