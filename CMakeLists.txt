@@ -58,8 +58,8 @@ endif()
 
 add_subdirectory(core)
 add_subdirectory(render)
-add_subdirectory(apps)
 add_subdirectory(render/movie)
+add_subdirectory(apps)
 
 if(SANDGLASS_TESTS)
   find_package(GTest REQUIRED)               # libgtest-dev

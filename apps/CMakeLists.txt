@@ -28,3 +28,7 @@ add_executable(sandglass
 target_include_directories(sandglass PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(sandglass PRIVATE sandglass_core sandglass_render CLI11::CLI11 tomlplusplus::tomlplusplus)
 target_compile_options(sandglass PRIVATE -Wall -Wextra -Wpedantic)
+if(SANDGLASS_HAVE_MOVIE)  # --movie (render/movie, FFmpeg)
+  target_link_libraries(sandglass PRIVATE sandglass_movie)
+  target_compile_definitions(sandglass PRIVATE SANDGLASS_WITH_MOVIE)
+endif()

@@ -35,7 +35,10 @@ RgbaImage read_png(const std::string& path) {
   return img;
 }
 
-PngFrameSink::PngFrameSink(std::string directory) : directory_(std::move(directory)) { ensure_directory(directory_); }
+PngFrameSink::PngFrameSink(std::string directory, int width, int height)
+    : directory_(std::move(directory)), width_(width), height_(height) {
+  ensure_directory(directory_);
+}
 
 std::string PngFrameSink::path_of(int index) const {
   char name[32];
@@ -43,6 +46,14 @@ std::string PngFrameSink::path_of(int index) const {
   return directory_ + "/" + name;
 }
 
-void PngFrameSink::consume(const RgbaImage& frame, double) { write_png(path_of(next_++), frame); }
+void PngFrameSink::push(const std::uint8_t* rgba, std::size_t stride_bytes, double) {
+  RgbaImage frame;
+  frame.width = width_, frame.height = height_;
+  frame.pixels.resize(std::size_t(width_) * height_ * 4);
+  for (int y = 0; y < height_; ++y)
+    std::copy(rgba + y * stride_bytes, rgba + y * stride_bytes + std::size_t(width_) * 4,
+              frame.pixels.begin() + std::ptrdiff_t(y) * width_ * 4);
+  write_png(path_of(next_++), frame);
+}
 
 }  // namespace sg::render

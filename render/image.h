@@ -1,10 +1,12 @@
-// RGBA8 images (top row first), PNG files, and the sinks that consume rendered frames: PNG frames now,
-// a movie encoder later, both taking the same RgbaImage.
+// RGBA8 images (top row first), PNG files, and the PNG-frames sink (render/frame_sink.h; the movie
+// encoder, render/movie, is the other sink).
 #pragma once
 
 #include <cstdint>
 #include <string>
 #include <vector>
+
+#include "render/frame_sink.h"
 
 namespace sg::render {
 
@@ -23,25 +25,20 @@ void write_png(const std::string& path, const RgbaImage& image);
 // Reads an 8-bit PNG as RGBA (stb_image); throws std::runtime_error naming the path.
 RgbaImage read_png(const std::string& path);
 
-// Consumes rendered frames in order; `time` is the simulated time of the frame, s.
-class FrameSink {
- public:
-  virtual ~FrameSink() = default;
-  virtual void consume(const RgbaImage& frame, double time) = 0;
-  // After the last frame (flush, close); the default does nothing.
-  virtual void finish() {}
-};
-
 // frame_000000.png, frame_000001.png, … in `directory` (created if missing).
 class PngFrameSink : public FrameSink {
  public:
-  explicit PngFrameSink(std::string directory);
-  void consume(const RgbaImage& frame, double time) override;
+  PngFrameSink(std::string directory, int width, int height);
+  int width() const override { return width_; }
+  int height() const override { return height_; }
+  void push(const std::uint8_t* rgba, std::size_t stride_bytes, double time_s) override;
+  void finish() override {}
   int frames_written() const { return next_; }
   std::string path_of(int index) const;
 
  private:
   std::string directory_;
+  int width_, height_;
   int next_ = 0;
 };
 

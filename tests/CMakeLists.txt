@@ -5,7 +5,7 @@ file(GLOB_RECURSE SANDGLASS_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURC
 # The movie tests need the encoder (built when FFmpeg's development files are found) and, at run time,
 # the ffmpeg and ffprobe programs (tools/bootstrap.sh installs both).
 if(NOT SANDGLASS_HAVE_MOVIE)
-  list(FILTER SANDGLASS_TEST_SOURCES EXCLUDE REGEX "/render/movie/|/apps/test_movie_flags\\.cpp$")
+  list(FILTER SANDGLASS_TEST_SOURCES EXCLUDE REGEX "/render/movie/|/apps/test_movie_flags\\.cpp$|/apps/test_cli_movie\\.cpp$")
 endif()
 add_executable(sandglass_tests ${SANDGLASS_TEST_SOURCES})
 target_include_directories(sandglass_tests PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})

@@ -8,6 +8,9 @@
 #include <iostream>
 
 #include "apps/sandglass/progress.h"
+#ifdef SANDGLASS_WITH_MOVIE
+#include "render/movie/movie_encoder.h"
+#endif
 #include "core/scene/embedded_scene.h"
 #include "core/scene/scene_loader.h"
 #include "core/sim/instability_output.h"
@@ -66,10 +69,30 @@ int report_instability(const std::string& out, Simulation& sim, const RunOutput&
 // The run in slices ending at each frame time, a frame drawn after each; progress is reported against
 // the whole run.
 void run_with_frames(const RunArgs& a, Simulation& sim, ProgressPrinter& printer) {
-  render::PngFrameSink sink(a.frames);
-  FrameRecorder recorder(a.view, a.every, sim, sink);
-  std::printf("frames       every %.4g s into %s/frame_NNNNNN.png (%s)\n", a.every, a.frames.c_str(),
-              recorder.description().c_str());
+  int width = 0, height = 0;
+  parse_size(a.view.size, width, height);
+  // A movie without --every shows simulated time in real time: one frame every 1/fps s.
+  const double every = a.every > 0 ? a.every : 1.0 / a.fps;
+  std::vector<render::FrameSink*> sinks;
+  std::unique_ptr<render::PngFrameSink> png;
+  if (!a.frames.empty()) sinks.push_back((png = std::make_unique<render::PngFrameSink>(a.frames, width, height)).get());
+#ifdef SANDGLASS_WITH_MOVIE
+  std::unique_ptr<render::MovieEncoder> movie;
+  if (!a.movie.empty()) {
+    render::MovieSettings ms;
+    ms.path = a.movie, ms.width = width, ms.height = height, ms.fps = a.fps;
+    sinks.push_back((movie = std::make_unique<render::MovieEncoder>(ms)).get());
+  }
+#else
+  if (!a.movie.empty())
+    throw std::runtime_error("--movie: this build of Sandglass has no movie encoder (FFmpeg's development files were "
+                             "not found at configure time; tools/bootstrap.sh installs them)");
+#endif
+  FrameRecorder recorder(a.view, every, sim, sinks);
+  if (png) std::printf("frames       every %.4g s into %s/frame_NNNNNN.png\n", every, a.frames.c_str());
+  if (!a.movie.empty())
+    std::printf("movie        %s, %d frames/s, one frame every %.4g simulated s\n", a.movie.c_str(), a.fps, every);
+  std::printf("renderer     %s\n", recorder.description().c_str());
   std::fflush(stdout);
   const double end = sim.scene().end_time;
   const auto start = std::chrono::steady_clock::now();
@@ -86,7 +109,15 @@ void run_with_frames(const RunArgs& a, Simulation& sim, ProgressPrinter& printer
     recorder.capture_due();
   }
   if (double(sim.steps()) * sim.scene().dt < end - 0.5 * sim.scene().dt) sim.run(end, report);
-  std::printf("frames       %d written to %s\n", recorder.frames(), a.frames.c_str());
+  for (render::FrameSink* sink : sinks) sink->finish();
+  if (png) std::printf("frames       %d written to %s\n", recorder.frames(), a.frames.c_str());
+#ifdef SANDGLASS_WITH_MOVIE
+  if (movie) {
+    const auto st = movie->stats();
+    std::printf("movie        %lld frames written to %s (the run waited %.2f s for the encoder, %.2f s copying frames)\n",
+                static_cast<long long>(st.frames_pushed), a.movie.c_str(), st.blocked_s, st.copy_s);
+  }
+#endif
 }
 
 }  // namespace
@@ -129,7 +160,7 @@ int run_command(const RunArgs& a) {
   RunOutput output(out, sim, a.snapshots);
   ProgressPrinter printer(stderr_is_terminal());
   try {
-    if (a.frames.empty()) sim.run(scene.end_time, [&printer](const Progress& p) { printer(p); });
+    if (a.frames.empty() && a.movie.empty()) sim.run(scene.end_time, [&printer](const Progress& p) { printer(p); });
     else run_with_frames(a, sim, printer);
   } catch (const InstabilityError& e) {
     printer.finish();

@@ -17,7 +17,9 @@ struct RunArgs {
   bool snapshots = true;
   std::string precision;         // CUDA: float | double ("" = float)
   std::string frames;            // --frames DIR: PNG frames every `every` simulated seconds ("" = none)
-  double every = 0;              // s
+  double every = 0;              // s (0 with --movie: 1/fps)
+  std::string movie;             // --movie FILE.mp4 ("" = none)
+  int fps = 30;                  // --fps: movie frames per second
   RenderArgs view;               // --size, --colour-map, --gl, …
 };
 

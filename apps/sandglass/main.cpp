@@ -6,6 +6,9 @@
 
 #include "apps/sandglass/bench_command.h"
 #include "apps/sandglass/commands.h"
+#ifdef SANDGLASS_WITH_MOVIE
+#include "apps/sandglass/movie_flags.h"
+#endif
 #include "apps/sandglass/render_command.h"
 #include "apps/sandglass/sweep_command.h"
 #include "apps/sandglass/validate.h"
@@ -30,8 +33,17 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--precision", run.precision, "CUDA backend: float (default) or double; the CPU is double")
       ->check(CLI::IsMember({"float", "double"}));
   CLI::Option* frames_opt = run_cmd->add_option("--frames", run.frames, "Write PNG frames into this folder (needs --every)");
-  run_cmd->add_option("--every", run.every, "Simulated seconds between frames")->check(CLI::PositiveNumber)->needs(frames_opt);
+  run_cmd->add_option("--every", run.every, "Simulated seconds between frames (with --movie, default 1/fps: real time)")
+      ->check(CLI::PositiveNumber);
   frames_opt->needs(run_cmd->get_option("--every"));
+  CLI::Option* movie_opt = run_cmd->add_option("--movie", run.movie, "Write an H.264 MP4 movie of the run");
+  CLI::Option* fps_opt = run_cmd->add_option("--fps", run.fps, "Movie frames per second (default 30)")->needs(movie_opt);
+#ifdef SANDGLASS_WITH_MOVIE
+  movie_opt->check(sg::app::movie_path_check());
+  fps_opt->check(sg::app::fps_check());
+#else
+  (void)fps_opt;
+#endif
   sg::app::add_render_options(run_cmd, run.view, true);
 
   sg::app::RenderCommandArgs render_args;

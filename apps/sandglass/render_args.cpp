@@ -83,8 +83,8 @@ struct FrameRecorder::Interop {
 struct FrameRecorder::Interop {};
 #endif
 
-FrameRecorder::FrameRecorder(const RenderArgs& a, double every, Simulation& sim, render::FrameSink& sink)
-    : view_(view_options(a)), every_(every), sim_(sim), sink_(sink), session_(open_render_session(a)),
+FrameRecorder::FrameRecorder(const RenderArgs& a, double every, Simulation& sim, std::vector<render::FrameSink*> sinks)
+    : view_(view_options(a)), every_(every), sim_(sim), sinks_(std::move(sinks)), session_(open_render_session(a)),
       heat_map_(a.heat_map) {
   geometry_ = render::scene_geometry(sim.scene());
 #ifdef SANDGLASS_RENDER_CUDA_INTEROP
@@ -151,7 +151,9 @@ void FrameRecorder::capture_due() {
     top_speed = render::max_speed(host_grains_.data(), n);
   }
   session_.renderer->draw(render::build_render_scene(geometry_, view_, frame_info(), top_speed), n);
-  sink_.consume(session_.renderer->read_pixels(), now);
+  const render::RgbaImage frame = session_.renderer->read_pixels();
+  for (render::FrameSink* sink : sinks_)
+    sink->push(frame.pixels.data(), std::size_t(frame.width) * 4, now);
   ++next_index_;
 }
 

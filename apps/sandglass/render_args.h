@@ -43,7 +43,8 @@ RenderSession open_render_session(const RenderArgs& args, int cuda_device = 0);
 // Draws `sim` into `sink` at t = 0, T, 2T, …: call capture_due() between slices of the run.
 class FrameRecorder {
  public:
-  FrameRecorder(const RenderArgs& args, double every, Simulation& sim, render::FrameSink& sink);
+  // Every frame goes to each of `sinks` (PNG frames, a movie), which must have the frame size of `args`.
+  FrameRecorder(const RenderArgs& args, double every, Simulation& sim, std::vector<render::FrameSink*> sinks);
   ~FrameRecorder();
   // The simulated time of the next frame, s.
   double next_time() const { return next_index_ * every_; }
@@ -58,7 +59,7 @@ class FrameRecorder {
   render::ViewOptions view_;
   double every_;
   Simulation& sim_;
-  render::FrameSink& sink_;
+  std::vector<render::FrameSink*> sinks_;
   RenderSession session_;
   render::SceneGeometry geometry_;
   bool heat_map_;
