@@ -17,7 +17,7 @@ target_compile_options(sandglass_render PRIVATE -Wall -Wextra -Wpedantic)
 if(SANDGLASS_HAVE_OSMESA)
   target_sources(sandglass_render PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/gl/osmesa_context.cpp)
   target_compile_definitions(sandglass_render PRIVATE SANDGLASS_WITH_OSMESA)
-  target_link_libraries(sandglass_render PRIVATE ${SANDGLASS_OSMESA_LIBRARY})
+  target_link_libraries(sandglass_render PRIVATE ${CMAKE_DL_LIBS})  # libOSMesa is dlopen()ed when chosen
 endif()
 
 # CUDA–OpenGL interop: the instance buffer mapped into CUDA so the backend packs grains on the device.
