@@ -10,11 +10,12 @@ std::vector<Vec3d> place_at_top(const ParticleView& v, const std::vector<std::si
   const double dmax = h.sizes.largest();
   std::vector<char> moving(v.count, 0);
   for (std::size_t i : movers) moving[i] = 1;
-  // Top of the pile among the grains that stay.
-  double surface = 0;
-  for (std::size_t i = 0; i < v.count; ++i)
-    if (!moving[i]) surface = std::max(surface, v.z[i] + v.radius[i]);
-  double band_lo = std::max(h.height - 3.0 * dmax, surface + 0.5 * dmax);
+  // The band is fixed just below the top of the walls. It used to start above the highest grain that
+  // stays, but that counted the grains re-inserted earlier and still falling, so every batch went in
+  // above the last one and the band climbed without bound (15 m after 2.5 s in the default scene, with
+  // half the grains in flight; docs/benchmarks.md). Grains that are there already, falling or resting,
+  // are obstacles; a pile that fills the band pushes new grains up (see the attempt loop).
+  const double band_lo = h.height - 3.0 * dmax;
   // Obstacles: grains that stay and reach into the band (+ the ones placed so far).
   struct Ball { Vec3d c; double r; };
   std::vector<Ball> obstacles;

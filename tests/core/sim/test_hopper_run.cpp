@@ -43,6 +43,8 @@ TEST(HopperRun, DischargesAtASteadyPositiveRateAndNoGrainEntersAWall) {
         ++below_outlet_seen;
       }
       ASSERT_GT(x.z, -h.removal_depth - 0.01) << "grain " << v.id[i] << " was not recycled";
+      // Recycled grains go in just below the top of the walls, never above (the band must not climb).
+      ASSERT_LT(x.z, h.height + r) << "grain " << v.id[i] << " above the hopper at t = " << t;
     }
   }
   EXPECT_GT(below_outlet_seen, 0);
