@@ -77,7 +77,8 @@ int sweep_command(const SweepArgs& a) {
   std::vector<OutletRate> rates;
   double rho_sum = 0;
   std::string table = "outlet_width_m,outlet_over_d,flow_rate_kg_s,uncertainty_kg_s,bulk_density_kg_m3,"
-                      "free_fall_arch_h_m,h_over_D0,contact_arch_h_m\n";
+                      "free_fall_arch_h_m,h_over_D0,contact_arch_h_m,velocity_arch_h_m,velocity_h_over_D0\n";
+  const double g = std::sqrt(glm::dot(base.scene.gravity, base.scene.gravity));
   for (double w : widths) {
     Scene s = base.scene;
     s.hopper->outlet_width = w;
@@ -95,16 +96,17 @@ int sweep_command(const SweepArgs& a) {
     output.write_final(sum);
     if (!sum.flow_rate.valid) throw std::runtime_error("sweep: no steady flow rate for D0 = " + std::to_string(w) + ": " + sum.flow_rate.note);
     const double rho = sim.fields() ? bulk_density(*sim.fields(), s) : 0.0;
-    const auto arches = sim.fields() ? find_arches(*sim.fields(), s.statistics, 0.5 * w) : std::vector<ArchResult>{};
-    const double hff = arches.empty() ? NAN : arches[0].height, hc = arches.size() > 1 ? arches[1].height : NAN;
+    const auto arches = sim.fields() ? find_arches(*sim.fields(), s.statistics, 0.5 * w, g) : std::vector<ArchResult>{};
+    const double hff = arches.empty() ? NAN : arches[0].height, hc = arches.empty() ? NAN : arches[1].height;
+    const double hv = arches.empty() ? NAN : arches[2].height;
     rates.push_back({w, sum.flow_rate.rate, sum.flow_rate.uncertainty});
     rho_sum += rho;
     char line[256];
-    std::snprintf(line, sizeof line, "%.6g,%.4g,%.6g,%.3g,%.5g,%.5g,%.4g,%.5g\n", w, w / d, sum.flow_rate.rate,
-                  sum.flow_rate.uncertainty, rho, hff, hff / w, hc);
+    std::snprintf(line, sizeof line, "%.6g,%.4g,%.6g,%.3g,%.5g,%.5g,%.4g,%.5g,%.5g,%.4g\n", w, w / d, sum.flow_rate.rate,
+                  sum.flow_rate.uncertainty, rho, hff, hff / w, hc, hv, hv / w);
     table += line;
-    std::printf("D0 = %.3g d: W = %.5g ± %.2g kg/s, rho_b = %.5g kg/m3, h = %.4g m (h/D0 = %.3f)\n", w / d,
-                sum.flow_rate.rate, sum.flow_rate.uncertainty, rho, hff, hff / w);
+    std::printf("D0 = %.3g d: W = %.5g ± %.2g kg/s, rho_b = %.5g kg/m3, h = %.4g m (h/D0 = %.3f; contact %.3f, "
+                "velocity %.3f)\n", w / d, sum.flow_rate.rate, sum.flow_rate.uncertainty, rho, hff, hff / w, hc / w, hv / w);
     std::fflush(stdout);
   }
   write_file_atomically(out + "/sweep.csv", table);
@@ -112,7 +114,7 @@ int sweep_command(const SweepArgs& a) {
   law.bulk_density = rho_sum / static_cast<double>(widths.size());
   law.thickness = h.thickness;
   law.diameter = d;
-  law.gravity = std::sqrt(glm::dot(base.scene.gravity, base.scene.gravity));
+  law.gravity = g;
   law.three_d = h.shape == HopperSpec::Shape::Cylinder;
   const BeverlooFit fit = fit_beverloo(rates, law);
   write_file_atomically(out + "/beverloo.csv", beverloo_csv(rates, fit, law));

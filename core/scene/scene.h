@@ -71,6 +71,7 @@ struct StatisticsSpec {
   double height = 0;                // top of the grid above the bottom, m (0: min(H, 10 D0))
   double min_samples = 20;          // cells with fewer grain-samples are masked
   double contact_level = 1.0;       // the contact-number arch: iso-line contacts per grain = this
+  double acceleration_level = 0.5;  // the velocity arch: iso-line mean-flow downward acceleration = this |g|
 };
 
 struct Scene {

@@ -134,6 +134,8 @@ void read_statistics_section(TomlReader& top, Scene& s) {
   r.require(st.min_samples >= 1, "min_samples", "must be ≥ 1");
   st.contact_level = r.number("contact_level", st.contact_level, "contacts per grain");
   r.require(st.contact_level > 0, "contact_level", "must be > 0");
+  st.acceleration_level = r.number("acceleration_level", st.acceleration_level, "|g|");
+  r.require(st.acceleration_level > 0 && st.acceleration_level < 1, "acceleration_level", "must be in (0, 1)");
   r.finish();
 }
 

@@ -56,11 +56,10 @@ void RunOutput::write_final(const RunSummary& summary) {
     const Scene& sc = sim_.scene();
     const double half = 0.5 * sc.hopper->outlet_width;
     write_file_atomically(dir_ + "/fields.csv", fields_csv(*sim_.fields()));
-    const auto arches = find_arches(*sim_.fields(), sc.statistics, half);
+    const double g = std::sqrt(glm::dot(sc.gravity, sc.gravity));
+    const auto arches = find_arches(*sim_.fields(), sc.statistics, half, g);
     write_file_atomically(dir_ + "/arch.csv", arch_csv(arches, half));
-    write_file_atomically(dir_ + "/centerline.csv",
-                          centerline_csv(*sim_.fields(), sc.statistics, arches[0].height,
-                                         std::sqrt(glm::dot(sc.gravity, sc.gravity))));
+    write_file_atomically(dir_ + "/centerline.csv", centerline_csv(*sim_.fields(), sc.statistics, arches[0].height, g));
   }
   write_file_atomically(dir_ + "/summary.json", summary_json(summary));
 }

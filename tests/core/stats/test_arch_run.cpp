@@ -38,7 +38,7 @@ HopperOutletRun run_with_outlet(const std::string& outlet) {
 }
 
 TEST(ArchRun, FieldsHaveTheRightSignsAndTheArchGrowsWithTheOutlet) {
-  double heights[2];
+  double heights[2], velocity_heights[2];
   const char* outlets[2] = {"0.016", "0.024"};  // 4 d and 6 d
   for (int o = 0; o < 2; ++o) {
     const HopperOutletRun r = run_with_outlet(outlets[o]);
@@ -59,7 +59,7 @@ TEST(ArchRun, FieldsHaveTheRightSignsAndTheArchGrowsWithTheOutlet) {
     EXPECT_LT(f->cell(beside, just_above).free_fall[e], 0.2) << "D0 = " << outlets[o];
     EXPECT_GT(std::abs(f->cell(centre, just_above).vz), 5 * std::abs(f->cell(beside, just_above).vz));
     // The arch spans the outlet.
-    const auto arches = find_arches(*f, r.scene.statistics, half);
+    const auto arches = find_arches(*f, r.scene.statistics, half, 9.81);
     ASSERT_TRUE(arches[0].arch.has_value()) << "no free-fall arch for D0 = " << outlets[o];
     double xmin = 1, xmax = -1;
     for (const auto& p : arches[0].arch->points) xmin = std::min(xmin, p.x), xmax = std::max(xmax, p.x);
@@ -67,10 +67,23 @@ TEST(ArchRun, FieldsHaveTheRightSignsAndTheArchGrowsWithTheOutlet) {
     EXPECT_GE(xmax, 0.8 * half);
     heights[o] = arches[0].height;
     EXPECT_GT(heights[o], 0.0);
-    std::printf("D0 = %s m: free-fall arch h = %.4g m (h/D0 = %.3f)\n", outlets[o], heights[o],
-                heights[o] / r.scene.hopper->outlet_width);
+    // The velocity-field arch: the mean flow accelerates at nearly |g| just above the outlet centre and
+    // hardly at all in the stagnant zone beside it; its arch spans the outlet too.
+    const Grid2D accel = mean_flow_acceleration(*f, r.scene.statistics.min_samples, 9.81);
+    const int ai = static_cast<int>(std::floor(-accel.x0 / accel.cell));
+    const int ab = static_cast<int>(std::floor((half + 3 * g.cell - accel.x0) / accel.cell));
+    EXPECT_GT(accel.at(ai, just_above), 0.5) << "D0 = " << outlets[o];
+    EXPECT_LT(std::abs(accel.at(ab, just_above + 1)), 0.2) << "D0 = " << outlets[o];
+    ASSERT_EQ(arches[2].definition, "velocity");
+    ASSERT_TRUE(arches[2].arch.has_value()) << "no velocity arch for D0 = " << outlets[o];
+    velocity_heights[o] = arches[2].height;
+    EXPECT_GT(velocity_heights[o], 0.0);
+    std::printf("D0 = %s m: free-fall arch h = %.4g m (h/D0 = %.3f), velocity arch h = %.4g m (h/D0 = %.3f)\n",
+                outlets[o], heights[o], heights[o] / r.scene.hopper->outlet_width, velocity_heights[o],
+                velocity_heights[o] / r.scene.hopper->outlet_width);
   }
   EXPECT_GT(heights[1], heights[0]);
+  EXPECT_GT(velocity_heights[1], velocity_heights[0]);
 }
 
 }  // namespace
