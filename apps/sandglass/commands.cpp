@@ -48,6 +48,11 @@ void print_flow(const RunSummary& r) {
                 r.flow_rate.window_start, r.flow_rate.window_end, r.flow_rate.note.c_str());
   else
     std::printf("flow rate    not measured: %s\n", r.flow_rate.note.c_str());
+  if (r.steady.found)
+    std::printf("steady from  %.3f s: %.5g ± %.2g kg/s over [%.3f, %.3f] s (detected; summary.json steady_state)\n",
+                r.steady.start, r.steady.rate.rate, r.steady.rate.uncertainty, r.steady.start, r.steady.rate.window_end);
+  for (const auto& w : r.warnings)
+    if (w.rfind("steady state:", 0) == 0) std::fprintf(stderr, "warning: %s\n", w.c_str());
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cstdio>
+
 namespace sg {
 
 RunSummary summarize_run(Simulation& sim, double wall_seconds, int threads, const std::vector<std::string>& warnings) {
@@ -46,6 +48,28 @@ RunSummary summarize_run(Simulation& sim, double wall_seconds, int threads, cons
     m.push_back(row.discharged_mass);
   }
   r.flow_rate = estimate_flow_rate(t, m, r.outlet_open_time + sc.steady_after, t_end);
+  r.steady = detect_steady_state(t, m, r.outlet_open_time, t_end);
+  char line[256];
+  if (!r.steady.found) {
+    r.warnings.push_back("steady state: " + r.steady.note + "; the flow rate may not be the steady one");
+  } else {
+    if (r.steady.start > r.flow_rate.window_start + 1e-9) {
+      std::snprintf(line, sizeof line,
+                    "steady state: the flow-rate window starts at %.3f s (flow.steady_after = %.3g s) but the flow "
+                    "is steady only from %.3f s; raise flow.steady_after to at least %.3g s",
+                    r.flow_rate.window_start, sc.steady_after, r.steady.start, r.steady.start - r.outlet_open_time);
+      r.warnings.push_back(line);
+    }
+    if (r.steady.drifting) {
+      std::snprintf(line, sizeof line,
+                    "steady state: the rate drifts, %.5g ± %.2g kg/s over [%.3f, %.3f] s against %.5g ± %.2g kg/s over "
+                    "[%.3f, %.3f] s",
+                    r.steady.first_half.rate, r.steady.first_half.uncertainty, r.steady.first_half.window_start,
+                    r.steady.first_half.window_end, r.steady.second_half.rate, r.steady.second_half.uncertainty,
+                    r.steady.second_half.window_start, r.steady.second_half.window_end);
+      r.warnings.push_back(line);
+    }
+  }
   return r;
 }
 
@@ -78,6 +102,22 @@ std::string summary_json(const RunSummary& s) {
   f["window_end_s"] = s.flow_rate.window_end;
   f["samples"] = s.flow_rate.samples;
   f["note"] = s.flow_rate.note;
+  auto& st = j["steady_state"];
+  st["detected"] = s.steady.found;
+  st["criterion"] = s.steady.note;
+  st["block_s"] = s.steady.block;
+  if (s.steady.found) {
+    st["start_s"] = s.steady.start;
+    st["kg_per_s"] = s.steady.rate.rate;
+    st["uncertainty_kg_per_s"] = s.steady.rate.uncertainty;
+    st["window_end_s"] = s.steady.rate.window_end;
+    st["first_half_kg_per_s"] = s.steady.first_half.rate;
+    st["first_half_uncertainty_kg_per_s"] = s.steady.first_half.uncertainty;
+    st["second_half_kg_per_s"] = s.steady.second_half.rate;
+    st["second_half_uncertainty_kg_per_s"] = s.steady.second_half.uncertainty;
+    st["drifting"] = s.steady.drifting;
+    st["fixed_window_starts_before_steady_state"] = s.flow_rate.window_start < s.steady.start - 1e-9;
+  }
   j["warnings"] = s.warnings;
   return j.dump(2) + "\n";
 }

@@ -24,11 +24,15 @@ struct RunSummary {
   double discharged_mass = 0;            // kg
   double outlet_open_time = -1;          // s
   FlowRateEstimate flow_rate;            // over the steady window
+  SteadyState steady;                    // detected from the discharged mass (core/stats/flow_rate.h)
   std::vector<std::string> warnings;
 };
 
 // The steady window: from steady_after past the outlet opening to the end of the run, or, when grains
 // are deleted, to the moment fewer than a quarter of them remain (the flow slows as the hopper empties).
+// The fields are averaged over the same fixed window, so the flow rate keeps it; the detected steady
+// state is reported beside it, with a warning when the fixed window starts before it, when none is
+// found, or when its two halves disagree (drift).
 RunSummary summarize_run(Simulation& sim, double wall_seconds, int threads, const std::vector<std::string>& warnings);
 
 // summary.json content.

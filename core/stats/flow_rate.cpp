@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <cstdio>
 
 namespace sg {
 
@@ -74,6 +75,65 @@ FlowRateEstimate estimate_flow_rate(const std::vector<double>& t, const std::vec
     out.uncertainty = se;
     out.note = "uncertainty: regression standard error (too few samples for blocks)";
   }
+  return out;
+}
+
+namespace {
+// Least-squares slope over t ∈ [a, b); false with fewer than 3 samples there.
+bool slope_between(const std::vector<double>& t, const std::vector<double>& m, double a, double b, double& slope) {
+  std::size_t i = 0;
+  while (i < t.size() && t[i] < a) ++i;
+  std::size_t e = i;
+  while (e < t.size() && t[e] < b) ++e;
+  double se = 0;
+  return e - i >= 3 && fit_line(t, m, i, e, slope, se);
+}
+}  // namespace
+
+SteadyState detect_steady_state(const std::vector<double>& t, const std::vector<double>& mass, double t_open,
+                                double t_end, double block) {
+  SteadyState out;
+  out.block = block;
+  constexpr int kMinRest = 4;  // blocks after the first that the first is compared with
+  for (double ts = t_open; ts + (kMinRest + 1) * block <= t_end + 1e-9; ts += 0.5 * block) {
+    const int n = static_cast<int>(std::floor((t_end - ts) / block + 1e-9));
+    std::vector<double> rates;
+    for (int b = 0; b < n; ++b) {
+      double w = 0;
+      if (!slope_between(t, mass, ts + b * block, ts + (b + 1) * block, w)) break;
+      rates.push_back(w);
+    }
+    if (static_cast<int>(rates.size()) < kMinRest + 1) break;  // too few samples per block
+    const std::size_t rest = rates.size() - 1;
+    double mean = 0, var = 0;
+    for (std::size_t b = 1; b < rates.size(); ++b) mean += rates[b];
+    mean /= static_cast<double>(rest);
+    for (std::size_t b = 1; b < rates.size(); ++b) var += (rates[b] - mean) * (rates[b] - mean);
+    const double sd = std::sqrt(var / static_cast<double>(rest - 1));
+    if (std::abs(rates[0] - mean) > 2 * sd * std::sqrt(1 + 1.0 / static_cast<double>(rest))) continue;
+    out.found = true;
+    out.start = ts;
+    break;
+  }
+  char why[200];
+  if (!out.found) {
+    std::snprintf(why, sizeof why,
+                  "no steady state: no start after %.3f s whose first %.3g s block agrees with at least %d later ones "
+                  "before %.3f s",
+                  t_open, block, kMinRest, t_end);
+    out.note = why;
+    return out;
+  }
+  std::snprintf(why, sizeof why,
+                "earliest start whose first %.3g s block rate is within 2 sd of the later blocks' rates", block);
+  out.note = why;
+  out.rate = estimate_flow_rate(t, mass, out.start, t_end);
+  const double mid = 0.5 * (out.start + t_end);
+  out.first_half = estimate_flow_rate(t, mass, out.start, mid, 4);
+  out.second_half = estimate_flow_rate(t, mass, mid, t_end, 4);
+  const double sigma = std::hypot(out.first_half.uncertainty, out.second_half.uncertainty);
+  out.drifting = out.first_half.valid && out.second_half.valid &&
+                 std::abs(out.second_half.rate - out.first_half.rate) > 2 * sigma;
   return out;
 }
 
