@@ -17,8 +17,9 @@ epsilon = 0.1
 level = 0.4
 height = 0.05
 min_samples = 5
-acceleration_level = 0.3
 )";
+// The same with the velocity arch's level (a separate sample: "level =" must stay unique in kStats).
+const std::string kStatsAccel = kStats + "acceleration_level = 0.3\n";
 
 TEST(SceneStatistics, DefaultsAndValuesRead) {
   const Scene d = load(kNamedHopper);
@@ -34,7 +35,8 @@ TEST(SceneStatistics, DefaultsAndValuesRead) {
   EXPECT_DOUBLE_EQ(s.statistics.level, 0.4);
   EXPECT_DOUBLE_EQ(s.statistics.height, 0.05);
   EXPECT_DOUBLE_EQ(s.statistics.min_samples, 5);
-  EXPECT_DOUBLE_EQ(s.statistics.acceleration_level, 0.3);
+  EXPECT_DOUBLE_EQ(s.statistics.acceleration_level, 0.5);
+  EXPECT_DOUBLE_EQ(load(kStatsAccel).statistics.acceleration_level, 0.3);
 }
 
 TEST(SceneStatistics, RefusesBadValues) {
@@ -44,7 +46,7 @@ TEST(SceneStatistics, RefusesBadValues) {
   EXPECT_TRUE(rejected(eps, line_of(eps, "epsilons ="), "statistics.epsilons", {"array of finite numbers"}));
   const std::string cell = edited(kStats, "cell_size = 2.0", "cell_size = 0.1");
   EXPECT_TRUE(rejected(cell, line_of(cell, "cell_size ="), "statistics.cell_size", {"[0.25, 20]"}));
-  const std::string accel = edited(kStats, "acceleration_level = 0.3", "acceleration_level = 1.0");
+  const std::string accel = edited(kStatsAccel, "acceleration_level = 0.3", "acceleration_level = 1.0");
   EXPECT_TRUE(rejected(accel, line_of(accel, "acceleration_level ="), "statistics.acceleration_level", {"(0, 1)"}));
   const std::string typo = edited(kStats, "min_samples = 5", "min_sample = 5");
   EXPECT_TRUE(rejected(typo, line_of(typo, "min_sample ="), "statistics.min_sample", {"did you mean \"min_samples\""}));
