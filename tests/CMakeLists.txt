@@ -1,10 +1,23 @@
-# One GoogleTest binary; the folders mirror the source layout (tests/core/physics ↔ core/physics, …).
+# One GoogleTest binary; the folders mirror the source layout (tests/core/physics ↔ core/physics, …,
+# tests/tools ↔ tools/).
 file(GLOB_RECURSE SANDGLASS_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/tools/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+# stb_image (libstb-dev) decodes the PNG plots in tests/tools; without it (a machine that only runs
+# simulations) those tests skip themselves.
+find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb)
+find_library(STB_LIBRARY stb)
 add_executable(sandglass_tests ${SANDGLASS_TEST_SOURCES})
 target_include_directories(sandglass_tests PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sandglass_tests PRIVATE sandglass_core GTest::gtest GTest::gtest_main
   tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+if(STB_INCLUDE_DIR AND STB_LIBRARY)
+  target_include_directories(sandglass_tests PRIVATE ${STB_INCLUDE_DIR})
+  target_link_libraries(sandglass_tests PRIVATE ${STB_LIBRARY})
+  target_compile_definitions(sandglass_tests PRIVATE SANDGLASS_HAVE_STB=1)
+else()
+  message(STATUS "Sandglass tests: libstb-dev not found, the PNG plot tests will skip")
+endif()
 target_compile_definitions(sandglass_tests PRIVATE
   SANDGLASS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SANDGLASS_CLI="$<TARGET_FILE:sandglass>")

@@ -14,7 +14,8 @@ build="$root/build/release"
 
 # ---- Debian packages ------------------------------------------------------------------------------
 packages=(cmake ninja-build g++ pkg-config
-          libtomlplusplus-dev libcli11-dev libglm-dev libeigen3-dev nlohmann-json3-dev libgtest-dev)
+          libtomlplusplus-dev libcli11-dev libglm-dev libeigen3-dev nlohmann-json3-dev libgtest-dev
+          python3-matplotlib python3-numpy libstb-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

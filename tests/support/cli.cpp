@@ -12,8 +12,10 @@
 
 namespace sg::test {
 
-CliResult run_sandglass(const std::string& args) {
-  const std::string cmd = cli_path() + " " + args + " 2>&1";
+CliResult run_sandglass(const std::string& args) { return run_command(cli_path() + " " + args); }
+
+CliResult run_command(const std::string& command) {
+  const std::string cmd = command + " 2>&1";
   CliResult r{-1, {}};
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;

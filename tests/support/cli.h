@@ -11,6 +11,9 @@ struct CliResult {
   std::string output;  // stdout and stderr
 };
 
+// Runs a shell command line, stderr joined to stdout.
+CliResult run_command(const std::string& command);
+
 // Runs test::cli_path() with these arguments (as a shell would split them), stderr joined to stdout.
 CliResult run_sandglass(const std::string& args);
 

@@ -1,0 +1,122 @@
+// tools/plot_statistics.py on the outputs of a short real sweep (three outlets of the small hopper, each
+// a run folder too): every PNG exists and decodes (stb_image) to the size the script states, no
+// temporary file is left, and missing or broken inputs get a clear error naming the file.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#ifdef SANDGLASS_HAVE_STB
+#include <stb_image.h>
+#endif
+
+#include "support/cli.h"
+#include "support/paths.h"
+
+namespace sg {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string script() { return test::source_dir() + "/tools/plot_statistics.py"; }
+
+class PlotStatistics : public ::testing::Test {
+ protected:
+  // One sweep for the whole suite (it is the slow part): 3 outlets × 0.6 s of 500 grains.
+  static void SetUpTestSuite() {
+    sweep_ = new std::string(test::fresh_temp_dir("plot_sweep"));
+    const test::CliResult r =
+        test::run_sandglass("sweep " + test::source_dir() + "/tests/data/scenes/small_hopper.toml --outlet 4d,5d,6d " +
+                            "--time 0.6 --backend cpu --threads 2 --out " + *sweep_);
+    sweep_ok_ = r.code == 0;
+    if (!sweep_ok_) std::fprintf(stderr, "sweep failed:\n%s\n", r.output.c_str());
+  }
+  static void TearDownTestSuite() {
+    delete sweep_;
+    sweep_ = nullptr;
+  }
+  void SetUp() override {
+#ifndef SANDGLASS_HAVE_STB
+    GTEST_SKIP() << "built without libstb-dev: cannot decode PNGs (tools/bootstrap.sh installs it)";
+#endif
+    if (test::run_command("/usr/bin/python3 -c 'import matplotlib, numpy'").code != 0)
+      GTEST_SKIP() << "/usr/bin/python3 cannot import matplotlib and numpy (Debian python3-matplotlib, python3-numpy)";
+    ASSERT_TRUE(sweep_ok_) << "the sweep that provides the inputs failed";
+  }
+  static std::string* sweep_;
+  static bool sweep_ok_;
+};
+std::string* PlotStatistics::sweep_ = nullptr;
+bool PlotStatistics::sweep_ok_ = false;
+
+// Width and height of a decoded PNG, or {0, 0} if it does not decode.
+std::pair<int, int> decoded_size(const std::string& path) {
+#ifdef SANDGLASS_HAVE_STB
+  int w = 0, h = 0, channels = 0;
+  unsigned char* pixels = stbi_load(path.c_str(), &w, &h, &channels, 0);
+  if (!pixels) return {0, 0};
+  stbi_image_free(pixels);
+  return {w, h};
+#else
+  (void)path;
+  return {0, 0};
+#endif
+}
+
+TEST_F(PlotStatistics, SweepAndRunPlotsDecodeToTheirStatedSize) {
+  const test::CliResult r = test::run_command(script() + " " + *sweep_);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const struct { std::string file; int w, h; } expected[] = {
+      {"beverloo.png", 1200, 900}, {"arch_heights.png", 900, 600},
+      {"outlet_4d/fields.png", 1800, 640}, {"outlet_4d/centerline.png", 1200, 600},
+      {"outlet_6d/fields.png", 1800, 640}, {"outlet_6d/centerline.png", 1200, 600}};
+  for (const auto& e : expected) {
+    const std::string path = *sweep_ + "/" + e.file;
+    EXPECT_EQ(decoded_size(path), std::make_pair(e.w, e.h)) << path;
+    // The script states the size it wrote.
+    EXPECT_NE(r.output.find("wrote " + path + " (" + std::to_string(e.w) + "x" + std::to_string(e.h) + " px)"),
+              std::string::npos) << r.output;
+  }
+  for (const auto& entry : fs::recursive_directory_iterator(*sweep_))
+    EXPECT_EQ(entry.path().filename().string().find(".tmp-"), std::string::npos) << "left behind: " << entry.path();
+}
+
+TEST_F(PlotStatistics, MissingOrBrokenInputsAreNamed) {
+  const std::string run = test::fresh_temp_dir("plot_broken_run");
+  fs::copy(*sweep_ + "/outlet_5d", run, fs::copy_options::recursive);
+  fs::remove(run + "/fields.png");  // plotted by the other test, if it ran first
+  fs::remove(run + "/centerline.png");
+  // No such folder, a folder with neither a run's nor a sweep's files.
+  test::CliResult r = test::run_command(script() + " " + run + "/nowhere");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("nowhere: not a folder"), std::string::npos) << r.output;
+  // A missing arch.csv.
+  fs::rename(run + "/arch.csv", run + "/arch.csv.away");
+  r = test::run_command(script() + " " + run);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find(run + "/arch.csv: missing"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(run + "/fields.png"));
+  fs::rename(run + "/arch.csv.away", run + "/arch.csv");
+  // A fields.csv with a value that is not a number on its second data row.
+  std::string fields = test::read_text(run + "/fields.csv");
+  const std::size_t row2 = fields.find('\n', fields.find('\n') + 1) + 1;
+  fields.replace(row2, fields.find(',', row2) - row2, "abc");
+  { std::ofstream(run + "/fields.csv", std::ios::binary) << fields; }
+  r = test::run_command(script() + " " + run);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find(run + "/fields.csv:3: column x_m: 'abc' is not a number"), std::string::npos) << r.output;
+  // A fields.csv without the contact column.
+  { std::ofstream(run + "/fields.csv", std::ios::binary) << "x_m,z_m,samples,mean_vz_m_s\n0,0,1,0\n"; }
+  r = test::run_command(script() + " " + run);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("fields.csv: no column contacts_per_grain"), std::string::npos) << r.output;
+  // A folder that holds neither a run nor a sweep.
+  fs::create_directories(run + "/empty");
+  r = test::run_command(script() + " " + run + "/empty");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("neither sweep.csv (a sweep) nor fields.csv (a run)"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace sg

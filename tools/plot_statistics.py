@@ -1,0 +1,319 @@
+#!/usr/bin/python3
+# PNG plots of Sandglass's statistics (issue 4), from the files a run or a sweep writes.
+#
+#   tools/plot_statistics.py RUN_DIR     fields.png (free-fall fraction, contacts per grain and mean v_z
+#                                        as heat maps with the three arch contours and the ideal
+#                                        semicircle) and centerline.png (the free-fall test)
+#   tools/plot_statistics.py SWEEP_DIR   beverloo.png (rates with error bars, the fixed- and free-exponent
+#                                        fits, residuals) and arch_heights.png (h/D0 against D0), then
+#                                        the run plots of every outlet_*/ folder in it
+#
+# Debian's own python3 (/usr/bin/python3) is named on purpose: python3-matplotlib and python3-numpy
+# are installed for it, not for a pyenv or venv interpreter that may come first on PATH.
+# Every PNG is written under a temporary name in the same folder, then renamed over the final name, so
+# an interrupted run never leaves a half-written plot. Exit codes: 0 success, 2 bad or missing input
+# (the message names the file and what is wrong).
+import argparse
+import csv
+import glob
+import json
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")  # no display: files only
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+DPI = 100
+FIELDS_SIZE_PX = (1800, 640)
+CENTERLINE_SIZE_PX = (1200, 600)
+BEVERLOO_SIZE_PX = (1200, 900)
+ARCH_HEIGHTS_SIZE_PX = (900, 600)
+ARCH_STYLE = {  # definition in arch.csv -> (label, colour, line style)
+    "free_fall": ("free-fall fraction arch", "white", "-"),
+    "contact_number": ("contact-number arch", "magenta", "--"),
+    "velocity": ("velocity (acceleration) arch", "cyan", "-."),
+    "ideal_semicircle": ("ideal semicircle D0/2", "black", ":"),
+}
+
+
+class InputError(Exception):
+    """A missing or malformed input file; the message says which and what is wrong."""
+
+
+# [SECTION] Reading
+
+
+def read_table(path, required):
+    """The CSV at `path` as {column: float array}; every column in `required` must be there."""
+    if not os.path.isfile(path):
+        raise InputError(f"{path}: missing (run `sandglass run` or `sandglass sweep` to write it)")
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    if not rows or not rows[0]:
+        raise InputError(f"{path}: empty, expected a header with {', '.join(required)}")
+    header, body = rows[0], rows[1:]
+    missing = [c for c in required if c not in header]
+    if missing:
+        raise InputError(f"{path}: no column {', '.join(missing)} (header: {','.join(header)})")
+    if not body:
+        raise InputError(f"{path}: a header but no rows")
+    table = {}
+    for j, name in enumerate(header):
+        values = []
+        for line, row in enumerate(body, start=2):
+            if len(row) != len(header):
+                raise InputError(f"{path}:{line}: {len(row)} values for {len(header)} columns")
+            try:
+                values.append(float(row[j]))
+            except ValueError:
+                if name in required or name == "definition":
+                    values.append(row[j])
+                else:
+                    raise InputError(f"{path}:{line}: column {name}: {row[j]!r} is not a number")
+        table[name] = np.array(values, dtype=object if name == "definition" else float)
+    return table
+
+
+def read_json(path):
+    if not os.path.isfile(path):
+        raise InputError(f"{path}: missing")
+    try:
+        with open(path) as f:
+            return json.load(f)
+    except json.JSONDecodeError as e:
+        raise InputError(f"{path}: not valid JSON ({e})")
+
+
+def read_arches(path):
+    """{definition: (height_m, x array, z array)} from arch.csv, and D0 (from the ideal semicircle)."""
+    t = read_table(path, ["definition", "level", "height_m", "x_m", "z_m"])
+    arches = {}
+    for name in dict.fromkeys(t["definition"]):
+        sel = t["definition"] == name
+        arches[name] = (float(t["height_m"][sel][0]), t["x_m"][sel].astype(float), t["z_m"][sel].astype(float))
+    if "ideal_semicircle" not in arches:
+        raise InputError(f"{path}: no ideal_semicircle rows, so the outlet width is unknown")
+    return arches, 2.0 * arches["ideal_semicircle"][0]
+
+
+def save_png(fig, path, size_px):
+    """Write `fig` at exactly size_px pixels to `path` atomically (temporary name, then rename)."""
+    fig.set_size_inches(size_px[0] / DPI, size_px[1] / DPI)
+    tmp = os.path.join(os.path.dirname(path) or ".", f".{os.path.basename(path)}.tmp-{os.getpid()}.png")
+    try:
+        fig.savefig(tmp, dpi=DPI, format="png")
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+        plt.close(fig)
+    print(f"wrote {path} ({size_px[0]}x{size_px[1]} px)")
+
+
+# [SECTION] One run
+
+
+def field_image(t, column, min_samples):
+    """(x edges, z edges, 2D masked array) of a fields.csv column; r–z grids are mirrored to x = ±r."""
+    radial = "r_m" in t
+    u = t["r_m" if radial else "x_m"]
+    us, zs = np.unique(u), np.unique(t["z_m"])
+    cell = zs[1] - zs[0] if len(zs) > 1 else (us[1] - us[0] if len(us) > 1 else 1.0)
+    img = np.full((len(zs), len(us)), np.nan)
+    iu, iz = np.searchsorted(us, u), np.searchsorted(zs, t["z_m"])
+    img[iz, iu] = np.where(t["samples"] >= min_samples, t[column], np.nan)
+    if radial:
+        img = np.concatenate([img[:, ::-1], img], axis=1)
+        us = np.concatenate([-us[::-1], us])
+    xe = np.concatenate([us - 0.5 * cell, [us[-1] + 0.5 * cell]])
+    ze = np.concatenate([zs - 0.5 * cell, [zs[-1] + 0.5 * cell]])
+    return xe, ze, np.ma.masked_invalid(img)
+
+
+def free_fall_column(t, epsilon):
+    name = f"free_fall_fraction_eps_{epsilon:g}"
+    if name in t:
+        return name
+    have = [c for c in t if c.startswith("free_fall_fraction_eps_")]
+    raise InputError(f"fields.csv: no column {name} for --epsilon {epsilon:g} (have {', '.join(have) or 'none'})")
+
+
+def plot_run(run_dir, epsilon, min_samples, full):
+    fields_path = os.path.join(run_dir, "fields.csv")
+    ff = f"free_fall_fraction_eps_{epsilon:g}"
+    t = read_table(fields_path, ["z_m", "samples", "mean_vz_m_s", "contacts_per_grain"])
+    if "x_m" not in t and "r_m" not in t:
+        raise InputError(f"{fields_path}: neither an x_m nor an r_m column")
+    ff = free_fall_column(t, epsilon)
+    arches, d0 = read_arches(os.path.join(run_dir, "arch.csv"))
+    panels = [(ff, f"free-fall fraction (ε = {epsilon:g})", "viridis", (0, 1)),
+              ("contacts_per_grain", "contacts per grain", "magma", None),
+              ("mean_vz_m_s", "mean $v_z$ (m/s)", "coolwarm_r", None)]
+    fig, axes = plt.subplots(1, 3, sharey=True, constrained_layout=True)
+    view_x, view_z = (math.inf, math.inf) if full else (2.5 * d0, 3.0 * d0)
+    for ax, (column, title, cmap, limits) in zip(axes, panels):
+        xe, ze, img = field_image(t, column, min_samples)
+        # Colour limits from the cells in view (the recycled grains' fall above the bed is far faster).
+        xc, zc = 0.5 * (xe[1:] + xe[:-1]), 0.5 * (ze[1:] + ze[:-1])
+        seen = img[np.ix_(zc <= view_z, np.abs(xc) <= view_x)]
+        if column == "mean_vz_m_s":
+            span = max(1e-9, float(np.max(np.abs(seen)))) if seen.count() else 1.0
+            limits = (-span, span)
+        elif limits is None and seen.count():
+            limits = (float(seen.min()), float(seen.max()))
+        mesh = ax.pcolormesh(xe * 1e3, ze * 1e3, img, cmap=cmap, shading="flat",
+                             vmin=limits[0] if limits else None, vmax=limits[1] if limits else None)
+        fig.colorbar(mesh, ax=ax, shrink=0.85)
+        for name, (h, x, z) in arches.items():
+            label, colour, style = ARCH_STYLE.get(name, (name, "grey", "-"))
+            if np.all(np.isnan(x)):
+                label += " (none found)"
+            else:
+                label += f", h = {h * 1e3:.1f} mm = {h / d0:.2f} D0"
+            ax.plot(x * 1e3, z * 1e3, style, color=colour, lw=2, label=label)
+        ax.axhline(0.0, color="grey", lw=0.8)
+        ax.set_title(title)
+        ax.set_xlabel("x (mm)")
+        if not full:
+            ax.set_xlim(-view_x * 1e3, view_x * 1e3)
+            ax.set_ylim(ze[0] * 1e3, min(ze[-1], view_z) * 1e3)
+        ax.set_aspect("equal")
+        ax.set_facecolor("0.85")  # masked (sparse) cells
+    axes[0].set_ylabel("z above the outlet (mm)")
+    axes[0].legend(loc="upper left", fontsize=8, framealpha=0.8)
+    fig.suptitle(f"{run_dir}: time-averaged fields near the outlet, D0 = {d0 * 1e3:.1f} mm "
+                 f"(grey: fewer than {min_samples:g} samples)")
+    save_png(fig, os.path.join(run_dir, "fields.png"), FIELDS_SIZE_PX)
+    plot_centerline(run_dir, arches, d0, full)
+
+
+def plot_centerline(run_dir, arches, d0, full):
+    path = os.path.join(run_dir, "centerline.csv")
+    c = read_table(path, ["z_m", "samples", "mean_vz_m_s", "free_fall_fraction", "free_fall_prediction_vz_m_s"])
+    if not full:  # the bed near the outlet, not the recycled grains' fall above it
+        keep = c["z_m"] <= 4.0 * d0
+        c = {name: values[keep] for name, values in c.items()}
+    fig, (left, right) = plt.subplots(1, 2, sharey=True, constrained_layout=True)
+    z = c["z_m"] * 1e3
+    left.plot(c["mean_vz_m_s"], z, "o", ms=4, label="measured mean $v_z$")
+    left.plot(c["free_fall_prediction_vz_m_s"], z, "-", lw=2,
+              label=r"free fall $-\sqrt{v_{arch}^2 + 2g(h - z)}$")
+    left.set_xlabel("$v_z$ (m/s)")
+    left.set_ylabel("z above the outlet (mm)")
+    left.set_title("centre line: free-fall test below the arch")
+    right.plot(c["free_fall_fraction"], z, "o-", ms=3, label="free-fall fraction")
+    if "mean_flow_acceleration_over_g" in c:
+        right.plot(c["mean_flow_acceleration_over_g"], z, "s-", ms=3, label="mean-flow acceleration / g")
+    right.set_xlabel("share, or acceleration in units of g")
+    right.set_title("centre line: free fall and acceleration")
+    right.set_xlim(-0.2, 1.3)
+    for ax in (left, right):
+        for name, (h, _, _) in arches.items():
+            if math.isfinite(h) and name != "ideal_semicircle":
+                label, colour, style = ARCH_STYLE.get(name, (name, "grey", "-"))
+                ax.axhline(h * 1e3, color="k" if colour == "white" else colour, ls=style, lw=1, label=f"{label} h")
+        ax.axhline(0.5 * d0 * 1e3, color="grey", ls=":", lw=1, label="D0/2")
+        ax.legend(fontsize=8)
+        ax.grid(alpha=0.3)
+    save_png(fig, os.path.join(run_dir, "centerline.png"), CENTERLINE_SIZE_PX)
+
+
+# [SECTION] A sweep
+
+
+def plot_beverloo(sweep_dir):
+    j = read_json(os.path.join(sweep_dir, "beverloo.json"))
+    try:
+        law, inputs, fit, free = j["law"], j["inputs"], j["fit"], j["free_exponent_fit"]
+        n, rho, d, g = law["exponent"], inputs["bulk_density_kg_per_m3"], inputs["grain_diameter_m"], \
+            inputs["gravity_m_per_s2"]
+        prefactor = rho * math.sqrt(g) * (1.0 if law["form"] == "3d" else inputs["thickness_m"])
+        C, C_err, k, k_err = fit["C"], fit["C_err"], fit["k"], fit["k_err"]
+    except (KeyError, TypeError) as e:
+        raise InputError(f"{sweep_dir}/beverloo.json: missing key {e}")
+    t = read_table(os.path.join(sweep_dir, "beverloo.csv"),
+                   ["outlet_over_diameter", "rate_kg_per_s", "uncertainty_kg_per_s", "residual_kg_per_s"])
+    x = t["outlet_over_diameter"]
+    grid = np.linspace(max(k, 0.0) + 1e-3, 1.1 * x.max(), 300)
+    fig, (top, bottom) = plt.subplots(2, 1, sharex=True, height_ratios=[3, 1], constrained_layout=True)
+    top.errorbar(x, t["rate_kg_per_s"], yerr=t["uncertainty_kg_per_s"], fmt="o", capsize=4, label="measured (1 σ)")
+    top.plot(grid, C * prefactor * ((grid - k) * d) ** n, "-",
+             label=f"Beverloo, n = {n:g}: C = {C:.3f} ± {C_err:.3f}, k = {k:.2f} ± {k_err:.2f}")
+    if free.get("b") is not None and free.get("k") is not None:
+        b, kb = free["b"], free["k"]
+        grid_b = grid[grid > kb]
+        top.plot(grid_b, free["C"] * prefactor * ((grid_b - kb) * d) ** b, "--",
+                 label=f"free exponent: b = {b:.2f} ± {free['b_err']:.2f}, k = {kb:.2f}")
+    top.set_ylabel("mass flow rate W (kg/s)")
+    top.set_title(f"{sweep_dir}: {law['equation']}")
+    top.legend(fontsize=9)
+    bottom.errorbar(x, t["residual_kg_per_s"], yerr=t["uncertainty_kg_per_s"], fmt="o", capsize=4)
+    bottom.axhline(0.0, color="grey")
+    bottom.set_xlabel("outlet width D0 / d")
+    bottom.set_ylabel("residual (kg/s)")
+    for ax in (top, bottom):
+        ax.grid(alpha=0.3)
+    save_png(fig, os.path.join(sweep_dir, "beverloo.png"), BEVERLOO_SIZE_PX)
+    b, b_err = free.get("b"), free.get("b_err")
+    free_text = f"b = {b:.3f} ± {b_err:.2f}" if b is not None and b_err is not None else "failed"
+    print(f"Beverloo ({law['equation']}): C = {C:.4g} ± {C_err:.2g}, k = {k:.4g} ± {k_err:.2g}, "
+          f"reduced chi2 = {fit.get('reduced_chi2')}; free exponent {free_text} (dimensional {n:g})")
+
+
+def plot_arch_heights(sweep_dir):
+    t = read_table(os.path.join(sweep_dir, "sweep.csv"), ["outlet_over_d", "outlet_width_m", "flow_rate_kg_s",
+                                                          "uncertainty_kg_s", "free_fall_arch_h_m"])
+    fig, ax = plt.subplots(constrained_layout=True)
+    for column, name in [("free_fall_arch_h_m", "free_fall"), ("contact_arch_h_m", "contact_number"),
+                         ("velocity_arch_h_m", "velocity")]:
+        if column in t:
+            label, colour, style = ARCH_STYLE[name]
+            ax.plot(t["outlet_over_d"], t[column] / t["outlet_width_m"], "o" + style,
+                    color="k" if colour == "white" else colour, label=label)
+    ax.axhline(0.5, color="grey", ls=":", label="ideal semicircle, h = D0/2")
+    ax.set_xlabel("outlet width D0 / d")
+    ax.set_ylabel("arch height h / D0")
+    ax.set_title(f"{sweep_dir}: arch heights")
+    ax.legend()
+    ax.grid(alpha=0.3)
+    save_png(fig, os.path.join(sweep_dir, "arch_heights.png"), ARCH_HEIGHTS_SIZE_PX)
+    print("D0/d  W (kg/s)            h/D0: free-fall  contact  velocity")
+    for i in range(len(t["outlet_over_d"])):
+        h = [t[c][i] / t["outlet_width_m"][i] if c in t else math.nan
+             for c in ("free_fall_arch_h_m", "contact_arch_h_m", "velocity_arch_h_m")]
+        print(f"{t['outlet_over_d'][i]:4g}  {t['flow_rate_kg_s'][i]:.4g} ± {t['uncertainty_kg_s'][i]:.2g}"
+              f"      {h[0]:9.3f}  {h[1]:7.3f}  {h[2]:8.3f}")
+
+
+def main(argv):
+    p = argparse.ArgumentParser(description=__doc__ or "Plots of a Sandglass run or sweep folder.")
+    p.add_argument("folder", help="a run folder (with fields.csv) or a sweep folder (with sweep.csv)")
+    p.add_argument("--epsilon", type=float, default=0.1, help="ε of the free-fall fraction shown (default 0.1)")
+    p.add_argument("--min-samples", type=float, default=20, help="mask cells with fewer samples (default 20)")
+    p.add_argument("--full", action="store_true", help="show the whole grid, not just around the outlet")
+    a = p.parse_args(argv)
+    try:
+        if not os.path.isdir(a.folder):
+            raise InputError(f"{a.folder}: not a folder")
+        if os.path.isfile(os.path.join(a.folder, "sweep.csv")):
+            plot_beverloo(a.folder)
+            plot_arch_heights(a.folder)
+            runs = sorted(glob.glob(os.path.join(a.folder, "outlet_*")))
+            for run in runs:
+                plot_run(run, a.epsilon, a.min_samples, a.full)
+        elif os.path.isfile(os.path.join(a.folder, "fields.csv")):
+            plot_run(a.folder, a.epsilon, a.min_samples, a.full)
+        else:
+            raise InputError(f"{a.folder}: neither sweep.csv (a sweep) nor fields.csv (a run) is there")
+    except InputError as e:
+        print(f"plot_statistics: error: {e}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
