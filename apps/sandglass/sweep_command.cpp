@@ -94,6 +94,7 @@ int sweep_command(const SweepArgs& a) {
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const RunSummary sum = summarize_run(sim, wall, opt.threads, {});
     output.write_final(sum);
+    for (const auto& warning : sum.warnings) std::fprintf(stderr, "warning: D0 = %.3g d: %s\n", w / d, warning.c_str());
     if (!sum.flow_rate.valid) throw std::runtime_error("sweep: no steady flow rate for D0 = " + std::to_string(w) + ": " + sum.flow_rate.note);
     const double rho = sim.fields() ? bulk_density(*sim.fields(), s) : 0.0;
     const auto arches = sim.fields() ? find_arches(*sim.fields(), s.statistics, 0.5 * w, g) : std::vector<ArchResult>{};

@@ -58,6 +58,9 @@ TEST(Cli, RunWritesEveryOutput) {
   EXPECT_GT(summary["discharged_mass_kg"].get<double>(), 0);
   EXPECT_TRUE(summary["mean_flow_rate"]["valid"].get<bool>());
   EXPECT_GT(summary["mean_flow_rate"]["kg_per_s"].get<double>(), 0);
+  // 0.15 s of discharge is too short to detect a steady state (5 blocks of 0.1 s): said, not hidden.
+  EXPECT_FALSE(summary["steady_state"]["detected"].get<bool>());
+  EXPECT_NE(r.output.find("warning: steady state: no steady state"), std::string::npos) << r.output;
   const std::string csv = test::read_text(out + "/particles_final.csv");
   EXPECT_EQ(csv.substr(0, csv.find('\n')), "id,x,y,z,vx,vy,vz,wx,wy,wz,radius");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 501);
