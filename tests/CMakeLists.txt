@@ -1,18 +1,30 @@
-# One GoogleTest binary; the folders mirror the source layout (tests/core/physics ↔ core/physics, …).
+# One GoogleTest binary; the folders mirror the source layout (tests/core/physics ↔ core/physics, …,
+# tests/tools ↔ tools/).
 file(GLOB_RECURSE SANDGLASS_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/tools/*.cpp)
 # The movie tests need the encoder (built when FFmpeg's development files are found) and, at run time,
 # the ffmpeg and ffprobe programs (tools/bootstrap.sh installs both).
 if(NOT SANDGLASS_HAVE_MOVIE)
   list(FILTER SANDGLASS_TEST_SOURCES EXCLUDE REGEX "/render/movie/|/apps/test_movie_flags\\.cpp$|/apps/test_cli_movie\\.cpp$")
 endif()
+# stb_image (libstb-dev) decodes the PNG plots in tests/tools; without it (a machine that only runs
+# simulations) those tests skip themselves.
+find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb)
+find_library(STB_LIBRARY stb)
 add_executable(sandglass_tests ${SANDGLASS_TEST_SOURCES})
 target_include_directories(sandglass_tests PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sandglass_tests PRIVATE sandglass_core sandglass_render GTest::gtest GTest::gtest_main
   tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 if(SANDGLASS_HAVE_MOVIE)
   target_link_libraries(sandglass_tests PRIVATE sandglass_movie CLI11::CLI11)
+endif()
+if(STB_INCLUDE_DIR AND STB_LIBRARY)
+  target_include_directories(sandglass_tests PRIVATE ${STB_INCLUDE_DIR})
+  target_link_libraries(sandglass_tests PRIVATE ${STB_LIBRARY})
+  target_compile_definitions(sandglass_tests PRIVATE SANDGLASS_HAVE_STB=1)
+else()
+  message(STATUS "Sandglass tests: libstb-dev not found, the PNG plot tests will skip")
 endif()
 target_compile_definitions(sandglass_tests PRIVATE
   SANDGLASS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

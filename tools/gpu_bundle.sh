@@ -1,13 +1,17 @@
 #!/usr/bin/env bash
-# Copies the shared libraries of the built binaries that a bare GPU machine lacks (toml++, OpenMP,
-# and a matching libstdc++) into BUILD_DIR/bin/lib, so that carrying BUILD_DIR/bin is enough there.
+# Packs what a bare GPU machine lacks to run the built binaries: every shared library they load that
+# is not glibc, the GL loaders (carried as .gl packages) or the NVIDIA driver, as .gpulibs/libs.tar.xz
+# (xz: the device's carry limit is 64 MiB), and the DejaVu font of the renderer's text.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-build=${1:-$root/build/release}
-mkdir -p "$build/bin/lib"
-for bin in "$build"/bin/sandglass "$build"/bin/sandglass_tests; do
-  ldd "$bin" | awk '$3 ~ /^\// {print $3}' | grep -E 'tomlplusplus|gomp|stdc\+\+|gcc_s' | while read -r lib; do
-    cp -L "$lib" "$build/bin/lib/"
-  done
-done
-du -sh "$build/bin"
+bin=${1:-$root/build/release/bin}
+mkdir -p "$root/.gpulibs"
+grep -qx '/.gpulibs/' "$root/.git/info/exclude" 2>/dev/null || echo '/.gpulibs/' >>"$root/.git/info/exclude"
+for b in "$bin"/sandglass "$bin"/sandglass_tests "$bin"/sandglass_movie_bench; do [ -x "$b" ] && ldd "$b"; done |
+  awk '$3 ~ /^\// {print $3}' | sort -u |
+  grep -vE '/(libc|libm|libpthread|libdl|librt)\.so|ld-linux|/libEGL|/libGL|/libOpenGL|/libGLX|/libGLdispatch|/libcuda\.so' \
+  >"$root/.gpulibs/libs.txt"
+tar -chf - -T "$root/.gpulibs/libs.txt" 2>/dev/null | xz -T0 -9e >"$root/.gpulibs/libs.tar.xz"
+cp /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf "$root/.gpulibs/"
+rm -rf "$bin/lib"
+du -sh "$root/.gpulibs" "$bin"

@@ -1,17 +1,28 @@
 #!/usr/bin/env bash
-# Runs on the GPU machine (see docs/benchmarks.md for how it is sent there): the GPU tests, the
-# whole suite on the CUDA build, and the benchmarks, then prints a short table last.
-#   tools/gpu_bundle.sh && device run: tools/gpu_check.sh [BUILD_DIR], carrying BUILD_DIR/bin
-#   (default build/release, built on the development machine with nvcc)
+# Runs on the GPU machine: GPU tests, the whole suite, validation, the simulation, render and movie
+# benchmarks, a long default-scene run, then a short table last. How to send it there:
+#   tools/gpu_bundle.sh      (here: the shared libraries and the font a bare GPU machine lacks, into .gpulibs/)
+#   device run, carrying build/release/bin, .gpulibs and .gl (the GL loader packages, see the device README):
+#     bash tools/gpu_check.sh [PARTS]     PARTS: any of tests bench render movie long paper (default: all but paper)
+# Everything it writes goes to $OUT (or gpu-check-output/).
 set -uo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-build=${1:-$root/build/release}
+build=$root/build/release
 out=${OUT:-$root/gpu-check-output}
+parts=${*:-tests bench render movie long}
 mkdir -p "$out"
 export SANDGLASS_SOURCE_DIR=$root SANDGLASS_CLI=$build/bin/sandglass
-# The GPU machine has no Debian packages: tools/gpu_bundle.sh copies the few shared libraries the
-# binaries need next to them.
-[ -d "$build/bin/lib" ] && export LD_LIBRARY_PATH="$build/bin/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
+B=$build/bin
+
+# ---- a bare machine: GL loaders (.gl), shared libraries and the font (.gpulibs) -------------------
+if [ -d "$root/.gl" ]; then for f in "$root"/.gl/*.deb; do dpkg -x "$f" /; done; ldconfig; fi
+if [ -f "$root/.gpulibs/libs.tar.xz" ]; then
+  mkdir -p /tmp/gpulibs && tar -xJf "$root/.gpulibs/libs.tar.xz" -C /tmp/gpulibs
+  export LD_LIBRARY_PATH=/tmp/gpulibs/lib/x86_64-linux-gnu:/tmp/gpulibs/usr/lib/x86_64-linux-gnu${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}
+  mkdir -p /usr/share/fonts/truetype/dejavu && cp "$root/.gpulibs/DejaVuSans.ttf" /usr/share/fonts/truetype/dejavu/
+fi
+[ -e /usr/local/nvidia/share/glvnd/egl_vendor.d/10_nvidia.json ] &&
+  export __EGL_VENDOR_LIBRARY_FILENAMES=/usr/local/nvidia/share/glvnd/egl_vendor.d/10_nvidia.json
 nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv,noheader | tee "$out/gpu.txt"
 
 status=()
@@ -21,22 +32,51 @@ run() {  # name, command...
   "$@" >"$out/$name.log" 2>&1
   local rc=$?
   local ms=$(( ($(date +%s%N) - t0) / 1000000 ))
-  status+=("$(printf '%-28s %-8s %8d ms' "$name" "$([ $rc -eq 0 ] && echo pass || echo FAIL:$rc)" "$ms")")
-  tail -n 3 "$out/$name.log"
+  status+=("$(printf '%-26s %-8s %9d ms' "$name" "$([ $rc -eq 0 ] && echo pass || echo FAIL:$rc)" "$ms")")
+  tail -n 2 "$out/$name.log"
 }
+has() { [[ " $parts " == *" $1 "* ]]; }
 
-run gpu-tests "$build/bin/sandglass_tests" --gtest_filter='Cuda*:*Gpu*:*gpu*'
-run all-tests "$build/bin/sandglass_tests"
-run validate-double "$build/bin/sandglass" validate --backend cuda --precision double --out "$out/validate-double"
-run validate-float "$build/bin/sandglass" validate --backend cuda --precision float --out "$out/validate-float"
-run bench "$build/bin/sandglass" bench --backend cuda --json "$out/bench.json"
-[ "${PROFILE:-0}" = 1 ] && SANDGLASS_PROFILE=1 run bench-profile "$build/bin/sandglass" bench --backend cuda --only silo_1m/settled
+if has tests; then
+  run gpu-tests $B/sandglass_tests --gtest_filter='Cuda*:GlInterop*:Gl*:RenderCli*:CliMovie*'
+  run all-tests $B/sandglass_tests --gtest_brief=1
+  run validate-double $B/sandglass validate --backend cuda --precision double --out "$out/validate-double"
+  run validate-float $B/sandglass validate --backend cuda --precision float --out "$out/validate-float"
+fi
+if has bench; then
+  run bench $B/sandglass bench --backend cuda --json "$out/bench.json"
+  SANDGLASS_CUDA_GRAPH=0 run bench-stepwise $B/sandglass bench --backend cuda --only hopper_default
+fi
+if has render; then
+  run render-1m-interop $B/sandglass bench-render --grains 1000000 --size 1920x1080 --frames 120 --backend cuda
+  run render-1m-upload $B/sandglass bench-render --grains 1000000 --size 1920x1080 --frames 60 --backend cpu
+fi
+if has movie; then
+  run movie-encoder $B/sandglass_movie_bench
+  # The movie path against none: the default scene on the GPU for 3 s, 30 frames per simulated second at 1080p.
+  run run-no-movie $B/sandglass run --backend cuda --time 3 --no-snapshots --out "$out/run-no-movie"
+  run run-movie $B/sandglass run --backend cuda --time 3 --no-snapshots --out "$out/run-movie" \
+      --movie "$out/discharge.mp4" --fps 30 --size 1920x1080
+  run run-frames $B/sandglass run --backend cuda --time 3 --no-snapshots --out "$out/run-frames" \
+      --frames "$out/frames" --every 0.5 --size 1280x720
+fi
+if has long; then
+  run long-float $B/sandglass run --backend cuda --time 10.5 --no-snapshots --out "$out/long-float"
+fi
+if has paper; then
+  run paper bash "$root/tools/paper_figures.sh" --stage simulate --backend cuda --time "${PAPER_TIME:-6.5}" \
+      --out "$out/paper" --sandglass $B/sandglass
+  (cd "$out" && tar -czf paper.tar.gz paper && rm -rf paper)
+fi
 
 echo
 echo "== GPU check: $(cat "$out/gpu.txt") =="
 printf '%s\n' "${status[@]}"
-grep -h "max |x_cpu - x_gpu|\|float vs double" "$out/gpu-tests.log" | sed 's/^/  /'
-for v in validate-double validate-float; do grep -iE "^(summary|result|passed|failed)|cases" "$out/$v.log" | tail -2 | sed "s/^/  $v: /"; done
-[ -f "$out/bench.log" ] && grep -B1 -A50 "^scene" "$out/bench.log" | sed 's/^/  /'
-[ -f "$out/bench-profile.log" ] && grep -A50 "^scene" "$out/bench-profile.log" | sed 's/^/  profile: /'
+[ -f "$out/gpu-tests.log" ] && grep -h "max |x_cpu - x_gpu|\|float vs double\|interop vs host\|list growths" "$out/gpu-tests.log" | sed 's/^/  /'
+[ -f "$out/all-tests.log" ] && grep -E "^\[  (PASSED|FAILED|SKIPPED) " "$out/all-tests.log" | sed 's/^/  all-tests: /'
+for v in validate-double validate-float; do [ -f "$out/$v.log" ] && grep -iE "cases|passed|failed" "$out/$v.log" | tail -1 | sed "s/^/  $v: /"; done
+[ -f "$out/bench.log" ] && grep -A50 "^scene" "$out/bench.log" | sed 's/^/  /'
+[ -f "$out/bench-stepwise.log" ] && tail -1 "$out/bench-stepwise.log" | sed 's/^/  stepwise: /'
+for r in render-1m-interop render-1m-upload movie-encoder; do [ -f "$out/$r.log" ] && tail -2 "$out/$r.log" | sed "s/^/  $r: /"; done
+for r in run-no-movie run-movie run-frames long-float; do [ -f "$out/$r.log" ] && grep -E "^done|^flow rate|^movie" "$out/$r.log" | sed "s/^/  $r: /"; done
 exit 0

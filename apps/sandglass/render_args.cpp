@@ -115,7 +115,7 @@ render::FrameInfo FrameRecorder::frame_info() const {
   const Scene& scene = sim_.scene();
   if (fields && fields->snapshots() > 0 && scene.hopper) {
     const StatisticsSpec& spec = scene.statistics;
-    for (const ArchResult& a : find_arches(*fields, spec, 0.5 * scene.hopper->outlet_width))
+    for (const ArchResult& a : find_arches(*fields, spec, 0.5 * scene.hopper->outlet_width, glm::length(scene.gravity)))
       if (a.definition == "free_fall" && a.arch) f.arch = a.arch;
     if (heat_map_) {
       int eps = 0;

@@ -59,10 +59,9 @@ struct GrainSelection {
   std::size_t size() const { return index.size(); }
 };
 
-// The grains near the top of the fill (recycling places grains among them): the highest grain top
-// (z + r) and every grain whose top is within `depth` of it.
+// The grains near the top of the fill (recycling places grains among them): every grain whose top
+// (z + r) reaches above a level.
 struct TopLayer {
-  double highest_top = 0;            // m (0 when there are no grains)
   std::vector<std::size_t> index;    // backend order
   std::vector<Vec3d> centre;         // m
   std::vector<double> radius;        // m
@@ -98,8 +97,9 @@ class Backend {
   // Totals for a time-series row; `above` counts centres above z_level. The CUDA backend reduces on
   // the device (deterministically) and copies five numbers.
   virtual StateTotals totals(double z_level);
-  // The top layer (see TopLayer). The CUDA backend selects it on the device and copies only it.
-  virtual TopLayer top_layer(double depth);
+  // The grains whose top z + r is at or above `level` (m). The CUDA backend selects them on the device
+  // and copies only those.
+  virtual TopLayer top_layer(double level);
 
   // Field sampling on the backend's side, for backends that can keep the sums where the grains are
   // (CUDA: on the device, so a sample copies nothing to the host). Adds one snapshot to the backend's

@@ -41,12 +41,11 @@ StateTotals Backend::totals(double z_level) {
   return t;
 }
 
-TopLayer Backend::top_layer(double depth) {
+TopLayer Backend::top_layer(double level) {
   const ParticleView v = host_view();
   TopLayer t;
-  for (std::size_t i = 0; i < v.count; ++i) t.highest_top = std::max(t.highest_top, v.z[i] + v.radius[i]);
   for (std::size_t i = 0; i < v.count; ++i)
-    if (v.z[i] + v.radius[i] >= t.highest_top - depth)
+    if (v.z[i] + v.radius[i] >= level)
       t.index.push_back(i), t.centre.push_back({v.x[i], v.y[i], v.z[i]}), t.radius.push_back(v.radius[i]);
   return t;
 }

@@ -97,7 +97,7 @@ void Simulation::handle_discharge() {
   discharged_grains_ += static_cast<std::int64_t>(gone.size());
   if (scene_.hopper && scene_.hopper->discharge == HopperSpec::Discharge::Recycle) {
     const HopperSpec& h = *scene_.hopper;
-    const TopLayer top = backend_->top_layer(recycling_layer_depth(h));
+    const TopLayer top = backend_->top_layer(recycling_obstacle_level(h));
     const std::vector<Vec3d> spots = place_at_top(top, gone.index, gone.radius, h, rng_);
     health_.on_relocation(gone, spots);
     backend_->relocate_grains(gone.index, spots);

@@ -57,7 +57,7 @@ class CudaBackend final : public Backend {
   GrainSelection grains_below(double z) override;
   void pack_instances(GrainInstance* dst, MemorySpace space, Vec3d gravity) override;
   StateTotals totals(double z_level) override;
-  TopLayer top_layer(double depth) override;
+  TopLayer top_layer(double level) override;
   bool sample_fields(const FieldGridParams& grid, Vec3d gravity, const std::vector<double>& epsilons) override;
   bool take_field_sums(std::vector<double>& sums, double& snapshots) override;
   HealthReport check_health(const HealthLimits& limits) override;
@@ -186,7 +186,6 @@ class CudaBackend final : public Backend {
   DeviceBuffer<double> partial_, totals_out_;
   DeviceBuffer<double> field_sums_, field_eps_;
   double field_snapshots_ = 0;
-  double highest_top_ = 0;  // max(z + r) at the last totals(), m
   DeviceBuffer<GrainInstance> instances_;  // host-space pack_instances goes through here
   // Stability check (cuda_health.cu) and the last good state, kept on the device.
   DeviceBuffer<Wall<double>> health_walls_;

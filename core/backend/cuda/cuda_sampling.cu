@@ -58,15 +58,12 @@ GrainSelection CudaBackend<Real>::grains_below(double z) {
 }
 
 template <class Real>
-TopLayer CudaBackend<Real>::top_layer(double depth) {
+TopLayer CudaBackend<Real>::top_layer(double level) {
   TopLayer t;
-  const StateTotals all = totals(0.0);  // also leaves max(z + r) in host_totals_
-  (void)all;
-  t.highest_top = n_ ? highest_top_ : 0.0;
   if (n_ == 0) return t;
   std::vector<std::int32_t> idx;
   std::vector<Real> xyz, r;
-  const double min_top = highest_top_ - depth;
+  const double min_top = level;
   select_grains([&](std::int32_t* out, int* count) { cuda::launch_find_top(grains(), min_top, out, count, stream_); },
                 0, 3, idx, xyz);
   // Radius of the same grains (row 15), in the same sorted order.
@@ -89,7 +86,6 @@ StateTotals CudaBackend<Real>::totals(double z_level) {
   double h[5];
   SG_CUDA(cudaMemcpyAsync(h, totals_out_.data(), sizeof h, cudaMemcpyDeviceToHost, stream_));
   SG_CUDA(cudaStreamSynchronize(stream_));
-  highest_top_ = h[4];
   StateTotals t;
   t.kinetic_translational = h[0], t.kinetic_rotational = h[1], t.contacts = h[2];
   t.above = static_cast<std::int64_t>(h[3]);
