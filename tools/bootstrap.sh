@@ -39,7 +39,9 @@ cmake --build "$build" --parallel "$(nproc)"
 # ---- the job -------------------------------------------------------------------------------------
 case "$job" in
   demo)
-    "$build/bin/sandglass" run --out "$root/sandglass-output/hopper_default"
+    # The default hopper with a movie of its discharge (30 frames per simulated second, real time).
+    "$build/bin/sandglass" run --out "$root/sandglass-output/hopper_default" \
+      --movie "$root/sandglass-output/hopper_default/discharge.mp4" --fps 30 --size 1280x720
     ;;
   test)
     # One test at a time: several tests use all cores through OpenMP, and OpenMP slows down badly
