@@ -59,6 +59,7 @@ endif()
 add_subdirectory(core)
 add_subdirectory(render)
 add_subdirectory(render/movie)
+add_subdirectory(gui)
 add_subdirectory(apps)
 
 if(SANDGLASS_TESTS)

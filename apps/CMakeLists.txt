@@ -24,11 +24,16 @@ add_executable(sandglass
   sandglass/sweep_command.cpp
   sandglass/render_args.cpp
   sandglass/render_command.cpp
+  sandglass/gui_command.cpp
   ${SANDGLASS_VALIDATION_EMBED_OUT})
 target_include_directories(sandglass PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(sandglass PRIVATE sandglass_core sandglass_render CLI11::CLI11 tomlplusplus::tomlplusplus)
+target_link_libraries(sandglass PRIVATE sandglass_core sandglass_render sandglass_gui_logic CLI11::CLI11 tomlplusplus::tomlplusplus)
 target_compile_options(sandglass PRIVATE -Wall -Wextra -Wpedantic)
 if(SANDGLASS_HAVE_MOVIE)  # --movie (render/movie, FFmpeg)
   target_link_libraries(sandglass PRIVATE sandglass_movie)
   target_compile_definitions(sandglass PRIVATE SANDGLASS_WITH_MOVIE)
+endif()
+if(SANDGLASS_HAVE_GUI)  # `sandglass gui` (gui/, GLFW)
+  target_link_libraries(sandglass PRIVATE sandglass_gui)
+  target_compile_definitions(sandglass PRIVATE SANDGLASS_WITH_GUI)
 endif()

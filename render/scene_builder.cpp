@@ -59,6 +59,7 @@ std::vector<std::string> ViewOptions::validate() const {
   if (speed_range && !(speed_range->max > speed_range->min))
     e.push_back("--speed-range: the upper bound must be above the lower one");
   if (!(fov_deg >= 5 && fov_deg <= 120)) e.push_back("--fov: must be 5 … 120 degrees");
+  if (!(zoom >= 0.05 && zoom <= 100)) e.push_back("zoom " + std::to_string(zoom) + ": must be 0.05 … 100");
   return e;
 }
 
@@ -162,6 +163,14 @@ RenderScene build_render_scene(const SceneGeometry& g, const ViewOptions& o, con
                      (o.camera == ViewOptions::CameraKind::Auto && g.three_dimensional);
   rs.camera = orbit ? orbit_camera(g.bounds, o.width, o.height, area, o.azimuth_deg, o.elevation_deg, o.fov_deg)
                     : front_view_camera(g.bounds, o.width, o.height, area);
+  if (o.zoom != 1.0 || o.pan_x_px != 0 || o.pan_y_px != 0) {
+    // In NDC: scale about the centre, then shift (pixel y runs down, NDC y up).
+    glm::dmat4 m(1.0);
+    m[0][0] = m[1][1] = o.zoom;
+    m[3][0] = 2.0 * o.pan_x_px / o.width;
+    m[3][1] = -2.0 * o.pan_y_px / o.height;
+    rs.camera.projection = m * rs.camera.projection;
+  }
 
   rs.grains.colour_map = o.colour_map;
   rs.grains.speed_range = o.speed_range ? *o.speed_range : auto_range(max_speed_m_s);

@@ -36,6 +36,9 @@ struct ViewOptions {
   bool highlight_free_fall = true;
   enum class CameraKind { Auto, Front, Orbit } camera = CameraKind::Auto;  // Auto: front for quasi-2D, orbit for 3D
   double azimuth_deg = 30, elevation_deg = 20, fov_deg = 30;  // orbit camera
+  // Zoom about the image centre (1: the scene framed as above; 0.05 … 100) and pan, px (x right,
+  // y down), applied after the framing: the interactive view's camera (gui/).
+  double zoom = 1.0, pan_x_px = 0, pan_y_px = 0;
   bool colour_bar = true, hud = true;
   double contour_width_px = 0;        // 0: height / 240, at least 2 px
 

@@ -1,7 +1,7 @@
 # One GoogleTest binary; the folders mirror the source layout (tests/core/physics ↔ core/physics, …).
 file(GLOB_RECURSE SANDGLASS_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/gui/*.cpp)
 # The movie tests need the encoder (built when FFmpeg's development files are found) and, at run time,
 # the ffmpeg and ffprobe programs (tools/bootstrap.sh installs both).
 if(NOT SANDGLASS_HAVE_MOVIE)
@@ -9,7 +9,7 @@ if(NOT SANDGLASS_HAVE_MOVIE)
 endif()
 add_executable(sandglass_tests ${SANDGLASS_TEST_SOURCES})
 target_include_directories(sandglass_tests PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sandglass_tests PRIVATE sandglass_core sandglass_render GTest::gtest GTest::gtest_main
+target_link_libraries(sandglass_tests PRIVATE sandglass_core sandglass_render sandglass_gui_logic GTest::gtest GTest::gtest_main
   tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 if(SANDGLASS_HAVE_MOVIE)
   target_link_libraries(sandglass_tests PRIVATE sandglass_movie CLI11::CLI11)

@@ -6,6 +6,7 @@
 
 #include "apps/sandglass/bench_command.h"
 #include "apps/sandglass/commands.h"
+#include "apps/sandglass/gui_command.h"
 #ifdef SANDGLASS_WITH_MOVIE
 #include "apps/sandglass/movie_flags.h"
 #endif
@@ -104,6 +105,9 @@ int main(int argc, char** argv) {
   sweep_cmd->add_option("--time", sweep.time, "Simulated time of each run, s (default: the scene's)")
       ->check(CLI::PositiveNumber);
 
+  sg::app::GuiArgs gui;
+  CLI::App* gui_cmd = sg::app::add_gui_command(app, gui);
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*run_cmd) return sg::app::run_command(run);
@@ -114,6 +118,7 @@ int main(int argc, char** argv) {
     if (*sweep_cmd) return sg::app::sweep_command(sweep);
     if (*render_cmd) return sg::app::render_command(render_args);
     if (*bench_render_cmd) return sg::app::bench_render_command(bench_render);
+    if (*gui_cmd) return sg::app::gui_command(gui);
   } catch (const sg::SceneError& e) {
     for (const auto& line : e.errors()) std::fprintf(stderr, "error: %s\n", line.c_str());
     return 2;

@@ -1,9 +1,10 @@
 #include "apps/sandglass/render_args.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-#include "core/stats/arch.h"
+#include "gui/frame_overlays.h"
 #ifdef SANDGLASS_RENDER_CUDA_INTEROP
 #include "render/gl/cuda_instance_buffer.h"
 #endif
@@ -99,33 +100,10 @@ std::string FrameRecorder::description() const {
 }
 
 render::FrameInfo FrameRecorder::frame_info() const {
-  render::FrameInfo f;
-  f.time = double(sim_.steps()) * sim_.scene().dt;
-  const auto& series = sim_.timeseries();
-  if (!series.empty()) {
-    f.grains_in_hopper = series.back().grains_in_hopper;
-    // Current flow rate: discharged mass over the last 0.1 s (or one frame interval if longer).
-    const double window = std::max(0.1, every_);
-    std::size_t i = series.size() - 1;
-    while (i > 0 && series[i].time > series.back().time - window) --i;
-    const double dt = series.back().time - series[i].time;
-    if (dt > 0 && sim_.outlet_open_time() >= 0) f.flow_rate = (series.back().discharged_mass - series[i].discharged_mass) / dt;
-  }
-  const FieldAccumulator* fields = sim_.fields();
-  const Scene& scene = sim_.scene();
-  if (fields && fields->snapshots() > 0 && scene.hopper) {
-    const StatisticsSpec& spec = scene.statistics;
-    for (const ArchResult& a : find_arches(*fields, spec, 0.5 * scene.hopper->outlet_width))
-      if (a.definition == "free_fall" && a.arch) f.arch = a.arch;
-    if (heat_map_) {
-      int eps = 0;
-      for (std::size_t k = 0; k < spec.epsilons.size(); ++k)
-        if (spec.epsilons[k] == spec.epsilon) eps = int(k);
-      f.heat_map = field_grid(*fields, FieldKind::FreeFall, eps, spec.min_samples);
-      f.heat_map_title = "free-fall fraction (0 … 1, turbo)";
-    }
-  }
-  return f;
+  gui::FrameOverlays overlays;
+  overlays.flow_window = std::max(0.1, every_);  // at least one frame interval
+  overlays.heat_map = heat_map_;
+  return gui::frame_info_of(sim_, overlays);
 }
 
 void FrameRecorder::capture_due() {

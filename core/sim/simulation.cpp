@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "core/sim/recycler.h"
 
@@ -106,6 +107,24 @@ void Simulation::handle_discharge() {
     for (std::size_t i : gone.index) keep[i] = 0;
     backend_->remove_grains(keep);
   }
+}
+
+void Simulation::set_outlet_open(bool open) {
+  if (scene_.outlet_wall < 0) throw std::logic_error("set_outlet_open: the scene has no outlet");
+  open_step_ = UINT64_MAX;  // no automatic opening after a manual command
+  backend_->set_slot_open(scene_.outlet_wall, open);
+  health_.set_slot_open(scene_.outlet_wall, open);
+  outlet_open_ = open;
+  if (open && open_time_ < 0) open_time_ = static_cast<double>(step_) * scene_.dt;
+}
+
+void Simulation::set_recycling(bool recycle) {
+  if (!scene_.hopper) throw std::logic_error("set_recycling: the scene has no hopper");
+  scene_.hopper->discharge = recycle ? HopperSpec::Discharge::Recycle : HopperSpec::Discharge::Delete;
+}
+
+bool Simulation::recycling() const {
+  return scene_.hopper && scene_.hopper->discharge == HopperSpec::Discharge::Recycle;
 }
 
 void Simulation::run_until(double t) {

@@ -67,6 +67,14 @@ class Simulation {
   const FieldAccumulator* fields() const { return fields_.get(); }
   const HealthMonitor& health() const { return health_; }
 
+  // Commands of the interactive front end, applied between steps. Opening or closing the outlet by
+  // hand overrides the scene's settle_time (the outlet then stays as set); the flow-rate window starts
+  // at the first opening. Recycling off deletes discharged grains instead (hoppers and silos only).
+  void set_outlet_open(bool open);
+  bool outlet_open() const { return outlet_open_; }
+  void set_recycling(bool recycle);
+  bool recycling() const;
+
   // Grains counted as in the hopper for `v` (centre above z = 0 for hoppers; all otherwise).
   std::int64_t grains_in_hopper(const ParticleView& v) const;
 

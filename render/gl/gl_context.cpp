@@ -11,6 +11,7 @@ const char* gl_platform_name(GlPlatform p) {
     case GlPlatform::EglDevice: return "egl-device";
     case GlPlatform::EglSurfaceless: return "egl-surfaceless";
     case GlPlatform::OsMesa: return "osmesa";
+    case GlPlatform::GlfwWindow: return "glfw-window";
   }
   return "?";
 }
@@ -29,7 +30,8 @@ std::unique_ptr<GlContext> create_on(GlPlatform p, int cuda_device) {
     case GlPlatform::EglDevice: return create_egl_device_context(cuda_device);
     case GlPlatform::EglSurfaceless: return create_egl_surfaceless_context();
     case GlPlatform::OsMesa: return create_osmesa_context();
-    case GlPlatform::Auto: break;
+    case GlPlatform::Auto:
+    case GlPlatform::GlfwWindow: break;  // windows are the GUI's (gui/glfw_window_context.h)
   }
   throw std::logic_error("create_on(Auto)");
 }

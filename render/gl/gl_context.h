@@ -1,7 +1,8 @@
 // Headless OpenGL 4.5 core contexts behind one small interface (after Dear ImGui's interchangeable
 // platform backends): the EGL device platform (NVIDIA, the EGL device of the CUDA device in use), EGL
-// surfaceless (Mesa llvmpipe) and, when built with SANDGLASS_OSMESA, OSMesa. A context renders only
-// into framebuffer objects; none has a window.
+// surfaceless (Mesa llvmpipe) and, when built with SANDGLASS_OSMESA, OSMesa. These render only into
+// framebuffer objects. The fourth backend, a GLFW window (gui/glfw_window_context.h, library
+// sandglass_gui), has a window: the interactive front end draws into it with the same renderer.
 #pragma once
 
 #include <memory>
@@ -13,9 +14,10 @@
 
 namespace sg::render {
 
-enum class GlPlatform { Auto, EglDevice, EglSurfaceless, OsMesa };
+enum class GlPlatform { Auto, EglDevice, EglSurfaceless, OsMesa, GlfwWindow };
 
-// "auto", "egl-device", "egl-surfaceless", "osmesa"; the names of the CLI flag --gl and of SANDGLASS_GL.
+// "auto", "egl-device", "egl-surfaceless", "osmesa" (the names of the CLI flag --gl and of SANDGLASS_GL),
+// "glfw-window" (made only by the GUI).
 const char* gl_platform_name(GlPlatform p);
 // Parses one of the names above; throws std::invalid_argument naming `what` (the flag or variable)
 // and the allowed values otherwise.

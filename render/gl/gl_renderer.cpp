@@ -238,24 +238,41 @@ void GlRenderer::draw_overlay(const RenderScene& s) {
   gl_.Disable(GL_BLEND);
 }
 
-RgbaImage GlRenderer::read_pixels() {
-  if (!draw_fbo_) throw std::logic_error("GlRenderer::read_pixels before draw");
+void GlRenderer::resolve() {
+  if (!draw_fbo_) throw std::logic_error("GlRenderer: no frame drawn yet");
   gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, draw_fbo_);
   gl_.BindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo_);
   gl_.BlitFramebuffer(0, 0, fb_width_, fb_height_, 0, 0, fb_width_, fb_height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+}
+
+RgbaImage GlRenderer::read_pixels() {
+  resolve();
+  return read_framebuffer(gl_, resolve_fbo_, fb_width_, fb_height_);
+}
+
+void GlRenderer::present(GLuint target_fbo, int x, int y) {
+  resolve();
   gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, resolve_fbo_);
+  gl_.BindFramebuffer(GL_DRAW_FRAMEBUFFER, target_fbo);
+  gl_.BlitFramebuffer(0, 0, fb_width_, fb_height_, x, y, x + fb_width_, y + fb_height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  gl_.BindFramebuffer(GL_FRAMEBUFFER, target_fbo);
+  check_gl_error(gl_, "copying the frame to the window");
+}
+
+RgbaImage read_framebuffer(const GlApi& gl, GLuint fbo, int width, int height) {
+  gl.BindFramebuffer(GL_READ_FRAMEBUFFER, fbo);
   RgbaImage img;
-  img.width = fb_width_, img.height = fb_height_;
-  img.pixels.resize(std::size_t(fb_width_) * fb_height_ * 4);
-  gl_.PixelStorei(GL_PACK_ALIGNMENT, 1);
-  gl_.ReadPixels(0, 0, fb_width_, fb_height_, GL_RGBA, GL_UNSIGNED_BYTE, img.pixels.data());
-  check_gl_error(gl_, "reading the frame back");
+  img.width = width, img.height = height;
+  img.pixels.resize(std::size_t(width) * height * 4);
+  gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
+  gl.ReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, img.pixels.data());
+  check_gl_error(gl, "reading the frame back");
   // GL's rows start at the bottom; images here start at the top.
-  const std::size_t row = std::size_t(fb_width_) * 4;
+  const std::size_t row = std::size_t(width) * 4;
   std::vector<std::uint8_t> tmp(row);
-  for (int y = 0; y < fb_height_ / 2; ++y) {
+  for (int y = 0; y < height / 2; ++y) {
     std::uint8_t* a = &img.pixels[std::size_t(y) * row];
-    std::uint8_t* b = &img.pixels[std::size_t(fb_height_ - 1 - y) * row];
+    std::uint8_t* b = &img.pixels[std::size_t(height - 1 - y) * row];
     std::copy(a, a + row, tmp.data());
     std::copy(b, b + row, a);
     std::copy(tmp.data(), tmp.data() + row, b);

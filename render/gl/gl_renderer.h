@@ -32,10 +32,14 @@ class GlRenderer {
   void draw(const RenderScene& scene, std::size_t count);
   // The last drawn frame.
   RgbaImage read_pixels();
+  // Copies the last drawn frame into framebuffer `target_fbo` (0: a window's) with its lower-left
+  // corner at (x, y) px of that framebuffer (GL's y up), and leaves `target_fbo` bound.
+  void present(GLuint target_fbo, int x, int y);
 
   const GlContext& context() const { return context_; }
 
  private:
+  void resolve();  // multisampled → single-sampled framebuffer
   void ensure_framebuffers(int width, int height, int samples);
   void draw_walls(const RenderScene& s);
   void draw_heat_map(const RenderScene& s);
@@ -55,5 +59,8 @@ class GlRenderer {
   int fb_width_ = 0, fb_height_ = 0, fb_samples_ = 0;
   std::unique_ptr<TextPass> text_;
 };
+
+// Reads framebuffer `fbo` (0: a window's back buffer) as RGBA8, top row first.
+RgbaImage read_framebuffer(const GlApi& gl, GLuint fbo, int width, int height);
 
 }  // namespace sg::render

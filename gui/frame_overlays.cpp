@@ -1,0 +1,48 @@
+#include "gui/frame_overlays.h"
+
+#include <algorithm>
+
+namespace sg::gui {
+
+std::string field_title(FieldKind kind) {
+  switch (kind) {
+    case FieldKind::FreeFall: return "free-fall fraction (0 … 1, turbo)";
+    case FieldKind::Contacts: return "contacts per grain (turbo)";
+    case FieldKind::VerticalVelocity: return "vertical velocity (turbo)";
+  }
+  return "?";
+}
+
+render::FrameInfo frame_info_of(const Simulation& sim, const FrameOverlays& o) {
+  render::FrameInfo f;
+  f.time = double(sim.steps()) * sim.scene().dt;
+  const auto& series = sim.timeseries();
+  if (!series.empty()) {
+    f.grains_in_hopper = series.back().grains_in_hopper;
+    // Current flow rate: discharged mass over the last window.
+    std::size_t i = series.size() - 1;
+    while (i > 0 && series[i].time > series.back().time - o.flow_window) --i;
+    const double dt = series.back().time - series[i].time;
+    if (dt > 0 && sim.outlet_open_time() >= 0) f.flow_rate = (series.back().discharged_mass - series[i].discharged_mass) / dt;
+  }
+  const FieldAccumulator* fields = sim.fields();
+  const Scene& scene = sim.scene();
+  if (!fields || fields->snapshots() == 0 || !scene.hopper) return f;
+  StatisticsSpec spec = scene.statistics;
+  if (o.arch_level >= 0) (o.arch_contact_number ? spec.contact_level : spec.level) = o.arch_level;
+  if (o.arch) {
+    const std::string wanted = o.arch_contact_number ? "contact_number" : "free_fall";
+    for (const ArchResult& a : find_arches(*fields, spec, 0.5 * scene.hopper->outlet_width))
+      if (a.definition == wanted && a.arch) f.arch = a.arch;
+  }
+  if (o.heat_map) {
+    int eps = 0;
+    for (std::size_t k = 0; k < spec.epsilons.size(); ++k)
+      if (spec.epsilons[k] == spec.epsilon) eps = int(k);
+    f.heat_map = field_grid(*fields, o.heat_field, eps, spec.min_samples);
+    f.heat_map_title = field_title(o.heat_field);
+  }
+  return f;
+}
+
+}  // namespace sg::gui

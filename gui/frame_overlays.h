@@ -1,0 +1,31 @@
+// What a drawn frame shows of a running simulation besides the grains: the HUD's time, grains in the
+// hopper and flow rate, the statistical arch and a field heat map. Shared by `sandglass run --frames`
+// (FrameRecorder) and the interactive view, which lets the user pick the arch's definition and level
+// and the field. No OpenGL here.
+#pragma once
+
+#include <string>
+
+#include "core/sim/simulation.h"
+#include "core/stats/arch.h"
+#include "render/scene_builder.h"
+
+namespace sg::gui {
+
+struct FrameOverlays {
+  double flow_window = 0.1;           // s: the flow rate is the discharged mass over the last window
+  bool arch = true;                   // the arch spanning the outlet, once fields were sampled
+  bool arch_contact_number = false;   // false: the free-fall arch; true: the contact-number arch
+  double arch_level = -1;             // λ (free-fall fraction) or contacts per grain; < 0: the scene's
+  bool heat_map = false;              // a field behind the grains
+  FieldKind heat_field = FieldKind::FreeFall;
+};
+
+// The field's name in the legend ("free-fall fraction", "contacts per grain", "vertical velocity").
+std::string field_title(FieldKind kind);
+
+// The frame description of `sim` now. Fields exist only for hoppers and silos with statistics, from
+// the steady window on (Simulation::fields()); before that the frame has no arch and no heat map.
+render::FrameInfo frame_info_of(const Simulation& sim, const FrameOverlays& overlays);
+
+}  // namespace sg::gui
