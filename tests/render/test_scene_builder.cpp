@@ -122,6 +122,23 @@ TEST(SceneBuilder, ArchIsProjectedOntoTheFrameAndTheColourBarUsesTheRange) {
   EXPECT_DOUBLE_EQ(build_render_scene(g, fixed, f, 0.8).grains.speed_range.max, 3.0);
 }
 
+TEST(SceneBuilder, ZoomScalesAboutTheImageCentreAndPanShiftsInPixels) {
+  const SceneGeometry g = scene_geometry(small_hopper());
+  ViewOptions o;
+  o.width = 640, o.height = 360;
+  const Camera plain = build_render_scene(g, o, FrameInfo{}, 0.8).camera;
+  o.zoom = 2.5, o.pan_x_px = 30, o.pan_y_px = -12;
+  const Camera moved = build_render_scene(g, o, FrameInfo{}, 0.8).camera;
+  for (const glm::dvec3 p : {glm::dvec3(0.02, 0.0, 0.05), glm::dvec3(-0.03, 0.0, 0.11)}) {
+    const glm::dvec3 a = plain.to_pixel(p), b = moved.to_pixel(p);
+    EXPECT_NEAR(b.x, 320 + 30 + 2.5 * (a.x - 320), 1e-9);
+    EXPECT_NEAR(b.y, 180 - 12 + 2.5 * (a.y - 180), 1e-9);
+    EXPECT_NEAR(b.z, a.z, 1e-12);
+  }
+  o.zoom = 0;
+  EXPECT_NE(o.validate().at(0).find("zoom"), std::string::npos);
+}
+
 TEST(SceneBuilder, ViewOptionsNameTheBadFlag) {
   ViewOptions o;
   o.width = 8;
