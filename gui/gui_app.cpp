@@ -130,8 +130,17 @@ void GuiApp::draw_view(int view_x, int view_width, int view_height) {
   }
   renderer_->draw(scene, n);
   if (movie_) {
+    // One movie frame per drawn frame, shown at k / fps whatever the simulated time (a reset turns it back).
     const render::RgbaImage frame = renderer_->read_pixels();
-    movie_->push(frame.pixels.data(), std::size_t(frame.width) * 4, runner_.time());
+    try {
+      if (frame.width != movie_->width() || frame.height != movie_->height())
+        throw std::runtime_error("the window changed size while recording; the movie stops here");
+      movie_->push(frame.pixels.data(), std::size_t(frame.width) * 4, double(movie_frames_++) / kMovieFps);
+    } catch (const std::exception& e) {
+      status_ = e.what();
+      std::fprintf(stderr, "error: movie %s: %s\n", movie_path_.c_str(), e.what());
+      stop_movie();
+    }
   }
   renderer_->present(0, view_x, 0);
 }
@@ -139,21 +148,22 @@ void GuiApp::draw_view(int view_x, int view_width, int view_height) {
 void GuiApp::handle_mouse(int view_x, int view_width, int view_height) {
   ImGuiIO& io = ImGui::GetIO();
   if (io.WantCaptureMouse) return;
-  const ImVec2 m = io.MousePos;
+  // Window coordinates → framebuffer pixels (they differ on high-DPI screens).
+  const ImVec2 m(io.MousePos.x * io.DisplayFramebufferScale.x, io.MousePos.y * io.DisplayFramebufferScale.y);
   const bool inside = m.x >= view_x && m.x < view_x + view_width && m.y >= 0 && m.y < view_height;
   const bool orbiting = view_.orbit || geometry_.three_dimensional;
   if (inside && io.MouseWheel != 0) view_.scroll(io.MouseWheel, m.x - view_x, m.y, view_width, view_height);
   if (ImGui::IsMouseDragging(ImGuiMouseButton_Left) || ImGui::IsMouseDragging(ImGuiMouseButton_Right))
-    view_.drag(io.MouseDelta.x, io.MouseDelta.y, orbiting);
-  // A click is a press and release that did not drag.
-  if (inside && ImGui::IsMouseReleased(ImGuiMouseButton_Left) && ImGui::GetMouseDragDelta(ImGuiMouseButton_Left, 0).x == 0 &&
-      ImGui::GetMouseDragDelta(ImGuiMouseButton_Left, 0).y == 0)
+    view_.drag(io.MouseDelta.x * io.DisplayFramebufferScale.x, io.MouseDelta.y * io.DisplayFramebufferScale.y, orbiting);
+  // A click is a press and release that never moved past the drag threshold (a drag pans instead).
+  const double threshold = io.MouseDragThreshold;
+  if (inside && ImGui::IsMouseReleased(ImGuiMouseButton_Left) && io.MouseDragMaxDistanceSqr[ImGuiMouseButton_Left] < threshold * threshold)
     click(m.x, m.y);
 }
 
 void GuiApp::click(double window_x, double window_y) {
   const ParticleView v = runner_.simulation().backend().host_view();
-  const std::optional<std::size_t> hit = pick_grain(camera_, window_x - view_x_ + 0.0, window_y, v);
+  const std::optional<std::size_t> hit = pick_grain(camera_, window_x - view_x_, window_y, v);
   if (!hit) {
     picked_id_.reset();
     std::printf("picked nothing at %.1f %.1f\n", window_x, window_y);
@@ -200,7 +210,9 @@ void GuiApp::start_movie(const std::string& path) {
   render::MovieSettings s;
   s.path = path;
   s.width = std::max(16, (width - kPanelWidth) & ~1), s.height = std::max(16, height & ~1);
+  s.fps = kMovieFps;
   movie_ = std::make_unique<render::MovieEncoder>(s);
+  movie_frames_ = 0;
   status_ = "recording " + path;
 #else
   throw std::runtime_error("movie " + path + ": this build has no movie encoder (FFmpeg development files)");
@@ -209,9 +221,16 @@ void GuiApp::start_movie(const std::string& path) {
 
 void GuiApp::stop_movie() {
   if (!movie_) return;
-  movie_->finish();
-  movie_.reset();
-  status_ = "wrote " + movie_path_;
+  std::unique_ptr<render::FrameSink> movie = std::move(movie_);
+  try {
+    movie->finish();
+    status_ = "wrote " + movie_path_ + " (" + std::to_string(movie_frames_) + " frames)";
+    std::printf("movie %s %lld frames\n", movie_path_.c_str(), movie_frames_);
+  } catch (const std::exception& e) {
+    status_ = e.what();
+    std::fprintf(stderr, "error: movie %s: %s\n", movie_path_.c_str(), e.what());
+  }
+  std::fflush(stdout);
 }
 
 void GuiApp::restart_with_edits() {

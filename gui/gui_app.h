@@ -25,6 +25,7 @@ struct ImGuiContext;
 namespace sg::gui {
 
 constexpr int kPanelWidth = 390;  // px, the panel column
+constexpr int kMovieFps = 30;     // movie frames per second: one per drawn frame
 
 class GuiApp {
  public:
@@ -78,6 +79,7 @@ class GuiApp {
   std::string pending_screenshot_;        // taken at the end of this frame
   std::string status_;                    // the last output message
   std::unique_ptr<render::FrameSink> movie_;
+  long long movie_frames_ = 0;
   long long frames_ = 0;
   bool quit_ = false;
   int exit_code_ = 0;
