@@ -92,6 +92,7 @@ int GuiApp::run() {
     if (!pending_screenshot_.empty()) {
       take_screenshot(pending_screenshot_, width, height);
       pending_screenshot_.clear();
+      screenshot_from_script_ = false;
     }
     window_.swap_buffers();
     ++frames_;
@@ -197,7 +198,7 @@ void GuiApp::take_screenshot(const std::string& path, int width, int height) {
   } catch (const std::exception& e) {
     status_ = e.what();
     std::fprintf(stderr, "error: %s\n", e.what());
-    if (script_next_ > 0) exit_code_ = 1;
+    if (screenshot_from_script_) exit_code_ = 1, quit_ = true;  // a script cannot go on without its file
   }
   std::fflush(stdout);
 }

@@ -77,6 +77,7 @@ class GuiApp {
   int wait_frames_ = 0;
   std::string screenshot_path_ = "sandglass_gui.png", movie_path_ = "sandglass_gui.mp4";
   std::string pending_screenshot_;        // taken at the end of this frame
+  bool screenshot_from_script_ = false;   // a failed one then ends the run with exit code 1
   std::string status_;                    // the last output message
   std::unique_ptr<render::FrameSink> movie_;
   long long movie_frames_ = 0;

@@ -43,7 +43,7 @@ bool GuiApp::run_script_command() {
     else if (verb == "orbit") view_.orbit = true, view_.drag(-number(0) / 0.4, number(1) / 0.4, true);
     else if (verb == "camera-reset") view_.reset_camera();
     else if (verb == "frames") wait_frames_ = int(number(0));
-    else if (verb == "screenshot") pending_screenshot_ = c.words[0];
+    else if (verb == "screenshot") pending_screenshot_ = c.words[0], screenshot_from_script_ = true;
     else if (verb == "movie" && c.words[0] == "stop") stop_movie();
     else if (verb == "movie") movie_path_ = c.words[0], start_movie(c.words[0]);
     else if (verb == "quit") quit_ = true;

@@ -110,6 +110,23 @@ TEST_F(GuiCli, ScriptedSessionUnderXvfbPlaysTogglesPicksAndScreenshots) {
   EXPECT_LT(std::hypot(state[0] - zero[0], state[2] - zero[2]), state[9]);
 }
 
+// A refused scene edit gets the scene loader's message and the run goes on; a screenshot that cannot be
+// written ends the script with exit code 1, naming the file.
+TEST_F(GuiCli, RefusedEditsAndUnwritableScreenshotsAreReported) {
+  if (test::run_shell("command -v xvfb-run && command -v Xvfb").code != 0) GTEST_SKIP() << "xvfb-run / Xvfb not installed (xvfb, xauth)";
+  const std::string missing = path("no/such/folder/shot.png");
+  const test::CliResult r = test::run_shell("xvfb-run -a -s '-screen 0 1280x800x24' " + test::cli_path() + " gui " + test::source_dir() +
+                                            kScene + " --backend cpu --threads 1 --script 'edit outlet_width -0.01; restart; step; "
+                                            "screenshot " + missing + "; quit'");
+  if (r.code == 4 && r.output.find("OpenGL 4.5") != std::string::npos)
+    GTEST_SKIP() << "Xvfb gives no OpenGL 4.5 core context: " << r.output;
+  if (r.output.find("this build of sandglass has no GUI") != std::string::npos) GTEST_SKIP() << r.output;
+  EXPECT_EQ(r.code, 1) << r.output;
+  const std::regex refused("error: scene panel \\(" + test::source_dir() + kScene + "\\):\\d+: hopper.outlet_width: must be > 0 m");
+  EXPECT_TRUE(std::regex_search(r.output, refused)) << r.output;
+  EXPECT_NE(r.output.find(missing), std::string::npos) << r.output;
+}
+
 TEST(GuiCliNoDisplay, SaysSoPointsToTheHeadlessCommandsAndExitsFour) {
   const test::CliResult r = test::run_shell("env -u DISPLAY -u WAYLAND_DISPLAY " + test::cli_path() + " gui " + test::source_dir() + kScene + " 2>&1");
   EXPECT_EQ(r.code, 4) << r.output;
