@@ -2,7 +2,7 @@
 # tests/tools ↔ tools/).
 file(GLOB_RECURSE SANDGLASS_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/tools/*.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/tools/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/gui/*.cpp)
 # The movie tests need the encoder (built when FFmpeg's development files are found) and, at run time,
 # the ffmpeg and ffprobe programs (tools/bootstrap.sh installs both).
 if(NOT SANDGLASS_HAVE_MOVIE)
@@ -14,7 +14,7 @@ find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb)
 find_library(STB_LIBRARY stb)
 add_executable(sandglass_tests ${SANDGLASS_TEST_SOURCES})
 target_include_directories(sandglass_tests PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sandglass_tests PRIVATE sandglass_core sandglass_render GTest::gtest GTest::gtest_main
+target_link_libraries(sandglass_tests PRIVATE sandglass_core sandglass_render sandglass_gui_logic GTest::gtest GTest::gtest_main
   tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 if(SANDGLASS_HAVE_MOVIE)
   target_link_libraries(sandglass_tests PRIVATE sandglass_movie CLI11::CLI11)

@@ -40,6 +40,14 @@ has() { [[ " $parts " == *" $1 "* ]]; }
 if has tests; then
   run gpu-tests $B/sandglass_tests --gtest_filter='Cuda*:GlInterop*:Gl*:RenderCli*:CliMovie*'
   run all-tests $B/sandglass_tests --gtest_brief=1
+  # compute-sanitizer ships with the CUDA toolkit, not with the driver: use it where the machine has it.
+  cs=$(command -v compute-sanitizer || ls /usr/local/cuda*/bin/compute-sanitizer 2>/dev/null | head -1)
+  if [ -n "$cs" ]; then
+    run memcheck "$cs" --tool memcheck --error-exitcode 9 $B/sandglass_tests --gtest_filter='Cuda*'
+    run racecheck "$cs" --tool racecheck --error-exitcode 9 $B/sandglass_tests --gtest_filter='CudaBackend.StepGraph*:CudaSampling.*'
+  else
+    echo "compute-sanitizer: not on this machine ($(ls -d /usr/local/cuda* 2>/dev/null | tr '\n' ' '))" | tee "$out/sanitizer.txt"
+  fi
   run validate-double $B/sandglass validate --backend cuda --precision double --out "$out/validate-double"
   run validate-float $B/sandglass validate --backend cuda --precision float --out "$out/validate-float"
 fi
@@ -73,6 +81,7 @@ echo
 echo "== GPU check: $(cat "$out/gpu.txt") =="
 printf '%s\n' "${status[@]}"
 [ -f "$out/gpu-tests.log" ] && grep -h "max |x_cpu - x_gpu|\|float vs double\|interop vs host\|list growths" "$out/gpu-tests.log" | sed 's/^/  /'
+[ -f "$out/sanitizer.txt" ] && sed 's/^/  /' "$out/sanitizer.txt"
 [ -f "$out/all-tests.log" ] && grep -E "^\[  (PASSED|FAILED|SKIPPED) " "$out/all-tests.log" | sed 's/^/  all-tests: /'
 for v in validate-double validate-float; do [ -f "$out/$v.log" ] && grep -iE "cases|passed|failed" "$out/$v.log" | tail -1 | sed "s/^/  $v: /"; done
 [ -f "$out/bench.log" ] && grep -A50 "^scene" "$out/bench.log" | sed 's/^/  /'
