@@ -3,7 +3,9 @@
 # is, see core/CMakeLists.txt).
 file(GLOB SANDGLASS_VALIDATION_SCENES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/assets/scenes/validation/*.toml
   ${PROJECT_SOURCE_DIR}/assets/scenes/bench/*.toml)
-set(SANDGLASS_VALIDATION_FILES ${SANDGLASS_VALIDATION_SCENES} ${PROJECT_SOURCE_DIR}/tests/data/chung_ooi_reference.toml)
+# tools/plot_accuracy.py goes in too: `sandglass accuracy` writes it beside accuracy.csv and runs it.
+set(SANDGLASS_VALIDATION_FILES ${SANDGLASS_VALIDATION_SCENES} ${PROJECT_SOURCE_DIR}/tests/data/chung_ooi_reference.toml
+  ${PROJECT_SOURCE_DIR}/tools/plot_accuracy.py)
 list(JOIN SANDGLASS_VALIDATION_FILES "|" SANDGLASS_VALIDATION_INPUTS)
 set(SANDGLASS_VALIDATION_EMBED_OUT ${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_validation_files.cpp)
 add_custom_command(
@@ -22,6 +24,7 @@ add_executable(sandglass
   sandglass/validate_cases.cpp
   sandglass/bench_command.cpp
   sandglass/sweep_command.cpp
+  sandglass/accuracy_command.cpp
   sandglass/render_args.cpp
   sandglass/render_command.cpp
   ${SANDGLASS_VALIDATION_EMBED_OUT})

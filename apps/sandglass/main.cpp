@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <exception>
 
+#include "apps/sandglass/accuracy_command.h"
 #include "apps/sandglass/bench_command.h"
 #include "apps/sandglass/commands.h"
 #ifdef SANDGLASS_WITH_MOVIE
@@ -104,6 +105,31 @@ int main(int argc, char** argv) {
   sweep_cmd->add_option("--time", sweep.time, "Simulated time of each run, s (default: the scene's)")
       ->check(CLI::PositiveNumber);
 
+  sg::app::AccuracyArgs accuracy;
+  CLI::App* accuracy_cmd = app.add_subcommand(
+      "accuracy", "Run time against error: sweep dt / T_R, precision and skin on the impact benchmarks and a hopper");
+  accuracy_cmd->add_option("--backend", accuracy.backend, "cpu, cuda or auto")->check(CLI::IsMember({"cpu", "cuda", "auto"}));
+  accuracy_cmd->add_option("--precision", accuracy.precisions,
+                           "Comma list of float, double (default: double on the CPU, float,double on CUDA)");
+  accuracy_cmd->add_option("--dt", accuracy.dt_fractions, "Comma list of dt / T_R (default 0.02,0.05,0.1,0.2,0.3,0.5)");
+  accuracy_cmd->add_option("--skin", accuracy.skins, "Hopper neighbour skins, largest diameters (default 0.15,0.3,0.6)");
+  accuracy_cmd->add_option("--reference-dt", accuracy.reference_dt, "dt / T_R of the hopper reference run (default 0.02, double)")
+      ->check(CLI::Range(1e-4, 1.0));
+  accuracy_cmd->add_option("--reference-skin", accuracy.reference_skin, "Skin of the reference run (default 0.3)")
+      ->check(CLI::Range(1e-3, 2.0));
+  accuracy_cmd->add_option("--cases", accuracy.cases, "Comma list of impact, hopper (default both)");
+  accuracy_cmd->add_option("--scene", accuracy.scene, "Hopper or silo scene (default: the embedded default hopper)")
+      ->check(CLI::ExistingFile);
+  accuracy_cmd->add_option("--grains", accuracy.grains, "Grains poured into the hopper (default: the scene's)")
+      ->check(CLI::Range(10, 200000000));
+  accuracy_cmd->add_option("--hopper-time", accuracy.hopper_time, "Simulated time of each hopper run, s (default: the scene's)")
+      ->check(CLI::PositiveNumber);
+  accuracy_cmd->add_option("--settle-time", accuracy.settle_time, "s with the outlet closed (default: the scene's)")
+      ->check(CLI::NonNegativeNumber);
+  accuracy_cmd->add_option("--threads", accuracy.threads, "CPU threads (default: all cores)")->check(CLI::Range(1, 4096));
+  accuracy_cmd->add_option("--out", accuracy.out, "Output folder (default sandglass-output/accuracy)");
+  accuracy_cmd->add_flag("!--no-plot", accuracy.plot, "Do not run the plot script (it is still written)");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*run_cmd) return sg::app::run_command(run);
@@ -112,6 +138,7 @@ int main(int argc, char** argv) {
     if (*validate_cmd) return sg::app::validate_command(validate);
     if (*bench_cmd) return sg::app::bench_command(bench);
     if (*sweep_cmd) return sg::app::sweep_command(sweep);
+    if (*accuracy_cmd) return sg::app::accuracy_command(accuracy);
     if (*render_cmd) return sg::app::render_command(render_args);
     if (*bench_render_cmd) return sg::app::bench_render_command(bench_render);
   } catch (const sg::SceneError& e) {

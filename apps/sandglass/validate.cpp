@@ -112,12 +112,7 @@ int validate_command(const ValidateArgs& args) {
   opt.threads = 1;
   opt.precision = args.precision;
   const Context cx{ref, args.backend, opt, rows};
-  hertz_test(cx, "1", {"glass", "limestone"}, true);
-  hertz_test(cx, "2", {"al_alloy", "mg_alloy"}, false);
-  test3(cx);
-  test5(cx, curve);
-  test6(cx);
-  test7(cx);
+  run_all_benchmarks(cx, curve);
 
   print_table(rows.rows);
   ensure_directory(out);

@@ -318,4 +318,13 @@ void test7(const Context& cx) {
   }
 }
 
+void run_all_benchmarks(const Context& cx, std::vector<CurvePoint>& curve) {
+  hertz_test(cx, "1", {"glass", "limestone"}, true);
+  hertz_test(cx, "2", {"al_alloy", "mg_alloy"}, false);
+  test3(cx);
+  test5(cx, curve);
+  test6(cx);
+  test7(cx);
+}
+
 }  // namespace sg::app::validation

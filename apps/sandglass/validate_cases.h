@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <string>
 #include <vector>
@@ -82,6 +83,7 @@ struct Row {
 
 struct Rows {
   std::vector<Row> rows;
+  double particle_steps = 0;  // Σ grains × steps over the runs that made the rows
   void check(const Case& c, const std::string& quantity, double measured, double expected, Tolerance kind,
              double tolerance) {
     rows.push_back(Row{c, quantity, measured, expected, kind, tolerance, true});
@@ -101,13 +103,22 @@ struct CurvePoint {
 // [SECTION] The benchmarks
 // ---------------------------------------------------------------------------------------------------
 
-// What every benchmark runs with and where it appends its rows.
+// What every benchmark runs with and where it appends its rows. `adjust`, when set, changes each scene
+// just before it runs (`sandglass accuracy` sets dt / T_R there); the expected values are always those
+// of the scene as written.
 struct Context {
   const Reference& ref;
   std::string backend;
   BackendOptions options;
   Rows& out;
-  ImpactRecord run(const Scene& s) const { return run_impact(s, backend, options); }
+  std::function<void(Scene&)> adjust = nullptr;
+  ImpactRecord run(const Scene& s) const {
+    Scene run_scene = s;
+    if (adjust) adjust(run_scene);
+    ImpactRecord r = run_impact(run_scene, backend, options);
+    out.particle_steps += static_cast<double>(r.steps) * static_cast<double>(r.grains);
+    return r;
+  }
 };
 
 // Tests 1 (two spheres) and 2 (sphere on a rigid plane): elastic normal impact against Hertz theory, one
@@ -121,5 +132,7 @@ void test5(const Context& cx, std::vector<CurvePoint>& curve);
 void test6(const Context& cx);
 // Test 7: two spheres head-on, spinning with opposite (a) and equal (b) spins.
 void test7(const Context& cx);
+// Every benchmark above, in the order `sandglass validate` prints them.
+void run_all_benchmarks(const Context& cx, std::vector<CurvePoint>& curve);
 
 }  // namespace sg::app::validation

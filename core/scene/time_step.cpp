@@ -71,4 +71,10 @@ TimeStepReport compute_time_step(const Scene& s) {
   return rep;
 }
 
+void set_dt_fraction(Scene& scene, double fraction) {
+  scene.dt = 0;
+  scene.dt_fraction = fraction;
+  scene.dt = compute_time_step(scene).dt;
+}
+
 }  // namespace sg

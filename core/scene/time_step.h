@@ -24,4 +24,7 @@ constexpr double kDtRefuseFraction = 0.5;
 // Evaluate T_R and t_c for the scene's grains and resolve dt (absolute or dt_fraction × T_R).
 TimeStepReport compute_time_step(const Scene& scene);
 
+// Set the scene's dt to `fraction` × T_R (as time.dt_fraction would), replacing any absolute dt.
+void set_dt_fraction(Scene& scene, double fraction);
+
 }  // namespace sg

@@ -34,6 +34,7 @@ double overlap(const Scene& scene, const ParticleView& v) {
 ImpactRecord run_impact(const Scene& scene, const std::string& backend_kind, const BackendOptions& options) {
   auto backend = make_backend(backend_kind, scene, options);
   ImpactRecord rec;
+  rec.grains = backend->grain_count();
   const double dt = scene.dt;
   const auto steps = static_cast<long long>(scene.end_time / dt);
   double prev = overlap(scene, backend->host_view());
@@ -56,11 +57,13 @@ ImpactRecord run_impact(const Scene& scene, const std::string& backend_kind, con
         rec.separated = true;
         backend->advance(3);  // no force acts any more: these steps only carry the grains apart
         rec.after = copy_of(backend->host_view());
+        rec.steps = backend->counters().steps;
         return rec;
       }
     }
     prev = d;
   }
+  rec.steps = backend->counters().steps;
   return rec;
 }
 

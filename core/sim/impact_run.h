@@ -4,6 +4,7 @@
 // `sandglass validate` and by the test suite.
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 #include "core/backend/backend.h"
@@ -19,6 +20,8 @@ struct ImpactRecord {
   bool separated = false;   // the contact began and ended within the scene's end_time
   ParticleState after;      // positions, velocities, spins, radii and masses a few steps after separation
                             // (empty unless `separated`); torques are not copied
+  std::uint64_t steps = 0;  // steps run
+  std::size_t grains = 0;   // grains in the scene (for particle-steps/s)
 };
 
 // Step `scene` until its one contact has closed again, or until scene.end_time. The contact is

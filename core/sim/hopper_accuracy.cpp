@@ -1,0 +1,109 @@
+#include "core/sim/hopper_accuracy.h"
+
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "core/scene/hopper_builder.h"
+#include "core/scene/time_step.h"
+#include "core/sim/run_summary.h"
+#include "core/sim/simulation.h"
+#include "core/stats/arch.h"
+
+namespace sg {
+
+Scene hopper_accuracy_scene(const Scene& base, const HopperAccuracySize& size, double dt_fraction, double skin) {
+  if (!base.hopper) throw std::runtime_error("accuracy: " + base.source_path + " is not a hopper or silo scene");
+  Scene s = base;
+  if (size.grains > 0 && size.grains != s.hopper->grain_count) {
+    s.hopper->grain_count = size.grains;
+    s.grains.clear();
+    double top_z = 0;
+    if (!rain_hopper_grains(*s.hopper, s.seed, s.grains, top_z)) {
+      std::ostringstream m;
+      m << "--grains " << size.grains << ": the fill needs a rain column " << top_z << " m high, above the "
+        << "hopper's height " << s.hopper->height << " m; give fewer grains";
+      throw std::runtime_error(m.str());
+    }
+  }
+  if (size.end_time > 0) s.end_time = size.end_time;
+  if (size.settle_time >= 0) s.hopper->settle_time = size.settle_time;
+  if (!(s.end_time > s.hopper->settle_time + s.steady_after)) {
+    std::ostringstream m;
+    m << "--hopper-time " << s.end_time << " s: the flow-rate window opens at settle time + flow.steady_after = "
+      << s.hopper->settle_time + s.steady_after << " s; give a longer time (or a shorter --settle-time)";
+    throw std::runtime_error(m.str());
+  }
+  set_dt_fraction(s, dt_fraction);
+  s.neighbor_skin = skin;
+  s.snapshot_every = 0;
+  return s;
+}
+
+HopperAccuracyRun run_hopper_accuracy(const Scene& scene, const std::string& backend, const BackendOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t c0 = std::clock();
+  Simulation sim(scene, backend, opt);
+  sim.run(scene.end_time, nullptr);
+  sim.finish();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+  const RunSummary sum = summarize_run(sim, wall, opt.threads, {});
+  HopperAccuracyRun r;
+  r.backend = sum.backend;
+  r.dt_over_rayleigh = sum.dt_over_rayleigh;
+  r.skin = scene.neighbor_skin;
+  r.wall_seconds = wall;
+  r.cpu_seconds = cpu;
+  r.particle_steps_per_second = sum.particle_steps_per_second;
+  r.steps = sum.steps;
+  r.flow_rate = sum.flow_rate;
+  r.arch_height = std::numeric_limits<double>::quiet_NaN();
+  if (sim.fields() && scene.hopper) {
+    const auto arches = find_arches(*sim.fields(), scene.statistics, 0.5 * scene.hopper->outlet_width);
+    if (!arches.empty()) r.arch_height = arches[0].height;
+  }
+  return r;
+}
+
+std::vector<AccuracyRow> hopper_accuracy_rows(const HopperAccuracyRun& run, const HopperAccuracyRun& ref,
+                                              const std::string& precision, bool is_reference) {
+  AccuracyRow base;
+  base.backend = run.backend;
+  base.precision = precision;
+  base.dt_over_rayleigh = run.dt_over_rayleigh;
+  base.skin = run.skin;
+  base.reference = is_reference;
+  base.wall_seconds = run.wall_seconds;
+  base.cpu_seconds = run.cpu_seconds;
+  base.particle_steps_per_second = run.particle_steps_per_second;
+
+  AccuracyRow flow = base;
+  flow.case_name = "hopper_flow_rate";
+  if (run.flow_rate.valid && ref.flow_rate.valid && ref.flow_rate.rate != 0) {
+    flow.value = run.flow_rate.rate;
+    flow.reference_value = ref.flow_rate.rate;
+    flow.error = run.flow_rate.rate / ref.flow_rate.rate - 1.0;
+    // Independent runs: their block errors add in quadrature. The reference row shows its own.
+    const double u = is_reference ? run.flow_rate.uncertainty
+                                  : std::hypot(run.flow_rate.uncertainty, ref.flow_rate.uncertainty);
+    flow.uncertainty = u / std::abs(ref.flow_rate.rate);
+  } else {
+    flow.detail = "no flow rate: " + (run.flow_rate.valid ? ref.flow_rate.note : run.flow_rate.note);
+  }
+
+  AccuracyRow arch = base;
+  arch.case_name = "hopper_arch_height";
+  arch.value = run.arch_height;
+  arch.reference_value = ref.arch_height;
+  if (std::isfinite(run.arch_height) && std::isfinite(ref.arch_height) && ref.arch_height != 0)
+    arch.error = run.arch_height / ref.arch_height - 1.0;
+  else
+    arch.detail = "no free-fall arch found (too few samples near the outlet)";
+  return {flow, arch};
+}
+
+}  // namespace sg

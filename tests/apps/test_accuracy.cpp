@@ -1,0 +1,51 @@
+// `sandglass accuracy` as a user runs it: a short sweep on the CPU writes accuracy.csv with the front
+// marked and the plotting script beside it; bad lists are refused naming the flag.
+#include <gtest/gtest.h>
+
+#include <sstream>
+#include <string>
+
+#include "support/cli.h"
+
+namespace sg {
+namespace {
+
+int count_lines_containing(const std::string& text, const std::string& what) {
+  std::istringstream in(text);
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) n += line.find(what) != std::string::npos;
+  return n;
+}
+
+TEST(AccuracyCli, ShortCpuSweepWritesTheTable) {
+  const std::string out = test::fresh_temp_dir("accuracy");
+  // One thread: a few hundred grains gain nothing from more, and a busy machine makes them slower.
+  const auto r = test::run_sandglass("accuracy --backend cpu --threads 1 --dt 0.4,0.5 --skin 0.3 --reference-dt 0.45 "
+                                     "--grains 200 --hopper-time 0.75 --settle-time 0.1 --no-plot --out " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::string csv = test::read_text(out + "/accuracy.csv");
+  EXPECT_EQ(count_lines_containing(csv, "impact,cpu,double,"), 2);
+  EXPECT_EQ(count_lines_containing(csv, "impact_restitution,cpu,double,"), 2);
+  EXPECT_EQ(count_lines_containing(csv, "hopper_flow_rate,cpu,double,"), 3);  // the reference + 2 dt
+  EXPECT_EQ(count_lines_containing(csv, ",reference,"), 2);                   // flow rate and arch rows
+  EXPECT_GE(count_lines_containing(csv, ",yes,"), 1);                         // something is on a front
+  EXPECT_NE(r.output.find("within noise"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("plot_accuracy.py"), std::string::npos);            // how to draw it later
+  EXPECT_NE(test::read_text(out + "/plot_accuracy.py").find("Pareto"), std::string::npos);
+}
+
+TEST(AccuracyCli, BadListsNameTheFlag) {
+  const std::string out = test::fresh_temp_dir("accuracy_bad");
+  struct Bad { std::string flags, says; };
+  for (const Bad& b : {Bad{"--dt 0.1,0", "--dt: \"0\" is not allowed"}, Bad{"--dt 0.1,x", "--dt: \"x\""},
+                       Bad{"--skin 3", "--skin: \"3\""}, Bad{"--cases impact,silo", "--cases: \"silo\" is not one of"},
+                       Bad{"--precision float", "--precision: \"float\" is not one of double"}}) {
+    const auto r = test::run_sandglass("accuracy --backend cpu --no-plot --out " + out + " " + b.flags);
+    EXPECT_EQ(r.code, 1) << b.flags << "\n" << r.output;
+    EXPECT_NE(r.output.find(b.says), std::string::npos) << b.flags << "\n" << r.output;
+  }
+}
+
+}  // namespace
+}  // namespace sg
