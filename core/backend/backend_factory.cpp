@@ -106,7 +106,11 @@ std::unique_ptr<Backend> make_backend(const std::string& kind, const Scene& scen
   }
   if (kind == "cuda" || kind == "auto") {
     std::string why;
-    if (cuda_available(&why)) {
+    // The CUDA kernels do not freeze spins yet: a scene without rotation runs on the CPU only.
+    // (dimensions = 2 needs nothing of them: the general loop keeps a valid 2D scene in its plane.)
+    const bool cuda_can_run = scene.rotation;
+    if (!cuda_can_run) why = "physics.rotation = false is not implemented in the CUDA kernels yet; use --backend cpu";
+    if (cuda_can_run && cuda_available(&why)) {
 #ifdef SANDGLASS_WITH_CUDA
       return make_cuda_backend(scene, opt);
 #endif

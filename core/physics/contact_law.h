@@ -95,7 +95,9 @@ SG_HD ContactForce<Real> hertz_mindlin(const ContactPoint<Real>& c, const PairMa
 // Contact between grain i and grain j, from i's side. Returns false (and leaves `out` untouched) when
 // the spheres do not overlap. Written so that swapping i and j negates every vector exactly, which
 // keeps Newton's third law to the last bit although each side evaluates the pair itself.
-template <class Real>
+// kSpin = false: the grains do not spin (physics.rotation = false); wi and wj are not read, and the
+// relative velocity is that of the centres — what the general form gives for ω = 0.
+template <class Real, bool kSpin = true>
 SG_HD bool grain_grain_contact(const Vec3<Real>& xi, const Vec3<Real>& vi, const Vec3<Real>& wi,
                                Real ri, Real mi, const Vec3<Real>& xj, const Vec3<Real>& vj,
                                const Vec3<Real>& wj, Real rj, Real mj, ContactPoint<Real>& out) {
@@ -107,9 +109,13 @@ SG_HD bool grain_grain_contact(const Vec3<Real>& xi, const Vec3<Real>& vi, const
   out.normal = d / dist;
   out.overlap = reach - dist;
   // Surface velocities at the contact point: i's point is at −ri n, j's at +rj n from their centres.
-  const Vec3<Real> surf_i = vi + glm::cross(wi, -ri * out.normal);
-  const Vec3<Real> surf_j = vj + glm::cross(wj, rj * out.normal);
-  out.relative_velocity = surf_i - surf_j;
+  if constexpr (kSpin) {
+    const Vec3<Real> surf_i = vi + glm::cross(wi, -ri * out.normal);
+    const Vec3<Real> surf_j = vj + glm::cross(wj, rj * out.normal);
+    out.relative_velocity = surf_i - surf_j;
+  } else {
+    out.relative_velocity = vi - vj;
+  }
   out.effective_radius = ri * rj / reach;
   out.effective_mass = mi * mj / (mi + mj);
   out.lever_arm = ri;

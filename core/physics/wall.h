@@ -65,8 +65,8 @@ SG_HD Vec3<Real> disc_closest_point(const Wall<Real>& w, const Vec3<Real>& p) {
 }
 
 // Contact of a grain (centre x, velocity v, spin omega, radius r, mass m) with a wall. Returns false
-// when they do not touch.
-template <class Real>
+// when they do not touch. kSpin = false: the grain does not spin; omega is not read.
+template <class Real, bool kSpin = true>
 SG_HD bool grain_wall_contact(const Wall<Real>& w, const Vec3<Real>& x, const Vec3<Real>& v,
                               const Vec3<Real>& omega, Real r, Real m, ContactPoint<Real>& out) {
   Vec3<Real> n;
@@ -96,7 +96,8 @@ SG_HD bool grain_wall_contact(const Wall<Real>& w, const Vec3<Real>& x, const Ve
   out.normal = n;
   out.overlap = r - dist;
   // The wall is at rest, so the relative velocity is the grain's surface velocity at the contact.
-  out.relative_velocity = v + glm::cross(omega, -r * n);
+  if constexpr (kSpin) out.relative_velocity = v + glm::cross(omega, -r * n);
+  else out.relative_velocity = v;
   out.effective_radius = r;
   out.effective_mass = m;
   out.lever_arm = r;

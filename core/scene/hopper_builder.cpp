@@ -123,7 +123,8 @@ bool rain_hopper_grains(const HopperSpec& h, std::uint64_t seed, std::vector<Exp
   const double s = h.fill_spacing * dmax;
   const bool silo = h.shape == HopperSpec::Shape::Cylinder;
   const int nx = std::max(1, static_cast<int>(std::floor(h.width / s)));
-  const int ny = std::max(1, static_cast<int>(std::floor(h.thickness / s)));
+  // A planar hopper (physics.dimensions = 2) gets one row, centred at y = W/2 without jitter.
+  const int ny = h.planar ? 1 : std::max(1, static_cast<int>(std::floor(h.thickness / s)));
   // Lattice sites of one layer: the nx × ny grid, or for a silo the grid sites well inside the circle.
   // A staggered lattice shifts every other layer by half a spacing (where the walls leave room) and
   // stacks layers s/√2 apart, so that each grain sits in the hollow of those below (bcc, dense).
@@ -185,6 +186,7 @@ void read_hopper(TomlReader& top, Scene& s, const std::map<std::string, int>& ma
   if (!ht || !gt) return;
   HopperSpec h;
   h.shape = shape;
+  h.planar = s.dimensions == 2 && !silo;  // [physics] is read before [hopper]; a 2D silo is refused later
   TomlReader r(*ht, section, top.diagnostics());
   const std::string width_key = silo ? "diameter" : "width", outlet_key = silo ? "outlet_diameter" : "outlet_width";
   h.width = r.required_number(width_key, "m");

@@ -58,6 +58,7 @@ struct HopperSpec {
   double settle_time = 0.4;   // s with the outlet closed before it opens
   enum class Discharge { Recycle, Delete } discharge = Discharge::Recycle;
   double removal_depth = 0;   // grains below z = −removal_depth leave the hopper, m
+  bool planar = false;        // physics.dimensions = 2: one row of grains at y = W/2 (fill and recycling)
 };
 
 // Time-averaged fields near the outlet (core/stats/fields.h), sampled over the steady window.
@@ -105,6 +106,13 @@ struct Scene {
   Vec3d gravity{0, 0, -9.81};     // m/s²
   NormalForceModel normal_model = NormalForceModel::NonAttractive;  // see contact_law.h
   double neighbor_skin = 0.3;     // Verlet skin, in largest grain diameters
+  // physics.rotation = false: grains never spin (ω stays 0, torques are not integrated); a model
+  // choice, honoured by every force loop. Needs every initial angular velocity to be 0.
+  bool rotation = true;
+  // physics.dimensions = 2: every grain moves in one plane y = const (x, z and the spin ω_y only). Not
+  // a model change: a scene that passes the check (degrees_of_freedom.h) stays in its plane under the
+  // general 3D loop too; the CPU backend then runs loops that skip the other degrees of freedom.
+  int dimensions = 3;
   std::optional<double> removal_below_z;  // grains whose centre falls below this z are removed, m
 
   // [flow]

@@ -1,6 +1,7 @@
 // Scene file → Scene. Each section has its own reader function; every key read here is listed with
 // its default and unit in docs/scenes.md.
 #include "core/scene/scene_loader.h"
+#include "core/scene/degrees_of_freedom.h"
 
 #include <cerrno>
 #include <cmath>
@@ -96,6 +97,10 @@ void read_physics_section(TomlReader& top, Scene& s) {
   s.neighbor_skin = r.number("neighbor_skin", s.neighbor_skin, "largest grain diameters");
   r.require(s.neighbor_skin > 0 && s.neighbor_skin <= 2, "neighbor_skin", "must be in (0, 2] diameters");
   if (auto z = r.optional_number("removal_below_z", "m")) s.removal_below_z = *z;
+  s.rotation = r.boolean("rotation", s.rotation);
+  const long long dims = r.integer("dimensions", s.dimensions);
+  r.require(dims == 2 || dims == 3, "dimensions", "must be 2 (grains in one plane y = const) or 3");
+  s.dimensions = dims == 2 ? 2 : 3;
   r.finish();
 }
 
@@ -302,6 +307,8 @@ LoadedScene parse_document(const toml::table& doc, const std::string& source, Di
       top.require(false, "particles", "a particles scene needs at least one [[particles]] entry");
   }
   top.finish();
+  if (!diag.errors.empty()) throw SceneError(diag.errors);
+  check_degrees_of_freedom(doc, s, diag);
   if (!diag.errors.empty()) throw SceneError(diag.errors);
 
   // The time step is judged once everything else is known.

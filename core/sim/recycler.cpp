@@ -41,6 +41,7 @@ std::vector<Vec3d> place_at_top(const TopLayer& top, const std::vector<std::size
       } else {
         p.x = -0.5 * h.width + r + unit(rng) * (h.width - 2 * r);
         p.y = r + unit(rng) * std::max(0.0, h.thickness - 2 * r);
+        if (h.planar) p.y = 0.5 * h.thickness;  // the plane of a 2D hopper (as the fill)
       }
       p.z = lo + r + unit(rng) * 2.0 * dmax;
       bool free = true;

@@ -45,6 +45,10 @@ CpuBackend::CpuBackend(const Scene& scene, const BackendOptions& opt)
   wall_pairs_ = wall_pair_table<double>(scene);
   wall_spring_.assign(n * walls_.size(), Vec3d{0, 0, 0});
   frictionless_ = opt.specialise && scene_is_frictionless(scene);
+  rotation_ = scene.rotation;
+  spinless_ = opt.specialise && !scene.rotation;
+  planar_ = opt.specialise && scene.dimensions == 2;
+  plane_y_ = n ? state_.y[0] : 0.0;
   reset_.assign(n, 0);
   rebuild();
   compute_forces();
@@ -59,20 +63,33 @@ void CpuBackend::rebuild() {
 }
 
 void CpuBackend::compute_forces() {
-  if (frictionless_) compute_forces_as<false>();
-  else compute_forces_as<true>();
+  if (frictionless_) return planar_ ? compute_forces_as<false, false, true>() : compute_forces_as<false, false, false>();
+  if (spinless_) return planar_ ? compute_forces_as<true, false, true>() : compute_forces_as<true, false, false>();
+  planar_ ? compute_forces_as<true, true, true>() : compute_forces_as<true, true, false>();
 }
 
 // Each grain sums the forces of its own contacts in list order: no shared writes. Without friction
-// only the normal force acts: no spring is read or written and spins do not enter.
-template <bool kFriction>
+// only the normal force acts: no spring is read or written and spins do not enter. Without spin the
+// torques are not summed. In a plane (every grain at y = plane_y_) the grain–grain geometry takes
+// y = 0 for both grains — only differences enter, and they are exactly 0 in y — the walls the plane's y.
+template <bool kFriction, bool kSpin, bool kPlanar>
 void CpuBackend::compute_forces_as() {
+  static_assert(kFriction || !kSpin, "the frictionless loop has no spin");
   ParticleState& s = state_;
   const std::int64_t n = static_cast<std::int64_t>(s.size());
   const std::size_t nw = walls_.size();
+  const Vec3d no_spin{0, 0, 0};
+  auto position = [&s](std::int64_t i) { return Vec3d{s.x[i], kPlanar ? 0.0 : s.y[i], s.z[i]}; };
+  auto velocity = [&s](std::int64_t i) { return Vec3d{s.vx[i], kPlanar ? 0.0 : s.vy[i], s.vz[i]}; };
+  auto spin = [&s, &no_spin](std::int64_t i) {
+    if constexpr (!kSpin) return no_spin;
+    else if constexpr (kPlanar) return Vec3d{0, s.wy[i], 0};
+    else return Vec3d{s.wx[i], s.wy[i], s.wz[i]};
+  };
 #pragma omp parallel for schedule(static) num_threads(threads_)
   for (std::int64_t i = 0; i < n; ++i) {
-    const Vec3d xi{s.x[i], s.y[i], s.z[i]}, vi{s.vx[i], s.vy[i], s.vz[i]}, wi{s.wx[i], s.wy[i], s.wz[i]};
+    const Vec3d xi = position(i), vi = velocity(i), wi = spin(i);
+    const Vec3d xi_wall = kPlanar ? Vec3d{s.x[i], plane_y_, s.z[i]} : xi;
     const double ri = s.radius[i], mi = s.mass[i];
     const int mat_i = s.material[i];
     Vec3d force = mi * gravity_, torque{0, 0, 0};
@@ -82,66 +99,83 @@ void CpuBackend::compute_forces_as() {
       ContactPoint<double> c;
       const PairMaterial<double>& pm = grain_pairs_[mat_i * n_materials_ + s.material[j]];
       if constexpr (!kFriction) {
-        if (grain_grain_contact(xi, vi, Vec3d{0, 0, 0}, ri, mi, Vec3d{s.x[j], s.y[j], s.z[j]},
-                                Vec3d{s.vx[j], s.vy[j], s.vz[j]}, Vec3d{0, 0, 0}, s.radius[j], s.mass[j], c))
+        if (grain_grain_contact(xi, vi, no_spin, ri, mi, position(j), velocity(j), no_spin, s.radius[j], s.mass[j], c))
           force += hertz_normal_force(c, pm, clamp_normal_) * c.normal, ++contacts;
         continue;
       }
-      if (!grain_grain_contact(xi, vi, wi, ri, mi, Vec3d{s.x[j], s.y[j], s.z[j]},
-                               Vec3d{s.vx[j], s.vy[j], s.vz[j]}, Vec3d{s.wx[j], s.wy[j], s.wz[j]},
-                               s.radius[j], s.mass[j], c)) {
+      if (!grain_grain_contact<double, kSpin>(xi, vi, wi, ri, mi, position(j), velocity(j), spin(j), s.radius[j],
+                                              s.mass[j], c)) {
         list_.spring[k] = Vec3d{0, 0, 0};  // the contact opened: its history is dropped
         continue;
       }
       const auto f = hertz_mindlin(c, pm, list_.spring[k], dt_, clamp_normal_);
-      force += f.force, torque += f.torque, ++contacts;
+      force += f.force, ++contacts;
+      if constexpr (kSpin) torque += f.torque;
     }
     for (std::size_t w = 0; w < nw; ++w) {
       ContactPoint<double> c;
       if constexpr (!kFriction) {
-        if (grain_wall_contact(walls_[w], xi, vi, Vec3d{0, 0, 0}, ri, mi, c))
+        if (grain_wall_contact(walls_[w], xi_wall, vi, no_spin, ri, mi, c))
           force += hertz_normal_force(c, wall_pairs_[mat_i * nw + w], clamp_normal_) * c.normal, ++contacts;
         continue;
       }
       Vec3d& spring = wall_spring_[i * nw + w];
-      if (!grain_wall_contact(walls_[w], xi, vi, wi, ri, mi, c)) {
+      if (!grain_wall_contact<double, kSpin>(walls_[w], xi_wall, vi, wi, ri, mi, c)) {
         spring = Vec3d{0, 0, 0};
         continue;
       }
       const auto f = hertz_mindlin(c, wall_pairs_[mat_i * nw + w], spring, dt_, clamp_normal_);
-      force += f.force, torque += f.torque, ++contacts;
+      force += f.force, ++contacts;
+      if constexpr (kSpin) torque += f.torque;
     }
-    s.fx[i] = force.x, s.fy[i] = force.y, s.fz[i] = force.z;
-    s.tx[i] = torque.x, s.ty[i] = torque.y, s.tz[i] = torque.z;
+    s.fx[i] = force.x, s.fy[i] = kPlanar ? 0.0 : force.y, s.fz[i] = force.z;
+    s.tx[i] = kPlanar ? 0.0 : torque.x, s.ty[i] = torque.y, s.tz[i] = kPlanar ? 0.0 : torque.z;
     s.contacts[i] = contacts;
   }
 }
 
 void CpuBackend::kick(double half_dt) {
+  const bool spins = !frictionless_ && !spinless_;
+  if (spins) return planar_ ? kick_as<true, true>(half_dt) : kick_as<true, false>(half_dt);
+  planar_ ? kick_as<false, true>(half_dt) : kick_as<false, false>(half_dt);
+}
+
+// Without spin ω is left as it is (torques are 0, or rotation is off); in a plane only v_x, v_z and
+// ω_y change. With rotation off the general loop integrates ω with 1/I = 0: it stays as it was.
+template <bool kSpin, bool kPlanar>
+void CpuBackend::kick_as(double half_dt) {
   ParticleState& s = state_;
   const std::int64_t n = static_cast<std::int64_t>(s.size());
 #pragma omp parallel for schedule(static) num_threads(threads_)
   for (std::int64_t i = 0; i < n; ++i) {
     Vec3d v{s.vx[i], s.vy[i], s.vz[i]}, w{s.wx[i], s.wy[i], s.wz[i]};
     const double inv_m = 1.0 / s.mass[i];
-    verlet_kick(v, w, Vec3d{s.fx[i], s.fy[i], s.fz[i]}, Vec3d{s.tx[i], s.ty[i], s.tz[i]}, inv_m,
-                1.0 / sphere_inertia(s.mass[i], s.radius[i]), half_dt);
-    s.vx[i] = v.x, s.vy[i] = v.y, s.vz[i] = v.z;
-    s.wx[i] = w.x, s.wy[i] = w.y, s.wz[i] = w.z;
+    const double inv_inertia = rotation_ ? 1.0 / sphere_inertia(s.mass[i], s.radius[i]) : 0.0;
+    verlet_kick(v, w, Vec3d{s.fx[i], s.fy[i], s.fz[i]}, Vec3d{s.tx[i], s.ty[i], s.tz[i]}, inv_m, inv_inertia, half_dt);
+    s.vx[i] = v.x, s.vz[i] = v.z;
+    if constexpr (!kPlanar) s.vy[i] = v.y;
+    if constexpr (kSpin) {
+      s.wy[i] = w.y;
+      if constexpr (!kPlanar) s.wx[i] = w.x, s.wz[i] = w.z;
+    }
   }
 }
 
-double CpuBackend::drift_and_max_displacement2() {
+double CpuBackend::drift_and_max_displacement2() { return planar_ ? drift_as<true>() : drift_as<false>(); }
+
+template <bool kPlanar>
+double CpuBackend::drift_as() {
   ParticleState& s = state_;
   const std::int64_t n = static_cast<std::int64_t>(s.size());
   double max_d2 = 0;
 #pragma omp parallel for schedule(static) num_threads(threads_) reduction(max : max_d2)
   for (std::int64_t i = 0; i < n; ++i) {
     Vec3d x{s.x[i], s.y[i], s.z[i]};
-    verlet_drift(x, Vec3d{s.vx[i], s.vy[i], s.vz[i]}, dt_);
-    s.x[i] = x.x, s.y[i] = x.y, s.z[i] = x.z;
-    const Vec3d d = x - Vec3d{x_ref_[i], y_ref_[i], z_ref_[i]};
-    max_d2 = std::max(max_d2, glm::dot(d, d));
+    verlet_drift(x, Vec3d{s.vx[i], kPlanar ? 0.0 : s.vy[i], s.vz[i]}, dt_);
+    s.x[i] = x.x, s.z[i] = x.z;
+    if constexpr (!kPlanar) s.y[i] = x.y;
+    const double dx = x.x - x_ref_[i], dy = kPlanar ? 0.0 : x.y - y_ref_[i], dz = x.z - z_ref_[i];
+    max_d2 = std::max(max_d2, dx * dx + dy * dy + dz * dz);
   }
   return max_d2;
 }

@@ -27,12 +27,20 @@ class CpuBackend final : public Backend {
   }
 
  private:
+  // Each step's loops are specialised at compile time for what the scene needs (chosen in the
+  // constructor): kFriction = false evaluates only the normal force; kSpin = false neither reads nor
+  // integrates spins (μ = 0, or physics.rotation = false); kPlanar skips v_y, ω_x, ω_z and y
+  // (physics.dimensions = 2).
   void compute_forces();
-  template <bool kFriction>
+  template <bool kFriction, bool kSpin, bool kPlanar>
   void compute_forces_as();
   void rebuild();
   void kick(double half_dt);
+  template <bool kSpin, bool kPlanar>
+  void kick_as(double half_dt);
   double drift_and_max_displacement2();
+  template <bool kPlanar>
+  double drift_as();
 
   ParticleState state_;
   std::vector<Wall<double>> walls_;
@@ -44,6 +52,10 @@ class CpuBackend final : public Backend {
   double skin_ = 0;              // absolute Verlet skin, m
   bool clamp_normal_ = false;
   bool frictionless_ = false;    // the scene has μ = 0 everywhere: springs and spin are skipped
+  bool rotation_ = true;         // physics.rotation; false: ω is never integrated (every loop honours it)
+  bool spinless_ = false;        // rotation off, specialised: spins are not read, torques not summed
+  bool planar_ = false;          // physics.dimensions = 2, specialised: y, v_y, ω_x, ω_z are skipped
+  double plane_y_ = 0;           // the plane of a 2D scene (every grain's y), m
   int threads_ = 1;
   double time_ = 0;
 
