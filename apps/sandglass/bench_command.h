@@ -13,6 +13,7 @@ struct BenchArgs {
   int threads = 0;            // CPU threads, 0 = all
   std::optional<double> scale;  // step multiplier; default 1 (GPU) or 0.01 (CPU)
   std::string only;           // substring filter on case names
+  bool specialisations = false;  // run specialisation_bench_cases() instead of the standard cases
 };
 
 int bench_command(const BenchArgs& a);

@@ -91,6 +91,8 @@ int main(int argc, char** argv) {
                         "Multiply the steps of each case (default 1 on a GPU, 0.01 on the CPU)")
       ->check(CLI::PositiveNumber);
   bench_cmd->add_option("--only", bench.only, "Run only the cases whose name contains this text");
+  bench_cmd->add_flag("--specialisations", bench.specialisations,
+                      "Time the specialised loops (frictionless, rotation off, 2D) against the general loop instead");
 
   sg::app::SweepArgs sweep;
   CLI::App* sweep_cmd = app.add_subcommand("sweep", "One run per outlet width, then the Beverloo fit");

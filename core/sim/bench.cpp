@@ -1,7 +1,9 @@
 #include "core/sim/bench.h"
 
 #include <chrono>
+#include <algorithm>
 #include <cstdio>
+#include <stdexcept>
 #include <nlohmann/json.hpp>
 
 #include "core/scene/embedded_scene.h"
@@ -41,8 +43,58 @@ std::vector<BenchCase> standard_bench_cases(const std::function<std::string(cons
   return cases;
 }
 
-BenchRow run_bench_case(const BenchCase& c, const std::string& backend, const BackendOptions& opt) {
+namespace {
+
+// `text` with the line starting `key =` of section `[section]` replaced by `key = value`, or the line
+// added at the section's top when absent. Throws when the section is missing.
+std::string with_key(std::string text, const std::string& section, const std::string& key, const std::string& value) {
+  const std::size_t at = text.find("[" + section + "]\n");
+  if (at == std::string::npos) throw std::runtime_error("bench: the scene has no [" + section + "] section");
+  const std::size_t body = at + section.size() + 3, end = text.find("\n[", body);
+  const std::size_t line = text.find("\n" + key + " =", body - 1);
+  if (line != std::string::npos && line < end) {
+    const std::size_t eol = text.find('\n', line + 1);
+    return text.replace(line + 1, eol - line - 1, key + " = " + value);
+  }
+  return text.insert(body, key + " = " + value + "\n");
+}
+
+}  // namespace
+
+std::vector<BenchCase> specialisation_bench_cases(double scale) {
+  const long warm = std::max(10L, static_cast<long>(2000 * scale)), timed = std::max(10L, static_cast<long>(3000 * scale));
+  std::vector<BenchCase> cases;
+  auto pair = [&](const std::string& name, const std::string& text, bool frictionless, bool rotation_off) {
+    for (bool general : {false, true}) {
+      BenchCase c;
+      c.name = name + (general ? "/general-loop" : "/specialised");
+      c.scene_name = "hopper_default.toml";
+      c.scene_text = text;
+      c.mode = BenchCase::Mode::Settled;
+      c.warmup_steps = warm;
+      c.timed_steps = timed;
+      c.frictionless = frictionless, c.rotation_off = rotation_off;
+      c.general_loop = general;
+      cases.push_back(c);
+    }
+  };
+  // A dense start (a touching lattice, as the 1M-grain scenes), so that contacts act from the first step.
+  const std::string dense = with_key(embedded_default_scene(), "hopper", "fill_spacing", "1.0");
+  const std::string hopper = with_key(dense, "hopper", "fill_lattice", "\"staggered\"");
+  pair("hopper_default", hopper, false, false);
+  pair("hopper_default/frictionless", hopper, true, false);
+  pair("hopper_default/rotation-off", hopper, false, true);
+  // One row at y = W/2 (physics.dimensions = 2) of 1,000 grains, on the cubic lattice: a staggered one
+  // would overlap within a single row.
+  pair("hopper_2d_1000", with_key(with_key(dense, "physics", "dimensions", "2"), "grains", "count", "1000"), false, false);
+  return cases;
+}
+
+BenchRow run_bench_case(const BenchCase& c, const std::string& backend, const BackendOptions& options) {
   Scene scene = load_scene_string(c.scene_text, "<embedded " + c.scene_name + ">").scene;
+  BackendOptions opt = options;
+  opt.specialise = options.specialise && !c.general_loop;
+  if (c.rotation_off) scene.rotation = false;
   // Settled: the outlet stays shut; discharging: it is open from the start.
   if (c.mode == BenchCase::Mode::Settled && scene.hopper) scene.hopper->settle_time = 1e9;
   if (c.mode == BenchCase::Mode::Discharging && scene.hopper) scene.hopper->settle_time = 0;
@@ -83,11 +135,11 @@ BenchRow run_bench_case(const BenchCase& c, const std::string& backend, const Ba
 std::string bench_table(const std::vector<BenchRow>& rows) {
   std::string out;
   char line[512];
-  std::snprintf(line, sizeof line, "%-30s %9s %-12s %-9s %7s %9s %9s %14s %9s %9s\n", "scene", "N", "backend",
+  std::snprintf(line, sizeof line, "%-42s %9s %-12s %-9s %7s %9s %9s %14s %9s %9s\n", "scene", "N", "backend",
                 "precision", "steps", "wall s", "device s", "particle-st/s", "rebuilds", "contacts");
   out += line;
   for (const auto& r : rows) {
-    std::snprintf(line, sizeof line, "%-30s %9lld %-12s %-9s %7lld %9.3f %9.3f %14.4g %9lld %9.2f\n", r.scene.c_str(),
+    std::snprintf(line, sizeof line, "%-42s %9lld %-12s %-9s %7lld %9.3f %9.3f %14.4g %9lld %9.2f\n", r.scene.c_str(),
                   r.grains, r.backend.c_str(), r.precision.c_str(), r.steps, r.wall_seconds, r.device_seconds,
                   r.particle_steps_per_second, r.neighbor_rebuilds, r.mean_contacts);
     out += line;

@@ -18,6 +18,8 @@ struct BenchCase {
   long warmup_steps = 0;   // … or steps (Settled, Discharging)
   long timed_steps = 0;
   bool frictionless = false;  // set μ = 0 everywhere (the specialised force loop runs)
+  bool rotation_off = false;  // physics.rotation = false
+  bool general_loop = false;  // BackendOptions::specialise = false: the general loop on the same scene
 };
 
 struct BenchRow {
@@ -39,6 +41,13 @@ struct BenchRow {
 // `scene_text(file name)` returns a scene file's content (the CLI reads the ones embedded in it).
 std::vector<BenchCase> standard_bench_cases(const std::function<std::string(const std::string&)>& scene_text,
                                             double scale);
+
+// `sandglass bench --specialisations`: the default hopper (3,000 grains, outlet closed, from a touching
+// lattice) with friction, frictionless and with rotation off, and a one-row 2D hopper (1,000 grains),
+// each run with the loop
+// specialised for it and with the general loop (same scene, same steps), so that the ratio of the two
+// rows is the speed-up of the specialisation alone. `scale` multiplies the steps.
+std::vector<BenchCase> specialisation_bench_cases(double scale);
 
 BenchRow run_bench_case(const BenchCase& c, const std::string& backend, const BackendOptions& opt);
 
