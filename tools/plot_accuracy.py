@@ -5,8 +5,8 @@
 
 One panel per case, log-log: |relative error| against wall seconds, one marker per backend and
 precision, the Pareto front (no configuration both faster and more accurate) joined by a line.
-Hollow markers: the error is within its statistical uncertainty, so the point says nothing; the
-uncertainty is drawn as an error bar. Points with zero error (the reference run) are left out.
+Hollow markers: the error is within its statistical uncertainty, so the point says nothing; the bar
+above a point reaches |error| + uncertainty. Points with zero error (the reference run) are left out.
 The PNG is written to a temporary file beside the target and renamed (atomic).
 """
 import csv
@@ -50,7 +50,8 @@ def main(csv_path, png_path):
             for wall, err, unc, r in sel:
                 noisy = r["within_noise"] == "yes"
                 face = "none" if noisy else None
-                ax.errorbar([wall], [err], yerr=[[min(unc, err * 0.999)], [unc]] if math.isfinite(unc) else None,
+                # Upper bar only: on a log axis |error| − uncertainty is often ≤ 0.
+                ax.errorbar([wall], [err], yerr=[[0], [unc]] if math.isfinite(unc) else None,
                             fmt=markers.get(precision, "^"), mfc=face, color=f"C{series.index((backend, precision))}",
                             ms=6, capsize=2, lw=0.8)
                 ax.annotate(f"{float(r['dt_over_rayleigh']):g}" + (f"/{float(r['skin_d']):g}" if case.startswith("hopper") else ""),
