@@ -16,7 +16,8 @@ build="$root/build/release"
 packages=(cmake ninja-build g++ pkg-config
           libtomlplusplus-dev libcli11-dev libglm-dev libeigen3-dev nlohmann-json3-dev libgtest-dev
           libavcodec-dev libavformat-dev libswscale-dev libavutil-dev libx264-dev ffmpeg  # movies; ffmpeg/ffprobe for its tests
-          libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri libosmesa6-dev libimgui-dev libstb-dev fonts-dejavu-core)
+          libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri libosmesa6-dev libimgui-dev libstb-dev fonts-dejavu-core
+          python3-matplotlib)  # sandglass accuracy draws accuracy.png with tools/plot_accuracy.py
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
