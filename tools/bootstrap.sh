@@ -17,7 +17,7 @@ packages=(cmake ninja-build g++ pkg-config
           libtomlplusplus-dev libcli11-dev libglm-dev libeigen3-dev nlohmann-json3-dev libgtest-dev
           libavcodec-dev libavformat-dev libswscale-dev libavutil-dev libx264-dev ffmpeg  # movies; ffmpeg/ffprobe for its tests
           libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri libosmesa6-dev libimgui-dev libstb-dev fonts-dejavu-core
-          python3-matplotlib python3-numpy
+          python3-matplotlib python3-numpy  # plots: tools/plot_statistics.py, tools/plot_accuracy.py
           libglfw3-dev xvfb xauth)  # sandglass gui; its test runs in Xvfb
 missing=()
 for p in "${packages[@]}"; do
