@@ -169,7 +169,10 @@ def plot_run(run_dir, epsilon, min_samples, full):
                              vmin=limits[0] if limits else None, vmax=limits[1] if limits else None)
         fig.colorbar(mesh, ax=ax, shrink=0.85)
         for name, (h, x, z) in arches.items():
-            label, colour, style = ARCH_STYLE.get(name, (name, "grey", "-"))
+            if name.startswith("free_fall_eps_"):  # the free-fall arch at each sampled ε: thin, unlabelled but for ε
+                label, colour, style = (f"free-fall arch at ε = {name[len('free_fall_eps_'):]}", "silver", ":")
+            else:
+                label, colour, style = ARCH_STYLE.get(name, (name, "grey", "-"))
             if np.all(np.isnan(x)):
                 label += " (none found)"
             else:
@@ -213,7 +216,7 @@ def plot_centerline(run_dir, arches, d0, full):
     right.set_xlim(-0.2, 1.3)
     for ax in (left, right):
         for name, (h, _, _) in arches.items():
-            if math.isfinite(h) and name != "ideal_semicircle":
+            if math.isfinite(h) and name != "ideal_semicircle" and not name.startswith("free_fall_eps_"):
                 label, colour, style = ARCH_STYLE.get(name, (name, "grey", "-"))
                 ax.axhline(h * 1e3, color="k" if colour == "white" else colour, ls=style, lw=1, label=f"{label} h")
         ax.axhline(0.5 * d0 * 1e3, color="grey", ls=":", lw=1, label="D0/2")

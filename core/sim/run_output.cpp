@@ -58,7 +58,10 @@ void RunOutput::write_final(const RunSummary& summary) {
     write_file_atomically(dir_ + "/fields.csv", fields_csv(*sim_.fields()));
     const double g = std::sqrt(glm::dot(sc.gravity, sc.gravity));
     const auto arches = find_arches(*sim_.fields(), sc.statistics, half, g);
-    write_file_atomically(dir_ + "/arch.csv", arch_csv(arches, half));
+    // arch.csv also holds the free-fall arch for each sampled ε, after the three definitions.
+    std::vector<ArchResult> all = arches;
+    for (ArchResult& a : free_fall_arches_by_epsilon(*sim_.fields(), sc.statistics, half)) all.push_back(std::move(a));
+    write_file_atomically(dir_ + "/arch.csv", arch_csv(all, half));
     write_file_atomically(dir_ + "/centerline.csv", centerline_csv(*sim_.fields(), sc.statistics, arches[0].height, g));
   }
   write_file_atomically(dir_ + "/summary.json", summary_json(summary));

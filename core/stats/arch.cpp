@@ -114,6 +114,23 @@ std::vector<ArchResult> find_arches(const FieldAccumulator& f, const StatisticsS
   return out;
 }
 
+std::vector<ArchResult> free_fall_arches_by_epsilon(const FieldAccumulator& f, const StatisticsSpec& spec,
+                                                    double half) {
+  std::vector<ArchResult> out;
+  char name[64];
+  for (std::size_t e = 0; e < f.epsilons().size(); ++e) {
+    ArchResult r;
+    std::snprintf(name, sizeof name, "free_fall_eps_%g", f.epsilons()[e]);
+    r.definition = name;
+    r.level = spec.level;
+    const Grid2D grid = field_grid(f, FieldKind::FreeFall, static_cast<int>(e), spec.min_samples);
+    r.arch = arch_spanning_outlet(iso_lines(grid, spec.level), half, 0.0, grid.cell);
+    r.height = r.arch ? height_at_centre(*r.arch) : std::numeric_limits<double>::quiet_NaN();
+    out.push_back(r);
+  }
+  return out;
+}
+
 std::string arch_csv(const std::vector<ArchResult>& arches, double half) {
   std::string out = "definition,level,height_m,x_m,z_m\n";
   char line[160];

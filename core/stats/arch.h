@@ -48,6 +48,11 @@ Grid2D mean_flow_acceleration(const FieldAccumulator& f, double min_samples, dou
 std::vector<ArchResult> find_arches(const FieldAccumulator& f, const StatisticsSpec& spec, double outlet_half_width,
                                     double gravity);
 
+// The free-fall arch (level spec.level) for every ε the fields were sampled with, definition
+// "free_fall_eps_<ε>": how the contour moves with the free-fall threshold ε.
+std::vector<ArchResult> free_fall_arches_by_epsilon(const FieldAccumulator& f, const StatisticsSpec& spec,
+                                                    double outlet_half_width);
+
 // arch.csv: definition, level, x, z for each arch's points, and the ideal semicircle.
 std::string arch_csv(const std::vector<ArchResult>& arches, double outlet_half_width);
 

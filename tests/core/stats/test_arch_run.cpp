@@ -67,6 +67,16 @@ TEST(ArchRun, FieldsHaveTheRightSignsAndTheArchGrowsWithTheOutlet) {
     EXPECT_GE(xmax, 0.8 * half);
     heights[o] = arches[0].height;
     EXPECT_GT(heights[o], 0.0);
+    // How the contour moves with ε: a larger ε counts more grains as free-falling in every cell, so the
+    // iso-line rises; the arch at the scene's ε is the free-fall arch.
+    const auto by_eps = free_fall_arches_by_epsilon(*f, r.scene.statistics, half);
+    ASSERT_EQ(by_eps.size(), f->epsilons().size());
+    for (std::size_t k = 0; k < by_eps.size(); ++k) {
+      ASSERT_TRUE(by_eps[k].arch.has_value()) << by_eps[k].definition << ", D0 = " << outlets[o];
+      if (f->epsilons()[k] == r.scene.statistics.epsilon) EXPECT_DOUBLE_EQ(by_eps[k].height, heights[o]);
+      if (k > 0) EXPECT_GE(by_eps[k].height, by_eps[k - 1].height - 1e-12) << by_eps[k].definition;
+      std::printf("D0 = %s m: %s h = %.4g m\n", outlets[o], by_eps[k].definition.c_str(), by_eps[k].height);
+    }
     // The velocity-field arch: the mean flow accelerates at nearly |g| just above the outlet centre and
     // hardly at all in the stagnant zone beside it; its arch spans the outlet too.
     const Grid2D accel = mean_flow_acceleration(*f, r.scene.statistics.min_samples, 9.81);
