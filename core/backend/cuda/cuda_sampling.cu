@@ -62,28 +62,24 @@ TopLayer CudaBackend<Real>::top_layer(double level) {
   TopLayer t;
   if (n_ == 0) return t;
   std::vector<std::int32_t> idx;
-  std::vector<Real> xyz, r;
-  const double min_top = level;
-  select_grains([&](std::int32_t* out, int* count) { cuda::launch_find_top(grains(), min_top, out, count, stream_); },
-                0, 3, idx, xyz);
-  // Radius of the same grains (row 15), in the same sorted order.
-  select_grains([&](std::int32_t* out, int* count) { cuda::launch_find_top(grains(), min_top, out, count, stream_); },
-                15, 1, idx, r);
+  std::vector<Real> rows;  // rows 0..15: x y z, v, ω, F, T, radius (one selection: only the top layer crosses)
+  select_grains([&](std::int32_t* out, int* count) { cuda::launch_find_top(grains(), level, out, count, stream_); },
+                0, 16, idx, rows);
   const std::size_t k = idx.size();
   for (std::size_t j = 0; j < k; ++j) {
     t.index.push_back(static_cast<std::size_t>(idx[j]));
-    t.centre.push_back({double(xyz[j]), double(xyz[k + j]), double(xyz[2 * k + j])});
-    t.radius.push_back(double(r[j]));
+    t.centre.push_back({double(rows[j]), double(rows[k + j]), double(rows[2 * k + j])});
+    t.radius.push_back(double(rows[15 * k + j]));
   }
   return t;
 }
 
 template <class Real>
 StateTotals CudaBackend<Real>::totals(double z_level) {
-  partial_.resize(5 * static_cast<std::size_t>(cuda::reduction_blocks(n_)));
-  totals_out_.resize(5);
+  partial_.resize(4 * static_cast<std::size_t>(cuda::reduction_blocks(n_)));
+  totals_out_.resize(4);
   cuda::launch_totals(grains(), z_level, partial_.data(), totals_out_.data(), stream_);
-  double h[5];
+  double h[4];
   SG_CUDA(cudaMemcpyAsync(h, totals_out_.data(), sizeof h, cudaMemcpyDeviceToHost, stream_));
   SG_CUDA(cudaStreamSynchronize(stream_));
   StateTotals t;

@@ -138,8 +138,7 @@ namespace sg::cuda {
 template <class Real>
 void launch_pack_instances(const Grains<Real>& g, GrainInstance* dst, Vec3<double> gravity, cudaStream_t s);
 // Reductions over all grains, in a fixed order (the same bits every run): out[0] Σ ½mv², out[1] Σ ½Iω²,
-// out[2] Σ contacts, out[3] grains with z > z_level, out[4] max(z + r) (−∞ without grains). `partial`
-// holds reduction_blocks(n) x 5 doubles.
+// out[2] Σ contacts, out[3] grains with z > z_level. `partial` holds reduction_blocks(n) x 4 doubles.
 int reduction_blocks(int n);
 template <class Real>
 void launch_totals(const Grains<Real>& g, double z_level, double* partial, double* out, cudaStream_t s);

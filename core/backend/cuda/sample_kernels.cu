@@ -7,7 +7,7 @@ namespace sg::cuda {
 
 namespace {
 constexpr int kBlock = 256;
-constexpr int kTotals = 5;
+constexpr int kTotals = 4;
 
 template <class Real>
 __device__ GrainSample sample_of(const Grains<Real>& g, int i) {
@@ -32,7 +32,7 @@ template <class Real>
 __global__ void totals_kernel(Grains<Real> g, double z_level, double* partial) {
   __shared__ double acc[kTotals][kBlock];
   const int t = threadIdx.x, i = blockIdx.x * blockDim.x + t;
-  double v[kTotals] = {0, 0, 0, 0, -INFINITY};
+  double v[kTotals] = {0, 0, 0, 0};
   if (i < g.n) {
     const double m = g.mass[i], r = g.radius[i];
     const double vx = g.vx[i], vy = g.vy[i], vz = g.vz[i], wx = g.wx[i], wy = g.wy[i], wz = g.wz[i];
@@ -40,14 +40,12 @@ __global__ void totals_kernel(Grains<Real> g, double z_level, double* partial) {
     v[1] = 0.5 * 0.4 * m * r * r * (wx * wx + wy * wy + wz * wz);
     v[2] = g.contacts[i];
     v[3] = double(g.z[i]) > z_level ? 1.0 : 0.0;
-    v[4] = double(g.z[i]) + r;
   }
   for (int q = 0; q < kTotals; ++q) acc[q][t] = v[q];
   __syncthreads();
   for (int stride = kBlock / 2; stride > 0; stride /= 2) {
     if (t < stride) {
-      for (int q = 0; q < 4; ++q) acc[q][t] += acc[q][t + stride];
-      acc[4][t] = fmax(acc[4][t], acc[4][t + stride]);
+      for (int q = 0; q < kTotals; ++q) acc[q][t] += acc[q][t + stride];
     }
     __syncthreads();
   }
@@ -57,11 +55,9 @@ __global__ void totals_kernel(Grains<Real> g, double z_level, double* partial) {
 
 // One thread sums the block partials in block order.
 __global__ void totals_final_kernel(const double* partial, int blocks, double* out) {
-  double v[kTotals] = {0, 0, 0, 0, -INFINITY};
-  for (int b = 0; b < blocks; ++b) {
-    for (int q = 0; q < 4; ++q) v[q] += partial[b * kTotals + q];
-    v[4] = fmax(v[4], partial[b * kTotals + 4]);
-  }
+  double v[kTotals] = {0, 0, 0, 0};
+  for (int b = 0; b < blocks; ++b)
+    for (int q = 0; q < kTotals; ++q) v[q] += partial[b * kTotals + q];
   for (int q = 0; q < kTotals; ++q) out[q] = v[q];
 }
 
