@@ -3,7 +3,7 @@
 # benchmarks, a long default-scene run, then a short table last. How to send it there:
 #   tools/gpu_bundle.sh      (here: the shared libraries and the font a bare GPU machine lacks, into .gpulibs/)
 #   device run, carrying build/release/bin, .gpulibs and .gl (the GL loader packages, see the device README):
-#     bash tools/gpu_check.sh [PARTS]     PARTS: any of tests bench render movie long accuracy switches paper (default: tests bench render movie long)
+#     bash tools/gpu_check.sh [PARTS]     PARTS: any of tests racecheck ensemble bench render movie long accuracy switches paper (default: tests bench render movie long)
 # Everything it writes goes to $OUT (or gpu-check-output/).
 set -uo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -37,21 +37,25 @@ run() {  # name, command...
 }
 has() { [[ " $parts " == *" $1 "* ]]; }
 
+# compute-sanitizer ships with the CUDA toolkit, not with the driver: use it where the machine has it.
+cs=$(command -v compute-sanitizer || ls /usr/local/cuda*/bin/compute-sanitizer 2>/dev/null | head -1)
+racecheck() {
+  # racecheck is slow (~2 min per test under the tool): a time limit and a narrow default filter, the
+  # tests of the two kernels with block-shared memory of our own (the health check's and the totals'
+  # reductions; CudaBackend.StepGraph* was clean on an H100, 2026-12-13). The neighbour rebuild's CUB
+  # sort and reductions run inside both.
+  run racecheck timeout "${RACECHECK_S:-400}" "$cs" --tool racecheck --error-exitcode 9 $B/sandglass_tests \
+      --gtest_filter="${RACECHECK_FILTER:-CudaHealth.DeviceScanMatchesTheHostScanOfTheSameState:CudaSampling.TotalsMatchTheHostView}"
+}
+
 if has tests; then
   run gpu-tests $B/sandglass_tests --gtest_filter="${GPU_TEST_FILTER:-Cuda*:GlInterop*:Gl*:RenderCli*:CliMovie*}"
   [ -z "${SKIP_ALL_TESTS:-}" ] && run all-tests $B/sandglass_tests --gtest_brief=1
-  # compute-sanitizer ships with the CUDA toolkit, not with the driver: use it where the machine has it.
-  cs=$(command -v compute-sanitizer || ls /usr/local/cuda*/bin/compute-sanitizer 2>/dev/null | head -1)
   if [ -n "${SKIP_SANITIZER:-}" ]; then
     echo "compute-sanitizer: skipped (SKIP_SANITIZER)" >"$out/sanitizer.txt"
   elif [ -n "$cs" ]; then
     run memcheck "$cs" --tool memcheck --error-exitcode 9 $B/sandglass_tests --gtest_filter='Cuda*'
-    # racecheck is slow (~2 min per test under the tool): a time limit and a narrow default filter, the
-    # tests of the two kernels with block-shared memory of our own (the health check's and the totals'
-    # reductions; CudaBackend.StepGraph* was clean on an H100, 2026-12-13). The neighbour rebuild's CUB
-    # sort and reductions run inside both.
-    run racecheck timeout "${RACECHECK_S:-400}" "$cs" --tool racecheck --error-exitcode 9 $B/sandglass_tests \
-        --gtest_filter="${RACECHECK_FILTER:-CudaHealth.DeviceScanMatchesTheHostScanOfTheSameState:CudaSampling.TotalsMatchTheHostView}"
+    [ -z "${SKIP_RACECHECK:-}" ] && racecheck
   else
     echo "compute-sanitizer: not on this machine ($(ls -d /usr/local/cuda* 2>/dev/null | tr '\n' ' '))" | tee "$out/sanitizer.txt"
   fi
@@ -93,6 +97,16 @@ if has switches; then
     run sw-no-stability-$pass $B/sandglass run "$out/no-stability.toml" --backend cuda --time 3 --no-snapshots --out "$out/sw-no-stab"
   done
 fi
+if has racecheck && [ -n "$cs" ]; then racecheck; fi
+if has ensemble; then
+  # The default scene's flow rate as the mean of ENS_SEEDS fills (seeds 1 …), ENS_JOBS runs at a time on
+  # the one GPU, in float and in double: compared with the CPU ensemble (docs/benchmarks.md).
+  for p in ${ENS_PRECISION:-float double}; do
+    run ensemble-$p bash "$root/tools/flow_rate_ensemble.sh" --sandglass $B/sandglass --seeds "${ENS_SEEDS:-8}" \
+        --jobs "${ENS_JOBS:-4}" --out "$out/ensemble-$p" -- --backend cuda --precision $p --time "${LONG_TIME:-6.5}"
+    rm -rf "$out"/ensemble-$p/seed-*/
+  done
+fi
 if has long; then
   # The same run as the CPU reference in docs/benchmarks.md (run --time 6.5: W over [0.9, 6.5] s).
   run long-float $B/sandglass run --backend cuda --time "${LONG_TIME:-6.5}" --no-snapshots --out "$out/long-float"
@@ -103,7 +117,7 @@ if has accuracy; then
   # against a double reference at 0.02 T_R. accuracy.csv is rewritten after every hopper run.
   run accuracy $B/sandglass accuracy --backend cuda --precision "${ACC_PRECISION:-float,double}" \
       --cases "${ACC_CASES:-impact,hopper}" --dt "${ACC_DT:-0.05,0.1,0.2,0.3,0.5}" --skin "${ACC_SKIN:-0.15,0.3,0.6}" \
-      --reference-dt 0.02 --no-plot --out "$out/accuracy"
+      --reference-dt 0.02 --reference-seeds "${ACC_REF_SEEDS:-1}" --no-plot --out "$out/accuracy"
 fi
 if has paper; then
   run paper bash "$root/tools/paper_figures.sh" --stage simulate --backend cuda --time "${PAPER_TIME:-6.5}" \
@@ -122,6 +136,8 @@ for v in validate-double validate-float; do [ -f "$out/$v.log" ] && grep -iE "ca
 [ -f "$out/bench-stepwise.log" ] && tail -1 "$out/bench-stepwise.log" | sed 's/^/  stepwise: /'
 [ -f "$out/bench-specialisations.log" ] && grep -A20 "^scene" "$out/bench-specialisations.log" | sed 's/^/  /'
 for r in render-1m-interop render-1m-sync render-1m-2x render-1m-upload movie-encoder; do [ -f "$out/$r.log" ] && tail -2 "$out/$r.log" | sed "s/^/  $r: /"; done
+for p in float double; do [ -f "$out/ensemble-$p/ensemble.txt" ] && sed "s/^/  ensemble-$p: /" "$out/ensemble-$p/ensemble.txt"; done
+[ -f "$out/racecheck.log" ] && grep -E "RACECHECK SUMMARY|hazard|PASSED|FAILED" "$out/racecheck.log" | sed 's/^/  racecheck: /'
 [ -f "$out/accuracy.log" ] && grep -E "^(accuracy|wrote) " "$out/accuracy.log" | sed 's/^/  /'
 for r in run-no-movie run-movie run-frames long-float long-double sw-all-on-1 sw-no-statistics-1 sw-no-stability-1 sw-all-on-2 sw-no-statistics-2 sw-no-stability-2; do [ -f "$out/$r.log" ] && grep -E "^done|^flow rate|^movie" "$out/$r.log" | sed "s/^/  $r: /"; done
 exit 0

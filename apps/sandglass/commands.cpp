@@ -6,12 +6,15 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <stdexcept>
+#include <string>
 
 #include "apps/sandglass/progress.h"
 #ifdef SANDGLASS_WITH_MOVIE
 #include "render/movie/movie_encoder.h"
 #endif
 #include "core/scene/embedded_scene.h"
+#include "core/scene/hopper_builder.h"
 #include "core/scene/scene_loader.h"
 #include "core/sim/instability_output.h"
 #include "core/sim/run_output.h"
@@ -28,6 +31,18 @@ LoadedScene load(const std::string& path) {
                                : load_scene_file(path);
   for (const auto& w : s.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   return s;
+}
+
+// --seed: fill the hopper again with the given seed. A particles scene lists its grains, so a seed
+// would change nothing there; say so rather than ignore the flag.
+void reseed(Scene& scene, std::uint64_t seed) {
+  if (!scene.hopper)
+    throw std::runtime_error("--seed " + std::to_string(seed) + ": " + scene.source_path +
+                             " is a particles scene (its grains are listed); --seed applies to hopper and silo scenes");
+  double top_z = 0;
+  if (!refill_hopper(scene, seed, top_z))
+    throw std::runtime_error("--seed " + std::to_string(seed) + ": the fill of " + scene.source_path +
+                             " needs a rain column " + std::to_string(top_z) + " m high, above the hopper");
 }
 
 // Rough memory of the CPU backend: state, reference positions, wall springs and a dense packing's
@@ -162,6 +177,7 @@ int run_command(const RunArgs& a) {
   LoadedScene ls = load(a.scene);
   Scene& scene = ls.scene;
   if (a.time) scene.end_time = *a.time;
+  if (a.seed) reseed(scene, *a.seed);
   const std::string out = a.out.empty() ? "sandglass-output/" + scene.name : a.out;
 
   BackendOptions opt;

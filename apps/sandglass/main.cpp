@@ -30,6 +30,9 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--out", run.out, "Output folder (default sandglass-output/<scene name>)");
   run_cmd->add_option("--time", run.time, "Simulated time to run, s (overrides time.end_time)")
       ->check(CLI::PositiveNumber);
+  run_cmd->add_option("--seed", run.seed,
+                      "Random seed (overrides the scene's seed): the hopper is filled again with it and it "
+                      "places recycled grains; hopper and silo scenes only");
   run_cmd->add_option("--threads", run.threads, "CPU threads (default: all cores)")->check(CLI::Range(1, 4096));
   run_cmd->add_flag("!--no-snapshots", run.snapshots, "Do not write VTK snapshots");
   run_cmd->add_option("--precision", run.precision, "CUDA backend: float (default) or double; the CPU is double")

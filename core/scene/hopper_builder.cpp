@@ -117,6 +117,15 @@ int build_silo_walls(const HopperSpec& h, std::vector<Wall<double>>& walls) {
   return static_cast<int>(walls.size()) - 1;
 }
 
+bool refill_hopper(Scene& s, std::uint64_t seed, double& top_z) {
+  if (!s.hopper) return false;
+  std::vector<ExplicitGrain> grains;
+  if (!rain_hopper_grains(*s.hopper, seed, grains, top_z)) return false;
+  s.grains = std::move(grains);
+  s.seed = seed;
+  return true;
+}
+
 bool rain_hopper_grains(const HopperSpec& h, std::uint64_t seed, std::vector<ExplicitGrain>& grains,
                         double& top_z) {
   const double dmax = h.sizes.largest();

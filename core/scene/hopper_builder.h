@@ -30,4 +30,9 @@ double sample_diameter(const SizeDistribution& d, std::mt19937_64& rng);
 bool rain_hopper_grains(const HopperSpec& h, std::uint64_t seed, std::vector<ExplicitGrain>& grains,
                         double& top_z);
 
+// Fill s's hopper again with seed `seed` (the lattice jitter and the size draws), replacing s.grains and
+// setting s.seed, which also seeds the recycler's placement of discharged grains. Returns false (s
+// untouched) if the fill does not fit below the hopper height; top_z is then the height it needs, m.
+bool refill_hopper(Scene& s, std::uint64_t seed, double& top_z);
+
 }  // namespace sg

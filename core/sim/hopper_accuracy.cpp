@@ -21,12 +21,10 @@ Scene hopper_accuracy_scene(const Scene& base, const HopperAccuracySize& size, d
                             int seed_offset) {
   if (!base.hopper) throw std::runtime_error("accuracy: " + base.source_path + " is not a hopper or silo scene");
   Scene s = base;
-  s.seed += static_cast<std::uint64_t>(seed_offset > 0 ? seed_offset : 0);
   if ((size.grains > 0 && size.grains != s.hopper->grain_count) || seed_offset > 0) {
     if (size.grains > 0) s.hopper->grain_count = size.grains;
-    s.grains.clear();
     double top_z = 0;
-    if (!rain_hopper_grains(*s.hopper, s.seed, s.grains, top_z)) {
+    if (!refill_hopper(s, s.seed + static_cast<std::uint64_t>(std::max(seed_offset, 0)), top_z)) {
       std::ostringstream m;
       m << "--grains " << s.hopper->grain_count << ": the fill needs a rain column " << top_z << " m high, above the "
         << "hopper's height " << s.hopper->height << " m; give fewer grains";

@@ -11,6 +11,7 @@ RunSummary summarize_run(Simulation& sim, double wall_seconds, int threads, cons
   const Scene& sc = sim.scene();
   r.scene = sc.name;
   r.scene_file = sc.source_path;
+  r.seed = sc.seed;
   r.backend = sim.backend().name();
   r.threads = threads;
   r.grains = sim.initial_grains();
@@ -78,6 +79,7 @@ std::string summary_json(const RunSummary& s) {
   j["scene"] = s.scene;
   j["scene_file"] = s.scene_file;
   j["backend"] = s.backend;
+  j["seed"] = s.seed;
   j["threads"] = s.threads;
   j["grains"] = s.grains;
   j["grains_final"] = s.grains_final;

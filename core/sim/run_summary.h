@@ -12,6 +12,7 @@ namespace sg {
 
 struct RunSummary {
   std::string scene, scene_file, backend;
+  std::uint64_t seed = 0;  // the scene's random seed (fill jitter, size draws, recycler)
   int threads = 0;
   std::int64_t grains = 0, grains_final = 0;
   std::uint64_t steps = 0, neighbor_rebuilds = 0;

@@ -89,5 +89,39 @@ TEST(Cli, HopperRunsAreBitIdenticalAcrossRunsAndThreadCounts) {
   EXPECT_TRUE(finals[0] == finals[2]) << "1 and 2 threads differ";
 }
 
+// --seed fills the hopper again: the same seed gives the same run, another seed another fill; the
+// summary records it; a particles scene (grains listed) refuses it with the reason.
+TEST(Cli, SeedFillsTheHopperAgain) {
+  const std::string scene = test::source_path("tests/data/scenes/small_hopper.toml");
+  auto final_state = [&](const std::string& seed, const std::string& tag) {
+    const std::string out = test::fresh_temp_dir("cli_seed" + tag);
+    const test::CliResult r = test::run_sandglass("run " + scene + " --backend cpu --no-snapshots --time 0.005 " +
+                                                  "--threads 1 " + seed + " --out " + out);
+    EXPECT_EQ(r.code, 0) << r.output;
+    const auto summary = nlohmann::json::parse(test::read_text(out + "/summary.json"));
+    return std::make_pair(summary["seed"].get<std::uint64_t>(), test::read_text(out + "/particles_final.csv"));
+  };
+  const auto scene_seed = final_state("", "a"), seven = final_state("--seed 7", "b"), again = final_state("--seed 7", "c");
+  EXPECT_EQ(scene_seed.first, 11u);
+  EXPECT_EQ(seven.first, 7u);
+  ASSERT_GT(seven.second.size(), 10000u);
+  EXPECT_TRUE(seven.second == again.second) << "the same seed gave two different runs";
+  EXPECT_FALSE(seven.second == scene_seed.second) << "--seed 7 gave the scene's own fill";
+  EXPECT_EQ(std::count(seven.second.begin(), seven.second.end(), '\n'), 501);
+
+  const std::string dir = test::fresh_temp_dir("cli_seed_p");
+  std::system(("mkdir -p '" + dir + "'").c_str());
+  std::ofstream(dir + "/one.toml") << "[scene]\ntype = \"particles\"\n\n[time]\ndt = 1e-6\nend_time = 1e-4\n\n"
+                                      "[[materials]]\nname = \"glass\"\nyoungs_modulus = 1e7\npoisson_ratio = 0.3\n"
+                                      "density = 2500\n\n[[particles]]\nposition = [0, 0, 0]\nradius = 0.001\n"
+                                      "material = \"glass\"\n";
+  ASSERT_EQ(test::run_sandglass("check " + dir + "/one.toml").code, 0);
+  const test::CliResult r =
+      test::run_sandglass("run " + dir + "/one.toml --backend cpu --seed 3 --no-snapshots --out " + dir + "/out");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find("--seed 3: "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("is a particles scene (its grains are listed)"), std::string::npos) << r.output;
+}
+
 }  // namespace
 }  // namespace sg
