@@ -107,8 +107,9 @@ int CudaBackend<Real>::read_flag(int* device_flag) {
 }
 
 template <class Real>
-void CudaBackend<Real>::kick_drift(Real kick_dt, Real drift_dt) {
-  cuda::launch_kick_drift(grains(), variant_, kick_dt, drift_dt, Real(0.5) * skin_, need_rebuild(), stream_);
+void CudaBackend<Real>::kick_drift(int half_kicks, Real drift_dt) {
+  cuda::launch_kick_drift(grains(), variant_, Real(0.5) * dt_, half_kicks, drift_dt, Real(0.5) * skin_, need_rebuild(),
+                          stream_);
 }
 
 template <class Real>
@@ -140,8 +141,8 @@ std::vector<std::pair<std::string, double>> CudaBackend<Real>::phase_seconds() c
 }
 
 template <class Real>
-void CudaBackend<Real>::host_step(Real kick_dt) {
-  kick_drift(kick_dt, dt_);
+void CudaBackend<Real>::host_step(int half_kicks) {
+  kick_drift(half_kicks, dt_);
   phase_done(kKickDrift);
   const bool rebuild_due = force_rebuild_ || read_flag(need_rebuild());
   phase_done(kRebuildCheck);
@@ -158,19 +159,18 @@ void CudaBackend<Real>::host_step(Real kick_dt) {
 template <class Real>
 void CudaBackend<Real>::advance(std::uint64_t steps) {
   if (steps == 0) return;
-  const Real half = Real(0.5) * dt_;
   SG_CUDA(cudaEventRecord(start_, stream_));
   phase_start_ = std::chrono::steady_clock::now();
   // The first step on the host: it applies a rebuild that a command asked for, and its kick is the
   // opening half kick. The closing half kick of each step is fused with the next step's opening one.
-  host_step(half);
+  host_step(1);
   std::uint64_t left = steps - 1;
   if (use_graph_) {
     while (left > 0) left = graph_steps(left);
   } else {
-    for (; left > 0; --left) host_step(dt_);
+    for (; left > 0; --left) host_step(2);
   }
-  kick_drift(half, Real(0));
+  kick_drift(1, Real(0));
   phase_done(kKickDrift);
   SG_CUDA(cudaEventRecord(stop_, stream_));
   SG_CUDA(cudaEventSynchronize(stop_));

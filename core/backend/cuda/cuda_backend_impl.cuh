@@ -94,10 +94,12 @@ class CudaBackend final : public Backend {
   int read_flag(int* device_flag);
   // Copy the control words to host_flags_ (synchronises) and add new device rebuilds to counters_.
   void read_flags();
-  void kick_drift(Real kick_dt, Real drift_dt);
+  // half_kicks half kicks of dt/2 (1: the opening or closing one of advance(); 2: the closing one of a
+  // step and the opening one of the next), then the drift by drift_dt (0: none).
+  void kick_drift(int half_kicks, Real drift_dt);
   // One step with the rebuild decided on the host (one 4-byte read back): the path of the first step
   // of each advance(), of SANDGLASS_CUDA_GRAPH=0, profiling and debug mode.
-  void host_step(Real kick_dt);
+  void host_step(int half_kicks);
   // Run up to `steps` full steps in the captured graph; returns how many are left (> 0 only after a
   // list overflow, which it has repaired).
   std::uint64_t graph_steps(std::uint64_t steps);

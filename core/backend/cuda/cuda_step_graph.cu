@@ -49,7 +49,7 @@ void CudaBackend<Real>::capture_graph() {
     return g;
   };
   cudaGraph_t pre = capture([&] {
-    kick_drift(dt_, dt_);
+    kick_drift(2, dt_);
     cuda::launch_decide_rebuild(need_rebuild(), rebuild_if, s);
   });
   cudaGraphNode_t pre_node, if_node, post_node;

@@ -29,12 +29,14 @@ __device__ Vec3<Real> spin_of(const Grains<Real>& g, int i) {
   else return {g.wx[i], g.wy[i], g.wz[i]};
 }
 
-// The closing half kick of a step fused with the opening half kick and the drift of the next.
+// The closing half kick of a step fused with the opening half kick and the drift of the next. The two
+// half kicks stay two additions (half_kicks = 2), as on the CPU: one kick by dt would round otherwise,
+// and the trajectory would then depend on where advance() calls begin and end (the output schedule).
 // kSpin = false leaves ω as it is (rotation off, or no torques: μ = 0); kPlanar moves only x, z, v_x,
 // v_z and ω_y. The general variant honours rotation = false with 1/I = 0, as the CPU's does.
 template <class Real, bool kSpin, bool kPlanar>
-__global__ void kick_drift_kernel(Grains<Real> g, Real kick_dt, Real drift_dt, Real half_skin2, bool rotation,
-                                  int* need_rebuild) {
+__global__ void kick_drift_kernel(Grains<Real> g, Real half_dt, int half_kicks, Real drift_dt, Real half_skin2,
+                                  bool rotation, int* need_rebuild) {
   const int i = blockIdx.x * blockDim.x + threadIdx.x;
   if (i >= g.n) return;
   // read the grain's velocity, force, mass (MEM: 7 words; 2D 5) and spin, torque, radius (7 words; 2D 3)
@@ -44,7 +46,9 @@ __global__ void kick_drift_kernel(Grains<Real> g, Real kick_dt, Real drift_dt, R
   if constexpr (kSpin) torque = kPlanar ? Vec3<Real>{0, g.ty[i], 0} : Vec3<Real>{g.tx[i], g.ty[i], g.tz[i]};
   const Real m = g.mass[i];
   const Real inv_inertia = kSpin && rotation ? Real(1) / sphere_inertia(m, g.radius[i]) : Real(0);
-  verlet_kick(v, w, force, torque, Real(1) / m, inv_inertia, kick_dt);
+  const Real inv_m = Real(1) / m;
+  verlet_kick(v, w, force, torque, inv_m, inv_inertia, half_dt);
+  if (half_kicks == 2) verlet_kick(v, w, force, torque, inv_m, inv_inertia, half_dt);
   g.vx[i] = v.x, g.vz[i] = v.z;
   if constexpr (!kPlanar) g.vy[i] = v.y;
   if constexpr (kSpin) {
@@ -135,12 +139,12 @@ __global__ void forces_kernel(Grains<Real> g, Neighbors<Real> nb, ForceParams<Re
 }  // namespace
 
 template <class Real>
-void launch_kick_drift(const Grains<Real>& g, const StepVariant& variant, Real kick_dt, Real drift_dt,
-                       Real half_skin, int* need_rebuild, cudaStream_t s) {
+void launch_kick_drift(const Grains<Real>& g, const StepVariant& variant, Real half_dt, int half_kicks,
+                       Real drift_dt, Real half_skin, int* need_rebuild, cudaStream_t s) {
   if (g.n == 0) return;
   auto run = [&](auto kernel) {
-    kernel<<<blocks_for(g.n), kBlock, 0, s>>>(g, kick_dt, drift_dt, half_skin * half_skin, variant.rotation,
-                                              need_rebuild);
+    kernel<<<blocks_for(g.n), kBlock, 0, s>>>(g, half_dt, half_kicks, drift_dt, half_skin * half_skin,
+                                              variant.rotation, need_rebuild);
   };
   if (variant.spin) variant.planar ? run(kick_drift_kernel<Real, true, true>) : run(kick_drift_kernel<Real, true, false>);
   else variant.planar ? run(kick_drift_kernel<Real, false, true>) : run(kick_drift_kernel<Real, false, false>);
@@ -158,10 +162,10 @@ void launch_forces(const Grains<Real>& g, const Neighbors<Real>& nb, const Force
   SG_CUDA_LAUNCHED("forces_kernel");
 }
 
-template void launch_kick_drift<float>(const Grains<float>&, const StepVariant&, float, float, float, int*,
+template void launch_kick_drift<float>(const Grains<float>&, const StepVariant&, float, int, float, float, int*,
                                        cudaStream_t);
-template void launch_kick_drift<double>(const Grains<double>&, const StepVariant&, double, double, double, int*,
-                                        cudaStream_t);
+template void launch_kick_drift<double>(const Grains<double>&, const StepVariant&, double, int, double, double,
+                                        int*, cudaStream_t);
 template void launch_forces<float>(const Grains<float>&, const Neighbors<float>&, const ForceParams<float>&, cudaStream_t);
 template void launch_forces<double>(const Grains<double>&, const Neighbors<double>&, const ForceParams<double>&,
                                     cudaStream_t);

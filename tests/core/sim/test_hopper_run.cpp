@@ -7,6 +7,7 @@
 #include "core/sim/run_summary.h"
 #include "core/sim/simulation.h"
 #include "support/impact_harness.h"
+#include "support/switch_runs.h"
 
 namespace sg {
 namespace {
@@ -78,6 +79,11 @@ TEST(HopperRun, DeletionEmptiesTheHopper) {
   const auto& last = sim.timeseries().back();
   EXPECT_EQ(static_cast<std::int64_t>(sim.backend().host_view().count) + last.discharged_grains, 500);
   EXPECT_GT(last.discharged_grains, 50);
+}
+
+// Statistics and the stability checks only look: switched off, the run is the same bit for bit.
+TEST(HopperRun, StatisticsAndChecksLeaveTheTrajectoryAlone) {
+  EXPECT_TRUE(test::switches_leave_the_trajectory_alone(test::load_repo_scene("tests/data/scenes/small_hopper.toml"), "cpu"));
 }
 
 }  // namespace

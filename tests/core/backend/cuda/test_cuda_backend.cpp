@@ -165,6 +165,20 @@ TEST(CudaBackend, StepGraphGivesTheStepwiseBits) {
   }
 }
 
+// How a run is cut into advance() calls (the output schedule: statistics, checks, frames) does not change
+// its bits: at a cut the closing half kick and the next opening one are two additions, as inside a call.
+TEST(CudaBackend, HowARunIsCutIntoAdvanceCallsDoesNotChangeItsBits) {
+  SKIP_WITHOUT_GPU();
+  const Scene s = settling();
+  for (const char* precision : {"float", "double"}) {
+    auto whole = backend("cuda", s, precision), cut = backend("cuda", s, precision);
+    whole->advance(2000);
+    for (std::uint64_t n : {1u, 2u, 7u, 64u, 500u, 1426u}) cut->advance(n);
+    expect_same_bits(whole->host_view(), cut->host_view());
+    EXPECT_EQ(cut->counters().steps, 2000u);
+  }
+}
+
 // With no headroom in the list, builds inside the graph overflow as the fill packs: the step is
 // poisoned, the host grows the list and finishes it, and the run still gives the CPU's answer.
 TEST(CudaBackend, ListOverflowInsideTheGraphIsRepaired) {

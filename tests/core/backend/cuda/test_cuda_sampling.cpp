@@ -14,6 +14,7 @@
 #include "core/stats/fields.h"
 #include "support/gpu_skip.h"
 #include "support/paths.h"
+#include "support/switch_runs.h"
 
 namespace sg {
 namespace {
@@ -123,6 +124,15 @@ TEST(CudaSampling, HopperRunGetsItsFieldsFromTheDevice) {
   ASSERT_NE(sim.fields(), nullptr);
   EXPECT_GT(sim.fields()->snapshots(), 0u);
   EXPECT_GT(sim.timeseries().back().discharged_grains, 0);
+}
+
+// The device-side statistics and checks only look, and where advance() calls end (which they set) does
+// not change the bits (the two half kicks at a cut are two additions, as inside a call).
+TEST(CudaSampling, StatisticsAndChecksLeaveTheTrajectoryAlone) {
+  SKIP_WITHOUT_GPU();
+  const Scene s = load_scene_file(test::source_dir() + "/tests/data/scenes/small_hopper.toml").scene;
+  for (const char* precision : {"float", "double"})
+    EXPECT_TRUE(test::switches_leave_the_trajectory_alone(s, "cuda", precision)) << precision;
 }
 
 }  // namespace
