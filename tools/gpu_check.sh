@@ -4,7 +4,11 @@
 #   tools/gpu_bundle.sh      (here: the shared libraries and the font a bare GPU machine lacks, into .gpulibs/)
 #   device run, carrying build/release/bin, .gpulibs and .gl (the GL loader packages, see the device README):
 #     bash tools/gpu_check.sh [PARTS]     PARTS: any of tests racecheck ensemble bench render movie long accuracy switches paper (default: tests bench render movie long)
-# Everything it writes goes to $OUT (or gpu-check-output/).
+# Everything it writes goes to $OUT (or gpu-check-output/). Environment switches (all optional):
+#   tests:     GPU_TEST_FILTER, SKIP_ALL_TESTS, SKIP_SANITIZER, SKIP_RACECHECK, SKIP_VALIDATE
+#   racecheck: RACECHECK_FILTER, RACECHECK_S (time limit, s)
+#   ensemble:  ENS_SEEDS (8), ENS_JOBS (4 runs at a time), ENS_PRECISION ("float double"); long: LONG_TIME (6.5 s)
+#   bench:     ONLY_SPECIALISATIONS;  accuracy: ACC_PRECISION, ACC_CASES, ACC_DT, ACC_SKIN, ACC_REF_SEEDS
 set -uo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=$root/build/release
@@ -59,8 +63,10 @@ if has tests; then
   else
     echo "compute-sanitizer: not on this machine ($(ls -d /usr/local/cuda* 2>/dev/null | tr '\n' ' '))" | tee "$out/sanitizer.txt"
   fi
-  run validate-double $B/sandglass validate --backend cuda --precision double --out "$out/validate-double"
-  run validate-float $B/sandglass validate --backend cuda --precision float --out "$out/validate-float"
+  if [ -z "${SKIP_VALIDATE:-}" ]; then
+    run validate-double $B/sandglass validate --backend cuda --precision double --out "$out/validate-double"
+    run validate-float $B/sandglass validate --backend cuda --precision float --out "$out/validate-float"
+  fi
 fi
 if has bench; then
   if [ -z "${ONLY_SPECIALISATIONS:-}" ]; then
