@@ -7,7 +7,7 @@
 # Everything it writes goes to $OUT (or gpu-check-output/). Environment switches (all optional):
 #   tests:     GPU_TEST_FILTER, SKIP_ALL_TESTS, SKIP_SANITIZER, SKIP_RACECHECK, SKIP_VALIDATE
 #   racecheck: RACECHECK_FILTER, RACECHECK_S (time limit, s)
-#   ensemble:  ENS_SEEDS (8), ENS_JOBS (4 runs at a time), ENS_PRECISION ("float double"); long: LONG_TIME (6.5 s)
+#   ensemble:  ENS_SEEDS (8), ENS_JOBS (1 run at a time: 4 at once on one H200 took 104 s each, 26 s per run), ENS_PRECISION ("float double"); long: LONG_TIME (6.5 s)
 #   bench:     ONLY_SPECIALISATIONS;  accuracy: ACC_PRECISION, ACC_CASES, ACC_DT, ACC_SKIN, ACC_REF_SEEDS
 set -uo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -105,11 +105,11 @@ if has switches; then
 fi
 if has racecheck && [ -n "$cs" ]; then racecheck; fi
 if has ensemble; then
-  # The default scene's flow rate as the mean of ENS_SEEDS fills (seeds 1 …), ENS_JOBS runs at a time on
+  # The default scene's flow rate as the mean of ENS_SEEDS fills (seeds 1 …), ENS_JOBS runs at a time (default 1) on
   # the one GPU, in float and in double: compared with the CPU ensemble (docs/benchmarks.md).
   for p in ${ENS_PRECISION:-float double}; do
     run ensemble-$p bash "$root/tools/flow_rate_ensemble.sh" --sandglass $B/sandglass --seeds "${ENS_SEEDS:-8}" \
-        --jobs "${ENS_JOBS:-4}" --out "$out/ensemble-$p" -- --backend cuda --precision $p --time "${LONG_TIME:-6.5}"
+        --jobs "${ENS_JOBS:-1}" --out "$out/ensemble-$p" -- --backend cuda --precision $p --time "${LONG_TIME:-6.5}"
     rm -rf "$out"/ensemble-$p/seed-*/
   done
 fi

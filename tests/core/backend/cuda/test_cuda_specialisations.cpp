@@ -97,18 +97,19 @@ TEST(CudaSpecialisations, KernelsMatchTheCpu) {
 }
 
 // On one GPU, in both precisions: the step graph and the stepwise path give the same bits for every
-// variant (the same kernels in the same order). Without spin the specialised kernels give the general
-// kernels' values to the bit too (the general ones, with rotation off, kick ω with 1/I = 0 and so keep
-// every spin at 0). With spin in 2D, and without friction, they agree to rounding only: those kernels
-// leave out terms that are exactly 0 (ω_x, ω_z; F_t), and nvcc then presumably fuses other
-// multiply-adds than in the general kernel (on the CPU, without FMA, the loops are bit-equal:
-// CpuSpecialisations). Measured on an H100, 2D with spin: the first grain that differs after 1,500
-// steps differs in the last bit of x, in double.
+// variant (the same kernels in the same order). The specialised kernels give the general kernels'
+// values to rounding: they leave out terms that are exactly 0 (spins, F_t), and nvcc fuses multiply-adds
+// per instantiation, so a product rounded alone in one kernel may be fused in the other (on the CPU,
+// without FMA, the loops are bit-equal: CpuSpecialisations). Which variants happen to come out bit-equal
+// changes with unrelated code: on an H100 (2026-12-13) those without spin did and 2D with spin did not;
+// on an H200 after the kick kernel gained its second half kick, the reverse. Measured on the H200 after
+// 1,500 steps: at most 3.3e-14 d in double and 1.9e-5 d in float (the packing's chaos amplifies the
+// last-bit differences in float).
 TEST(CudaSpecialisations, KernelsGiveTheGeneralKernelsValues) {
   SKIP_WITHOUT_GPU();
   for (const Variant& v : {kRotationOff, kPlanarRotationOff, kPlanar, kPlanarFrictionless})
     for (const char* precision : {"float", "double"}) {
-      const bool single = std::string(precision) == "float", bits = v.rotation_off;
+      const bool single = std::string(precision) == "float";
       const std::string what = std::string(v.name) + ", " + precision;
       const Scene s = settling(v);
       auto special = make_backend("cuda", s, options(precision));
@@ -120,8 +121,7 @@ TEST(CudaSpecialisations, KernelsGiveTheGeneralKernelsValues) {
       EXPECT_TRUE(same_values(a, stepwise->host_view())) << what << ": stepwise path";
       const double diff = max_position_difference(a, g);
       std::printf("%s: specialised vs general kernels after 1500 steps: %.3g d\n", what.c_str(), diff);
-      if (bits) EXPECT_TRUE(same_values(a, g)) << what << ": general kernels";
-      else EXPECT_LT(diff, single ? 1e-3 : 1e-9) << what;
+      EXPECT_LT(diff, single ? 1e-3 : 1e-9) << what;
       EXPECT_GE(special->counters().graph_captures, 1u);
       if (v.rotation_off) EXPECT_EQ(max_spin(g), 0.0) << what << ": the general kernels changed a spin";
       // The plane as the GPU holds it (y0 rounded to float in float).
