@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
+#include <fstream>
 #include <functional>
 #include <sstream>
 #include <stdexcept>
@@ -29,6 +30,7 @@
 #include "core/scene/time_step.h"
 #include "core/sim/accuracy_table.h"
 #include "core/sim/hopper_accuracy.h"
+#include "core/sim/hopper_reference.h"
 
 namespace sg::app {
 
@@ -175,7 +177,17 @@ std::vector<AccuracyRow> impact_rows(const std::string& backend, const std::stri
 
 // `flush(rows so far)` runs after every hopper run, so that a sweep cut short (a time limit, a lost
 // machine) still leaves every finished row on disk.
-std::vector<AccuracyRow> hopper_rows(const AccuracyArgs& a, const std::vector<std::string>& precisions,
+std::string read_text_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("accuracy: " + path + ": cannot be read");
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The reference (run here, or read with --reference-from) is written to out/reference.json for later
+// sweeps of the same configuration.
+std::vector<AccuracyRow> hopper_rows(const AccuracyArgs& a, const std::string& out, const std::vector<std::string>& precisions,
                                      const std::vector<double>& fractions, const std::vector<double>& skins,
                                      const std::function<void(const std::vector<AccuracyRow>&)>& flush) {
   const LoadedScene base = a.scene.empty() ? load_scene_string(embedded_default_scene(), "<embedded hopper_default.toml>")
@@ -194,10 +206,28 @@ std::vector<AccuracyRow> hopper_rows(const AccuracyArgs& a, const std::vector<st
                  r.flow_rate.uncertainty, r.arch_height);
     return r;
   };
-  std::vector<HopperAccuracyRun> refs;
-  for (int k = 0; k < a.reference_seeds; ++k) refs.push_back(run("double", a.reference_dt, a.reference_skin, k));
-  const HopperAccuracyRun ref = combine_reference_runs(refs);
-  if (ref.seeds > 1)
+  // The configuration the reference belongs to (not its dt or skin): the scene's text, the fill, the times.
+  const Scene fill = hopper_accuracy_scene(base.scene, size, a.reference_dt, a.reference_skin);
+  HopperReferenceKey key;
+  key.scene = fill.name;
+  key.scene_hash = text_hash(a.scene.empty() ? std::string(embedded_default_scene()) : read_text_file(a.scene));
+  key.grains = static_cast<std::int64_t>(fill.grains.size());
+  key.end_time = fill.end_time;
+  key.settle_time = fill.hopper->settle_time;
+  key.seed = fill.seed;
+  HopperAccuracyRun ref;
+  if (!a.reference_from.empty()) {
+    ref = read_hopper_reference(a.reference_from, key);
+    std::fprintf(stderr, "accuracy: reference from %s (%s, dt = %g T_R, skin %g d, %d seed%s): W = %.5g ± %.2g kg/s, "
+                 "h = %.4g m\n", a.reference_from.c_str(), ref.backend.c_str(), ref.dt_over_rayleigh, ref.skin, ref.seeds,
+                 ref.seeds > 1 ? "s" : "", ref.flow_rate.rate, ref.flow_rate.uncertainty, ref.arch_height);
+  } else {
+    std::vector<HopperAccuracyRun> refs;
+    for (int k = 0; k < a.reference_seeds; ++k) refs.push_back(run("double", a.reference_dt, a.reference_skin, k));
+    ref = combine_reference_runs(refs);
+  }
+  write_file_atomically(out + "/reference.json", hopper_reference_json(ref, key));
+  if (ref.seeds > 1 && a.reference_from.empty())
     std::fprintf(stderr, "accuracy: reference = mean of %d seeds: W = %.5g ± %.2g kg/s (1σ between seeds %.2g), "
                  "h = %.4g m (1σ between seeds %.2g)\n", ref.seeds, ref.flow_rate.rate, ref.flow_rate.uncertainty,
                  ref.flow_rate_scatter, ref.arch_height, ref.arch_height_scatter);
@@ -209,7 +239,7 @@ std::vector<AccuracyRow> hopper_rows(const AccuracyArgs& a, const std::vector<st
   for (const std::string& p : precisions)
     for (double f : fractions)
       for (double skin : skins) {
-        if (p == "double" && f == a.reference_dt && skin == a.reference_skin) continue;  // the reference itself
+        if (p == "double" && f == ref.dt_over_rayleigh && skin == ref.skin) continue;  // the reference itself
         const auto more = hopper_accuracy_rows(run(p, f, skin), ref, p, false);
         rows.insert(rows.end(), more.begin(), more.end());
         flush(rows);
@@ -293,7 +323,7 @@ int accuracy_command(const AccuracyArgs& a) {
       mark_pareto_front(partial);
       write_file_atomically(out + "/accuracy.csv", accuracy_csv(partial));
     };
-    const auto more = hopper_rows(a, precisions, fractions, skins, flush);
+    const auto more = hopper_rows(a, out, precisions, fractions, skins, flush);
     rows.insert(rows.end(), more.begin(), more.end());
   }
   mark_pareto_front(rows);

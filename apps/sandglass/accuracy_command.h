@@ -17,6 +17,7 @@ struct AccuracyArgs {
   double reference_skin = 0.3;      // its skin, largest diameters
   int reference_seeds = 1;          // reference runs with seeds seed, seed + 1, …: their mean is the
                                     // reference and their spread the scatter of one trajectory
+  std::string reference_from;       // reference.json of an earlier sweep of the same configuration ("" = run it)
   std::string cases = "impact,hopper";
   std::string scene;                // hopper or silo scene; empty = the embedded default hopper
   int grains = 0;                   // --grains: grains poured into the hopper (0: the scene's)

@@ -133,6 +133,13 @@ int main(int argc, char** argv) {
                            "Reference runs with seeds seed, seed+1, ... (default 1): their mean is the reference, "
                            "their spread the scatter of one run")
       ->check(CLI::Range(1, 100));
+  accuracy_cmd->add_option("--reference-from", accuracy.reference_from,
+                           "reference.json of an earlier sweep of the same scene, grains, times and seed: compare "
+                           "against it instead of running the reference again")
+      ->check(CLI::ExistingFile)
+      ->excludes("--reference-dt")
+      ->excludes("--reference-skin")
+      ->excludes("--reference-seeds");
   accuracy_cmd->add_option("--cases", accuracy.cases, "Comma list of impact, hopper (default both)");
   accuracy_cmd->add_option("--scene", accuracy.scene, "Hopper or silo scene (default: the embedded default hopper)")
       ->check(CLI::ExistingFile);

@@ -2,6 +2,7 @@
 // marked and the plotting script beside it; bad lists are refused naming the flag.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <sstream>
 #include <string>
 
@@ -34,6 +35,42 @@ TEST(AccuracyCli, ShortCpuSweepWritesTheTable) {
   EXPECT_NE(r.output.find("within noise"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("plot_accuracy.py"), std::string::npos);            // how to draw it later
   EXPECT_NE(test::read_text(out + "/plot_accuracy.py").find("Pareto"), std::string::npos);
+}
+
+// The reference is kept as reference.json; a later sweep of the same configuration uses it without
+// running it again, and one of another configuration is refused naming what differs.
+TEST(AccuracyCli, ASecondSweepReusesTheReference) {
+  const std::string first = test::fresh_temp_dir("accuracy_ref1"), second = test::fresh_temp_dir("accuracy_ref2");
+  const std::string common = "accuracy --backend cpu --threads 1 --cases hopper --skin 0.3 "
+                             "--hopper-time 0.75 --settle-time 0.1 --no-plot --grains ";
+  const auto a = test::run_sandglass(common + "200 --dt 0.5 --reference-dt 0.45 --out " + first);
+  ASSERT_EQ(a.code, 0) << a.output;
+  ASSERT_NE(test::read_text(first + "/reference.json").find("\"dt_over_rayleigh\": 0.45"), std::string::npos);
+  const auto b = test::run_sandglass(common + "200 --dt 0.4 --reference-from " + first + "/reference.json --out " + second);
+  ASSERT_EQ(b.code, 0) << b.output;
+  EXPECT_NE(b.output.find("accuracy: reference from " + first + "/reference.json (cpu, dt = 0.45 T_R"), std::string::npos)
+      << b.output;
+  EXPECT_EQ(b.output.find("dt = 0.45 T_R, skin 0.3 d, seed"), std::string::npos) << "the reference ran again";
+  // The reference rows of both tables are the same numbers.
+  auto reference_rows = [](const std::string& csv) {
+    std::istringstream in(csv);
+    std::string line, rows;
+    while (std::getline(in, line))
+      if (line.find(",reference,") != std::string::npos) rows += line + "\n";
+    return rows;
+  };
+  const std::string ref_rows = reference_rows(test::read_text(first + "/accuracy.csv"));
+  EXPECT_EQ(std::count(ref_rows.begin(), ref_rows.end(), '\n'), 2);
+  EXPECT_EQ(reference_rows(test::read_text(second + "/accuracy.csv")), ref_rows);
+  EXPECT_EQ(count_lines_containing(test::read_text(second + "/accuracy.csv"), "hopper_flow_rate,cpu,double,0.4,"), 1);
+
+  const auto other = test::run_sandglass(common + "150 --dt 0.4 --reference-from " + first +
+                                         "/reference.json --out " + second);
+  EXPECT_EQ(other.code, 1) << other.output;
+  EXPECT_NE(other.output.find("key.grains is 200, this sweep has 150"), std::string::npos) << other.output;
+  const auto both = test::run_sandglass(common + "200 --reference-seeds 2 --reference-from " + first + "/reference.json --out " + second);
+  EXPECT_NE(both.code, 0);
+  EXPECT_NE(both.output.find("excludes"), std::string::npos) << both.output;
 }
 
 TEST(AccuracyCli, BadListsNameTheFlag) {
