@@ -59,7 +59,7 @@ if has tests; then
     echo "compute-sanitizer: skipped (SKIP_SANITIZER)" >"$out/sanitizer.txt"
   elif [ -n "$cs" ]; then
     run memcheck "$cs" --tool memcheck --error-exitcode 9 $B/sandglass_tests --gtest_filter='Cuda*'
-    [ -z "${SKIP_RACECHECK:-}" ] && racecheck
+    [ -z "${SKIP_RACECHECK:-}" ] && ! has racecheck && racecheck  # (the racecheck part runs it below)
   else
     echo "compute-sanitizer: not on this machine ($(ls -d /usr/local/cuda* 2>/dev/null | tr '\n' ' '))" | tee "$out/sanitizer.txt"
   fi
@@ -103,14 +103,17 @@ if has switches; then
     run sw-no-stability-$pass $B/sandglass run "$out/no-stability.toml" --backend cuda --time 3 --no-snapshots --out "$out/sw-no-stab"
   done
 fi
-if has racecheck && [ -n "$cs" ]; then racecheck; fi
+if has racecheck; then
+  if [ -n "$cs" ]; then racecheck; else echo "racecheck: no compute-sanitizer on this machine" | tee -a "$out/sanitizer.txt"; fi
+fi
 if has ensemble; then
   # The default scene's flow rate as the mean of ENS_SEEDS fills (seeds 1 …), ENS_JOBS runs at a time (default 1) on
   # the one GPU, in float and in double: compared with the CPU ensemble (docs/benchmarks.md).
   for p in ${ENS_PRECISION:-float double}; do
     run ensemble-$p bash "$root/tools/flow_rate_ensemble.sh" --sandglass $B/sandglass --seeds "${ENS_SEEDS:-8}" \
         --jobs "${ENS_JOBS:-1}" --out "$out/ensemble-$p" -- --backend cuda --precision $p --time "${LONG_TIME:-6.5}"
-    rm -rf "$out"/ensemble-$p/seed-*/
+    # keep each seed's summary.json (the rows' source); the fields and states are large
+    find "$out/ensemble-$p" -mindepth 2 -type f ! -name summary.json -delete
   done
 fi
 if has long; then
@@ -146,8 +149,12 @@ for v in validate-double validate-float; do [ -f "$out/$v.log" ] && grep -iE "ca
 [ -f "$out/bench-stepwise.log" ] && tail -1 "$out/bench-stepwise.log" | sed 's/^/  stepwise: /'
 [ -f "$out/bench-specialisations.log" ] && grep -A20 "^scene" "$out/bench-specialisations.log" | sed 's/^/  /'
 for r in render-1m-interop render-1m-sync render-1m-2x render-1m-upload movie-encoder; do [ -f "$out/$r.log" ] && tail -2 "$out/$r.log" | sed "s/^/  $r: /"; done
-for p in float double; do [ -f "$out/ensemble-$p/ensemble.txt" ] && sed "s/^/  ensemble-$p: /" "$out/ensemble-$p/ensemble.txt"; done
+for p in ${ENS_PRECISION:-float double}; do [ -f "$out/ensemble-$p/ensemble.txt" ] && sed "s/^/  ensemble-$p: /" "$out/ensemble-$p/ensemble.txt"; done
 [ -f "$out/racecheck.log" ] && grep -E "RACECHECK SUMMARY|hazard|PASSED|FAILED" "$out/racecheck.log" | sed 's/^/  racecheck: /'
 [ -f "$out/accuracy.log" ] && grep -E "^(accuracy|wrote) " "$out/accuracy.log" | sed 's/^/  /'
 for r in run-no-movie run-movie run-frames long-float long-double sw-all-on-1 sw-no-statistics-1 sw-no-stability-1 sw-all-on-2 sw-no-statistics-2 sw-no-stability-2; do [ -f "$out/$r.log" ] && grep -E "^done|^flow rate|^movie" "$out/$r.log" | sed "s/^/  $r: /"; done
+# Only a few files come back from the device machine: everything but the movie and the frames goes
+# into one tarball (tar -xzf gpu-check.tar.gz), the rest is removed.
+(cd "$out" && tar -czf /tmp/gpu-check.tar.gz --exclude=./frames --exclude='*.mp4' . &&
+  find . -mindepth 1 -maxdepth 1 ! -name '*.mp4' -exec rm -rf {} + && mv /tmp/gpu-check.tar.gz .)
 exit 0

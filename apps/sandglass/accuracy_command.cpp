@@ -187,7 +187,8 @@ std::string read_text_file(const std::string& path) {
 
 // The reference (run here, or read with --reference-from) is written to out/reference.json for later
 // sweeps of the same configuration.
-std::vector<AccuracyRow> hopper_rows(const AccuracyArgs& a, const std::string& out, const std::vector<std::string>& precisions,
+std::vector<AccuracyRow> hopper_rows(const AccuracyArgs& a, const std::string& out, const std::string& double_backend,
+                                     const std::vector<std::string>& precisions,
                                      const std::vector<double>& fractions, const std::vector<double>& skins,
                                      const std::function<void(const std::vector<AccuracyRow>&)>& flush) {
   const LoadedScene base = a.scene.empty() ? load_scene_string(embedded_default_scene(), "<embedded hopper_default.toml>")
@@ -226,7 +227,6 @@ std::vector<AccuracyRow> hopper_rows(const AccuracyArgs& a, const std::string& o
     for (int k = 0; k < a.reference_seeds; ++k) refs.push_back(run("double", a.reference_dt, a.reference_skin, k));
     ref = combine_reference_runs(refs);
   }
-  write_file_atomically(out + "/reference.json", hopper_reference_json(ref, key));
   if (ref.seeds > 1 && a.reference_from.empty())
     std::fprintf(stderr, "accuracy: reference = mean of %d seeds: W = %.5g ± %.2g kg/s (1σ between seeds %.2g), "
                  "h = %.4g m (1σ between seeds %.2g)\n", ref.seeds, ref.flow_rate.rate, ref.flow_rate.uncertainty,
@@ -234,12 +234,20 @@ std::vector<AccuracyRow> hopper_rows(const AccuracyArgs& a, const std::string& o
   if (!ref.flow_rate.valid)
     throw std::runtime_error("accuracy: the reference run has no flow rate (" + ref.flow_rate.note +
                              "); give a longer --hopper-time");
+  write_file_atomically(out + "/reference.json", hopper_reference_json(ref, key));
   std::vector<AccuracyRow> rows = hopper_accuracy_rows(ref, ref, "double", true);
+  // The sweep's own double run of the reference's configuration is the reference itself: not run again.
+  // dt / T_R is compared to rounding (the run reports (f T_R) / T_R), and a stored reference of another
+  // backend is not this sweep's run.
+  const auto is_reference = [&](const std::string& p, double f, double skin) {
+    return p == "double" && std::abs(f - ref.dt_over_rayleigh) <= 1e-9 * f && std::abs(skin - ref.skin) <= 1e-9 * skin &&
+           ref.backend == double_backend;
+  };
   flush(rows);
   for (const std::string& p : precisions)
     for (double f : fractions)
       for (double skin : skins) {
-        if (p == "double" && f == ref.dt_over_rayleigh && skin == ref.skin) continue;  // the reference itself
+        if (is_reference(p, f, skin)) continue;
         const auto more = hopper_accuracy_rows(run(p, f, skin), ref, p, false);
         rows.insert(rows.end(), more.begin(), more.end());
         flush(rows);
@@ -323,7 +331,7 @@ int accuracy_command(const AccuracyArgs& a) {
       mark_pareto_front(partial);
       write_file_atomically(out + "/accuracy.csv", accuracy_csv(partial));
     };
-    const auto more = hopper_rows(a, out, precisions, fractions, skins, flush);
+    const auto more = hopper_rows(a, out, gpu ? "cuda-double" : "cpu", precisions, fractions, skins, flush);
     rows.insert(rows.end(), more.begin(), more.end());
   }
   mark_pareto_front(rows);

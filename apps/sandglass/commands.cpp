@@ -8,6 +8,7 @@
 #include <iostream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "apps/sandglass/progress.h"
 #ifdef SANDGLASS_WITH_MOVIE
@@ -33,16 +34,36 @@ LoadedScene load(const std::string& path) {
   return s;
 }
 
-// --seed: fill the hopper again with the given seed. A particles scene lists its grains, so a seed
-// would change nothing there; say so rather than ignore the flag.
-void reseed(Scene& scene, std::uint64_t seed) {
+bool same_fill(const std::vector<ExplicitGrain>& a, const std::vector<ExplicitGrain>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (a[i].position != b[i].position || a[i].radius != b[i].radius) return false;
+  return true;
+}
+
+// --seed: fill the hopper again with the given seed. Where the seed would change nothing (a particles
+// scene lists its grains; a fill without jitter, fill_spacing = 1, of one size, deleting what
+// discharges) say so rather than ignore the flag.
+void reseed(Scene& scene, const std::string& seed_text) {
+  const std::string flag = "--seed " + seed_text;
+  if (seed_text.empty() || seed_text.size() > 19 || seed_text.find_first_not_of("0123456789") != std::string::npos)
+    throw std::runtime_error(flag + ": give a whole number from 0 to 9999999999999999999");
+  const std::uint64_t seed = std::stoull(seed_text);
   if (!scene.hopper)
-    throw std::runtime_error("--seed " + std::to_string(seed) + ": " + scene.source_path +
+    throw std::runtime_error(flag + ": " + scene.source_path +
                              " is a particles scene (its grains are listed); --seed applies to hopper and silo scenes");
   double top_z = 0;
   if (!refill_hopper(scene, seed, top_z))
-    throw std::runtime_error("--seed " + std::to_string(seed) + ": the fill of " + scene.source_path +
-                             " needs a rain column " + std::to_string(top_z) + " m high, above the hopper");
+    throw std::runtime_error(flag + ": the fill of " + scene.source_path + " needs a rain column " +
+                             std::to_string(top_z) + " m high, above the hopper");
+  Scene other = scene;
+  refill_hopper(other, seed + 1, top_z);
+  if (!same_fill(scene.grains, other.grains)) return;
+  const std::string why = ": the fill of " + scene.source_path +
+                          " is the same for every seed (no jitter at fill_spacing = 1, and one grain size)";
+  if (scene.hopper->discharge == HopperSpec::Discharge::Delete)
+    throw std::runtime_error(flag + why + ", and discharged grains are deleted: every seed gives the same run");
+  std::fprintf(stderr, "warning: %s%s; only where recycled grains go in changes\n", flag.c_str(), why.c_str());
 }
 
 // Rough memory of the CPU backend: state, reference positions, wall springs and a dense packing's

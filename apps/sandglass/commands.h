@@ -13,7 +13,7 @@ struct RunArgs {
   std::string backend = "auto";  // cpu | cuda | auto
   std::string out;               // output folder; empty = sandglass-output/<scene name>
   std::optional<double> time;    // override of time.end_time, s
-  std::optional<std::uint64_t> seed;  // override of the scene's seed; the hopper is filled again
+  std::optional<std::string> seed;  // override of the scene's seed (decimal digits); the hopper is filled again
   int threads = 0;               // CPU threads; 0 = all cores
   bool snapshots = true;
   std::string precision;         // CUDA: float | double ("" = float)

@@ -56,7 +56,7 @@ HopperAccuracyRun read_hopper_reference(const std::string& path, const HopperRef
   std::stringstream text;
   text << in.rdbuf();
   const nlohmann::json j = nlohmann::json::parse(text.str(), nullptr, false);
-  if (j.is_discarded() || !j.is_object() || j.value("what", "") != "sandglass accuracy: hopper reference")
+  if (j.is_discarded() || !j.is_object() || !j.contains("what") || j["what"] != "sandglass accuracy: hopper reference")
     throw std::runtime_error("--reference-from " + path + ": not a reference.json written by sandglass accuracy");
   try {
     const nlohmann::json& k = j.at("key");

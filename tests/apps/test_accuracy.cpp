@@ -43,10 +43,12 @@ TEST(AccuracyCli, ASecondSweepReusesTheReference) {
   const std::string first = test::fresh_temp_dir("accuracy_ref1"), second = test::fresh_temp_dir("accuracy_ref2");
   const std::string common = "accuracy --backend cpu --threads 1 --cases hopper --skin 0.3 "
                              "--hopper-time 0.75 --settle-time 0.1 --no-plot --grains ";
-  const auto a = test::run_sandglass(common + "200 --dt 0.5 --reference-dt 0.45 --out " + first);
+  const auto a = test::run_sandglass(common + "200 --dt 0.45,0.5 --reference-dt 0.45 --out " + first);
   ASSERT_EQ(a.code, 0) << a.output;
+  // 0.45 T_R in double is the reference's own configuration: run once, as the reference.
+  EXPECT_EQ(count_lines_containing(test::read_text(first + "/accuracy.csv"), "hopper_flow_rate,cpu,double,"), 2);
   ASSERT_NE(test::read_text(first + "/reference.json").find("\"dt_over_rayleigh\": 0.45"), std::string::npos);
-  const auto b = test::run_sandglass(common + "200 --dt 0.4 --reference-from " + first + "/reference.json --out " + second);
+  const auto b = test::run_sandglass(common + "200 --dt 0.4,0.45 --reference-from " + first + "/reference.json --out " + second);
   ASSERT_EQ(b.code, 0) << b.output;
   EXPECT_NE(b.output.find("accuracy: reference from " + first + "/reference.json (cpu, dt = 0.45 T_R"), std::string::npos)
       << b.output;
@@ -63,6 +65,7 @@ TEST(AccuracyCli, ASecondSweepReusesTheReference) {
   EXPECT_EQ(std::count(ref_rows.begin(), ref_rows.end(), '\n'), 2);
   EXPECT_EQ(reference_rows(test::read_text(second + "/accuracy.csv")), ref_rows);
   EXPECT_EQ(count_lines_containing(test::read_text(second + "/accuracy.csv"), "hopper_flow_rate,cpu,double,0.4,"), 1);
+  EXPECT_EQ(count_lines_containing(test::read_text(second + "/accuracy.csv"), "hopper_flow_rate,cpu,double,"), 2);
 
   const auto other = test::run_sandglass(common + "150 --dt 0.4 --reference-from " + first +
                                          "/reference.json --out " + second);

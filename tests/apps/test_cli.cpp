@@ -121,6 +121,30 @@ TEST(Cli, SeedFillsTheHopperAgain) {
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.output.find("--seed 3: "), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("is a particles scene (its grains are listed)"), std::string::npos) << r.output;
+
+  // Not a decimal whole number: refused, not read as octal or wrapped around.
+  for (const char* bad : {"-1", "1x", "99999999999999999999"}) {
+    const test::CliResult b = test::run_sandglass("run " + scene + " --backend cpu --time 0.001 --seed " + bad +
+                                                  " --out " + dir + "/bad");
+    EXPECT_NE(b.code, 0) << bad;
+    EXPECT_NE(b.output.find("--seed " + std::string(bad) + ": give a whole number"), std::string::npos) << b.output;
+  }
+  // A fill with no randomness (no jitter at fill_spacing = 1, one size) that deletes what discharges:
+  // every seed would give the same run, so --seed is refused; with recycling it only warns.
+  std::string fixed = test::read_text(scene);
+  fixed.replace(fixed.find("fill_spacing = 1.1"), 18, "fill_spacing = 1.0");
+  std::ofstream(dir + "/fixed.toml") << fixed;
+  fixed.replace(fixed.find("fill_spacing = 1.0"), 18, "fill_spacing = 1.0\ndischarge = \"delete\"");
+  std::ofstream(dir + "/fixed_delete.toml") << fixed;
+  const test::CliResult del = test::run_sandglass("run " + dir + "/fixed_delete.toml --backend cpu --time 0.001 "
+                                                  "--no-snapshots --seed 4 --out " + dir + "/del");
+  EXPECT_NE(del.code, 0) << del.output;
+  EXPECT_NE(del.output.find("is the same for every seed"), std::string::npos) << del.output;
+  EXPECT_NE(del.output.find("every seed gives the same run"), std::string::npos) << del.output;
+  const test::CliResult rec = test::run_sandglass("run " + dir + "/fixed.toml --backend cpu --time 0.001 "
+                                                  "--no-snapshots --seed 4 --out " + dir + "/rec");
+  EXPECT_EQ(rec.code, 0) << rec.output;
+  EXPECT_NE(rec.output.find("only where recycled grains go in changes"), std::string::npos) << rec.output;
 }
 
 }  // namespace

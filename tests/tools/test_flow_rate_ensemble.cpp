@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -46,7 +47,8 @@ std::vector<Row> read_rows(const std::string& csv) {
 
 TEST(FlowRateEnsemble, RowsAreTheRunsRatesAndTheMeanTheirMean) {
   const std::string out = test::fresh_temp_dir("ensemble_a");
-  const test::CliResult r = ensemble("--seeds 3 --first-seed 5 --jobs 2", out);
+  // "05": a decimal 5, not an octal number.
+  const test::CliResult r = ensemble("--seeds 3 --first-seed 05 --jobs 2", out);
   ASSERT_EQ(r.code, 0) << r.output;
   const std::vector<Row> rows = read_rows(test::read_text(out + "/ensemble.csv"));
   ASSERT_EQ(rows.size(), 3u);
@@ -75,6 +77,7 @@ TEST(FlowRateEnsemble, RowsAreTheRunsRatesAndTheMeanTheirMean) {
   ASSERT_EQ(same.code, 0) << same.output;
   EXPECT_NE(same.output.find("(B - A) / A = +0.00 % ± "), std::string::npos) << same.output;
   EXPECT_NE(test::run_shell("ls -a '" + out + "' | grep -q '^\\.ensemble'").code, 0) << "a temporary file was left";
+  EXPECT_EQ(test::run_shell("stat -c %a '" + out + "/ensemble.csv'").output, "644\n");
 }
 
 TEST(FlowRateEnsemble, BadOptionsAreRefusedWithTheReason) {
@@ -95,7 +98,30 @@ TEST(FlowRateEnsemble, BadOptionsAreRefusedWithTheReason) {
   const test::CliResult failed = test::run_shell("SANDGLASS_CLI=" + test::cli_path() + " bash " + script() +
                                                  " --seeds 2 --out " + out + " -- --no-such-flag");
   EXPECT_EQ(failed.code, 2);
-  EXPECT_NE(failed.output.find("a run failed, see " + out + "/seed-*.log"), std::string::npos) << failed.output;
+  EXPECT_NE(failed.output.find("the run of seed 1 failed, see " + out + "/seed-1.log"), std::string::npos) << failed.output;
+  const test::CliResult no_value = ensemble("--seeds", out);
+  EXPECT_EQ(no_value.code, 2);
+  EXPECT_NE(no_value.output.find("--seeds needs a value"), std::string::npos) << no_value.output;
+}
+
+// --compare on two made-up ensembles with known statistics: A = {1, 3} (mean 2, standard error 1),
+// B = {2.9, 3.1} (mean 3, standard error 0.1): (B − A)/A = +50 %, ± √((0.1/2)² + (3·1/4)²) = 75.17 %.
+TEST(FlowRateEnsemble, CompareGivesTheRelativeDifferenceAndItsError) {
+  const std::string dir = test::fresh_temp_dir("ensemble_compare");
+  test::run_shell("mkdir -p '" + dir + "'");
+  const std::string head = "seed,flow_rate_kg_s,block_uncertainty_kg_s,wall_s\n";
+  std::ofstream(dir + "/a.csv") << head << "1,1,0.1,5\n2,3,0.1,5\n";
+  std::ofstream(dir + "/b.csv") << head << "1,2.9,0.1,5\n2,3.1,0.1,5\n";
+  std::ofstream(dir + "/same.csv") << head << "1,2,0.1,5\n2,2,0.1,5\n";
+  const test::CliResult r = test::run_shell("bash " + script() + " --compare " + dir + "/a.csv " + dir + "/b.csv");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("a.csv: 2 ± 1 kg/s (2 seeds)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("b.csv: 3 ± 0.1 kg/s (2 seeds)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("(B - A) / A = +50.00 % ± 75.17 % (0.7 standard errors)"), std::string::npos) << r.output;
+  // Two ensembles without scatter: the difference, and no pretence of a standard error.
+  const test::CliResult flat = test::run_shell("bash " + script() + " --compare " + dir + "/same.csv " + dir + "/same.csv");
+  ASSERT_EQ(flat.code, 0) << flat.output;
+  EXPECT_NE(flat.output.find("+0.00 % (no standard error: every seed gave the same rate"), std::string::npos) << flat.output;
 }
 
 }  // namespace
