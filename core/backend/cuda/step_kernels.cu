@@ -30,8 +30,10 @@ __device__ Vec3<Real> spin_of(const Grains<Real>& g, int i) {
 }
 
 // The closing half kick of a step fused with the opening half kick and the drift of the next. The two
-// half kicks stay two additions (half_kicks = 2), as on the CPU: one kick by dt would round otherwise,
-// and the trajectory would then depend on where advance() calls begin and end (the output schedule).
+// half kicks stay two additions (half_kicks = 2), in the CPU's order: one kick by dt would round
+// otherwise, and the trajectory would then depend on where advance() calls begin and end (the output
+// schedule, and Simulation::run's wall-clock slices). The same order, not the same bits as the CPU:
+// nvcc contracts each kick into a fused multiply-add, the CPU build does not.
 // kSpin = false leaves ω as it is (rotation off, or no torques: μ = 0); kPlanar moves only x, z, v_x,
 // v_z and ω_y. The general variant honours rotation = false with 1/I = 0, as the CPU's does.
 template <class Real, bool kSpin, bool kPlanar>

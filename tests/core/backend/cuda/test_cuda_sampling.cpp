@@ -14,6 +14,7 @@
 #include "core/stats/fields.h"
 #include "support/gpu_skip.h"
 #include "support/paths.h"
+#include "support/state_compare.h"
 #include "support/switch_runs.h"
 
 namespace sg {
@@ -133,6 +134,26 @@ TEST(CudaSampling, StatisticsAndChecksLeaveTheTrajectoryAlone) {
   const Scene s = load_scene_file(test::source_dir() + "/tests/data/scenes/small_hopper.toml").scene;
   for (const char* precision : {"float", "double"})
     EXPECT_TRUE(test::switches_leave_the_trajectory_alone(s, "cuda", precision)) << precision;
+}
+
+// Simulation::run cuts a run into slices by wall-clock time (for the progress reports), so how often
+// advance() ends changes from one run to the next; the trajectory must not: a run reporting every
+// 0.1 ms of wall time (many short slices) ends in the bits of one that never reports.
+TEST(CudaSampling, TwoRunsOfAHopperGiveTheSameBitsHoweverTheyAreSliced) {
+  SKIP_WITHOUT_GPU();
+  Scene s = load_scene_file(test::source_dir() + "/tests/data/scenes/small_hopper.toml").scene;
+  s.end_time = 0.3;
+  for (const char* precision : {"float", "double"}) {
+    BackendOptions opt;
+    opt.precision = precision;
+    Simulation quiet(s, "cuda", opt), chatty(s, "cuda", opt);
+    quiet.run(s.end_time, nullptr);
+    int reports = 0;
+    chatty.run(s.end_time, [&reports](const Progress&) { ++reports; }, 1e-4);
+    EXPECT_GT(reports, 10) << precision;
+    EXPECT_EQ(quiet.steps(), chatty.steps());
+    EXPECT_TRUE(test::same_values(quiet.backend().host_view(), chatty.backend().host_view())) << precision;
+  }
 }
 
 }  // namespace
