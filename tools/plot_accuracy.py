@@ -54,7 +54,10 @@ def main(csv_path, png_path):
                 ax.errorbar([wall], [err], yerr=[[0], [unc]] if math.isfinite(unc) else None,
                             fmt=markers.get(precision, "^"), mfc=face, color=f"C{series.index((backend, precision))}",
                             ms=6, capsize=2, lw=0.8)
-                ax.annotate(f"{float(r['dt_over_rayleigh']):g}" + (f"/{float(r['skin_d']):g}" if case.startswith("hopper") else ""),
+                label = f"{float(r['dt_over_rayleigh']):g}"
+                if case.startswith("hopper"):
+                    label += f"/{float(r['skin_d']):g}" + ("" if r["rebuild"] == "half_skin" else "/r" + r["rebuild"].split("_")[0])
+                ax.annotate(label,
                             (wall, err), textcoords="offset points", xytext=(4, 3), fontsize=7)
             ax.plot([], [], markers.get(precision, "^"), color=f"C{series.index((backend, precision))}",
                     label=f"{backend} ({precision})")
@@ -65,7 +68,7 @@ def main(csv_path, png_path):
         ax.set_yscale("log")
         ax.set_xlabel("wall time, s")
         ax.set_ylabel("|relative error|" if case != "impact_restitution" else "|e' - e|")
-        ax.set_title(case + ("  (labels: dt/T_R / skin d)" if case.startswith("hopper") else "  (labels: dt/T_R)"),
+        ax.set_title(case + ("  (labels: dt/T_R / skin d [/ rebuild trigger])" if case.startswith("hopper") else "  (labels: dt/T_R)"),
                      fontsize=9)
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=7)

@@ -5,7 +5,7 @@
 // Index
 //  [SECTION] Flags    the comma lists, checked
 //  [SECTION] Impact   one row pair per (precision, dt / T_R)
-//  [SECTION] Hopper   the reference run, then one row pair per (precision, dt / T_R, skin)
+//  [SECTION] Hopper   the reference run, then one row pair per (precision, dt / T_R, skin, rebuild trigger)
 //  [SECTION] Output   accuracy.csv, the table, the plot
 #include "apps/sandglass/accuracy_command.h"
 
@@ -190,18 +190,20 @@ std::string read_text_file(const std::string& path) {
 std::vector<AccuracyRow> hopper_rows(const AccuracyArgs& a, const std::string& out, const std::string& double_backend,
                                      const std::vector<std::string>& precisions,
                                      const std::vector<double>& fractions, const std::vector<double>& skins,
+                                     const std::vector<double>& triggers,
                                      const std::function<void(const std::vector<AccuracyRow>&)>& flush) {
   const LoadedScene base = a.scene.empty() ? load_scene_string(embedded_default_scene(), "<embedded hopper_default.toml>")
                                            : load_scene_file(a.scene);
   const HopperAccuracySize size{a.grains, a.hopper_time, a.settle_time};
   BackendOptions opt;
   opt.threads = a.threads > 0 ? a.threads : omp_get_max_threads();
-  auto run = [&](const std::string& precision, double fraction, double skin, int seed_offset = 0) {
+  auto run = [&](const std::string& precision, double fraction, double skin, double trigger, int seed_offset = 0) {
     BackendOptions o = opt;
     o.precision = precision;
-    const Scene s = hopper_accuracy_scene(base.scene, size, fraction, skin, seed_offset);
-    std::fprintf(stderr, "accuracy: hopper, %zu grains, %s, dt = %g T_R, skin %g d, seed %llu ...", s.grains.size(),
-                 precision.c_str(), fraction, skin, static_cast<unsigned long long>(s.seed));
+    Scene s = hopper_accuracy_scene(base.scene, size, fraction, skin, seed_offset);
+    s.rebuild_trigger = trigger;
+    std::fprintf(stderr, "accuracy: hopper, %zu grains, %s, dt = %g T_R, skin %g d, rebuild at %g skin, seed %llu ...",
+                 s.grains.size(), precision.c_str(), fraction, skin, trigger, static_cast<unsigned long long>(s.seed));
     const HopperAccuracyRun r = run_hopper_accuracy(s, a.backend, o);
     std::fprintf(stderr, " %.1f s wall, W = %.5g ± %.2g kg/s, h = %.4g m\n", r.wall_seconds, r.flow_rate.rate,
                  r.flow_rate.uncertainty, r.arch_height);
@@ -224,7 +226,7 @@ std::vector<AccuracyRow> hopper_rows(const AccuracyArgs& a, const std::string& o
                  ref.seeds > 1 ? "s" : "", ref.flow_rate.rate, ref.flow_rate.uncertainty, ref.arch_height);
   } else {
     std::vector<HopperAccuracyRun> refs;
-    for (int k = 0; k < a.reference_seeds; ++k) refs.push_back(run("double", a.reference_dt, a.reference_skin, k));
+    for (int k = 0; k < a.reference_seeds; ++k) refs.push_back(run("double", a.reference_dt, a.reference_skin, 0.5, k));
     ref = combine_reference_runs(refs);
   }
   if (ref.seeds > 1 && a.reference_from.empty())
@@ -239,19 +241,20 @@ std::vector<AccuracyRow> hopper_rows(const AccuracyArgs& a, const std::string& o
   // The sweep's own double run of the reference's configuration is the reference itself: not run again.
   // dt / T_R is compared to rounding (the run reports (f T_R) / T_R), and a stored reference of another
   // backend is not this sweep's run.
-  const auto is_reference = [&](const std::string& p, double f, double skin) {
+  const auto is_reference = [&](const std::string& p, double f, double skin, double trigger) {
     return p == "double" && std::abs(f - ref.dt_over_rayleigh) <= 1e-9 * f && std::abs(skin - ref.skin) <= 1e-9 * skin &&
-           ref.backend == double_backend;
+           trigger == ref.rebuild_trigger && ref.backend == double_backend;
   };
   flush(rows);
   for (const std::string& p : precisions)
     for (double f : fractions)
-      for (double skin : skins) {
-        if (is_reference(p, f, skin)) continue;
-        const auto more = hopper_accuracy_rows(run(p, f, skin), ref, p, false);
-        rows.insert(rows.end(), more.begin(), more.end());
-        flush(rows);
-      }
+      for (double skin : skins)
+        for (double trigger : triggers) {
+          if (is_reference(p, f, skin, trigger)) continue;
+          const auto more = hopper_accuracy_rows(run(p, f, skin, trigger), ref, p, false);
+          rows.insert(rows.end(), more.begin(), more.end());
+          flush(rows);
+        }
   return rows;
 }
 
@@ -301,6 +304,7 @@ int accuracy_command(const AccuracyArgs& a) {
                   gpu ? std::vector<std::string>{"float", "double"} : std::vector<std::string>{"double"});
   const std::vector<double> fractions = number_list("--dt", a.dt_fractions, 0, 1, "T_R");
   const std::vector<double> skins = number_list("--skin", a.skins, 0, 2, "largest grain diameters");
+  const std::vector<double> triggers = number_list("--rebuild", a.rebuild_triggers, 0, 1, "of the skin");
   if (!(a.reference_dt > 0 && a.reference_dt <= 1)) throw std::runtime_error("--reference-dt: must be in (0, 1] T_R");
   const std::string out = a.out.empty() ? "sandglass-output/accuracy" : a.out;
   ensure_directory(out);
@@ -331,7 +335,7 @@ int accuracy_command(const AccuracyArgs& a) {
       mark_pareto_front(partial);
       write_file_atomically(out + "/accuracy.csv", accuracy_csv(partial));
     };
-    const auto more = hopper_rows(a, out, gpu ? "cuda-double" : "cpu", precisions, fractions, skins, flush);
+    const auto more = hopper_rows(a, out, gpu ? "cuda-double" : "cpu", precisions, fractions, skins, triggers, flush);
     rows.insert(rows.end(), more.begin(), more.end());
   }
   mark_pareto_front(rows);

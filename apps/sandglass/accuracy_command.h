@@ -13,6 +13,7 @@ struct AccuracyArgs {
   std::string precisions;           // comma list of float, double; "" = double (CPU) or float,double (CUDA)
   std::string dt_fractions = "0.02,0.05,0.1,0.2,0.3,0.5";  // dt / T_R
   std::string skins = "0.15,0.3,0.6";  // hopper neighbour skins, largest grain diameters
+  std::string rebuild_triggers = "0.5";  // hopper rebuild triggers, fractions of the skin (physics.rebuild_trigger)
   double reference_dt = 0.02;       // dt / T_R of the hopper's reference run (in double)
   double reference_skin = 0.3;      // its skin, largest diameters
   int reference_seeds = 1;          // reference runs with seeds seed, seed + 1, …: their mean is the

@@ -125,6 +125,9 @@ int main(int argc, char** argv) {
                            "Comma list of float, double (default: double on the CPU, float,double on CUDA)");
   accuracy_cmd->add_option("--dt", accuracy.dt_fractions, "Comma list of dt / T_R (default 0.02,0.05,0.1,0.2,0.3,0.5)");
   accuracy_cmd->add_option("--skin", accuracy.skins, "Hopper neighbour skins, largest diameters (default 0.15,0.3,0.6)");
+  accuracy_cmd->add_option("--rebuild", accuracy.rebuild_triggers,
+                           "Comma list of hopper rebuild triggers: the fraction of the skin a grain may move before "
+                           "the list is rebuilt (default 0.5, which misses no contact; up to 1)");
   accuracy_cmd->add_option("--reference-dt", accuracy.reference_dt, "dt / T_R of the hopper reference run (default 0.02, double)")
       ->check(CLI::Range(1e-4, 1.0));
   accuracy_cmd->add_option("--reference-skin", accuracy.reference_skin, "Skin of the reference run (default 0.3)")

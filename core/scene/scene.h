@@ -107,6 +107,11 @@ struct Scene {
   Vec3d gravity{0, 0, -9.81};     // m/s²
   NormalForceModel normal_model = NormalForceModel::NonAttractive;  // see contact_law.h
   double neighbor_skin = 0.3;     // Verlet skin, in largest grain diameters
+  // physics.rebuild_trigger: the Verlet list is rebuilt once a grain has moved this fraction of the skin
+  // since the last rebuild. 0.5 (default) misses no contact: two grains closing on each other then
+  // close by less than the skin. Larger values rebuild less often and may miss contacts (a speed
+  // against accuracy trade that `sandglass accuracy --rebuild` measures).
+  double rebuild_trigger = 0.5;
   // physics.rotation = false: grains never spin (ω stays 0, torques are not integrated); a model
   // choice, honoured by every force loop. Needs every initial angular velocity to be 0.
   bool rotation = true;

@@ -96,6 +96,9 @@ void read_physics_section(TomlReader& top, Scene& s) {
   s.normal_model = normal == "attractive" ? NormalForceModel::Attractive : NormalForceModel::NonAttractive;
   s.neighbor_skin = r.number("neighbor_skin", s.neighbor_skin, "largest grain diameters");
   r.require(s.neighbor_skin > 0 && s.neighbor_skin <= 2, "neighbor_skin", "must be in (0, 2] diameters");
+  s.rebuild_trigger = r.number("rebuild_trigger", s.rebuild_trigger, "fraction of the skin");
+  r.require(s.rebuild_trigger > 0 && s.rebuild_trigger <= 1, "rebuild_trigger",
+            "must be in (0, 1] of the skin (0.5: no contact can be missed)");
   if (auto z = r.optional_number("removal_below_z", "m")) s.removal_below_z = *z;
   s.rotation = r.boolean("rotation", s.rotation);
   const long long dims = r.integer("dimensions", s.dimensions);

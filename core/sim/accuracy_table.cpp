@@ -5,6 +5,14 @@
 
 namespace sg {
 
+std::string rebuild_policy_name(double trigger) {
+  if (trigger == 0.5) return "half_skin";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g_skin", trigger);
+  return buf;
+}
+
+
 namespace {
 
 std::string number(const char* fmt, double v) {

@@ -19,7 +19,7 @@ struct AccuracyRow {
   std::string precision;             // "double" or "float"
   double dt_over_rayleigh = 0;       // dt / T_R
   double skin = 0;                   // neighbour skin, largest grain diameters
-  std::string rebuild = "half_skin"; // rebuild when a grain moved more than half the skin (the only policy)
+  std::string rebuild = "half_skin"; // rebuild_policy_name(physics.rebuild_trigger)
   bool reference = false;            // the converged reference run: error 0 by definition, never on the front
   double wall_seconds = 0;           // wall time of the configuration's runs, s
   double cpu_seconds = 0;            // CPU time of this process over them (all threads), s: on a shared
@@ -35,6 +35,9 @@ struct AccuracyRow {
   // The error is smaller than its statistical uncertainty: it says nothing about the configuration.
   bool within_noise() const { return std::isfinite(uncertainty) && std::abs(error) <= uncertainty; }
 };
+
+// The rebuild column: "half_skin" for the default trigger 0.5 (no contact missed), else "<f>_skin".
+std::string rebuild_policy_name(double trigger);
 
 // Marks, within each case, the rows on the Pareto front of wall time against |error|: rows with a
 // finite error for which no other (non-reference) row of the case is both faster and more accurate.

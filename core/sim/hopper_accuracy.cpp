@@ -58,6 +58,7 @@ HopperAccuracyRun run_hopper_accuracy(const Scene& scene, const std::string& bac
   r.backend = sum.backend;
   r.dt_over_rayleigh = sum.dt_over_rayleigh;
   r.skin = scene.neighbor_skin;
+  r.rebuild_trigger = scene.rebuild_trigger;
   r.wall_seconds = wall;
   r.cpu_seconds = cpu;
   r.particle_steps_per_second = sum.particle_steps_per_second;
@@ -133,6 +134,7 @@ std::vector<AccuracyRow> hopper_accuracy_rows(const HopperAccuracyRun& run, cons
   base.precision = precision;
   base.dt_over_rayleigh = run.dt_over_rayleigh;
   base.skin = run.skin;
+  base.rebuild = rebuild_policy_name(run.rebuild_trigger);
   base.reference = is_reference;
   base.wall_seconds = run.wall_seconds;
   base.cpu_seconds = run.cpu_seconds;

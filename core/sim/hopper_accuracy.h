@@ -32,6 +32,7 @@ Scene hopper_accuracy_scene(const Scene& base, const HopperAccuracySize& size, d
 struct HopperAccuracyRun {
   std::string backend;                  // the backend's name
   double dt_over_rayleigh = 0, skin = 0;
+  double rebuild_trigger = 0.5;         // physics.rebuild_trigger, fraction of the skin
   double wall_seconds = 0;              // the whole run (fill, settling, discharge), s
   double cpu_seconds = 0;               // CPU time of the process over the run (all threads), s
   double particle_steps_per_second = 0;

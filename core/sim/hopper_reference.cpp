@@ -38,6 +38,7 @@ std::string hopper_reference_json(const HopperAccuracyRun& ref, const HopperRefe
   j["backend"] = ref.backend;
   j["dt_over_rayleigh"] = ref.dt_over_rayleigh;
   j["skin_d"] = ref.skin;
+  j["rebuild_trigger"] = ref.rebuild_trigger;
   j["seeds"] = ref.seeds;
   j["wall_s"] = ref.wall_seconds;
   j["cpu_s"] = ref.cpu_seconds;
@@ -75,6 +76,7 @@ HopperAccuracyRun read_hopper_reference(const std::string& path, const HopperRef
     r.backend = j.at("backend").get<std::string>();
     r.dt_over_rayleigh = j.at("dt_over_rayleigh").get<double>();
     r.skin = j.at("skin_d").get<double>();
+    r.rebuild_trigger = j.at("rebuild_trigger").get<double>();
     r.seeds = j.at("seeds").get<int>();
     r.wall_seconds = j.at("wall_s").get<double>();
     r.cpu_seconds = j.at("cpu_s").get<double>();

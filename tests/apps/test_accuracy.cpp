@@ -76,11 +76,25 @@ TEST(AccuracyCli, ASecondSweepReusesTheReference) {
   EXPECT_NE(both.output.find("excludes"), std::string::npos) << both.output;
 }
 
+// --rebuild sweeps the rebuild trigger: one row pair per trigger, named in the rebuild column.
+TEST(AccuracyCli, RebuildTriggersAreSwept) {
+  const std::string out = test::fresh_temp_dir("accuracy_rebuild");
+  const auto r = test::run_sandglass("accuracy --backend cpu --threads 1 --cases hopper --dt 0.5 --skin 0.3 "
+                                     "--rebuild 0.5,1 --reference-dt 0.45 --grains 200 --hopper-time 0.75 "
+                                     "--settle-time 0.1 --no-plot --out " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::string csv = test::read_text(out + "/accuracy.csv");
+  EXPECT_EQ(count_lines_containing(csv, "hopper_flow_rate,cpu,double,0.5,0.3,half_skin,sweep"), 1) << csv;
+  EXPECT_EQ(count_lines_containing(csv, "hopper_flow_rate,cpu,double,0.5,0.3,1_skin,sweep"), 1) << csv;
+  EXPECT_EQ(count_lines_containing(csv, "hopper_flow_rate,cpu,double,0.45,0.3,half_skin,reference"), 1) << csv;
+  EXPECT_NE(test::read_text(out + "/reference.json").find("\"rebuild_trigger\": 0.5"), std::string::npos);
+}
+
 TEST(AccuracyCli, BadListsNameTheFlag) {
   const std::string out = test::fresh_temp_dir("accuracy_bad");
   struct Bad { std::string flags, says; };
   for (const Bad& b : {Bad{"--dt 0.1,0", "--dt: \"0\" is not allowed"}, Bad{"--dt 0.1,x", "--dt: \"x\""},
-                       Bad{"--skin 3", "--skin: \"3\""}, Bad{"--cases impact,silo", "--cases: \"silo\" is not one of"},
+                       Bad{"--skin 3", "--skin: \"3\""}, Bad{"--rebuild 0.5,1.5", "--rebuild: \"1.5\" is not allowed"}, Bad{"--cases impact,silo", "--cases: \"silo\" is not one of"},
                        Bad{"--precision float", "--precision: \"float\" is not one of double"}}) {
     const auto r = test::run_sandglass("accuracy --backend cpu --no-plot --out " + out + " " + b.flags);
     EXPECT_EQ(r.code, 1) << b.flags << "\n" << r.output;

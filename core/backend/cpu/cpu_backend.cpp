@@ -40,6 +40,7 @@ CpuBackend::CpuBackend(const Scene& scene, const BackendOptions& opt)
     dmax = std::max(dmax, 2.0 * g.radius);
   }
   skin_ = scene.neighbor_skin * dmax;
+  trigger_ = scene.rebuild_trigger * skin_;
 
   grain_pairs_ = grain_pair_table<double>(scene);
   wall_pairs_ = wall_pair_table<double>(scene);
@@ -185,9 +186,9 @@ void CpuBackend::advance(std::uint64_t steps) {
   for (std::uint64_t k = 0; k < steps; ++k) {
     kick(half_dt);
     const double max_d2 = drift_and_max_displacement2();
-    // Rebuild once any grain has moved more than half the skin: until then no pair can have come
-    // into contact unlisted.
-    if (force_rebuild_ || max_d2 > 0.25 * skin_ * skin_) rebuild();
+    // Rebuild once any grain has moved more than the trigger (half the skin by default: until then no
+    // pair can have come into contact unlisted).
+    if (force_rebuild_ || max_d2 > trigger_ * trigger_) rebuild();
     compute_forces();
     kick(half_dt);
     time_ += dt_;

@@ -50,6 +50,7 @@ class CpuBackend final : public Backend {
   Vec3d gravity_{0, 0, 0};
   double dt_ = 0;
   double skin_ = 0;              // absolute Verlet skin, m
+  double trigger_ = 0;           // a displacement beyond this since the last rebuild rebuilds, m
   bool clamp_normal_ = false;
   bool frictionless_ = false;    // the scene has μ = 0 everywhere: springs and spin are skipped
   bool rotation_ = true;         // physics.rotation; false: ω is never integrated (every loop honours it)

@@ -68,6 +68,7 @@ CudaBackend<Real>::CudaBackend(const Scene& scene, const BackendOptions& opt)
   reset_.zero(stream_);
   max_radius_ = static_cast<Real>(0.5 * dmax);
   skin_ = static_cast<Real>(scene.neighbor_skin * dmax);
+  trigger_ = static_cast<Real>(scene.rebuild_trigger * scene.neighbor_skin * dmax);
 
   // Pair tables and walls, computed on the host exactly as for the CPU backend.
   grain_pairs_.upload(grain_pair_table<Real>(scene));
@@ -108,7 +109,7 @@ int CudaBackend<Real>::read_flag(int* device_flag) {
 
 template <class Real>
 void CudaBackend<Real>::kick_drift(int half_kicks, Real drift_dt) {
-  cuda::launch_kick_drift(grains(), variant_, Real(0.5) * dt_, half_kicks, drift_dt, Real(0.5) * skin_, need_rebuild(),
+  cuda::launch_kick_drift(grains(), variant_, Real(0.5) * dt_, half_kicks, drift_dt, trigger_, need_rebuild(),
                           stream_);
 }
 

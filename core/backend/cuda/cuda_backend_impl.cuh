@@ -156,6 +156,7 @@ class CudaBackend final : public Backend {
 
   int n_ = 0, n_materials_ = 0;
   Real dt_, skin_, max_radius_ = 0;
+  Real trigger_ = 0;  // rebuild once a grain moved more than this since the last rebuild, m
   Vec3<Real> gravity_;
   bool clamp_normal_;
   // The compiled variant of the step kernels the scene runs (the CPU backend's switches): no friction,

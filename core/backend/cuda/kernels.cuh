@@ -67,11 +67,11 @@ struct ForceParams {
 
 // ---- step kernels (step_kernels.cu) --------------------------------------------------------------
 // half_kicks (1 or 2) times v += half_dt F/m, ω += half_dt T/I (as `variant` says); then, if drift_dt > 0,
-// x += drift_dt v and raise *need_rebuild when a grain has moved more than half the skin since the last
-// rebuild.
+// x += drift_dt v and raise *need_rebuild when a grain has moved more than `trigger` (m; half the skin
+// by default) since the last rebuild.
 template <class Real>
 void launch_kick_drift(const Grains<Real>& g, const StepVariant& variant, Real half_dt, int half_kicks,
-                       Real drift_dt, Real half_skin, int* need_rebuild, cudaStream_t s);
+                       Real drift_dt, Real trigger, int* need_rebuild, cudaStream_t s);
 template <class Real>
 void launch_forces(const Grains<Real>& g, const Neighbors<Real>& nb, const ForceParams<Real>& p, cudaStream_t s);
 

@@ -37,7 +37,7 @@ __device__ Vec3<Real> spin_of(const Grains<Real>& g, int i) {
 // kSpin = false leaves ω as it is (rotation off, or no torques: μ = 0); kPlanar moves only x, z, v_x,
 // v_z and ω_y. The general variant honours rotation = false with 1/I = 0, as the CPU's does.
 template <class Real, bool kSpin, bool kPlanar>
-__global__ void kick_drift_kernel(Grains<Real> g, Real half_dt, int half_kicks, Real drift_dt, Real half_skin2,
+__global__ void kick_drift_kernel(Grains<Real> g, Real half_dt, int half_kicks, Real drift_dt, Real trigger2,
                                   bool rotation, int* need_rebuild) {
   const int i = blockIdx.x * blockDim.x + threadIdx.x;
   if (i >= g.n) return;
@@ -64,7 +64,7 @@ __global__ void kick_drift_kernel(Grains<Real> g, Real half_dt, int half_kicks, 
   g.x[i] = x.x, g.z[i] = x.z;
   if constexpr (!kPlanar) g.y[i] = x.y;
   const Vec3<Real> d = x - Vec3<Real>{g.x_ref[i], kPlanar ? Real(0) : g.y_ref[i], g.z_ref[i]};
-  if (glm::dot(d, d) > half_skin2) *need_rebuild = 1;
+  if (glm::dot(d, d) > trigger2) *need_rebuild = 1;
 }
 
 // One thread per grain sums its contacts in list order: no atomics, same order as the CPU backend.
@@ -142,10 +142,10 @@ __global__ void forces_kernel(Grains<Real> g, Neighbors<Real> nb, ForceParams<Re
 
 template <class Real>
 void launch_kick_drift(const Grains<Real>& g, const StepVariant& variant, Real half_dt, int half_kicks,
-                       Real drift_dt, Real half_skin, int* need_rebuild, cudaStream_t s) {
+                       Real drift_dt, Real trigger, int* need_rebuild, cudaStream_t s) {
   if (g.n == 0) return;
   auto run = [&](auto kernel) {
-    kernel<<<blocks_for(g.n), kBlock, 0, s>>>(g, half_dt, half_kicks, drift_dt, half_skin * half_skin,
+    kernel<<<blocks_for(g.n), kBlock, 0, s>>>(g, half_dt, half_kicks, drift_dt, trigger * trigger,
                                               variant.rotation, need_rebuild);
   };
   if (variant.spin) variant.planar ? run(kick_drift_kernel<Real, true, true>) : run(kick_drift_kernel<Real, true, false>);

@@ -205,6 +205,16 @@ TEST(SceneErrors, NeighborSkinOutOfRange) {
                        {"must be in (0, 2] diameters"}));
 }
 
+TEST(SceneErrors, RebuildTriggerOutOfRange) {
+  for (const char* value : {"0", "1.5", "-0.5"}) {
+    const std::string text = edited(kParticles, "gravity = [0.0, 0.0, -9.81]",
+                                    std::string("gravity = [0.0, 0.0, -9.81]\nrebuild_trigger = ") + value);
+    EXPECT_TRUE(rejected(text, line_of(text, "rebuild_trigger"), "physics.rebuild_trigger",
+                         {"must be in (0, 1] of the skin (0.5: no contact can be missed)"}))
+        << value;
+  }
+}
+
 // [SECTION] Several errors at once -------------------------------------------------------------------
 
 TEST(SceneErrors, EveryErrorOfAFileIsReportedTogether) {

@@ -43,6 +43,7 @@ TEST(SceneLoader, ParticlesSceneDefaults) {
   EXPECT_EQ(s.gravity, Vec3d(0, 0, -9.81));
   EXPECT_EQ(s.normal_model, NormalForceModel::NonAttractive);
   EXPECT_DOUBLE_EQ(s.neighbor_skin, 0.3);
+  EXPECT_DOUBLE_EQ(s.rebuild_trigger, 0.5);
   EXPECT_FALSE(s.removal_below_z.has_value());
   // [flow]
   EXPECT_DOUBLE_EQ(s.steady_after, 0.3);
@@ -69,6 +70,7 @@ TEST(SceneLoader, EveryOptionalKeyIsRead) {
       "end_time = 0.01\nallow_unsafe_dt = true\nexpected_impact_speed = 3.5\n"
       "[output]\nsnapshot_every = 0.002\ntimeseries_every = 0.0005\n"
       "[physics]\ngravity = [1.0, 2, -3.0]\nnormal_force = \"attractive\"\nneighbor_skin = 0.5\n"
+      "rebuild_trigger = 0.75\n"
       "removal_below_z = -0.25\n"
       "[flow]\nsteady_after = 0.125\n");
   const std::string with_particle = edited(text, "radius = 0.005",
@@ -84,6 +86,7 @@ TEST(SceneLoader, EveryOptionalKeyIsRead) {
   EXPECT_EQ(s.gravity, Vec3d(1, 2, -3));  // integers are accepted where numbers go
   EXPECT_EQ(s.normal_model, NormalForceModel::Attractive);
   EXPECT_DOUBLE_EQ(s.neighbor_skin, 0.5);
+  EXPECT_DOUBLE_EQ(s.rebuild_trigger, 0.75);
   ASSERT_TRUE(s.removal_below_z.has_value());
   EXPECT_DOUBLE_EQ(*s.removal_below_z, -0.25);
   EXPECT_DOUBLE_EQ(s.steady_after, 0.125);

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <random>
 
@@ -122,6 +123,28 @@ TEST(CpuBackend, FrictionlessSpecialisationEqualsGeneralLoop) {
   b.advance(1500);
   EXPECT_TRUE(same_state(a.host_view(), b.host_view()));
   EXPECT_GT(a.counters().neighbor_rebuilds, 1u);
+}
+
+// physics.rebuild_trigger: the list is rebuilt once a grain moved that fraction of the skin, so a larger
+// trigger rebuilds less often (0.5, the default, is the one that can miss no contact).
+TEST(CpuBackend, RebuildTriggerSetsHowOftenTheListIsRebuilt) {
+  std::uint64_t rebuilds[3] = {};
+  const double triggers[3] = {0.25, 0.5, 1.0};
+  for (int k = 0; k < 3; ++k) {
+    Scene s = cloud(400, 5);
+    s.rebuild_trigger = triggers[k];
+    BackendOptions opt;
+    opt.threads = 2;
+    CpuBackend b(s, opt);
+    b.advance(2000);
+    rebuilds[k] = b.counters().neighbor_rebuilds;
+  }
+  EXPECT_GT(rebuilds[0], rebuilds[1]);
+  EXPECT_GT(rebuilds[1], rebuilds[2]);
+  EXPECT_GT(rebuilds[2], 1u);
+  std::printf("rebuilds in 2000 steps at trigger 0.25 / 0.5 / 1 skin: %llu / %llu / %llu\n",
+              static_cast<unsigned long long>(rebuilds[0]), static_cast<unsigned long long>(rebuilds[1]),
+              static_cast<unsigned long long>(rebuilds[2]));
 }
 
 }  // namespace

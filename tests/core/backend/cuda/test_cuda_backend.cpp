@@ -55,6 +55,21 @@ TEST(CudaBackend, FloatStaysCloseToDouble) {
   EXPECT_LT(diff, 1e-3);
 }
 
+// A rebuild trigger of the whole skin (fewer rebuilds, contacts may be missed) on the GPU gives the
+// CPU's answer with the same trigger: the trigger is the same parameter on both backends.
+TEST(CudaBackend, RebuildTriggerMatchesCpu) {
+  SKIP_WITHOUT_GPU();
+  Scene s = settling();
+  s.rebuild_trigger = 1.0;
+  auto cpu = backend("cpu", s), gpu = backend("cuda", s, "double"), half = backend("cuda", settling(), "double");
+  cpu->advance(1000);
+  gpu->advance(1000);
+  half->advance(1000);
+  EXPECT_LT(max_position_difference(cpu->host_view(), gpu->host_view()), 1e-9);
+  EXPECT_EQ(gpu->counters().neighbor_rebuilds, cpu->counters().neighbor_rebuilds);
+  EXPECT_LT(gpu->counters().neighbor_rebuilds, half->counters().neighbor_rebuilds);
+}
+
 // A skin of 1.5 d gives ~40 partners per grain: the list must grow past its first capacity (16) and
 // still give the CPU's answer.
 TEST(CudaBackend, NeighbourOverflowGrowsTheListAndStaysExact) {
