@@ -18,6 +18,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib import ticker  # noqa: E402
 
 
 def number(text):
@@ -66,6 +67,12 @@ def main(csv_path, png_path):
             ax.plot([p[0] for p in front], [p[1] for p in front], "k--", lw=1.2, label="Pareto front")
         ax.set_xscale("log")
         ax.set_yscale("log")
+        # Plain numbers at 1, 2, 5 × 10^k, no labels on the other minor ticks (they overlap when the
+        # points span less than a decade).
+        for axis in (ax.xaxis, ax.yaxis):
+            axis.set_major_locator(ticker.LogLocator(subs=(1.0, 2.0, 5.0)))
+            axis.set_major_formatter(ticker.FormatStrFormatter("%g"))
+            axis.set_minor_formatter(ticker.NullFormatter())
         ax.set_xlabel("wall time, s")
         ax.set_ylabel("|relative error|" if case != "impact_restitution" else "|e' - e|")
         ax.set_title(case + ("  (labels: dt/T_R / skin d [/ rebuild trigger])" if case.startswith("hopper") else "  (labels: dt/T_R)"),

@@ -66,15 +66,15 @@ std::string accuracy_csv(const std::vector<AccuracyRow>& rows) {
 std::string accuracy_text_table(const std::vector<AccuracyRow>& rows) {
   std::string out;
   char line[512];
-  const char* fmt = "%-18s %-12s %-7s %7s %6s %9s %9s %13s %11s %11s  %-6s %s\n";
-  std::snprintf(line, sizeof line, fmt, "case", "backend", "prec", "dt/T_R", "skin", "wall s", "cpu s", "particle-st/s",
-                "error", "uncertainty", "front", "note");
+  const char* fmt = "%-18s %-12s %-7s %7s %6s %-10s %9s %9s %13s %11s %11s  %-6s %s\n";
+  std::snprintf(line, sizeof line, fmt, "case", "backend", "prec", "dt/T_R", "skin", "rebuild", "wall s", "cpu s",
+                "particle-st/s", "error", "uncertainty", "front", "note");
   out += line;
   for (const AccuracyRow& r : rows) {
     std::string note = r.reference ? "reference run" : r.within_noise() ? "within noise: |error| <= uncertainty" : "";
     if (!r.detail.empty()) note += (note.empty() ? "" : "; ") + r.detail;
     std::snprintf(line, sizeof line, fmt, r.case_name.c_str(), r.backend.c_str(), r.precision.c_str(),
-                  number("%.3g", r.dt_over_rayleigh).c_str(), number("%.3g", r.skin).c_str(),
+                  number("%.3g", r.dt_over_rayleigh).c_str(), number("%.3g", r.skin).c_str(), r.rebuild.c_str(),
                   number("%.3f", r.wall_seconds).c_str(), number("%.3f", r.cpu_seconds).c_str(),
                   number("%.4g", r.particle_steps_per_second).c_str(),
                   number("%+.3e", r.error).c_str(), number("%.2e", r.uncertainty).c_str(), r.pareto ? "*" : "",
