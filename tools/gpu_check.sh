@@ -8,7 +8,7 @@
 #   tests:     GPU_TEST_FILTER, SKIP_ALL_TESTS, SKIP_SANITIZER, SKIP_RACECHECK, SKIP_VALIDATE
 #   racecheck: RACECHECK_FILTER, RACECHECK_S (time limit, s)
 #   ensemble:  ENS_SEEDS (8), ENS_JOBS (1 run at a time: 4 at once on one H200 took 104 s each, 26 s per run), ENS_PRECISION ("float double"); long: LONG_TIME (6.5 s)
-#   bench:     ONLY_SPECIALISATIONS;  accuracy: ACC_PRECISION, ACC_CASES, ACC_DT, ACC_SKIN, ACC_REF_SEEDS, ACC_REF_FROM (a reference.json)
+#   bench:     ONLY_SPECIALISATIONS;  accuracy: ACC_PRECISION, ACC_CASES, ACC_DT, ACC_SKIN, ACC_REBUILD, ACC_REF_SEEDS, ACC_REF_FROM (a reference.json)
 set -uo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=$root/build/release
@@ -130,7 +130,7 @@ if has accuracy; then
   else reference=(--reference-dt 0.02 --reference-seeds "${ACC_REF_SEEDS:-1}"); fi
   run accuracy $B/sandglass accuracy --backend cuda --precision "${ACC_PRECISION:-float,double}" \
       --cases "${ACC_CASES:-impact,hopper}" --dt "${ACC_DT:-0.05,0.1,0.2,0.3,0.5}" --skin "${ACC_SKIN:-0.15,0.3,0.6}" \
-      "${reference[@]}" --no-plot --out "$out/accuracy"
+      --rebuild "${ACC_REBUILD:-0.5}" "${reference[@]}" --no-plot --out "$out/accuracy"
 fi
 if has paper; then
   run paper bash "$root/tools/paper_figures.sh" --stage simulate --backend cuda --time "${PAPER_TIME:-6.5}" \
