@@ -183,6 +183,9 @@ int check_command(const std::string& path) {
                 h.width, h.thickness, h.height, h.outlet_width, h.outlet_width / h.sizes.largest(), h.settle_time,
                 h.discharge == HopperSpec::Discharge::Recycle ? "recycling" : "deleting discharged grains");
   }
+  const Scene& sc = ls.scene;
+  std::printf("neighbours   skin %.3g d, rebuilt once a grain moved %.3g of it%s\n", sc.neighbor_skin, sc.rebuild_trigger,
+              sc.rebuild_trigger > 0.5 ? " (above 0.5: contacts can be missed)" : "");
   std::printf("memory       ≈ %.1f MiB (CPU backend)\n", memory_estimate_bytes(ls.scene) / (1024.0 * 1024.0));
   std::printf("ok: %s is valid\n", ls.scene.source_path.c_str());
   return 0;

@@ -19,6 +19,7 @@ TEST(Cli, CheckPrintsDerivedQuantities) {
   EXPECT_NE(r.output.find("0.200 T_R"), std::string::npos);
   EXPECT_NE(r.output.find("grains       3000"), std::string::npos);
   EXPECT_NE(r.output.find("memory"), std::string::npos);
+  EXPECT_NE(r.output.find("neighbours   skin 0.3 d, rebuilt once a grain moved 0.5 of it\n"), std::string::npos) << r.output;
 }
 
 TEST(Cli, BadSceneExitsWithFileLineAndKey) {
