@@ -16,7 +16,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
-#include <fstream>
 #include <functional>
 #include <sstream>
 #include <stdexcept>
@@ -178,11 +177,9 @@ std::vector<AccuracyRow> impact_rows(const std::string& backend, const std::stri
 // `flush(rows so far)` runs after every hopper run, so that a sweep cut short (a time limit, a lost
 // machine) still leaves every finished row on disk.
 std::string read_text_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("accuracy: " + path + ": cannot be read");
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+  std::string text;
+  if (!read_whole_file(path, text)) throw std::runtime_error("accuracy: " + path + ": cannot be read");
+  return text;
 }
 
 // The reference (run here, or read with --reference-from) is written to out/reference.json for later

@@ -58,6 +58,10 @@ void rename_onto(const std::string& temp_path, const std::string& path);
 // Writes `contents` (bytes, no newline translation) to `path` through an AtomicFile.
 void write_file_atomically(const std::string& path, const std::string& contents);
 
+// The whole file, bytes as they are, into `text`; false (text untouched, errno set) when it cannot be
+// opened. The counterpart of write_file_atomically for the readers of small text files.
+bool read_whole_file(const std::string& path, std::string& text);
+
 // Creates `dir` and any missing parents; does nothing if it already is a directory. Throws
 // std::runtime_error naming the offending path when a file (not a directory) is in the way or the
 // directory cannot be created. An empty string means the current directory and is accepted.

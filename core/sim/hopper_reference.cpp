@@ -1,11 +1,11 @@
 #include "core/sim/hopper_reference.h"
 
+#include "core/io/atomic_file.h"
+
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <stdexcept>
 
 namespace sg {
@@ -52,11 +52,9 @@ std::string hopper_reference_json(const HopperAccuracyRun& ref, const HopperRefe
 }
 
 HopperAccuracyRun read_hopper_reference(const std::string& path, const HopperReferenceKey& expected) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("--reference-from " + path + ": cannot be read");
-  std::stringstream text;
-  text << in.rdbuf();
-  const nlohmann::json j = nlohmann::json::parse(text.str(), nullptr, false);
+  std::string text;
+  if (!read_whole_file(path, text)) throw std::runtime_error("--reference-from " + path + ": cannot be read");
+  const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
   if (j.is_discarded() || !j.is_object() || !j.contains("what") || j["what"] != "sandglass accuracy: hopper reference")
     throw std::runtime_error("--reference-from " + path + ": not a reference.json written by sandglass accuracy");
   try {

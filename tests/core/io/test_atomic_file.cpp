@@ -147,6 +147,17 @@ TEST_F(AtomicFileTest, WriteFileAtomicallyKeepsBytesExactly) {
   EXPECT_EQ(entries(), std::vector<std::string>{"bin"});
 }
 
+TEST_F(AtomicFileTest, ReadWholeFileGivesTheBytesWritten) {
+  const std::string contents("a\0b\r\nc\n\xff", 8);
+  write_file_atomically(path("bin"), contents);
+  std::string text = "untouched";
+  ASSERT_TRUE(read_whole_file(path("bin"), text));
+  EXPECT_EQ(text, contents);
+  text = "untouched";
+  EXPECT_FALSE(read_whole_file(path("missing"), text));
+  EXPECT_EQ(text, "untouched");
+}
+
 TEST_F(AtomicFileTest, EnsureDirectoryCreatesParentsAndIsIdempotent) {
   const std::string d = path("a/b/c");
   ensure_directory(d);
