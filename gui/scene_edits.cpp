@@ -1,12 +1,12 @@
 #include "gui/scene_edits.h"
 
-#include <fstream>
 #include <sstream>
 #include <stdexcept>
 
 #include <toml++/toml.h>
 
 #include "core/scene/embedded_scene.h"
+#include "core/io/atomic_file.h"
 #include "core/scene/time_step.h"
 
 namespace sg::gui {
@@ -35,11 +35,9 @@ toml::table parse(const SceneSource& source) {
 
 SceneSource read_scene_source(const std::string& path) {
   if (path.empty()) return {embedded_default_scene(), "<embedded>"};
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot read the scene file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return {text.str(), path};
+  std::string text;
+  if (!read_whole_file(path, text)) throw std::runtime_error(path + ": cannot read the scene file");
+  return {text, path};
 }
 
 SceneEdits current_edits(const SceneSource& source, const Scene& scene) {

@@ -1,11 +1,10 @@
 #include "apps/sandglass/gui_command.h"
 
 #include <cstdio>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #include "apps/sandglass/render_args.h"
+#include "core/io/atomic_file.h"
 #ifdef SANDGLASS_WITH_GUI
 #include "gui/gui.h"
 #endif
@@ -40,11 +39,8 @@ int gui_command(const GuiArgs& a) {
   o.samples = a.samples;
   o.script = a.script;
   if (!a.script_file.empty()) {
-    std::ifstream in(a.script_file);
-    if (!in) throw std::runtime_error("--script-file " + a.script_file + ": cannot read it");
-    std::ostringstream text;
-    text << in.rdbuf();
-    o.script = text.str();
+    if (!sg::read_whole_file(a.script_file, o.script))
+      throw std::runtime_error("--script-file " + a.script_file + ": cannot read it");
   }
   return gui::run_gui(o);
 #else

@@ -6,11 +6,11 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
-#include <fstream>
 #include <map>
 #include <sstream>
 
 #include "core/scene/hopper_builder.h"
+#include "core/io/atomic_file.h"
 #include "core/scene/stability_section.h"
 #include "core/scene/time_step.h"
 
@@ -358,11 +358,10 @@ LoadedScene load_scene_string(const std::string& text, const std::string& source
 }
 
 LoadedScene load_scene_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw SceneError({path + ": cannot open the scene file (" + std::string(std::strerror(errno)) + ")"});
-  std::ostringstream text;
-  text << in.rdbuf();
-  return load_scene_string(text.str(), path);
+  std::string text;
+  if (!read_whole_file(path, text))
+    throw SceneError({path + ": cannot open the scene file (" + std::string(std::strerror(errno)) + ")"});
+  return load_scene_string(text, path);
 }
 
 }  // namespace sg
