@@ -150,8 +150,11 @@ std::string bench_table(const std::vector<BenchRow>& rows) {
                 "precision", "steps", "wall s", "device s", "particle-st/s", "rebuilds", "contacts");
   out += line;
   for (const auto& r : rows) {
-    std::snprintf(line, sizeof line, "%-42s %9lld %-12s %-9s %7lld %9.3f %9.3f %14.4g %9lld %9.2f\n", r.scene.c_str(),
-                  r.grains, r.backend.c_str(), r.precision.c_str(), r.steps, r.wall_seconds, r.device_seconds,
+    // No device clock on the CPU backend: a dash, not the "unmeasured" sentinel.
+    char device[32] = "-";
+    if (r.device_seconds >= 0) std::snprintf(device, sizeof device, "%.3f", r.device_seconds);
+    std::snprintf(line, sizeof line, "%-42s %9lld %-12s %-9s %7lld %9.3f %9s %14.4g %9lld %9.2f\n", r.scene.c_str(),
+                  r.grains, r.backend.c_str(), r.precision.c_str(), r.steps, r.wall_seconds, device,
                   r.particle_steps_per_second, r.neighbor_rebuilds, r.mean_contacts);
     out += line;
     for (const auto& [phase, s] : r.phases) {
@@ -168,7 +171,8 @@ std::string bench_json(const std::vector<BenchRow>& rows, const std::string& dev
   for (const auto& r : rows) {
     nlohmann::ordered_json row;
     row["scene"] = r.scene, row["grains"] = r.grains, row["backend"] = r.backend, row["precision"] = r.precision;
-    row["steps"] = r.steps, row["wall_seconds"] = r.wall_seconds, row["device_seconds"] = r.device_seconds;
+    row["steps"] = r.steps, row["wall_seconds"] = r.wall_seconds;
+    row["device_seconds"] = r.device_seconds >= 0 ? nlohmann::ordered_json(r.device_seconds) : nlohmann::ordered_json();
     row["particle_steps_per_second"] = r.particle_steps_per_second;
     row["neighbor_rebuilds"] = r.neighbor_rebuilds, row["mean_contacts_per_grain"] = r.mean_contacts;
     for (const auto& [phase, s] : r.phases) row["phase_seconds"][phase] = s;
