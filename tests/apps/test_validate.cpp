@@ -11,7 +11,9 @@
 #include <string>
 #include <vector>
 
+#include "core/backend/backend.h"
 #include "support/cli.h"
+#include "support/gpu_skip.h"
 
 namespace sg {
 namespace {
@@ -105,8 +107,9 @@ TEST_F(Validate, ExitsZeroAndSaysEveryCasePasses) {
   EXPECT_NE(std::system(("ls '" + *out_ + "' | grep -q '\\.tmp\\.'").c_str()), 0);
 }
 
-TEST_F(Validate, EveryRequiredCaseHasAPassingRow) {
-  const auto rows = read_csv(*out_ + "/validation.csv");
+// Every required case has exactly one row in DIR/validation.csv, and it passes.
+void expect_every_required_case_passes(const std::string& dir) {
+  const auto rows = read_csv(dir + "/validation.csv");
   ASSERT_GT(rows.size(), 150u);
   for (const auto& q : required_cases()) {
     int found = 0;
@@ -120,6 +123,11 @@ TEST_F(Validate, EveryRequiredCaseHasAPassingRow) {
     EXPECT_EQ(found, 1) << "test " << q.test << " " << q.material << " " << q.normal_force << " " << q.quantity
                         << " at " << q.value;
   }
+}
+
+TEST_F(Validate, EveryRequiredCaseHasAPassingRow) {
+  expect_every_required_case_passes(*out_);
+  const auto rows = read_csv(*out_ + "/validation.csv");
   // Only rows without a closed form (test 5 below gross sliding) or of the attractive law in tests 6
   // and 7b are informative; nothing fails.
   for (const auto& r : rows) {
@@ -175,10 +183,28 @@ TEST_F(Validate, Test5CurveCoversSlidingAndSticking) {
 TEST(ValidateCli, BadFlagsAreRejected) {
   EXPECT_NE(test::run_sandglass("validate --backend gpu").code, 0);
   EXPECT_NE(test::run_sandglass("validate --no-such-flag").code, 0);
-  // Without a GPU the CUDA backend says why instead of validating the CPU.
-  const test::CliResult r =
-      test::run_sandglass("validate --backend cuda --out " + test::fresh_temp_dir("validate_cuda"));
-  if (r.code == 1) EXPECT_NE(r.output.find("--backend cuda: not available"), std::string::npos) << r.output;
+  // Without a GPU the CUDA backend says why instead of validating the CPU (with one:
+  // CudaValidate.EveryRequiredCasePassesInFloatAndDouble).
+  if (!cuda_available(nullptr)) {
+    const test::CliResult r =
+        test::run_sandglass("validate --backend cuda --out " + test::fresh_temp_dir("validate_cuda"));
+    EXPECT_EQ(r.code, 1) << r.output;
+    EXPECT_NE(r.output.find("--backend cuda: not available"), std::string::npos) << r.output;
+  }
+}
+
+// The impact benchmarks on the GPU, as a user runs them, in both precisions: every case passes with
+// the tolerances of docs/validation.md (the same as the CPU's; float's are justified there).
+TEST(CudaValidate, EveryRequiredCasePassesInFloatAndDouble) {
+  SKIP_WITHOUT_GPU();
+  for (const char* precision : {"double", "float"}) {
+    const std::string out = test::fresh_temp_dir(std::string("validate_cuda_") + precision);
+    const test::CliResult r =
+        test::run_sandglass(std::string("validate --backend cuda --precision ") + precision + " --out " + out);
+    EXPECT_EQ(r.code, 0) << precision << ":\n" << r.output;
+    EXPECT_NE(r.output.find(" 0 fail;"), std::string::npos) << precision << ":\n" << r.output;
+    expect_every_required_case_passes(out);
+  }
 }
 
 }  // namespace
