@@ -42,6 +42,7 @@ struct BackendCounters {
   std::uint64_t neighbor_rebuilds = 0;
   std::uint64_t list_growths = 0;    // CUDA: neighbour-list capacity grown after an overflow
   std::uint64_t graph_captures = 0;  // CUDA: step graphs captured (again after each buffer reallocation)
+  std::uint64_t host_copies = 0;     // CUDA: downloads of the whole state to the host (host_view after a step)
 };
 
 // Sums over all grains for a time-series row.
@@ -82,6 +83,9 @@ class Backend {
 
   // Read-only state in host memory (the CUDA backend copies it down first; do this only for output).
   virtual ParticleView host_view() = 0;
+  // Read-only state where the backend keeps it, with no copy (particle_state.h): the default is the host
+  // view (the CPU backend's own arrays); the CUDA backend returns its device arrays, in its precision.
+  virtual ResidentView resident_view() { return resident_view_of(host_view()); }
 
   // Commands, applied between steps.
   virtual void set_slot_open(int wall, bool open) = 0;

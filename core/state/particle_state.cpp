@@ -1,6 +1,8 @@
 #include "core/state/particle_state.h"
 
 #include <algorithm>
+#include <stdexcept>
+#include <string>
 
 namespace sg {
 
@@ -41,6 +43,22 @@ ParticleView make_host_view(const ParticleState& s) {
   v.radius = s.radius.data(); v.mass = s.mass.data();
   v.material = s.material.data(); v.id = s.id.data(); v.contacts = s.contacts.data();
   return v;
+}
+
+ResidentView resident_view_of(const ParticleView& v) {
+  ResidentView r;
+  r.space = v.space;
+  r.scalar = ScalarType::Float64;
+  r.count = v.count;
+  r.x = v.x, r.y = v.y, r.z = v.z, r.vx = v.vx, r.vy = v.vy, r.vz = v.vz, r.wx = v.wx, r.wy = v.wy, r.wz = v.wz;
+  r.fx = v.fx, r.fy = v.fy, r.fz = v.fz, r.radius = v.radius, r.mass = v.mass;
+  r.material = v.material, r.id = v.id, r.contacts = v.contacts;
+  return r;
+}
+
+void ResidentView::throw_scalar_mismatch(const char* asked) const {
+  throw std::logic_error(std::string("ResidentView: asked for ") + asked + " arrays, but the backend keeps " +
+                         (scalar == ScalarType::Float64 ? "double" : "float") + " (check ResidentView::scalar)");
 }
 
 ParticleState copy_of(const ParticleView& v) {

@@ -44,6 +44,42 @@ struct ParticleView {
   const std::int32_t *material = nullptr, *id = nullptr, *contacts = nullptr;
 };
 
+// The type of a resident view's real arrays: the backend's precision.
+enum class ScalarType { Float64, Float32 };
+
+// Read-only view of the state where the backend keeps it, with no copy: the CPU backend's host arrays
+// (double), or the CUDA backend's device arrays in its precision (float or double). For code that runs
+// its own kernels or loops on the state without a round trip through the host — a user's analysis, a
+// coupling, a renderer of its own. Valid like ParticleView (until the next step or change of grain
+// count); the backend has finished writing the arrays when it returns the view. Positions in m, SI
+// throughout; arrays in the backend's current order (use `id`).
+struct ResidentView {
+  MemorySpace space = MemorySpace::Host;
+  ScalarType scalar = ScalarType::Float64;
+  std::size_t count = 0;
+  const void *x = nullptr, *y = nullptr, *z = nullptr;
+  const void *vx = nullptr, *vy = nullptr, *vz = nullptr;
+  const void *wx = nullptr, *wy = nullptr, *wz = nullptr;
+  const void *fx = nullptr, *fy = nullptr, *fz = nullptr;
+  const void *radius = nullptr, *mass = nullptr;
+  const std::int32_t *material = nullptr, *id = nullptr, *contacts = nullptr;
+
+  // A real array as T (float or double); throws std::logic_error when T is not the view's scalar type.
+  template <class T>
+  const T* as(const void* field) const {
+    static_assert(sizeof(T) == 4 || sizeof(T) == 8, "float or double");
+    if ((sizeof(T) == 8) != (scalar == ScalarType::Float64))
+      throw_scalar_mismatch(sizeof(T) == 8 ? "double" : "float");
+    return static_cast<const T*>(field);
+  }
+
+ private:
+  [[noreturn]] void throw_scalar_mismatch(const char* asked) const;
+};
+
+// The resident view of a host view (what the CPU backend keeps: double, host memory).
+ResidentView resident_view_of(const ParticleView& v);
+
 // View of a host-side state.
 ParticleView make_host_view(const ParticleState& s);
 

@@ -206,8 +206,24 @@ ParticleView CudaBackend<Real>::host_view() {
     SG_CUDA(cudaStreamSynchronize(stream_));
     download_state(reals_, ints_, n_, host_);
     host_copy_step_ = counters_.steps;
+    ++counters_.host_copies;
   }
   return make_host_view(host_);
+}
+
+template <class Real>
+ResidentView CudaBackend<Real>::resident_view() {
+  // Whoever reads the arrays (another stream, another library) sees the finished step.
+  SG_CUDA(cudaStreamSynchronize(stream_));
+  ResidentView v;
+  v.space = MemorySpace::Device;
+  v.scalar = sizeof(Real) == 4 ? ScalarType::Float32 : ScalarType::Float64;
+  v.count = static_cast<std::size_t>(n_);
+  const cuda::Grains<Real> g = grains();
+  v.x = g.x, v.y = g.y, v.z = g.z, v.vx = g.vx, v.vy = g.vy, v.vz = g.vz, v.wx = g.wx, v.wy = g.wy, v.wz = g.wz;
+  v.fx = g.fx, v.fy = g.fy, v.fz = g.fz, v.radius = g.radius, v.mass = g.mass;
+  v.material = g.material, v.id = g.id, v.contacts = g.contacts;
+  return v;
 }
 
 template <class Real>

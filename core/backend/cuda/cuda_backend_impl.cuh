@@ -66,6 +66,7 @@ class CudaBackend final : public Backend {
   double device_seconds() const override { return device_seconds_; }
   std::vector<std::pair<std::string, double>> phase_seconds() const override;
   ParticleView host_view() override;
+  ResidentView resident_view() override;
   void set_slot_open(int wall, bool open) override;
   void relocate_grains(const std::vector<std::size_t>& index, const std::vector<Vec3d>& position) override;
   void remove_grains(const std::vector<char>& keep) override;
