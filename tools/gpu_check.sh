@@ -5,7 +5,7 @@
 #   device run, carrying build/release/bin, .gpulibs and .gl (the GL loader packages, see the device README):
 #     bash tools/gpu_check.sh [PARTS]     PARTS: any of tests racecheck ensemble bench render movie long accuracy switches paper (default: tests bench render movie long)
 # Everything it writes goes to $OUT (or gpu-check-output/). Environment switches (all optional):
-#   tests:     GPU_TEST_FILTER, SKIP_ALL_TESTS, SKIP_SANITIZER, SKIP_RACECHECK, SKIP_VALIDATE
+#   tests:     GPU_TEST_FILTER, MEMCHECK_FILTER ('Cuda*'), SKIP_ALL_TESTS, SKIP_SANITIZER, SKIP_RACECHECK, SKIP_VALIDATE
 #   racecheck: RACECHECK_FILTER, RACECHECK_S (time limit, s)
 #   ensemble:  ENS_SEEDS (8), ENS_JOBS (1 run at a time: 4 at once on one H200 took 104 s each, 26 s per run), ENS_PRECISION ("float double"); long: LONG_TIME (6.5 s)
 #   bench:     ONLY_SPECIALISATIONS;  accuracy: ACC_PRECISION, ACC_CASES, ACC_DT, ACC_SKIN, ACC_REBUILD, ACC_REF_SEEDS, ACC_REF_FROM (a reference.json)
@@ -58,7 +58,7 @@ if has tests; then
   if [ -n "${SKIP_SANITIZER:-}" ]; then
     echo "compute-sanitizer: skipped (SKIP_SANITIZER)" >"$out/sanitizer.txt"
   elif [ -n "$cs" ]; then
-    run memcheck "$cs" --tool memcheck --error-exitcode 9 $B/sandglass_tests --gtest_filter='Cuda*'
+    run memcheck "$cs" --tool memcheck --error-exitcode 9 $B/sandglass_tests --gtest_filter="${MEMCHECK_FILTER:-Cuda*}"
     [ -z "${SKIP_RACECHECK:-}" ] && ! has racecheck && racecheck  # (the racecheck part runs it below)
   else
     echo "compute-sanitizer: not on this machine ($(ls -d /usr/local/cuda* 2>/dev/null | tr '\n' ' '))" | tee "$out/sanitizer.txt"

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "core/backend/backend.h"
 #include "core/scene/scene_loader.h"
@@ -19,50 +20,56 @@ Scene settling_scene() {
   return load_scene_file(test::source_dir() + "/tests/data/scenes/settling_2000.toml").scene;
 }
 
-std::unique_ptr<Backend> settled_gpu(const Scene& s) {
+std::unique_ptr<Backend> settled_gpu(const Scene& s, const std::string& precision = "double") {
   BackendOptions opt;
-  opt.precision = "double";
+  opt.precision = precision;
   auto b = make_backend("cuda", s, opt);
   b->advance(1500);  // the rained-in grains have landed: resting contacts with walls and each other
   return b;
 }
 
-void expect_same_report(const HealthReport& device, const HealthReport& host) {
+// rel: the relative tolerance of the sums and values (the device sums in double in another order; in
+// float it also evaluates the per-grain terms in float, the host in double from the same floats).
+void expect_same_report(const HealthReport& device, const HealthReport& host, double rel) {
   EXPECT_EQ(device.issue, host.issue);
   EXPECT_EQ(device.grain_id, host.grain_id);
   EXPECT_EQ(device.other_id, host.other_id);
-  EXPECT_NEAR(device.value, host.value, 1e-12 * std::abs(host.value) + 1e-300);
-  EXPECT_NEAR(device.kinetic_energy, host.kinetic_energy, 1e-12 * host.kinetic_energy);
-  EXPECT_NEAR(device.potential_energy, host.potential_energy, 1e-12 * std::abs(host.potential_energy));
-  EXPECT_NEAR(device.total_mass, host.total_mass, 1e-12 * host.total_mass);
+  EXPECT_NEAR(device.value, host.value, rel * std::abs(host.value) + 1e-300);
+  EXPECT_NEAR(device.kinetic_energy, host.kinetic_energy, rel * host.kinetic_energy);
+  EXPECT_NEAR(device.potential_energy, host.potential_energy, rel * std::abs(host.potential_energy));
+  EXPECT_NEAR(device.total_mass, host.total_mass, rel * host.total_mass);
   EXPECT_EQ(device.fastest_id, host.fastest_id);
-  EXPECT_NEAR(device.fastest_speed, host.fastest_speed, 1e-12 * host.fastest_speed);
+  EXPECT_NEAR(device.fastest_speed, host.fastest_speed, rel * host.fastest_speed);
 }
 
 TEST(CudaHealth, DeviceScanMatchesTheHostScanOfTheSameState) {
   SKIP_WITHOUT_GPU();
   const Scene s = settling_scene();
-  auto b = settled_gpu(s);
-  HealthLimits lim = health_limits(s);
-  const HealthReport healthy = b->check_health(lim);
-  EXPECT_TRUE(healthy.ok()) << "a settling packing at the scene's limits";
-  expect_same_report(healthy, b->Backend::check_health(lim));
-  EXPECT_GT(healthy.kinetic_energy, 0);
+  for (const char* precision : {"double", "float"}) {
+    SCOPED_TRACE(precision);
+    const double rel = std::string(precision) == "float" ? 1e-5 : 1e-12;
+    auto b = settled_gpu(s, precision);
+    HealthLimits lim = health_limits(s);
+    const HealthReport healthy = b->check_health(lim);
+    EXPECT_TRUE(healthy.ok()) << "a settling packing at the scene's limits";
+    expect_same_report(healthy, b->Backend::check_health(lim), rel);
+    EXPECT_GT(healthy.kinetic_energy, 0);
 
-  // So small a limit that every resting contact fails it: the device must name the same first grain
-  // (lowest index of the state as the host view lists it) and the same partner or wall.
-  lim.max_overlap_fraction = 1e-6;
-  const HealthReport overlap = b->check_health(lim);
-  ASSERT_FALSE(overlap.ok());
-  EXPECT_TRUE(overlap.issue == HealthIssue::GrainOverlap || overlap.issue == HealthIssue::WallOverlap);
-  expect_same_report(overlap, b->Backend::check_health(lim));
+    // So small a limit that every resting contact fails it: the device must name the same first grain
+    // (lowest index of the state as the host view lists it) and the same partner or wall.
+    lim.max_overlap_fraction = 1e-6;
+    const HealthReport overlap = b->check_health(lim);
+    ASSERT_FALSE(overlap.ok());
+    EXPECT_TRUE(overlap.issue == HealthIssue::GrainOverlap || overlap.issue == HealthIssue::WallOverlap);
+    expect_same_report(overlap, b->Backend::check_health(lim), rel);
 
-  // A speed limit below the fastest grain's speed: the same first too-fast grain on both.
-  lim = health_limits(s);
-  lim.max_speed = 0.5 * healthy.fastest_speed;
-  const HealthReport fast = b->check_health(lim);
-  ASSERT_FALSE(fast.ok());
-  expect_same_report(fast, b->Backend::check_health(lim));
+    // A speed limit below the fastest grain's speed: the same first too-fast grain on both.
+    lim = health_limits(s);
+    lim.max_speed = 0.5 * healthy.fastest_speed;
+    const HealthReport fast = b->check_health(lim);
+    ASSERT_FALSE(fast.ok());
+    expect_same_report(fast, b->Backend::check_health(lim), rel);
+  }
 }
 
 TEST(CudaHealth, DeviceCheckpointIsTheStateItKept) {

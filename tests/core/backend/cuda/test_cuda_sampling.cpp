@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 #ifdef SANDGLASS_WITH_CUDA
 #include <cuda_runtime.h>
 #endif
@@ -20,26 +21,32 @@
 namespace sg {
 namespace {
 
-std::unique_ptr<Backend> settled_gpu() {
+std::unique_ptr<Backend> settled_gpu(const std::string& precision = "double") {
   const Scene s = load_scene_file(test::source_dir() + "/tests/data/scenes/settling_2000.toml").scene;
   BackendOptions opt;
-  opt.precision = "double";
+  opt.precision = precision;
   auto b = make_backend("cuda", s, opt);
   b->advance(1500);
   return b;
 }
 
+// In both precisions: the device sums in double in a fixed order, from per-grain terms evaluated in the
+// backend's precision (float: 1e-5 relative of the host's double terms of the same floats).
 TEST(CudaSampling, TotalsMatchTheHostView) {
   SKIP_WITHOUT_GPU();
-  auto b = settled_gpu();
-  const StateTotals d = b->totals(0.05), h = b->Backend::totals(0.05);
-  EXPECT_NEAR(d.kinetic_translational, h.kinetic_translational, 1e-12 * h.kinetic_translational);
-  EXPECT_NEAR(d.kinetic_rotational, h.kinetic_rotational, 1e-12 * h.kinetic_rotational);
-  EXPECT_EQ(d.contacts, h.contacts);
-  EXPECT_EQ(d.above, h.above);
-  EXPECT_GT(h.above, 0);
-  const StateTotals again = b->totals(0.05);
-  EXPECT_EQ(again.kinetic_translational, d.kinetic_translational) << "the device reduction is not deterministic";
+  for (const char* precision : {"double", "float"}) {
+    SCOPED_TRACE(precision);
+    const double rel = std::string(precision) == "float" ? 1e-5 : 1e-12;
+    auto b = settled_gpu(precision);
+    const StateTotals d = b->totals(0.05), h = b->Backend::totals(0.05);
+    EXPECT_NEAR(d.kinetic_translational, h.kinetic_translational, rel * h.kinetic_translational);
+    EXPECT_NEAR(d.kinetic_rotational, h.kinetic_rotational, rel * h.kinetic_rotational);
+    EXPECT_EQ(d.contacts, h.contacts);
+    EXPECT_EQ(d.above, h.above);
+    EXPECT_GT(h.above, 0);
+    const StateTotals again = b->totals(0.05);
+    EXPECT_EQ(again.kinetic_translational, d.kinetic_translational) << "the device reduction is not deterministic";
+  }
 }
 
 TEST(CudaSampling, TopLayerAndGrainsBelowMatchTheHostView) {
