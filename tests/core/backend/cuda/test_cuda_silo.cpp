@@ -5,7 +5,9 @@
 // the GPU comparison cannot pass by never reaching those walls.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "core/backend/backend.h"
 #include "core/io/atomic_file.h"
@@ -17,8 +19,8 @@
 namespace sg {
 namespace {
 
-constexpr std::uint64_t kClosedSteps = 500;   // outlet closed, then opened
-constexpr std::uint64_t kOpenSteps = 2500;    // ≈ 0.039 s at dt = 1.55e-5 s
+constexpr std::uint64_t kBlock = 500;  // steps between comparisons; the outlet opens after the first
+constexpr int kBlocks = 6;             // 3,000 steps ≈ 0.046 s at dt = 1.55e-5 s
 
 Scene touching_silo() {
   std::string text;
@@ -63,41 +65,64 @@ std::unique_ptr<Backend> backend(const std::string& kind, const Scene& s) {
   return make_backend(kind, s, opt);
 }
 
-void run_silo(Backend& b, const Scene& s) {
-  b.advance(kClosedSteps);
-  b.set_slot_open(s.outlet_wall, true);
-  b.advance(kOpenSteps);
+// Runs a and b side by side in blocks of kBlock steps, the outlet opened after the first block, and
+// returns the largest distance between the same grain of the two after each block, in d.
+std::vector<double> divergence(Backend& a, Backend& b, const Scene& s) {
+  std::vector<double> out;
+  for (int k = 0; k < kBlocks; ++k) {
+    a.advance(kBlock);
+    b.advance(kBlock);
+    if (k == 0) a.set_slot_open(s.outlet_wall, true), b.set_slot_open(s.outlet_wall, true);
+    out.push_back(test::max_position_difference(a.host_view(), b.host_view()));
+  }
+  return out;
 }
 
+// The chaos of the flow as a yardstick: the CPU against itself with one grain moved by one ulp of x.
+std::vector<double> one_ulp_divergence(const Scene& s) {
+  Scene nudged = s;
+  nudged.grains[300].position.x = std::nextafter(nudged.grains[300].position.x, 1.0);
+  auto a = backend("cpu", s), b = backend("cpu", nudged);
+  return divergence(*a, *b, s);
+}
+
+// One rounding grows past 1e-9 d once the outlet is open (the falling grains' collisions amplify it),
+// so a GPU run, whose contact sums round differently (another summation order) in every grain, cannot
+// be held to 1e-9 d there: CudaSilo bounds it by this yardstick. The scene also reaches the walls under test.
 TEST(CudaSiloScene, PressesOnTheCylinderAndDropsGrainsThroughTheHoleOnTheCpu) {
   const Scene s = touching_silo();
   ASSERT_GE(s.outlet_wall, 0);
   EXPECT_EQ(s.walls[s.outlet_wall].kind, WallKind::Disc);
-  auto cpu = backend("cpu", s);
-  run_silo(*cpu, s);
+  const std::vector<double> ulp = one_ulp_divergence(s);
+  for (int k = 0; k < kBlocks; ++k) std::printf("step %llu: one ulp grew to %.3g d\n", static_cast<unsigned long long>((k + 1) * kBlock), ulp[k]);
+  EXPECT_LT(ulp[0], 1e-11) << "the closed silo at rest keeps a rounding small";
+  EXPECT_GT(ulp.back(), 1e-9) << "the discharge amplifies a rounding";
+  auto cpu = backend("cpu", s), twin = backend("cpu", s);
+  divergence(*cpu, *twin, s);
   const WallReach r = reach(s, cpu->host_view());
-  std::printf("after %llu steps: %zu grains on the cylinder, %zu below the bottom\n",
-              static_cast<unsigned long long>(kClosedSteps + kOpenSteps), r.on_cylinder, r.below_bottom);
+  std::printf("after %llu steps: %zu grains on the cylinder, %zu below the bottom\n", static_cast<unsigned long long>(kBlocks * kBlock),
+              r.on_cylinder, r.below_bottom);
   EXPECT_GE(r.on_cylinder, 10u);
   EXPECT_GE(r.below_bottom, 10u);
 }
 
+// CPU against GPU in double: within 1e-9 d while the silo is closed and the divergence is tiny, and
+// never more than 100 times what one ulp in one grain grows to on the CPU alone (measured on an H100,
+// 2026-12-14: 6.1e-13 d after 500 steps closed, 1.29e-7 d after 2,500 more open, where the one-ulp
+// yardstick is 1.1e-13 and 3.9e-7 d). A wrong cylinder or hole would differ by a good part of an overlap
+// (1e-3 d) the first time a grain met it.
 TEST(CudaSilo, CylinderAndRoundOutletMatchCpuInDouble) {
   SKIP_WITHOUT_GPU();
   const Scene s = touching_silo();
+  const std::vector<double> ulp = one_ulp_divergence(s);
   auto cpu = backend("cpu", s), gpu = backend("cuda", s);
-  cpu->advance(kClosedSteps);
-  gpu->advance(kClosedSteps);
-  const double closed = test::max_position_difference(cpu->host_view(), gpu->host_view());
-  cpu->set_slot_open(s.outlet_wall, true);
-  gpu->set_slot_open(s.outlet_wall, true);
-  cpu->advance(kOpenSteps);
-  gpu->advance(kOpenSteps);
-  const double open = test::max_position_difference(cpu->host_view(), gpu->host_view());
-  std::printf("silo: max |x_cpu - x_gpu| = %.3g d closed (%llu steps), %.3g d after %llu more steps open\n", closed,
-              static_cast<unsigned long long>(kClosedSteps), open, static_cast<unsigned long long>(kOpenSteps));
-  EXPECT_LT(closed, 1e-9);
-  EXPECT_LT(open, 1e-9);
+  const std::vector<double> diff = divergence(*cpu, *gpu, s);
+  for (int k = 0; k < kBlocks; ++k) {
+    std::printf("silo, step %llu: max |x_cpu - x_gpu| = %.3g d (one-ulp yardstick %.3g d)\n", static_cast<unsigned long long>((k + 1) * kBlock),
+                diff[k], ulp[k]);
+    EXPECT_LT(diff[k], std::max(1e-9, 100 * ulp[k])) << "after " << (k + 1) * kBlock << " steps";
+  }
+  EXPECT_LT(diff[0], 1e-9) << "closed";
   const WallReach r = reach(s, gpu->host_view());
   EXPECT_GE(r.on_cylinder, 10u);
   EXPECT_GE(r.below_bottom, 10u);
