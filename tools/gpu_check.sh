@@ -44,12 +44,13 @@ has() { [[ " $parts " == *" $1 "* ]]; }
 # compute-sanitizer ships with the CUDA toolkit, not with the driver: use it where the machine has it.
 cs=$(command -v compute-sanitizer || ls /usr/local/cuda*/bin/compute-sanitizer 2>/dev/null | head -1)
 racecheck() {
-  # racecheck is slow (~2 min per test under the tool): a time limit and a narrow default filter, the
-  # tests of the two kernels with block-shared memory of our own (the health check's and the totals'
-  # reductions; CudaBackend.StepGraph* was clean on an H100, 2026-12-13). The neighbour rebuild's CUB
-  # sort and reductions run inside both.
+  # racecheck slows kernels ~100x (a 1,500-step test takes 30-60 s per precision under it): a time limit
+  # and, by default, the short test of every kernel with block-shared memory of our own (the health
+  # scan's and the totals' reductions) and of CUB's reduce and sort, in both precisions. The longer
+  # CudaHealth.DeviceScan* (both precisions, 64 s on an H100) and CudaSampling.Totals* (double) and
+  # CudaBackend.StepGraph* were clean (docs/validation.md).
   run racecheck timeout "${RACECHECK_S:-400}" "$cs" --tool racecheck --error-exitcode 9 $B/sandglass_tests \
-      --gtest_filter="${RACECHECK_FILTER:-CudaHealth.DeviceScanMatchesTheHostScanOfTheSameState:CudaSampling.TotalsMatchTheHostView}"
+      --gtest_filter="${RACECHECK_FILTER:-CudaHealth.ReductionsMatchTheHostAfterAFewSteps}"
 }
 
 if has tests; then

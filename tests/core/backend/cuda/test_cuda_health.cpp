@@ -30,7 +30,8 @@ std::unique_ptr<Backend> settled_gpu(const Scene& s, const std::string& precisio
 
 // rel: the relative tolerance of the sums and values (the device sums in double in another order; in
 // float it also evaluates the per-grain terms in float, the host in double from the same floats).
-void expect_same_report(const HealthReport& device, const HealthReport& host, double rel) {
+// same_fastest: also the fastest grain's id (not where many grains share its speed to the precision).
+void expect_same_report(const HealthReport& device, const HealthReport& host, double rel, bool same_fastest = true) {
   EXPECT_EQ(device.issue, host.issue);
   EXPECT_EQ(device.grain_id, host.grain_id);
   EXPECT_EQ(device.other_id, host.other_id);
@@ -38,7 +39,7 @@ void expect_same_report(const HealthReport& device, const HealthReport& host, do
   EXPECT_NEAR(device.kinetic_energy, host.kinetic_energy, rel * host.kinetic_energy);
   EXPECT_NEAR(device.potential_energy, host.potential_energy, rel * std::abs(host.potential_energy));
   EXPECT_NEAR(device.total_mass, host.total_mass, rel * host.total_mass);
-  EXPECT_EQ(device.fastest_id, host.fastest_id);
+  if (same_fastest) EXPECT_EQ(device.fastest_id, host.fastest_id);
   EXPECT_NEAR(device.fastest_speed, host.fastest_speed, rel * host.fastest_speed);
 }
 
@@ -69,6 +70,34 @@ TEST(CudaHealth, DeviceScanMatchesTheHostScanOfTheSameState) {
     const HealthReport fast = b->check_health(lim);
     ASSERT_FALSE(fast.ok());
     expect_same_report(fast, b->Backend::check_health(lim), rel);
+  }
+}
+
+// Every kernel of ours with block-shared memory (the health scan's and the totals' reductions) and CUB's
+// reduce and sort (the neighbour build) after a few steps, in both precisions: short, so that
+// compute-sanitizer's racecheck, which slows kernels down a hundredfold, gets through it in seconds
+// (tools/gpu_check.sh racecheck runs it by default).
+TEST(CudaHealth, ReductionsMatchTheHostAfterAFewSteps) {
+  SKIP_WITHOUT_GPU();
+  const Scene s = settling_scene();
+  for (const char* precision : {"double", "float"}) {
+    SCOPED_TRACE(precision);
+    const double rel = std::string(precision) == "float" ? 1e-5 : 1e-12;
+    BackendOptions opt;
+    opt.precision = precision;
+    auto b = make_backend("cuda", s, opt);
+    b->advance(30);
+    const HealthLimits lim = health_limits(s);
+    // The sums, not the fastest grain's id: falling from rest, many grains have the same speed to
+    // float's precision, and which of them is "fastest" is then a matter of rounding.
+    const HealthReport dev = b->check_health(lim);
+    EXPECT_TRUE(dev.ok());
+    expect_same_report(dev, b->Backend::check_health(lim), rel, false);
+    const StateTotals d = b->totals(0.05), h = b->Backend::totals(0.05);
+    EXPECT_NEAR(d.kinetic_translational, h.kinetic_translational, rel * h.kinetic_translational);
+    EXPECT_GT(h.kinetic_translational, 0);
+    EXPECT_EQ(d.contacts, h.contacts);
+    EXPECT_EQ(d.above, h.above);
   }
 }
 
