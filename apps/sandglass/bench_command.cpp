@@ -31,6 +31,13 @@ int bench_command(const BenchArgs& a) {
   const std::vector<BenchCase> cases = a.specialisations
                                            ? specialisation_bench_cases(scale, gpu ? text("wide_hopper_1m.toml") : "")
                                            : standard_bench_cases(text, scale);
+  std::string names;
+  for (const BenchCase& c : cases) names += (names.empty() ? "" : ", ") + c.name;
+  bool any = false;
+  for (const BenchCase& c : cases) any = any || a.only.empty() || c.name.find(a.only) != std::string::npos;
+  if (!any)
+    throw std::invalid_argument("--only " + a.only + ": no bench case's name contains it; the cases" +
+                                (a.specialisations ? " of --specialisations" : "") + " are " + names);
   for (const BenchCase& c : cases) {
     if (!a.only.empty() && c.name.find(a.only) == std::string::npos) continue;
     std::fprintf(stderr, "bench: %s ...\n", c.name.c_str());

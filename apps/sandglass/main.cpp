@@ -1,6 +1,7 @@
 // sandglass: command-line entry point. `sandglass --help` lists the sub-commands.
 #include <CLI/CLI.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <exception>
 
@@ -17,6 +18,18 @@
 #include "core/scene/toml_reader.h"
 #include "core/sim/instability_output.h"
 
+namespace {
+// A number > 0. CLI11's PositiveNumber reports "not in range 0.000000 to 1.797…e+308"; this names the rule.
+const CLI::Validator kPositive(
+    [](std::string& text) -> std::string {
+      double v = 0;
+      if (!CLI::detail::lexical_cast(text, v)) return "must be a number > 0, got '" + text + "'";
+      if (!(v > 0) || !std::isfinite(v)) return "must be a finite number > 0, got " + text;
+      return {};
+    },
+    "> 0");
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"Sandglass: DEM of granular discharge from hoppers and silos"};
   app.require_subcommand(1);
@@ -29,7 +42,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"cpu", "cuda", "auto"}));
   run_cmd->add_option("--out", run.out, "Output folder (default sandglass-output/<scene name>)");
   run_cmd->add_option("--time", run.time, "Simulated time to run, s (overrides time.end_time)")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   run_cmd->add_option("--seed", run.seed,
                       "Random seed (overrides the scene's seed): the hopper is filled again with it and it "
                       "places recycled grains; hopper and silo scenes only");
@@ -39,7 +52,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"float", "double"}));
   CLI::Option* frames_opt = run_cmd->add_option("--frames", run.frames, "Write PNG frames into this folder (needs --every)");
   run_cmd->add_option("--every", run.every, "Simulated seconds between frames (with --movie, default 1/fps: real time)")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   frames_opt->needs(run_cmd->get_option("--every"));
   CLI::Option* movie_opt = run_cmd->add_option("--movie", run.movie, "Write an H.264 MP4 movie of the run");
   CLI::Option* fps_opt = run_cmd->add_option("--fps", run.fps, "Movie frames per second (default 30)")->needs(movie_opt);
@@ -96,7 +109,7 @@ int main(int argc, char** argv) {
   bench_cmd->add_option("--threads", bench.threads, "CPU threads (default: all cores)")->check(CLI::Range(1, 4096));
   bench_cmd->add_option("--scale", bench.scale,
                         "Multiply the steps of each case (default 1 on a GPU, 0.01 on the CPU)")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   bench_cmd->add_option("--only", bench.only, "Run only the cases whose name contains this text");
   bench_cmd->add_flag("--specialisations", bench.specialisations,
                       "Time the specialised loops (frictionless, rotation off, 2D) against the general loop instead");
@@ -112,7 +125,7 @@ int main(int argc, char** argv) {
   sweep_cmd->add_option("--out", sweep.out, "Output folder (default sandglass-output/<scene>-sweep)");
   sweep_cmd->add_option("--threads", sweep.threads, "CPU threads (default: all cores)")->check(CLI::Range(1, 4096));
   sweep_cmd->add_option("--time", sweep.time, "Simulated time of each run, s (default: the scene's)")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
 
   sg::app::GuiArgs gui;
   CLI::App* gui_cmd = sg::app::add_gui_command(app, gui);
@@ -149,7 +162,7 @@ int main(int argc, char** argv) {
   accuracy_cmd->add_option("--grains", accuracy.grains, "Grains poured into the hopper (default: the scene's)")
       ->check(CLI::Range(10, 200000000));
   accuracy_cmd->add_option("--hopper-time", accuracy.hopper_time, "Simulated time of each hopper run, s (default: the scene's)")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   accuracy_cmd->add_option("--settle-time", accuracy.settle_time, "s with the outlet closed (default: the scene's)")
       ->check(CLI::NonNegativeNumber);
   accuracy_cmd->add_option("--threads", accuracy.threads, "CPU threads (default: all cores)")->check(CLI::Range(1, 4096));

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "core/backend/backend.h"
 #include "support/cli.h"
 #include "support/impact_harness.h"
 
@@ -43,6 +44,16 @@ TEST(Cli, BadFlagsAreRejected) {
       test::run_sandglass("run --backend cuda --time 0.001 --out " + test::fresh_temp_dir("cli_cuda"));
   // Without a GPU in this build the CUDA backend says why instead of running on the CPU.
   if (r.code != 0) EXPECT_NE(r.output.find("--backend cuda: not available"), std::string::npos) << r.output;
+}
+
+// --backend auto: the GPU where there is a usable one (float, the default precision), else the CPU.
+TEST(Cli, AutoBackendPicksTheGpuWhereThereIsOne) {
+  const std::string out = test::fresh_temp_dir("cli_auto");
+  const test::CliResult r = test::run_sandglass("run " + test::source_path("tests/data/scenes/small_hopper.toml") +
+                                                " --backend auto --threads 1 --time 0.002 --no-snapshots --out " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto summary = nlohmann::json::parse(test::read_text(out + "/summary.json"));
+  EXPECT_EQ(summary["backend"], cuda_available(nullptr) ? "cuda-float" : "cpu") << r.output;
 }
 
 TEST(Cli, RunWritesEveryOutput) {
