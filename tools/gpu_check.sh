@@ -3,12 +3,12 @@
 # benchmarks, a long default-scene run, then a short table last. How to send it there:
 #   tools/gpu_bundle.sh      (here: the shared libraries and the font a bare GPU machine lacks, into .gpulibs/)
 #   device run, carrying build/release/bin, .gpulibs and .gl (the GL loader packages, see the device README):
-#     bash tools/gpu_check.sh [PARTS]     PARTS: any of tests racecheck ensemble bench render movie long accuracy switches paper (default: tests bench render movie long)
+#     bash tools/gpu_check.sh [PARTS]     PARTS: any of tests racecheck ensemble bench dram render movie long accuracy switches paper (default: tests bench render movie long)
 # Everything it writes goes to $OUT (or gpu-check-output/). Environment switches (all optional):
 #   tests:     GPU_TEST_FILTER, MEMCHECK_FILTER ('Cuda*'), SKIP_ALL_TESTS, SKIP_SANITIZER, SKIP_RACECHECK, SKIP_VALIDATE
 #   racecheck: RACECHECK_FILTER, RACECHECK_S (time limit, s)
 #   ensemble:  ENS_SEEDS (8), ENS_JOBS (1 run at a time: 4 at once on one H200 took 104 s each, 26 s per run), ENS_PRECISION ("float double"); long: LONG_TIME (6.5 s)
-#   bench:     ONLY_SPECIALISATIONS;  accuracy: ACC_PRECISION, ACC_CASES, ACC_DT, ACC_SKIN, ACC_REBUILD, ACC_REF_SEEDS, ACC_REF_FROM (a reference.json)
+#   bench:     ONLY_SPECIALISATIONS;  dram: (none; needs Nsight Compute's ncu on the machine)  accuracy: ACC_PRECISION, ACC_CASES, ACC_DT, ACC_SKIN, ACC_REBUILD, ACC_REF_SEEDS, ACC_REF_FROM (a reference.json)
 set -uo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=$root/build/release
@@ -76,6 +76,19 @@ if has bench; then
   fi
   # The specialised kernels (frictionless, rotation off, 2D) against the general ones on the same scenes.
   run bench-specialisations $B/sandglass bench --backend cuda --specialisations --json "$out/bench-specialisations.json"
+fi
+if has dram; then
+  # The DRAM traffic per particle-step, measured (docs/benchmarks.md models it): Nsight Compute's byte
+  # counters on the two step kernels of silo_1m/settled (float, 1M grains), stepwise so that every
+  # launch is a kernel of its own, a few launches after the warm-up.
+  ncu=$(command -v ncu || ls /usr/local/cuda*/bin/ncu /opt/nvidia/nsight-compute/*/ncu 2>/dev/null | head -1)
+  if [ -n "$ncu" ]; then
+    SANDGLASS_CUDA_GRAPH=0 run dram timeout 300 "$ncu" --kernel-name regex:'forces_kernel|kick_drift_kernel' \
+        --launch-skip 40 --launch-count 4 --metrics dram__bytes_read.sum,dram__bytes_write.sum,gpu__time_duration.sum \
+        $B/sandglass bench --backend cuda --only silo_1m/settled --scale 0.05
+  else
+    echo "dram: no Nsight Compute (ncu) on this machine" | tee "$out/dram.log"
+  fi
 fi
 if has render; then
   run render-1m-interop $B/sandglass bench-render --grains 1000000 --size 1920x1080 --frames 120 --backend cuda
@@ -151,6 +164,7 @@ for v in validate-double validate-float; do [ -f "$out/$v.log" ] && grep -iE "ca
 [ -f "$out/bench-specialisations.log" ] && grep -A20 "^scene" "$out/bench-specialisations.log" | sed 's/^/  /'
 for r in render-1m-interop render-1m-sync render-1m-2x render-1m-upload movie-encoder; do [ -f "$out/$r.log" ] && tail -2 "$out/$r.log" | sed "s/^/  $r: /"; done
 for p in ${ENS_PRECISION:-float double}; do [ -f "$out/ensemble-$p/ensemble.txt" ] && sed "s/^/  ensemble-$p: /" "$out/ensemble-$p/ensemble.txt"; done
+[ -f "$out/dram.log" ] && grep -E "forces_kernel|kick_drift_kernel|dram__bytes|gpu__time_duration|no Nsight|ERR" "$out/dram.log" | sed 's/^/  dram: /'
 [ -f "$out/racecheck.log" ] && grep -E "RACECHECK SUMMARY|hazard|PASSED|FAILED" "$out/racecheck.log" | sed 's/^/  racecheck: /'
 [ -f "$out/accuracy.log" ] && grep -E "^(accuracy|wrote) " "$out/accuracy.log" | sed 's/^/  /'
 for r in run-no-movie run-movie run-frames long-float long-double sw-all-on-1 sw-no-statistics-1 sw-no-stability-1 sw-all-on-2 sw-no-statistics-2 sw-no-stability-2; do [ -f "$out/$r.log" ] && grep -E "^done|^flow rate|^movie" "$out/$r.log" | sed "s/^/  $r: /"; done
