@@ -5,7 +5,7 @@
 #   device run, carrying build/release/bin, .gpulibs and .gl (the GL loader packages, see the device README):
 #     bash tools/gpu_check.sh [PARTS]     PARTS: any of tests racecheck ensemble bench dram render movie long accuracy switches paper (default: tests bench render movie long)
 # Everything it writes goes to $OUT (or gpu-check-output/). Environment switches (all optional):
-#   tests:     GPU_TEST_FILTER, MEMCHECK_FILTER ('Cuda*'), SKIP_ALL_TESTS, SKIP_SANITIZER, SKIP_RACECHECK, SKIP_VALIDATE
+#   tests:     GPU_TEST_FILTER, MEMCHECK_FILTER, MEMCHECK_S (time limit, s), SKIP_ALL_TESTS, SKIP_SANITIZER, SKIP_RACECHECK, SKIP_VALIDATE
 #   racecheck: RACECHECK_FILTER, RACECHECK_S (time limit, s)
 #   ensemble:  ENS_SEEDS (8), ENS_JOBS (1 run at a time: 4 at once on one H200 took 104 s each, 26 s per run), ENS_PRECISION ("float double"); long: LONG_TIME (6.5 s)
 #   bench:     ONLY_SPECIALISATIONS;  dram: (none; needs Nsight Compute's ncu on the machine)  accuracy: ACC_PRECISION, ACC_CASES, ACC_DT, ACC_SKIN, ACC_REBUILD, ACC_REF_SEEDS, ACC_REF_FROM (a reference.json)
@@ -59,7 +59,10 @@ if has tests; then
   if [ -n "${SKIP_SANITIZER:-}" ]; then
     echo "compute-sanitizer: skipped (SKIP_SANITIZER)" >"$out/sanitizer.txt"
   elif [ -n "$cs" ]; then
-    run memcheck "$cs" --tool memcheck --error-exitcode 9 $B/sandglass_tests --gtest_filter="${MEMCHECK_FILTER:-Cuda*}"
+    # Not CudaValidate (it runs the CLI as child processes, which the tool would follow) nor the CPU-only
+    # CudaSiloScene; a time limit, so that the parts after it still run.
+    run memcheck timeout "${MEMCHECK_S:-450}" "$cs" --tool memcheck --error-exitcode 9 $B/sandglass_tests \
+        --gtest_filter="${MEMCHECK_FILTER:-Cuda*:GlInterop*-CudaValidate.*:CudaSiloScene.*}"
     [ -z "${SKIP_RACECHECK:-}" ] && ! has racecheck && racecheck  # (the racecheck part runs it below)
   else
     echo "compute-sanitizer: not on this machine ($(ls -d /usr/local/cuda* 2>/dev/null | tr '\n' ' '))" | tee "$out/sanitizer.txt"
@@ -80,11 +83,14 @@ fi
 if has dram; then
   # The DRAM traffic per particle-step, measured (docs/benchmarks.md models it): Nsight Compute's byte
   # counters on the two step kernels of silo_1m/settled (float, 1M grains), stepwise so that every
-  # launch is a kernel of its own, a few launches after the warm-up.
+  # launch is a kernel of its own. At --scale 0.05 the warm-up is 100 steps (~200 matching launches):
+  # skip 220, then 4 launches with warm caches and the clocks the bench runs at. (--only also matches
+  # settled-frictionless, which runs after the profiled launches.)
   ncu=$(command -v ncu || ls /usr/local/cuda*/bin/ncu /opt/nvidia/nsight-compute/*/ncu 2>/dev/null | head -1)
   if [ -n "$ncu" ]; then
     SANDGLASS_CUDA_GRAPH=0 run dram timeout 300 "$ncu" --kernel-name regex:'forces_kernel|kick_drift_kernel' \
-        --launch-skip 40 --launch-count 4 --metrics dram__bytes_read.sum,dram__bytes_write.sum,gpu__time_duration.sum \
+        --launch-skip 220 --launch-count 4 --cache-control none --clock-control none \
+        --metrics dram__bytes_read.sum,dram__bytes_write.sum,gpu__time_duration.sum \
         $B/sandglass bench --backend cuda --only silo_1m/settled --scale 0.05
   else
     echo "dram: no Nsight Compute (ncu) on this machine" | tee "$out/dram.log"

@@ -42,7 +42,7 @@ struct BackendCounters {
   std::uint64_t neighbor_rebuilds = 0;
   std::uint64_t list_growths = 0;    // CUDA: neighbour-list capacity grown after an overflow
   std::uint64_t graph_captures = 0;  // CUDA: step graphs captured (again after each buffer reallocation)
-  std::uint64_t host_copies = 0;     // CUDA: downloads of the whole state to the host (host_view after a step)
+  std::uint64_t host_copies = 0;     // CUDA: downloads of the whole state by host_view (the first after each change of the state)
 };
 
 // Sums over all grains for a time-series row.

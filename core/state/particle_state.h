@@ -51,8 +51,10 @@ enum class ScalarType { Float64, Float32 };
 // (double), or the CUDA backend's device arrays in its precision (float or double). For code that runs
 // its own kernels or loops on the state without a round trip through the host — a user's analysis, a
 // coupling, a renderer of its own. Valid like ParticleView (until the next step or change of grain
-// count); the backend has finished writing the arrays when it returns the view. Positions in m, SI
-// throughout; arrays in the backend's current order (use `id`).
+// count); the backend has finished writing the arrays when it returns the view. The CUDA backend works
+// on a stream of its own that does not wait for others: finish your reads (synchronise your stream)
+// before the next call that changes the state (advance, a command). Positions in m, SI throughout;
+// arrays in the backend's current order (use `id`).
 struct ResidentView {
   MemorySpace space = MemorySpace::Host;
   ScalarType scalar = ScalarType::Float64;

@@ -28,9 +28,10 @@ std::unique_ptr<Backend> settled_gpu(const Scene& s, const std::string& precisio
   return b;
 }
 
-// rel: the relative tolerance of the sums and values (the device sums in double in another order; in
-// float it also evaluates the per-grain terms in float, the host in double from the same floats).
-// same_fastest: also the fastest grain's id (not where many grains share its speed to the precision).
+// rel: the relative tolerance of the sums and values. The device converts each stored value to double
+// before any arithmetic, in either precision, as the host does: only the order of the sums (and nvcc's
+// multiply-add contraction) differ. same_fastest: also the fastest grain's id; the device orders grains
+// by v² rounded to float, so near-ties (within 6e-8 relative) go to the lowest index there.
 void expect_same_report(const HealthReport& device, const HealthReport& host, double rel, bool same_fastest = true) {
   EXPECT_EQ(device.issue, host.issue);
   EXPECT_EQ(device.grain_id, host.grain_id);
@@ -48,7 +49,7 @@ TEST(CudaHealth, DeviceScanMatchesTheHostScanOfTheSameState) {
   const Scene s = settling_scene();
   for (const char* precision : {"double", "float"}) {
     SCOPED_TRACE(precision);
-    const double rel = std::string(precision) == "float" ? 1e-5 : 1e-12;
+    const double rel = 1e-12;
     auto b = settled_gpu(s, precision);
     HealthLimits lim = health_limits(s);
     const HealthReport healthy = b->check_health(lim);
@@ -82,14 +83,14 @@ TEST(CudaHealth, ReductionsMatchTheHostAfterAFewSteps) {
   const Scene s = settling_scene();
   for (const char* precision : {"double", "float"}) {
     SCOPED_TRACE(precision);
-    const double rel = std::string(precision) == "float" ? 1e-5 : 1e-12;
+    const double rel = 1e-12;
     BackendOptions opt;
     opt.precision = precision;
     auto b = make_backend("cuda", s, opt);
     b->advance(30);
     const HealthLimits lim = health_limits(s);
-    // The sums, not the fastest grain's id: falling from rest, many grains have the same speed to
-    // float's precision, and which of them is "fastest" is then a matter of rounding.
+    // The sums, not the fastest grain's id: falling from rest, many grains have nearly the same speed
+    // (see expect_same_report).
     const HealthReport dev = b->check_health(lim);
     EXPECT_TRUE(dev.ok());
     expect_same_report(dev, b->Backend::check_health(lim), rel, false);

@@ -3,7 +3,9 @@
 // module's kernel (here: cudaMemcpy, as a kernel would read them) reads without a host round trip.
 #include <gtest/gtest.h>
 
+#ifdef SANDGLASS_WITH_CUDA
 #include <cuda_runtime.h>
+#endif
 
 #include <stdexcept>
 #include <type_traits>
@@ -38,6 +40,7 @@ TEST(ResidentView, OnTheCpuIsTheHostViewItself) {
   EXPECT_THROW(r.as<float>(r.x), std::logic_error);
 }
 
+#ifdef SANDGLASS_WITH_CUDA
 // Download one real array of a device view as doubles.
 template <class Real>
 std::vector<double> download(const ResidentView& v, const void* field) {
@@ -80,6 +83,7 @@ TEST(CudaResidentView, DeviceArraysHoldTheStateInEachPrecision) {
   expect_device_view_holds_the_state<float>("float");
   expect_device_view_holds_the_state<double>("double");
 }
+#endif  // SANDGLASS_WITH_CUDA
 
 }  // namespace
 }  // namespace sg

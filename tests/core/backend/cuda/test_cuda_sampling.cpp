@@ -30,13 +30,13 @@ std::unique_ptr<Backend> settled_gpu(const std::string& precision = "double") {
   return b;
 }
 
-// In both precisions: the device sums in double in a fixed order, from per-grain terms evaluated in the
-// backend's precision (float: 1e-5 relative of the host's double terms of the same floats).
+// In both precisions: the device converts each stored value to double and sums in double in a fixed
+// order; the host sums the same doubles in index order.
 TEST(CudaSampling, TotalsMatchTheHostView) {
   SKIP_WITHOUT_GPU();
   for (const char* precision : {"double", "float"}) {
     SCOPED_TRACE(precision);
-    const double rel = std::string(precision) == "float" ? 1e-5 : 1e-12;
+    const double rel = 1e-12;
     auto b = settled_gpu(precision);
     const StateTotals d = b->totals(0.05), h = b->Backend::totals(0.05);
     EXPECT_NEAR(d.kinetic_translational, h.kinetic_translational, rel * h.kinetic_translational);

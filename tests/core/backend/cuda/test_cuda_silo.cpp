@@ -78,24 +78,27 @@ std::vector<double> divergence(Backend& a, Backend& b, const Scene& s) {
   return out;
 }
 
-// The chaos of the flow as a yardstick: the CPU against itself with one grain moved by one ulp of x.
+// The chaos of the flow as a yardstick: the CPU against itself with every grain moved by one ulp of x
+// (the GPU's contact sums round differently in every grain: another summation order, and nvcc's
+// multiply-add contraction).
 std::vector<double> one_ulp_divergence(const Scene& s) {
   Scene nudged = s;
-  nudged.grains[300].position.x = std::nextafter(nudged.grains[300].position.x, 1.0);
+  for (auto& g : nudged.grains) g.position.x = std::nextafter(g.position.x, 1.0);
   auto a = backend("cpu", s), b = backend("cpu", nudged);
   return divergence(*a, *b, s);
 }
 
-// One rounding grows past 1e-9 d once the outlet is open (the falling grains' collisions amplify it),
-// so a GPU run, whose contact sums round differently (another summation order) in every grain, cannot
-// be held to 1e-9 d there: CudaSilo bounds it by this yardstick. The scene also reaches the walls under test.
+// A rounding grows past 1e-9 d once the outlet is open (the falling grains' collisions amplify it), so
+// a GPU run cannot be held to 1e-9 d there: CudaSilo bounds it by this yardstick. The scene also
+// reaches the walls under test.
 TEST(CudaSiloScene, PressesOnTheCylinderAndDropsGrainsThroughTheHoleOnTheCpu) {
   const Scene s = touching_silo();
   ASSERT_GE(s.outlet_wall, 0);
   EXPECT_EQ(s.walls[s.outlet_wall].kind, WallKind::Disc);
   const std::vector<double> ulp = one_ulp_divergence(s);
-  for (int k = 0; k < kBlocks; ++k) std::printf("step %llu: one ulp grew to %.3g d\n", static_cast<unsigned long long>((k + 1) * kBlock), ulp[k]);
-  EXPECT_LT(ulp[0], 1e-11) << "the closed silo at rest keeps a rounding small";
+  for (int k = 0; k < kBlocks; ++k)
+    std::printf("step %llu: one ulp grew to %.3g d\n", static_cast<unsigned long long>((k + 1) * kBlock), ulp[k]);
+  EXPECT_LT(ulp[0], 1e-10) << "the closed silo keeps a rounding small";
   EXPECT_GT(ulp.back(), 1e-9) << "the discharge amplifies a rounding";
   auto cpu = backend("cpu", s), twin = backend("cpu", s);
   divergence(*cpu, *twin, s);
@@ -106,11 +109,10 @@ TEST(CudaSiloScene, PressesOnTheCylinderAndDropsGrainsThroughTheHoleOnTheCpu) {
   EXPECT_GE(r.below_bottom, 10u);
 }
 
-// CPU against GPU in double: within 1e-9 d while the silo is closed and the divergence is tiny, and
-// never more than 100 times what one ulp in one grain grows to on the CPU alone (measured on an H100,
-// 2026-12-14: 6.1e-13 d after 500 steps closed, 1.29e-7 d after 2,500 more open, where the one-ulp
-// yardstick is 1.1e-13 and 3.9e-7 d). A wrong cylinder or hole would differ by a good part of an overlap
-// (1e-3 d) the first time a grain met it.
+// CPU against GPU in double: within 1e-9 d while the divergence is tiny, and never more than what one ulp
+// in every grain grows to on the CPU alone (measured on an H100, 2026-12-14, the end points: 6.1e-13 d
+// after 500 steps closed, 1.29e-7 d after 2,500 more open, where the yardstick is 1.3e-11 and 1.2e-5 d).
+// A wrong cylinder or hole would differ by a good part of an overlap (1e-3 d) the first time a grain met it.
 TEST(CudaSilo, CylinderAndRoundOutletMatchCpuInDouble) {
   SKIP_WITHOUT_GPU();
   const Scene s = touching_silo();
@@ -120,7 +122,7 @@ TEST(CudaSilo, CylinderAndRoundOutletMatchCpuInDouble) {
   for (int k = 0; k < kBlocks; ++k) {
     std::printf("silo, step %llu: max |x_cpu - x_gpu| = %.3g d (one-ulp yardstick %.3g d)\n", static_cast<unsigned long long>((k + 1) * kBlock),
                 diff[k], ulp[k]);
-    EXPECT_LT(diff[k], std::max(1e-9, 100 * ulp[k])) << "after " << (k + 1) * kBlock << " steps";
+    EXPECT_LT(diff[k], std::max(1e-9, ulp[k])) << "after " << (k + 1) * kBlock << " steps";
   }
   EXPECT_LT(diff[0], 1e-9) << "closed";
   const WallReach r = reach(s, gpu->host_view());
