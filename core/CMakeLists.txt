@@ -13,7 +13,16 @@ add_custom_command(
   DEPENDS ${SANDGLASS_DEFAULT_SCENE} ${PROJECT_SOURCE_DIR}/tools/embed_text.cmake
   COMMENT "Embedding the default scene")
 
-add_library(sandglass_core STATIC ${SANDGLASS_CORE_SOURCES} ${SANDGLASS_EMBED_OUT})
+# The build's version (project version + git describe), refreshed at every build (tools/version_source.cmake).
+set(SANDGLASS_VERSION_OUT ${CMAKE_CURRENT_BINARY_DIR}/generated/sandglass_version.cpp)
+add_custom_target(sandglass_version_source
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${SANDGLASS_VERSION_OUT}
+          -DPROJECT_VERSION=${PROJECT_VERSION} -P ${PROJECT_SOURCE_DIR}/tools/version_source.cmake
+  BYPRODUCTS ${SANDGLASS_VERSION_OUT}
+  COMMENT "Stamping the build's version")
+
+add_library(sandglass_core STATIC ${SANDGLASS_CORE_SOURCES} ${SANDGLASS_EMBED_OUT} ${SANDGLASS_VERSION_OUT})
+add_dependencies(sandglass_core sandglass_version_source)
 target_include_directories(sandglass_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sandglass_core
   PUBLIC glm::glm OpenMP::OpenMP_CXX

@@ -29,6 +29,7 @@
 #include "core/scene/time_step.h"
 #include "core/sim/accuracy_table.h"
 #include "core/sim/hopper_accuracy.h"
+#include "core/version.h"
 #include "core/sim/hopper_reference.h"
 
 namespace sg::app {
@@ -218,6 +219,10 @@ std::vector<AccuracyRow> hopper_rows(const AccuracyArgs& a, const std::string& o
   HopperAccuracyRun ref;
   if (!a.reference_from.empty()) {
     ref = read_hopper_reference(a.reference_from, key);
+    if (ref.made_by != sandglass_version())
+      std::fprintf(stderr, "accuracy: warning: %s was made by sandglass %s, this is %s; its key matches, so it is "
+                   "used, but run it again if the physics changed in between\n", a.reference_from.c_str(),
+                   ref.made_by.c_str(), sandglass_version());
     std::fprintf(stderr, "accuracy: reference from %s (%s, dt = %g T_R, skin %g d, %d seed%s): W = %.5g ± %.2g kg/s, "
                  "h = %.4g m\n", a.reference_from.c_str(), ref.backend.c_str(), ref.dt_over_rayleigh, ref.skin, ref.seeds,
                  ref.seeds > 1 ? "s" : "", ref.flow_rate.rate, ref.flow_rate.uncertainty, ref.arch_height);

@@ -17,6 +17,7 @@
 #include "apps/sandglass/validate.h"
 #include "core/scene/toml_reader.h"
 #include "core/sim/instability_output.h"
+#include "core/version.h"
 
 namespace {
 // A number > 0. CLI11's PositiveNumber reports "not in range 0.000000 to 1.797…e+308"; this names the rule.
@@ -32,6 +33,7 @@ const CLI::Validator kPositive(
 
 int main(int argc, char** argv) {
   CLI::App app{"Sandglass: DEM of granular discharge from hoppers and silos"};
+  app.set_version_flag("--version", std::string("sandglass ") + sg::sandglass_version());
   app.require_subcommand(1);
 
   sg::app::RunArgs run;

@@ -9,6 +9,7 @@
 #include "core/scene/embedded_scene.h"
 #include "core/scene/scene_loader.h"
 #include "core/sim/simulation.h"
+#include "core/version.h"
 
 namespace sg {
 
@@ -167,6 +168,7 @@ std::string bench_table(const std::vector<BenchRow>& rows) {
 
 std::string bench_json(const std::vector<BenchRow>& rows, const std::string& device) {
   nlohmann::ordered_json j;
+  j["sandglass_version"] = sandglass_version();
   j["device"] = device;
   for (const auto& r : rows) {
     nlohmann::ordered_json row;

@@ -13,6 +13,7 @@
 #include "core/scene/time_step.h"
 #include "core/sim/run_summary.h"
 #include "core/sim/simulation.h"
+#include "core/version.h"
 #include "core/stats/arch.h"
 
 namespace sg {
@@ -56,6 +57,7 @@ HopperAccuracyRun run_hopper_accuracy(const Scene& scene, const std::string& bac
   const RunSummary sum = summarize_run(sim, wall, opt.threads, {});
   HopperAccuracyRun r;
   r.backend = sum.backend;
+  r.made_by = sandglass_version();
   r.dt_over_rayleigh = sum.dt_over_rayleigh;
   r.skin = scene.neighbor_skin;
   r.rebuild_trigger = scene.rebuild_trigger;

@@ -31,6 +31,7 @@ Scene hopper_accuracy_scene(const Scene& base, const HopperAccuracySize& size, d
 
 struct HopperAccuracyRun {
   std::string backend;                  // the backend's name
+  std::string made_by;                  // sandglass_version() of the build that ran it
   double dt_over_rayleigh = 0, skin = 0;
   double rebuild_trigger = 0.5;         // physics.rebuild_trigger, fraction of the skin
   double wall_seconds = 0;              // the whole run (fill, settling, discharge), s

@@ -35,6 +35,7 @@ std::string hopper_reference_json(const HopperAccuracyRun& ref, const HopperRefe
   j["what"] = "sandglass accuracy: hopper reference";
   j["key"] = {{"scene", key.scene}, {"scene_hash", key.scene_hash}, {"grains", key.grains},
               {"end_time_s", key.end_time}, {"settle_time_s", key.settle_time}, {"seed", key.seed}};
+  j["sandglass_version"] = ref.made_by;
   j["backend"] = ref.backend;
   j["dt_over_rayleigh"] = ref.dt_over_rayleigh;
   j["skin_d"] = ref.skin;
@@ -71,6 +72,8 @@ HopperAccuracyRun read_hopper_reference(const std::string& path, const HopperRef
                                  ", this sweep has " + show(want.at(why[i])) + "; the reference is of another " +
                                  "configuration (" + flag[i] + "): run it again or give the same settings");
     HopperAccuracyRun r;
+    // Written before builds were stamped (2026-12-14): unknown.
+    r.made_by = j.contains("sandglass_version") ? j["sandglass_version"].get<std::string>() : "unknown";
     r.backend = j.at("backend").get<std::string>();
     r.dt_over_rayleigh = j.at("dt_over_rayleigh").get<double>();
     r.skin = j.at("skin_d").get<double>();

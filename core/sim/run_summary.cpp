@@ -1,5 +1,7 @@
 #include "core/sim/run_summary.h"
 
+#include "core/version.h"
+
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
@@ -76,6 +78,7 @@ RunSummary summarize_run(Simulation& sim, double wall_seconds, int threads, cons
 
 std::string summary_json(const RunSummary& s) {
   nlohmann::ordered_json j;
+  j["sandglass_version"] = sandglass_version();
   j["scene"] = s.scene;
   j["scene_file"] = s.scene_file;
   j["backend"] = s.backend;

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
+#include <fstream>
 #include <sstream>
 #include <string>
 
@@ -53,6 +55,7 @@ TEST(AccuracyCli, ASecondSweepReusesTheReference) {
   EXPECT_NE(b.output.find("accuracy: reference from " + first + "/reference.json (cpu, dt = 0.45 T_R"), std::string::npos)
       << b.output;
   EXPECT_EQ(b.output.find("dt = 0.45 T_R, skin 0.3 d, seed"), std::string::npos) << "the reference ran again";
+  EXPECT_EQ(b.output.find("warning"), std::string::npos) << "the same build made the reference: " << b.output;
   // The reference rows of both tables are the same numbers.
   auto reference_rows = [](const std::string& csv) {
     std::istringstream in(csv);
@@ -66,6 +69,20 @@ TEST(AccuracyCli, ASecondSweepReusesTheReference) {
   EXPECT_EQ(reference_rows(test::read_text(second + "/accuracy.csv")), ref_rows);
   EXPECT_EQ(count_lines_containing(test::read_text(second + "/accuracy.csv"), "hopper_flow_rate,cpu,double,0.4,"), 1);
   EXPECT_EQ(count_lines_containing(test::read_text(second + "/accuracy.csv"), "hopper_flow_rate,cpu,double,"), 2);
+
+  // A reference made by another build is used (its key matches), with a warning naming both builds.
+  std::string text = test::read_text(first + "/reference.json");
+  const std::string stamp = "\"sandglass_version\": \"";
+  const auto at = text.find(stamp);
+  ASSERT_NE(at, std::string::npos) << text;
+  text.insert(at + stamp.size(), "0.0.9 (older) was ");
+  const std::string older = test::fresh_temp_dir("accuracy_ref_older");
+  ASSERT_EQ(std::system(("mkdir -p '" + older + "'").c_str()), 0);
+  std::ofstream(older + "/reference.json") << text;
+  const auto c = test::run_sandglass(common + "200 --dt 0.4 --reference-from " + older + "/reference.json --out " + second);
+  ASSERT_EQ(c.code, 0) << c.output;
+  EXPECT_NE(c.output.find("reference.json was made by sandglass 0.0.9 (older) was "), std::string::npos) << c.output;
+  EXPECT_NE(c.output.find("run it again if the physics changed"), std::string::npos) << c.output;
 
   const auto other = test::run_sandglass(common + "150 --dt 0.4 --reference-from " + first +
                                          "/reference.json --out " + second);

@@ -24,6 +24,7 @@ TEST(BenchCommand, RowGoesToTheTableAndTheJsonFile) {
       << r.output;
   const auto j = nlohmann::json::parse(test::read_text(json));
   EXPECT_NE(j["device"].get<std::string>().find("cores"), std::string::npos) << j.dump();
+  EXPECT_FALSE(j["sandglass_version"].get<std::string>().empty()) << j.dump();
   ASSERT_EQ(j["rows"].size(), 1u) << j.dump();
   const auto& row = j["rows"][0];
   EXPECT_EQ(row["scene"], "hopper_2d_1000/specialised");

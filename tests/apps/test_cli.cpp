@@ -63,6 +63,12 @@ TEST(Cli, RunWritesEveryOutput) {
   ASSERT_EQ(r.code, 0) << r.output;
   const auto summary = nlohmann::json::parse(test::read_text(out + "/summary.json"));
   EXPECT_EQ(summary["scene"], "small_hopper");
+  // The build that made it, as --version names it.
+  const test::CliResult version = test::run_sandglass("--version");
+  EXPECT_EQ(version.code, 0) << version.output;
+  EXPECT_NE(version.output.find("sandglass " + summary["sandglass_version"].get<std::string>()), std::string::npos)
+      << version.output;
+  EXPECT_EQ(summary["sandglass_version"].get<std::string>().rfind("0.1.0 (", 0), 0u) << summary.dump();
   EXPECT_EQ(summary["backend"], "cpu");
   EXPECT_EQ(summary["grains"], 500);
   EXPECT_GT(summary["steps"].get<double>(), 1000);

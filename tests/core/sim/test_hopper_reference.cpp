@@ -26,6 +26,7 @@ HopperReferenceKey key() {
 HopperAccuracyRun reference(int seeds) {
   HopperAccuracyRun r;
   r.backend = "cuda-double";
+  r.made_by = "0.1.0 (0123456789ab)";
   r.dt_over_rayleigh = 0.02, r.skin = 0.3, r.seeds = seeds;
   r.wall_seconds = 101.683, r.cpu_seconds = 101.764, r.particle_steps_per_second = 4.76457e7, r.steps = 1614910;
   r.flow_rate.valid = true;
@@ -47,6 +48,7 @@ TEST(HopperReference, WhatIsWrittenIsReadBack) {
     const HopperAccuracyRun r = reference(seeds);
     const HopperAccuracyRun back = read_hopper_reference(written("ref" + std::to_string(seeds), hopper_reference_json(r, key())), key());
     EXPECT_EQ(back.backend, r.backend);
+    EXPECT_EQ(back.made_by, r.made_by) << "the build that made it, not the one that read it";
     EXPECT_EQ(back.dt_over_rayleigh, r.dt_over_rayleigh);
     EXPECT_EQ(back.skin, r.skin);
     EXPECT_EQ(back.seeds, seeds);
@@ -65,6 +67,16 @@ TEST(HopperReference, WhatIsWrittenIsReadBack) {
       EXPECT_EQ(back.arch_height_scatter, 0.00041);
     }
   }
+}
+
+// Files of the fourth session carry no version: read, with the maker unknown.
+TEST(HopperReference, AFileWithoutAVersionIsReadAsMadeByAnUnknownBuild) {
+  std::string text = hopper_reference_json(reference(1), key());
+  const std::string field = "  \"sandglass_version\": \"0.1.0 (0123456789ab)\",\n";
+  const auto at = text.find(field);
+  ASSERT_NE(at, std::string::npos) << text;
+  text.erase(at, field.size());
+  EXPECT_EQ(read_hopper_reference(written("ref_no_version", text), key()).made_by, "unknown");
 }
 
 TEST(HopperReference, AnotherConfigurationIsRefusedNamingTheKey) {
