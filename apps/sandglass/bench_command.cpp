@@ -31,15 +31,17 @@ int bench_command(const BenchArgs& a) {
   const std::vector<BenchCase> cases = a.specialisations
                                            ? specialisation_bench_cases(scale, gpu ? text("wide_hopper_1m.toml") : "")
                                            : standard_bench_cases(text, scale);
+  std::vector<const BenchCase*> selected;
   std::string names;
-  for (const BenchCase& c : cases) names += (names.empty() ? "" : ", ") + c.name;
-  bool any = false;
-  for (const BenchCase& c : cases) any = any || a.only.empty() || c.name.find(a.only) != std::string::npos;
-  if (!any)
+  for (const BenchCase& c : cases) {
+    names += (names.empty() ? "" : ", ") + c.name;
+    if (a.only.empty() || c.name.find(a.only) != std::string::npos) selected.push_back(&c);
+  }
+  if (selected.empty())
     throw std::invalid_argument("--only " + a.only + ": no bench case's name contains it; the cases" +
                                 (a.specialisations ? " of --specialisations" : "") + " are " + names);
-  for (const BenchCase& c : cases) {
-    if (!a.only.empty() && c.name.find(a.only) == std::string::npos) continue;
+  for (const BenchCase* pc : selected) {
+    const BenchCase& c = *pc;
     std::fprintf(stderr, "bench: %s ...\n", c.name.c_str());
     rows.push_back(run_bench_case(c, a.backend, opt));
     device = rows.back().device;
