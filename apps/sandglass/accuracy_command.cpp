@@ -175,16 +175,15 @@ std::vector<AccuracyRow> impact_rows(const std::string& backend, const std::stri
 // [SECTION] Hopper
 // ---------------------------------------------------------------------------------------------------
 
-// `flush(rows so far)` runs after every hopper run, so that a sweep cut short (a time limit, a lost
-// machine) still leaves every finished row on disk.
 std::string read_text_file(const std::string& path) {
   std::string text;
   if (!read_whole_file(path, text)) throw std::runtime_error("accuracy: " + path + ": cannot be read");
   return text;
 }
 
-// The reference (run here, or read with --reference-from) is written to out/reference.json for later
-// sweeps of the same configuration.
+// `flush(rows so far)` runs after every hopper run, so that a sweep cut short (a time limit, a lost
+// machine) still leaves every finished row on disk. The reference (run here, or read with
+// --reference-from) is written to out/reference.json for later sweeps of the same configuration.
 std::vector<AccuracyRow> hopper_rows(const AccuracyArgs& a, const std::string& out, const std::string& double_backend,
                                      const std::vector<std::string>& precisions,
                                      const std::vector<double>& fractions, const std::vector<double>& skins,

@@ -12,7 +12,6 @@ std::string rebuild_policy_name(double trigger) {
   return buf;
 }
 
-
 namespace {
 
 std::string number(const char* fmt, double v) {
