@@ -8,6 +8,7 @@
 #include <glm/glm.hpp>
 
 #include "render/overlay_geometry.h"
+#include "core/physics/sphere.h"
 
 namespace sg::gui {
 
@@ -83,7 +84,7 @@ void append_grain_ring(const render::Camera& camera, const Vec3d& centre, double
   constexpr int kSegments = 24;
   std::vector<render::PixelPoint> ring;
   for (int k = 0; k < kSegments; ++k) {
-    const double a = 2.0 * 3.14159265358979323846 * k / kSegments;
+    const double a = 2.0 * kPi * k / kSegments;
     ring.push_back({c.x + r * std::cos(a), c.y + r * std::sin(a)});
   }
   render::append_thick_polyline(ring, width_px, true, colour, out);

@@ -2,11 +2,12 @@
 
 #include <cmath>
 
+#include "core/physics/sphere.h"
+
 namespace sg::render {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 void append_vertex(const glm::dvec3& p, const glm::dvec3& n, Rgba8 c, std::vector<MeshVertex>& out) {
   out.push_back({float(p.x), float(p.y), float(p.z), float(n.x), float(n.y), float(n.z), c});

@@ -18,6 +18,7 @@
 
 #include "apps/sandglass/embedded_files.h"
 #include "core/physics/material.h"
+#include "core/physics/sphere.h"
 #include "core/physics/timestep.h"
 #include "core/scene/scene_loader.h"
 
@@ -25,7 +26,6 @@ namespace sg::app::validation {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 // ψ = v_t / (μ v_n) of the test-5 curve. Chung & Ooi plot 0 … 20; the reference table's own ψ values
 // (gross sliding) are added to these.
@@ -91,7 +91,7 @@ double when_separated(const ImpactRecord& r, double v) { return r.separated ? v 
 
 double grain_mass(const Scene& s, int grain) {
   const ExplicitGrain& g = s.grains[grain];
-  return s.materials[g.material].density * 4.0 / 3.0 * kPi * g.radius * g.radius * g.radius;
+  return sphere_mass(s.materials[g.material].density, g.radius);
 }
 
 // Partner of grain 0 in the scene's one contact: grain 1, or the first wall.

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/backend/health.h"
+#include "core/backend/step_variant.h"
 #include "core/scene/scene.h"
 #include "core/state/grain_instance.h"
 #include "core/stats/grain_sample.h"
@@ -32,9 +33,6 @@ struct BackendOptions {
   // exercise the recovery inside the graph.
   bool tight_list = false;
 };
-
-// True when every grain–grain and grain–wall pair of the scene has μ = 0.
-bool scene_is_frictionless(const Scene& scene);
 
 // Counters since the backend was made.
 struct BackendCounters {

@@ -6,6 +6,7 @@
 
 #include "core/backend/backend.h"
 #include "core/backend/cpu/cpu_backend.h"
+#include "core/physics/sphere.h"
 #ifdef SANDGLASS_WITH_CUDA
 #include "core/backend/cuda/cuda_backend.h"
 #endif
@@ -33,8 +34,8 @@ StateTotals Backend::totals(double z_level) {
   for (std::size_t i = 0; i < v.count; ++i) {
     const double v2 = v.vx[i] * v.vx[i] + v.vy[i] * v.vy[i] + v.vz[i] * v.vz[i];
     const double w2 = v.wx[i] * v.wx[i] + v.wy[i] * v.wy[i] + v.wz[i] * v.wz[i];
-    t.kinetic_translational += 0.5 * v.mass[i] * v2;
-    t.kinetic_rotational += 0.5 * 0.4 * v.mass[i] * v.radius[i] * v.radius[i] * w2;
+    t.kinetic_translational += translational_kinetic_energy(v.mass[i], v2);
+    t.kinetic_rotational += rotational_kinetic_energy(v.mass[i], v.radius[i], w2);
     t.contacts += v.contacts[i];
     t.above += v.z[i] > z_level;
   }

@@ -14,7 +14,7 @@ HealthReport Backend::check_health(const HealthLimits& limits) {
   const ParticleState s = copy_of(v);
   NeighborList list;
   CellGrid grid;
-  rebuild_neighbor_list(s, 0.0, std::vector<char>(s.size(), 0), list, grid, omp_get_max_threads());
+  rebuild_neighbor_list(s, 0.0, std::vector<std::uint8_t>(s.size(), 0), list, grid, omp_get_max_threads());
   return scan_health(v, list, limits, omp_get_max_threads());
 }
 

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/physics/sphere.h"
+
 namespace sg {
 
 namespace {
@@ -78,7 +80,7 @@ HealthReport scan_health(const ParticleView& v, const NeighborList& list, const 
     const double m = v.mass[i], r = v.radius[i];
     const double v2 = v.vx[i] * v.vx[i] + v.vy[i] * v.vy[i] + v.vz[i] * v.vz[i];
     const double w2 = v.wx[i] * v.wx[i] + v.wy[i] * v.wy[i] + v.wz[i] * v.wz[i];
-    kinetic += 0.5 * m * v2 + 0.2 * m * r * r * w2;  // I = (2/5) m r²
+    kinetic += translational_kinetic_energy(m, v2) + rotational_kinetic_energy(m, r, w2);
     potential -= m * (g.x * v.x[i] + g.y * v.y[i] + g.z * v.z[i]);
     mass += m;
     max_v2 = std::max(max_v2, v2);

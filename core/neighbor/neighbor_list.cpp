@@ -3,39 +3,27 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace sg {
 
 void build_cell_grid(const ParticleState& s, double min_cell, CellGrid& g) {
   const std::size_t n = s.size();
-  Vec3<double> lo{std::numeric_limits<double>::max()}, hi{-std::numeric_limits<double>::max()};
+  double lo[3] = {std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
+                  std::numeric_limits<double>::max()};
+  double hi[3] = {-lo[0], -lo[1], -lo[2]};
   for (std::size_t i = 0; i < n; ++i) {
-    lo = glm::min(lo, Vec3<double>{s.x[i], s.y[i], s.z[i]});
-    hi = glm::max(hi, Vec3<double>{s.x[i], s.y[i], s.z[i]});
+    const double p[3] = {s.x[i], s.y[i], s.z[i]};
+    for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], p[a]), hi[a] = std::max(hi[a], p[a]);
   }
-  if (n == 0) lo = hi = Vec3<double>{0, 0, 0};
-  const Vec3<double> extent = hi - lo;
-  // Enlarge cells until the grid holds at most ~2n + 8 cells.
-  const double max_cells = 2.0 * static_cast<double>(n) + 8.0;
-  double cell = min_cell;
-  auto cells_for = [&](double c) {
-    return (std::floor(extent.x / c) + 1) * (std::floor(extent.y / c) + 1) * (std::floor(extent.z / c) + 1);
-  };
-  while (cells_for(cell) > max_cells) cell *= 1.26;
-  g.origin = lo;
-  g.cell_size = cell;
-  g.nx = static_cast<int>(std::floor(extent.x / cell)) + 1;
-  g.ny = static_cast<int>(std::floor(extent.y / cell)) + 1;
-  g.nz = static_cast<int>(std::floor(extent.z / cell)) + 1;
-  const std::size_t cells = static_cast<std::size_t>(g.nx) * g.ny * g.nz;
+  g.geometry = grid_geometry(lo, hi, min_cell, static_cast<int>(n));
+  const GridGeometry& geo = g.geometry;
+  const std::size_t cells = static_cast<std::size_t>(geo.dims[0]) * geo.dims[1] * geo.dims[2];
 
   std::vector<std::int32_t> cell_of(n);
   g.cell_start.assign(cells + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
-    const int cx = std::min(g.nx - 1, static_cast<int>((s.x[i] - lo.x) / cell));
-    const int cy = std::min(g.ny - 1, static_cast<int>((s.y[i] - lo.y) / cell));
-    const int cz = std::min(g.nz - 1, static_cast<int>((s.z[i] - lo.z) / cell));
-    cell_of[i] = (cz * g.ny + cy) * g.nx + cx;
+    cell_of[i] = grid_cell_of(geo, s.x[i], s.y[i], s.z[i]);
     ++g.cell_start[cell_of[i] + 1];
   }
   for (std::size_t c = 0; c < cells; ++c) g.cell_start[c + 1] += g.cell_start[c];
@@ -46,46 +34,39 @@ void build_cell_grid(const ParticleState& s, double min_cell, CellGrid& g) {
 
 namespace {
 
-// Visit the candidate partners of grain i in a fixed order (cells by z, y, x, then by index).
-template <class F>
-void for_each_candidate(const ParticleState& s, const CellGrid& g, std::size_t i, double skin, F&& f) {
-  const int cx = std::min(g.nx - 1, static_cast<int>((s.x[i] - g.origin.x) / g.cell_size));
-  const int cy = std::min(g.ny - 1, static_cast<int>((s.y[i] - g.origin.y) / g.cell_size));
-  const int cz = std::min(g.nz - 1, static_cast<int>((s.z[i] - g.origin.z) / g.cell_size));
-  for (int z = std::max(0, cz - 1); z <= std::min(g.nz - 1, cz + 1); ++z)
-    for (int y = std::max(0, cy - 1); y <= std::min(g.ny - 1, cy + 1); ++y)
-      for (int x = std::max(0, cx - 1); x <= std::min(g.nx - 1, cx + 1); ++x) {
-        const int c = (z * g.ny + y) * g.nx + x;
-        for (int k = g.cell_start[c]; k < g.cell_start[c + 1]; ++k) {
-          const std::size_t j = static_cast<std::size_t>(g.sorted[k]);
-          if (j == i) continue;
-          const double dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j], dz = s.z[i] - s.z[j];
-          const double reach = s.radius[i] + s.radius[j] + skin;
-          if (dx * dx + dy * dy + dz * dz < reach * reach) f(j);
-        }
-      }
+// The arrays the neighbour search reads, as the shared routines take them. They only read positions,
+// radii, ids and reset flags: the const_casts give no write access to anything.
+GrainArrays<double> search_arrays(const ParticleState& s, const std::vector<std::uint8_t>& reset) {
+  GrainArrays<double> g;
+  g.n = static_cast<int>(s.size());
+  g.x = const_cast<double*>(s.x.data()), g.y = const_cast<double*>(s.y.data()), g.z = const_cast<double*>(s.z.data());
+  g.radius = const_cast<double*>(s.radius.data());
+  g.id = const_cast<std::int32_t*>(s.id.data());
+  g.reset = const_cast<std::uint8_t*>(reset.data());
+  return g;
 }
 
 }  // namespace
 
-void rebuild_neighbor_list(const ParticleState& s, double skin, const std::vector<char>& reset,
+void rebuild_neighbor_list(const ParticleState& s, double skin, const std::vector<std::uint8_t>& reset,
                            NeighborList& list, CellGrid& grid, int threads) {
   const std::size_t n = s.size();
+  if (reset.size() != n) throw std::invalid_argument("rebuild_neighbor_list: one reset flag per grain");
   double rmax = 0;
   for (std::size_t i = 0; i < n; ++i) rmax = std::max(rmax, s.radius[i]);
   build_cell_grid(s, 2.0 * rmax + skin, grid);
+  const GrainArrays<double> g = search_arrays(s, reset);
+  const int ni = g.n;
 
-  // Pass 1: count partners per grain.
+  // Pass 1: count partners per grain (a row with no room only counts).
   std::vector<std::int64_t> count(n + 1, 0);
 #pragma omp parallel for schedule(static) num_threads(threads)
-  for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
-    std::int64_t c = 0;
-    for_each_candidate(s, grid, static_cast<std::size_t>(i), skin, [&](std::size_t) { ++c; });
-    count[i + 1] = c;
-  }
+  for (int i = 0; i < ni; ++i)
+    count[i + 1] = build_neighbor_row(g, grid.geometry, grid, i, skin, NeighborRow<double>{}, NeighborRow<double>{});
   for (std::size_t i = 0; i < n; ++i) count[i + 1] += count[i];
 
-  // Pass 2: fill, carrying springs over from the old list by partner id.
+  // Pass 2: fill, carrying springs over from the old list (the same grains in the same order) by
+  // partner id.
   NeighborList next;
   next.offset = count;
   next.partner.resize(count[n]);
@@ -93,20 +74,10 @@ void rebuild_neighbor_list(const ParticleState& s, double skin, const std::vecto
   next.spring.assign(count[n], Vec3<double>{0, 0, 0});
   const bool have_old = list.offset.size() == n + 1;
 #pragma omp parallel for schedule(static) num_threads(threads)
-  for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
-    std::int64_t k = next.offset[i];
-    for_each_candidate(s, grid, static_cast<std::size_t>(i), skin, [&](std::size_t j) {
-      next.partner[k] = static_cast<std::int32_t>(j);
-      next.partner_id[k] = s.id[j];
-      if (have_old && !reset[i] && !reset[j]) {
-        for (std::int64_t o = list.offset[i]; o < list.offset[i + 1]; ++o)
-          if (list.partner_id[o] == s.id[j]) {
-            next.spring[k] = list.spring[o];
-            break;
-          }
-      }
-      ++k;
-    });
+  for (int i = 0; i < ni; ++i) {
+    NeighborRow<double> old;
+    if (have_old && !reset[i]) old = list.row(i);
+    build_neighbor_row(g, grid.geometry, grid, i, skin, old, next.row(i));
   }
   list = std::move(next);
 }

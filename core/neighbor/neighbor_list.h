@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/neighbor/neighbor_build.h"
 #include "core/physics/hd.h"
 #include "core/state/particle_state.h"
 
@@ -21,24 +22,34 @@ struct NeighborList {
   std::vector<Vec3<double>> spring;      // tangential spring ξ of the contact, m; 0 = not in contact  (entries)
 
   std::size_t entries() const { return partner.size(); }
+  // Grain i's row as the shared routines see it (neighbor_build.h).
+  NeighborRow<double> row(std::size_t i) {
+    const std::int64_t b = offset[i];
+    return {partner.data() + b, partner_id.data() + b, spring.data() + b, 1, static_cast<int>(offset[i + 1] - b)};
+  }
 };
 
-// Cell grid: grains sorted by cell with a counting sort (stable, so deterministic).
+// Cell grid: grains sorted by cell with a counting sort (stable, so deterministic). The geometry is
+// the shared grid_geometry() of neighbor_build.h.
 struct CellGrid {
-  Vec3<double> origin{0, 0, 0};  // lower corner, m
-  double cell_size = 0;          // m
-  int nx = 0, ny = 0, nz = 0;
+  GridGeometry geometry;
   std::vector<std::int32_t> cell_start;  // first sorted slot of each cell          (cells+1)
   std::vector<std::int32_t> sorted;      // grain indices ordered by cell           (n)
+
+  // The cells as for_each_candidate() walks them.
+  int begin(int c) const { return cell_start[c]; }
+  int end(int c) const { return cell_start[c + 1]; }
+  int grain(int k) const { return sorted[k]; }
 };
 
 // Build the grid for the grains of `s`, with cells no smaller than min_cell (m). The number of cells
-// is capped near 2n by enlarging cells, so that a few far-flung grains cannot exhaust memory.
+// is capped near 2n by enlarging cells (max_grid_cells), so that a few far-flung grains cannot
+// exhaust memory.
 void build_cell_grid(const ParticleState& s, double min_cell, CellGrid& grid);
 
 // Rebuild `list` for the current positions. Springs of pairs present in `list` before the call are
-// kept (matched by partner id) unless either grain is flagged in `reset` (teleported grains).
-void rebuild_neighbor_list(const ParticleState& s, double skin, const std::vector<char>& reset,
+// kept (matched by partner id) unless either grain is flagged in `reset` (teleported grains; n flags).
+void rebuild_neighbor_list(const ParticleState& s, double skin, const std::vector<std::uint8_t>& reset,
                            NeighborList& list, CellGrid& grid, int threads);
 
 }  // namespace sg

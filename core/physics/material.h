@@ -12,6 +12,7 @@
 
 #include "core/physics/hd.h"
 #include "core/physics/restitution.h"
+#include "core/physics/sphere.h"
 
 namespace sg {
 
@@ -46,9 +47,8 @@ inline double shear_compliance(const Material& m) {
 // β from the restitution coefficient; e = 1 gives 0 (no damping).
 inline double damping_beta_from_restitution(double e) {
   if (e >= 1.0) return 0.0;
-  const double pi = 3.14159265358979323846;
   const double l = std::log(e);
-  return l / std::sqrt(l * l + pi * pi);
+  return l / std::sqrt(l * l + kPi * kPi);
 }
 
 // Effective properties of a pair; restitution and friction are the pair's (see scene docs for the
@@ -63,12 +63,6 @@ PairMaterial<Real> make_pair_material(const Material& a, const Material& b, doub
   p.damping_beta = static_cast<Real>(damping_beta_for(restitution, model));
   p.friction = static_cast<Real>(friction);
   return p;
-}
-
-// Moment of inertia of a solid sphere, kg m²: I = (2/5) m r².
-template <class Real>
-SG_HD Real sphere_inertia(Real mass, Real radius) {
-  return Real(0.4) * mass * radius * radius;
 }
 
 }  // namespace sg

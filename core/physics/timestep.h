@@ -3,13 +3,15 @@
 
 #include <cmath>
 
+#include "core/physics/sphere.h"
+
 namespace sg {
 
 // Rayleigh time, s: T_R = π R √(ρ/G) / (0.1631 ν + 0.8766), with G = E / (2(1+ν)) the shear modulus.
 // The time a Rayleigh surface wave needs to cross a grain; dt is usually chosen as 0.1–0.3 T_R.
 inline double rayleigh_time(double radius, double density, double youngs, double poisson) {
   const double shear = youngs / (2.0 * (1.0 + poisson));
-  return 3.14159265358979323846 * radius * std::sqrt(density / shear) / (0.1631 * poisson + 0.8766);
+  return kPi * radius * std::sqrt(density / shear) / (0.1631 * poisson + 0.8766);
 }
 
 // Duration of an elastic Hertz impact at normal approach speed v, s:

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "core/physics/timestep.h"
+#include "core/physics/sphere.h"
 
 namespace sg {
 
@@ -61,7 +62,7 @@ TimeStepReport compute_time_step(const Scene& s) {
     // Two of the smallest grains of the stiffest-limited material, head on.
     const Material& mm = s.materials[mat];
     const double r = rmin[mat];
-    const double mass = mm.density * 4.0 / 3.0 * 3.14159265358979323846 * r * r * r;
+    const double mass = sphere_mass(mm.density, r);
     const double e_star = 1.0 / (2.0 * normal_compliance(mm));
     rep.contact_time = hertz_contact_time(0.5 * mass, 0.5 * r, e_star, rep.impact_speed);
   }

@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 
+#include "core/physics/sphere.h"
+
 namespace sg {
 
 namespace {
@@ -77,7 +79,7 @@ void HealthMonitor::on_relocation(const GrainSelection& movers, const std::vecto
     const Vec3d lift = spots[k] - movers.centre[k];
     const double v2 = glm::dot(movers.velocity[k], movers.velocity[k]);
     const double w2 = glm::dot(movers.spin[k], movers.spin[k]);
-    budget_ += -m * glm::dot(g, lift) - 0.5 * m * v2 - 0.2 * m * r * r * w2;
+    budget_ += -m * glm::dot(g, lift) - translational_kinetic_energy(m, v2) - rotational_kinetic_energy(m, r, w2);
     // The recycler may stack grains above the walls' top when its band is crowded: the domain, and
     // the fall through it, grow to include every spot it chose.
     limits_.domain_lo = glm::min(limits_.domain_lo, spots[k] - Vec3d{margin_, margin_, margin_});

@@ -5,10 +5,11 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/physics/sphere.h"
+
 namespace sg {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 }
 
 double FieldGrid::cell_volume(int i) const {

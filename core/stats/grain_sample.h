@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "core/physics/hd.h"
+#include "core/physics/sphere.h"
 
 namespace sg {
 
@@ -47,12 +48,11 @@ SG_HD double free_fall_deviation(const GrainSample& s, const Vec3<double>& gravi
 
 // The fixed sums of one grain (kFieldSumsFixed values, FieldSum order).
 SG_HD void field_sums_of(const GrainSample& s, double vu, double* out) {
-  constexpr double kPi = 3.14159265358979323846;
   out[kSumGrains] = 1;
   out[kSumVu] = vu;
   out[kSumVz] = s.vz;
   out[kSumSpeed] = sqrt(s.vx * s.vx + s.vy * s.vy + s.vz * s.vz);
-  out[kSumVolume] = 4.0 / 3.0 * kPi * s.radius * s.radius * s.radius;
+  out[kSumVolume] = sphere_volume(s.radius);
   out[kSumContacts] = s.contacts;
   out[kSumNoContact] = s.contacts == 0 ? 1.0 : 0.0;
 }

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "core/backend/backend.h"
+#include "core/backend/grain_forces.h"
 #include "core/neighbor/neighbor_list.h"
 #include "core/physics/material.h"
 
@@ -27,20 +28,14 @@ class CpuBackend final : public Backend {
   }
 
  private:
-  // Each step's loops are specialised at compile time for what the scene needs (chosen in the
-  // constructor): kFriction = false evaluates only the normal force; kSpin = false neither reads nor
-  // integrates spins (μ = 0, or physics.rotation = false); kPlanar skips v_y, ω_x, ω_z and y
-  // (physics.dimensions = 2).
+  // Each step's loops run the shared per-grain routines (grain_forces.h, grain_motion.h) in the
+  // variant chosen for the scene (step_variant.h).
+  GrainArrays<double> grains();
+  GrainForceModel<double> force_model() const;
   void compute_forces();
-  template <bool kFriction, bool kSpin, bool kPlanar>
-  void compute_forces_as();
   void rebuild();
   void kick(double half_dt);
-  template <bool kSpin, bool kPlanar>
-  void kick_as(double half_dt);
   double drift_and_max_displacement2();
-  template <bool kPlanar>
-  double drift_as();
 
   ParticleState state_;
   std::vector<Wall<double>> walls_;
@@ -52,10 +47,7 @@ class CpuBackend final : public Backend {
   double skin_ = 0;              // absolute Verlet skin, m
   double trigger_ = 0;           // a displacement beyond this since the last rebuild rebuilds, m
   bool clamp_normal_ = false;
-  bool frictionless_ = false;    // the scene has μ = 0 everywhere: springs and spin are skipped
-  bool rotation_ = true;         // physics.rotation; false: ω is never integrated (every loop honours it)
-  bool spinless_ = false;        // rotation off, specialised: spins are not read, torques not summed
-  bool planar_ = false;          // physics.dimensions = 2, specialised: y, v_y, ω_x, ω_z are skipped
+  StepVariant variant_;          // the compiled variant of the loops the scene runs
   double plane_y_ = 0;           // the plane of a 2D scene (every grain's y), m
   int threads_ = 1;
   double time_ = 0;
@@ -64,7 +56,7 @@ class CpuBackend final : public Backend {
   CellGrid grid_;
   std::vector<Vec3d> wall_spring_;   // tangential springs with walls, m   (n x n_walls)
   std::vector<double> x_ref_, y_ref_, z_ref_;  // positions at the last rebuild, m  (n each)
-  std::vector<char> reset_;          // grains whose history must not be carried (teleported)  (n)
+  std::vector<std::uint8_t> reset_;  // grains whose history must not be carried (teleported)  (n)
   bool force_rebuild_ = true;
   BackendCounters counters_;
 };

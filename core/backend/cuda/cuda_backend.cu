@@ -45,15 +45,16 @@ CudaBackend<Real>::CudaBackend(const Scene& scene, const BackendOptions& opt)
   const char* graph = std::getenv("SANDGLASS_CUDA_GRAPH");
   use_graph_ = opt.cuda_graph && !profile_ && !cuda::debug_sync_enabled() && !(graph && std::string(graph) == "0");
   tight_list_ = opt.tight_list;
-  // Control words and, after them, the staged step count of the graph (2 more words).
-  SG_CUDA(cudaMallocHost(reinterpret_cast<void**>(&host_flags_), (kFlagWords + 2) * sizeof(int)));
+  // Pinned mirrors of the control words and the staged step count of the graph.
+  SG_CUDA(cudaMallocHost(reinterpret_cast<void**>(&host_control_), sizeof(ControlWords)));
+  SG_CUDA(cudaMallocHost(reinterpret_cast<void**>(&staged_steps_), sizeof(unsigned long long)));
   // Upload the grains.
   std::vector<Real> h(static_cast<std::size_t>(kReals) * n_);
   std::vector<std::int32_t> hi(static_cast<std::size_t>(kInts) * n_);
   double dmax = 0;
   for (int i = 0; i < n_; ++i) {
     const ExplicitGrain& gr = scene.grains[i];
-    const double m = scene.materials[gr.material].density * 4.0 / 3.0 * kPi * gr.radius * gr.radius * gr.radius;
+    const double m = sphere_mass(scene.materials[gr.material].density, gr.radius);
     const double vals[kReals] = {gr.position.x, gr.position.y, gr.position.z, gr.velocity.x, gr.velocity.y,
                                  gr.velocity.z, gr.angular_velocity.x, gr.angular_velocity.y, gr.angular_velocity.z,
                                  m * scene.gravity.x, m * scene.gravity.y, m * scene.gravity.z, 0, 0, 0, gr.radius, m,
@@ -82,18 +83,12 @@ CudaBackend<Real>::CudaBackend(const Scene& scene, const BackendOptions& opt)
   }
   walls_dev_.upload(walls_);
   wall_pairs_.upload(wall_pair_table<Real>(scene));
-  // The same choice as CpuBackend's: rotation off is a model setting that every variant honours, the
-  // rest are specialisations.
-  const bool frictionless = opt.specialise && scene_is_frictionless(scene);
-  variant_.rotation = scene.rotation;
-  variant_.friction = !frictionless;
-  variant_.spin = !frictionless && !(opt.specialise && !scene.rotation);
-  variant_.planar = opt.specialise && scene.dimensions == 2;
+  variant_ = choose_step_variant(scene, opt.specialise);  // the CPU backend's choice
   plane_y_ = n_ ? static_cast<Real>(scene.grains[0].position.y) : Real(0);
   wall_spring_.resize(walls_.size() * n_);
   wall_spring_.zero(stream_);
-  flags_.resize(kFlagWords);
-  flags_.zero(stream_);
+  control_.resize(1);
+  control_.zero(stream_);
   size_scratch();
   rebuild(nullptr);
   compute_forces();
@@ -102,9 +97,10 @@ CudaBackend<Real>::CudaBackend(const Scene& scene, const BackendOptions& opt)
 
 template <class Real>
 int CudaBackend<Real>::read_flag(int* device_flag) {
-  SG_CUDA(cudaMemcpyAsync(host_flags_, device_flag, sizeof(int), cudaMemcpyDeviceToHost, stream_));
+  int* host = &host_control_->need_rebuild;  // any word of the mirror will do as the landing spot
+  SG_CUDA(cudaMemcpyAsync(host, device_flag, sizeof(int), cudaMemcpyDeviceToHost, stream_));
   SG_CUDA(cudaStreamSynchronize(stream_));
-  return host_flags_[0];
+  return *host;
 }
 
 template <class Real>
@@ -116,11 +112,13 @@ void CudaBackend<Real>::kick_drift(int half_kicks, Real drift_dt) {
 template <class Real>
 void CudaBackend<Real>::compute_forces(const int* poisoned) {
   cuda::ForceParams<Real> p;
-  p.gravity = gravity_, p.dt = dt_, p.clamp_normal = clamp_normal_;
-  p.n_materials = n_materials_, p.grain_pairs = grain_pairs_.data();
-  p.n_walls = static_cast<int>(walls_.size()), p.walls = walls_dev_.data(), p.wall_pairs = wall_pairs_.data();
+  GrainForceModel<Real>& m = p.model;
+  m.gravity = gravity_, m.dt = dt_, m.clamp_normal = clamp_normal_;
+  m.n_materials = n_materials_, m.grain_pairs = grain_pairs_.data();
+  m.n_walls = static_cast<int>(walls_.size()), m.walls = walls_dev_.data(), m.wall_pairs = wall_pairs_.data();
+  m.plane_y = plane_y_;
   p.wall_spring = wall_spring_.data();
-  p.variant = variant_, p.plane_y = plane_y_;
+  p.variant = variant_;
   p.poisoned = poisoned;
   cuda::launch_forces(grains(), list_.view(), p, stream_);
 }
@@ -184,11 +182,11 @@ template <class Real>
 void CudaBackend<Real>::download_state(const DeviceBuffer<Real>& reals, const DeviceBuffer<std::int32_t>& ints,
                                        int n, ParticleState& out) {
   out.resize(n);
-  std::vector<double>* dst[17] = {&out.x,  &out.y,  &out.z,  &out.vx, &out.vy, &out.vz,     &out.wx,  &out.wy, &out.wz,
+  std::vector<double>* dst[kStateReals] = {&out.x,  &out.y,  &out.z,  &out.vx, &out.vy, &out.vz,     &out.wx,  &out.wy, &out.wz,
                                   &out.fx, &out.fy, &out.fz, &out.tx, &out.ty, &out.tz, &out.radius, &out.mass};
   std::vector<Real> tmp;
   reals.download(tmp);
-  for (int a = 0; a < 17; ++a)
+  for (int a = 0; a < kStateReals; ++a)
     std::copy(tmp.begin() + static_cast<std::ptrdiff_t>(a) * n, tmp.begin() + static_cast<std::ptrdiff_t>(a + 1) * n,
               dst[a]->begin());
   std::vector<std::int32_t> ti;

@@ -11,14 +11,13 @@
 #include "core/backend/cuda/cuda_backend.h"
 #include "core/backend/cuda/device_buffer.cuh"
 #include "core/backend/cuda/kernels.cuh"
+#include "core/physics/sphere.h"
 
 namespace sg {
 
 using cuda::DeviceBuffer;
 
 namespace cuda_detail {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // Device arrays of one Verlet list.
 template <class Real>
@@ -46,7 +45,8 @@ class CudaBackend final : public Backend {
     release_graph();
     cudaEventDestroy(start_);
     cudaEventDestroy(stop_);
-    cudaFreeHost(host_flags_);
+    cudaFreeHost(host_control_);
+    cudaFreeHost(staged_steps_);
     cudaStreamDestroy(stream_);
   }
 
@@ -93,7 +93,7 @@ class CudaBackend final : public Backend {
   void finish_overflowed_rebuild(const std::int32_t* map, int old_n);
   void compute_forces(const int* poisoned = nullptr);
   int read_flag(int* device_flag);
-  // Copy the control words to host_flags_ (synchronises) and add new device rebuilds to counters_.
+  // Copy the control words to host_control_ (synchronises) and add new device rebuilds to counters_.
   void read_flags();
   // half_kicks half kicks of dt/2 (1: the opening or closing one of advance(); 2: the closing one of a
   // step and the opening one of the next), then the drift by drift_dt (0: none).
@@ -109,6 +109,7 @@ class CudaBackend final : public Backend {
 
   // Per-grain arrays, rows of n_ in one allocation each, gathered together on reorder.
   static constexpr int kReals = 20;  // x y z vx vy vz wx wy wz fx fy fz tx ty tz radius mass xr yr zr
+  static constexpr int kStateReals = 17;  // the rows up to mass: the state a host view holds
   static constexpr int kInts = 3;    // material id contacts
   DeviceBuffer<Real> reals_;         // (kReals x n)
   DeviceBuffer<std::int32_t> ints_;  // (kInts x n)
@@ -128,19 +129,26 @@ class CudaBackend final : public Backend {
   DeviceBuffer<unsigned char> bounds_temp_, sort_temp_;
   std::size_t bounds_temp_bytes_ = 0, sort_temp_bytes_ = 0;
   int key_bits_ = 1, max_cells_ = 0;
-  DeviceBuffer<cuda::CellGridGeometry> grid_;
+  DeviceBuffer<GridGeometry> grid_;
   DeviceBuffer<Real> bounds_;
-  // Device control words: [0] rebuild needed, [1] largest overflowing partner count, [2] poisoned
-  // (a build overflowed inside the graph), [3] rebuilds done (unsigned), [4..5] steps left (u64).
-  static constexpr int kFlagWords = 6;
-  DeviceBuffer<int> flags_;
+  // The control words the kernels set and the host reads (read_flags), one struct on the device and
+  // its pinned mirror on the host.
+  struct ControlWords {
+    int need_rebuild;               // a grain moved more than the trigger since the last rebuild
+    int max_count;                  // the largest partner count of a list build that overflowed
+    int poisoned;                   // a build overflowed inside the graph: the step was not done
+    unsigned rebuilds;              // rebuilds done on the device
+    unsigned long long steps_left;  // steps the graph's WHILE loop still has to do
+  };
+  DeviceBuffer<ControlWords> control_;  // (1)
+  ControlWords* host_control_ = nullptr;       // pinned mirror of control_, valid after read_flags()
+  unsigned long long* staged_steps_ = nullptr;  // pinned: the steps of the next graph launch
   DeviceBuffer<std::int32_t> removal_map_;  // a removal's kept grains (old indices), in order
-  int* host_flags_ = nullptr;  // pinned mirror of flags_
-  int* need_rebuild() { return flags_.data(); }
-  int* max_count() { return flags_.data() + 1; }
-  int* poisoned() { return flags_.data() + 2; }
-  unsigned* rebuild_count() { return reinterpret_cast<unsigned*>(flags_.data() + 3); }
-  unsigned long long* steps_left() { return reinterpret_cast<unsigned long long*>(flags_.data() + 4); }
+  int* need_rebuild() { return &control_.data()->need_rebuild; }
+  int* max_count() { return &control_.data()->max_count; }
+  int* poisoned() { return &control_.data()->poisoned; }
+  unsigned* rebuild_count() { return &control_.data()->rebuilds; }
+  unsigned long long* steps_left() { return &control_.data()->steps_left; }
   unsigned rebuilds_seen_ = 0;  // device rebuild count already added to counters_
 
   // The step graph: WHILE(steps left) { kick+drift; IF(rebuild needed) {rebuild}; forces }. Captured
@@ -163,7 +171,7 @@ class CudaBackend final : public Backend {
   // The compiled variant of the step kernels the scene runs (the CPU backend's switches): no friction,
   // no spin (rotation off or μ = 0), in a plane; all off with BackendOptions::specialise = false,
   // except `rotation`, which every variant honours.
-  cuda::StepVariant variant_;
+  StepVariant variant_;
   Real plane_y_ = 0;  // a 2D scene's plane (every grain's y), m
   double time_ = 0;
   double dt_seconds_ = 0;  // dt in double, for the clock
@@ -206,6 +214,7 @@ class CudaBackend final : public Backend {
   bool have_checkpoint_ = false;
   ParticleState checkpoint_host_;
   // Rows of `reals` and `ints` (n grains each) into a host state.
+  // (The first kStateReals rows of `reals` are the state a host view holds: x … mass.)
   static void download_state(const DeviceBuffer<Real>& reals, const DeviceBuffer<std::int32_t>& ints, int n,
                              ParticleState& out);
 };

@@ -34,7 +34,7 @@ void CudaBackend<Real>::size_scratch() {
   scratch_wall_.resize(static_cast<std::size_t>(nw) * n_);
   for (auto* b : {&keys_, &keys_sorted_}) b->resize(n1);
   for (auto* b : {&order_, &order_sorted_, &composed_map_}) b->resize(n1);
-  max_cells_ = cuda::max_grid_cells(n_);
+  max_cells_ = max_grid_cells(n_);
   cell_start_.resize(max_cells_), cell_end_.resize(max_cells_);
   key_bits_ = 1;
   while ((1LL << key_bits_) < max_cells_) ++key_bits_;
@@ -80,7 +80,7 @@ const std::int32_t* CudaBackend<Real>::rebuild_device(const std::int32_t* pre_ma
   SG_CUDA(cudaMemsetAsync(max_count(), 0, sizeof(int), s));
   cuda::launch_build_list(g, grid_.data(), cell_start_.data(), cell_end_.data(), skin_, list_.view(), old_n, map,
                           next_list_.view(), max_count(), s);
-  cuda::launch_finish_rebuild(g, next_list_.view(), list_.view(), copy, max_count(), poisoned(), flags_.data(),
+  cuda::launch_finish_rebuild(g, next_list_.view(), list_.view(), copy, max_count(), poisoned(), need_rebuild(),
                               rebuild_count(), s);
   return map;
 }
@@ -102,7 +102,7 @@ void CudaBackend<Real>::rebuild(const std::vector<std::int32_t>* keep_order) {
   }
   // The list is built into next_list_; it is copied into list_ when both have the same shape, else
   // the two are swapped (first build, removal).
-  const int n1 = std::max(n_, 1), capacity = std::max(list_.capacity, tight_list_ ? 1 : 16);
+  const int n1 = std::max(n_, 1), capacity = std::max(list_.capacity, tight_list_ ? 1 : kInitialListCapacity);
   if (next_list_.capacity != capacity || next_list_.count.size() != static_cast<std::size_t>(n1)) {
     next_list_.allocate(n1, capacity);
     ++layout_;
@@ -110,7 +110,7 @@ void CudaBackend<Real>::rebuild(const std::vector<std::int32_t>* keep_order) {
   const bool same_shape = have_list_ && !keep_order && list_.capacity == capacity;
   const std::int32_t* map = rebuild_device(pre_map, old_n, same_shape ? cuda::kCopyList : cuda::kNoCopy);
   read_flags();
-  if (host_flags_[2]) {
+  if (host_control_->poisoned) {
     finish_overflowed_rebuild(map, old_n);
   } else if (!same_shape) {
     std::swap(list_, next_list_);
@@ -125,16 +125,17 @@ template <class Real>
 void CudaBackend<Real>::finish_overflowed_rebuild(const std::int32_t* map, int old_n) {
   const int n1 = std::max(n_, 1);
   for (;;) {
-    const int need = host_flags_[1];
-    next_list_.allocate(n1, tight_list_ ? need : need + need / 4 + 4);
+    const int need = host_control_->max_count;
+    next_list_.allocate(n1, list_capacity_for(need, tight_list_));
     ++counters_.list_growths;
-    SG_CUDA(cudaMemsetAsync(max_count(), 0, 2 * sizeof(int), stream_));  // max count and poisoned
+    SG_CUDA(cudaMemsetAsync(max_count(), 0, sizeof(int), stream_));
+    SG_CUDA(cudaMemsetAsync(poisoned(), 0, sizeof(int), stream_));
     cuda::launch_build_list(grains(), grid_.data(), cell_start_.data(), cell_end_.data(), skin_, list_.view(), old_n,
                             map, next_list_.view(), max_count(), stream_);
     cuda::launch_finish_rebuild(grains(), next_list_.view(), list_.view(), cuda::kNoCopy, max_count(), poisoned(),
-                                flags_.data(), rebuild_count(), stream_);
+                                need_rebuild(), rebuild_count(), stream_);
     read_flags();
-    if (!host_flags_[2]) break;
+    if (!host_control_->poisoned) break;
   }
   std::swap(list_, next_list_);
   next_list_.allocate(n1, list_.capacity);
@@ -143,9 +144,9 @@ void CudaBackend<Real>::finish_overflowed_rebuild(const std::int32_t* map, int o
 
 template <class Real>
 void CudaBackend<Real>::read_flags() {
-  SG_CUDA(cudaMemcpyAsync(host_flags_, flags_.data(), kFlagWords * sizeof(int), cudaMemcpyDeviceToHost, stream_));
+  SG_CUDA(cudaMemcpyAsync(host_control_, control_.data(), sizeof(ControlWords), cudaMemcpyDeviceToHost, stream_));
   SG_CUDA(cudaStreamSynchronize(stream_));
-  const unsigned done = static_cast<unsigned>(host_flags_[3]);
+  const unsigned done = host_control_->rebuilds;
   counters_.neighbor_rebuilds += done - rebuilds_seen_;
   rebuilds_seen_ = done;
 }

@@ -40,9 +40,9 @@ void CudaBackend<Real>::select_grains(Find&& find, int first_row, int rows, std:
 template <class Real>
 GrainSelection CudaBackend<Real>::grains_below(double z) {
   std::vector<std::int32_t> idx;
-  std::vector<Real> rows;  // rows 0..16: x y z, v, ω, F, T, radius, mass
+  std::vector<Real> rows;  // the state rows 0..16: x y z, v, ω, F, T, radius, mass
   select_grains([&](std::int32_t* out, int* count) { cuda::launch_find_below(grains(), Real(z), out, count, stream_); },
-                0, 17, idx, rows);
+                0, kStateReals, idx, rows);
   const std::size_t k = idx.size();
   auto at = [&](int row, std::size_t j) { return double(rows[row * k + j]); };
   GrainSelection s;

@@ -82,17 +82,16 @@ void CudaBackend<Real>::capture_graph() {
 template <class Real>
 std::uint64_t CudaBackend<Real>::graph_steps(std::uint64_t steps) {
   if (graph_layout_ != layout_) capture_graph();
-  // Steps to run, through pinned memory (host_flags_ words 6..7), then the graph.
-  auto* staged = reinterpret_cast<unsigned long long*>(host_flags_ + kFlagWords);
-  *staged = steps;
-  SG_CUDA(cudaMemcpyAsync(steps_left(), staged, sizeof *staged, cudaMemcpyHostToDevice, stream_));
+  // Steps to run, through pinned memory, then the graph.
+  *staged_steps_ = steps;
+  SG_CUDA(cudaMemcpyAsync(steps_left(), staged_steps_, sizeof *staged_steps_, cudaMemcpyHostToDevice, stream_));
   SG_CUDA(cudaGraphLaunch(graph_exec_, stream_));
   read_flags();
-  std::uint64_t left = *reinterpret_cast<const unsigned long long*>(host_flags_ + 4);
+  std::uint64_t left = host_control_->steps_left;
   const std::uint64_t done = steps - left;
   counters_.steps += done;
   time_ += static_cast<double>(done) * dt_seconds_;
-  if (host_flags_[2]) {  // the list overflowed in the next step: grow it and finish that step here
+  if (host_control_->poisoned) {  // the list overflowed in the next step: grow it and finish that step here
     finish_overflowed_rebuild(order_sorted_.data(), n_);
     compute_forces();
     counters_.steps += 1;

@@ -3,6 +3,7 @@
 // and keeps the lowest failing index; a fixed-order block reduction gives the energy sums.
 #include "core/backend/cuda/kernels.cuh"
 #include "core/physics/stability.h"
+#include "core/physics/sphere.h"
 
 namespace sg::cuda {
 
@@ -41,7 +42,7 @@ __global__ void health_kernel(Grains<Real> g, Neighbors<Real> nb, HealthParams p
     const double m = g.mass[i], r = g.radius[i];
     const double vx = g.vx[i], vy = g.vy[i], vz = g.vz[i], wx = g.wx[i], wy = g.wy[i], wz = g.wz[i];
     const double v2 = vx * vx + vy * vy + vz * vz;
-    v[0] = 0.5 * m * v2 + 0.2 * m * r * r * (wx * wx + wy * wy + wz * wz);  // I = (2/5) m r²
+    v[0] = translational_kinetic_energy(m, v2) + rotational_kinetic_energy(m, r, wx * wx + wy * wy + wz * wz);
     v[1] = -m * (p.gravity.x * double(g.x[i]) + p.gravity.y * double(g.y[i]) + p.gravity.z * double(g.z[i]));
     v[2] = m;
     v[3] = v2;

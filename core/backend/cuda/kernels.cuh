@@ -7,25 +7,19 @@
 #include <cstdint>
 
 #include "core/backend/cuda/cuda_check.cuh"
+#include "core/backend/grain_forces.h"
+#include "core/backend/step_variant.h"
+#include "core/neighbor/neighbor_build.h"
 #include "core/physics/material.h"
 #include "core/physics/wall.h"
+#include "core/state/grain_arrays.h"
 
 namespace sg::cuda {
 
-// Particle arrays on the device (structure of arrays), n grains.
+// Particle arrays on the device (structure of arrays), n grains: the arrays the shared step routines
+// take (core/state/grain_arrays.h), pointing at the backend's device rows.
 template <class Real>
-struct Grains {
-  int n = 0;
-  Real *x, *y, *z;      // position, m
-  Real *vx, *vy, *vz;   // velocity, m/s
-  Real *wx, *wy, *wz;   // angular velocity, rad/s
-  Real *fx, *fy, *fz;   // force incl. gravity at the last evaluation, N
-  Real *tx, *ty, *tz;   // torque, N m
-  Real *radius, *mass;  // m, kg
-  std::int32_t *material, *id, *contacts;
-  Real *x_ref, *y_ref, *z_ref;  // positions at the last neighbour rebuild, m
-  std::uint8_t* reset;          // 1: drop this grain's history at the next rebuild
-};
+using Grains = GrainArrays<Real>;
 
 // Verlet list, column-major so that a warp reads consecutive grains: entry k of grain i is at k * n + i.
 template <class Real>
@@ -37,29 +31,20 @@ struct Neighbors {
   Vec3<Real>* spring;        // tangential spring, m                                   (capacity x n)
 };
 
-// Which compiled variant of the step kernels a scene runs: the switches of the CPU backend's loops,
-// chosen once from the scene (BackendOptions::specialise = false keeps the general kernels).
-struct StepVariant {
-  bool rotation = true;  // physics.rotation; false: ω is never integrated (1/I = 0), by every variant
-  bool friction = true;  // false: μ = 0 everywhere, only the normal force acts (no springs, no spins)
-  bool spin = true;      // false: rotation off or no friction: spins not read, torques not summed, ω not kicked
-  bool planar = false;   // physics.dimensions = 2: y, v_y, ω_x, ω_z neither read nor written
-};
+// Row i of a column-major list with n grains, as the shared routines take it (at most `capacity`
+// entries are stored; a count above it is an overflow).
+template <class Real>
+__host__ __device__ inline NeighborRow<Real> column_row(const Neighbors<Real>& nb, int n, int i) {
+  const int count = nb.count[i] < nb.capacity ? nb.count[i] : nb.capacity;
+  return {nb.partner + i, nb.partner_id + i, nb.spring + i, n, count};
+}
 
 // Everything the force kernel reads besides the grains and the list.
 template <class Real>
 struct ForceParams {
-  Vec3<Real> gravity;
-  Real dt;
-  bool clamp_normal;
-  int n_materials;
-  const PairMaterial<Real>* grain_pairs;  // [mi * n_materials + mj]
-  int n_walls;
-  const Wall<Real>* walls;
-  const PairMaterial<Real>* wall_pairs;   // [mi * n_walls + w]
-  Vec3<Real>* wall_spring;                // [w * n + i]
-  StepVariant variant;                    // which forces kernel to launch
-  Real plane_y = 0;                       // variant.planar: the plane every grain is in, m
+  GrainForceModel<Real> model;  // what grain_forces() reads: gravity, dt, pair tables, walls
+  Vec3<Real>* wall_spring;      // [w * n + i]
+  StepVariant variant;          // which forces kernel to launch
   // Inside a CUDA graph: when *poisoned is set (a list build overflowed) the kernel does nothing, so
   // that the host can finish the step with a larger list. Null outside graphs.
   const int* poisoned = nullptr;
@@ -76,24 +61,16 @@ template <class Real>
 void launch_forces(const Grains<Real>& g, const Neighbors<Real>& nb, const ForceParams<Real>& p, cudaStream_t s);
 
 // ---- neighbour search (neighbor_kernels.cu) --------------------------------------------------------
-struct CellGridGeometry {
-  float origin[3];  // lower corner, m
-  float cell_size;  // m
-  int dims[3];
-};
-// The largest number of cells a grid may have for n grains (~2n + 8): it bounds the cell arrays and
-// the sort's key bits, so that a rebuild needs no allocation and no host round trip.
-__host__ __device__ inline int max_grid_cells(int n) { return 2 * n + 8; }
 // Bounding box of the positions: lo, hi written to out[0..2], out[3..5] (device), using temp storage.
 template <class Real>
 void launch_bounds(const Grains<Real>& g, Real* out, void* temp, std::size_t& temp_bytes, cudaStream_t s);
-// Grid from the bounding box (device): cells no smaller than 2 r_max + skin, enlarged by 1.26 until
-// there are at most max_grid_cells(n). One thread; written to *grid on the device.
+// Grid from the bounding box (device): grid_geometry() with cells no smaller than 2 r_max + skin. One
+// thread; written to *grid on the device.
 template <class Real>
-void launch_grid_geometry(const Real* bounds, Real max_radius, Real skin, int n, CellGridGeometry* grid,
+void launch_grid_geometry(const Real* bounds, Real max_radius, Real skin, int n, GridGeometry* grid,
                           cudaStream_t s);
 template <class Real>
-void launch_cell_keys(const Grains<Real>& g, const CellGridGeometry* grid, std::uint32_t* keys, std::int32_t* order,
+void launch_cell_keys(const Grains<Real>& g, const GridGeometry* grid, std::uint32_t* keys, std::int32_t* order,
                       cudaStream_t s);
 void sort_by_cell(std::uint32_t* keys_in, std::uint32_t* keys_out, std::int32_t* order_in, std::int32_t* order_out,
                   int n, int key_bits, void* temp, std::size_t& temp_bytes, cudaStream_t s);
@@ -103,7 +80,7 @@ void launch_cell_ranges(const std::uint32_t* sorted_keys, int n, std::int32_t* c
 // order) by partner id. *overflow gets the largest partner count when it exceeds the capacity.
 // `order[i]` is the index grain i had when `old` was built (old_n grains then); null: no old list.
 template <class Real>
-void launch_build_list(const Grains<Real>& g, const CellGridGeometry* grid, const std::int32_t* cell_start,
+void launch_build_list(const Grains<Real>& g, const GridGeometry* grid, const std::int32_t* cell_start,
                        const std::int32_t* cell_end, Real skin, const Neighbors<Real>& old, int old_n,
                        const std::int32_t* order, const Neighbors<Real>& out, int* max_count, cudaStream_t s);
 // out[r * out_n + i] = in[r * in_n + order[i]] for i < out_n and `rows` rows (row r of an array of
@@ -114,10 +91,10 @@ inline constexpr int kNoCopy = 0, kCopyList = 1;
 // Close a rebuild: if *max_count (the largest overflowing partner count) exceeds built.capacity, set
 // *poisoned and change nothing else (the host grows the list and builds again). Otherwise, with
 // copy = kCopyList, copy `built` into `list` (same capacity and n), and in any case store the reference
-// positions, clear the reset flags and the rebuild request flags[0], and count the rebuild.
+// positions, clear the reset flags and *need_rebuild, and count the rebuild.
 template <class Real>
 void launch_finish_rebuild(const Grains<Real>& g, const Neighbors<Real>& built, const Neighbors<Real>& list,
-                           int copy, const int* max_count, int* poisoned, int* flags, unsigned* rebuilds,
+                           int copy, const int* max_count, int* poisoned, int* need_rebuild, unsigned* rebuilds,
                            cudaStream_t s);
 
 }  // namespace sg::cuda

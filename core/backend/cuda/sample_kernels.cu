@@ -2,6 +2,7 @@
 // sums, all computed where the grains are, so that a sample copies a few numbers rather than the state.
 // The per-grain formulas are those of core/stats/grain_sample.h, shared with the host accumulators.
 #include "core/backend/cuda/kernels.cuh"
+#include "core/physics/sphere.h"
 
 namespace sg::cuda {
 
@@ -36,8 +37,8 @@ __global__ void totals_kernel(Grains<Real> g, double z_level, double* partial) {
   if (i < g.n) {
     const double m = g.mass[i], r = g.radius[i];
     const double vx = g.vx[i], vy = g.vy[i], vz = g.vz[i], wx = g.wx[i], wy = g.wy[i], wz = g.wz[i];
-    v[0] = 0.5 * m * (vx * vx + vy * vy + vz * vz);
-    v[1] = 0.5 * 0.4 * m * r * r * (wx * wx + wy * wy + wz * wz);
+    v[0] = translational_kinetic_energy(m, vx * vx + vy * vy + vz * vz);
+    v[1] = rotational_kinetic_energy(m, r, wx * wx + wy * wy + wz * wz);
     v[2] = g.contacts[i];
     v[3] = double(g.z[i]) > z_level ? 1.0 : 0.0;
   }

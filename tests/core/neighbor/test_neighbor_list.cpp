@@ -27,7 +27,7 @@ TEST(NeighborList, MatchesBruteForce) {
   const double skin = 0.0005;
   NeighborList list;
   CellGrid grid;
-  rebuild_neighbor_list(s, skin, std::vector<char>(s.size(), 0), list, grid, 2);
+  rebuild_neighbor_list(s, skin, std::vector<std::uint8_t>(s.size(), 0), list, grid, 2);
   std::size_t total = 0;
   for (std::size_t i = 0; i < s.size(); ++i) {
     std::set<int> expect, got;
@@ -52,8 +52,8 @@ TEST(NeighborList, FarFlungGrainDoesNotExhaustTheGrid) {
   s.z[0] = 1e4;  // 10 km away
   NeighborList list;
   CellGrid grid;
-  rebuild_neighbor_list(s, 0.0005, std::vector<char>(s.size(), 0), list, grid, 1);
-  EXPECT_LE(static_cast<double>(grid.nx) * grid.ny * grid.nz, 2.0 * 100 + 8);
+  rebuild_neighbor_list(s, 0.0005, std::vector<std::uint8_t>(s.size(), 0), list, grid, 1);
+  EXPECT_LE(static_cast<double>(grid.geometry.dims[0]) * grid.geometry.dims[1] * grid.geometry.dims[2], 2.0 * 100 + 8);
   EXPECT_EQ(list.offset[1] - list.offset[0], 0);
 }
 
@@ -61,7 +61,7 @@ TEST(NeighborList, SpringsAreCarriedByPartnerIdAndDroppedForResetGrains) {
   const ParticleState s = random_grains(300, 3, 0.012);
   NeighborList list;
   CellGrid grid;
-  std::vector<char> reset(s.size(), 0);
+  std::vector<std::uint8_t> reset(s.size(), 0);
   rebuild_neighbor_list(s, 0.0005, reset, list, grid, 1);
   for (std::size_t k = 0; k < list.entries(); ++k) list.spring[k] = Vec3<double>{1e-6 * list.partner_id[k], 0, 0};
   reset[5] = 1;

@@ -1,0 +1,70 @@
+// The motion of one grain in a velocity-Verlet step, written once for both backends (the CPU
+// backend's OpenMP loops and the CUDA backend's kick–drift and relocation kernels call these): the
+// half kicks, the drift with the displacement that triggers a neighbour rebuild, and the relocation
+// of a recycled grain.
+#pragma once
+
+#include "core/physics/integrator.h"
+#include "core/physics/sphere.h"
+#include "core/state/grain_arrays.h"
+
+namespace sg {
+
+// `half_kicks` (1 or 2) kicks v += half_dt F/m, ω += half_dt T/I of grain i, stored; returns the new
+// velocity as the variant sees it (v_y = 0 in a plane). Two half kicks stay two additions: one kick by
+// dt would round otherwise (the CUDA backend fuses the closing half kick of a step with the opening
+// one of the next; the trajectory must not depend on where a run of steps begins and ends).
+// kSpin = false leaves ω as it is (rotation off, or no torques: μ = 0); kPlanar changes only v_x, v_z
+// and ω_y. `rotation` = false (physics.rotation) integrates ω with 1/I = 0 in every variant.
+template <class Real, bool kSpin, bool kPlanar>
+SG_HD Vec3<Real> kick_grain(const GrainArrays<Real>& g, int i, Real half_dt, int half_kicks, bool rotation) {
+  // read velocity, force, mass (MEM: 7 words; 2D 5) and spin, torque, radius (7 words; 2D 3)
+  Vec3<Real> v = velocity_of<kPlanar>(g, i), w = spin_of<kSpin, kPlanar>(g, i);
+  const Vec3<Real> force{g.fx[i], kPlanar ? Real(0) : g.fy[i], g.fz[i]};
+  Vec3<Real> torque{0, 0, 0};
+  if constexpr (kSpin) torque = kPlanar ? Vec3<Real>{0, g.ty[i], 0} : Vec3<Real>{g.tx[i], g.ty[i], g.tz[i]};
+  const Real m = g.mass[i];
+  const Real inv_inertia = kSpin && rotation ? Real(1) / sphere_inertia(m, g.radius[i]) : Real(0);
+  const Real inv_m = Real(1) / m;
+  verlet_kick(v, w, force, torque, inv_m, inv_inertia, half_dt);
+  if (half_kicks == 2) verlet_kick(v, w, force, torque, inv_m, inv_inertia, half_dt);
+  g.vx[i] = v.x, g.vz[i] = v.z;
+  if constexpr (!kPlanar) g.vy[i] = v.y;
+  if constexpr (kSpin) {
+    g.wy[i] = w.y;
+    if constexpr (!kPlanar) g.wx[i] = w.x, g.wz[i] = w.z;
+  }
+  return v;
+}
+
+// x += dt v for grain i (v as kick_grain returns it), stored; returns the squared distance from the
+// position at the last rebuild, m² (a rebuild is due once it exceeds the trigger²).
+template <class Real, bool kPlanar>
+SG_HD Real drift_grain(const GrainArrays<Real>& g, int i, const Vec3<Real>& v, Real dt) {
+  // read the position and the reference (MEM: 6 words, 3 written; 2D 4 and 2)
+  Vec3<Real> x = position_of<kPlanar>(g, i);
+  verlet_drift(x, v, dt);
+  g.x[i] = x.x, g.z[i] = x.z;
+  if constexpr (!kPlanar) g.y[i] = x.y;
+  const Vec3<Real> d = x - Vec3<Real>{g.x_ref[i], kPlanar ? Real(0) : g.y_ref[i], g.z_ref[i]};
+  return glm::dot(d, d);
+}
+
+// Puts grain i at `position` at rest, feeling only gravity until the next force evaluation, with no
+// contact history: its wall springs (n_walls at [w * wall_stride]) are zeroed and its list springs are
+// dropped at the next rebuild (reset).
+template <class Real>
+SG_HD void relocate_grain(const GrainArrays<Real>& g, int i, const Vec3<Real>& position, const Vec3<Real>& gravity,
+                          Vec3<Real>* wall_spring, int wall_stride, int n_walls) {
+  g.x[i] = position.x, g.y[i] = position.y, g.z[i] = position.z;
+  g.vx[i] = g.vy[i] = g.vz[i] = Real(0);
+  g.wx[i] = g.wy[i] = g.wz[i] = Real(0);
+  const Real m = g.mass[i];
+  g.fx[i] = m * gravity.x, g.fy[i] = m * gravity.y, g.fz[i] = m * gravity.z;
+  g.tx[i] = g.ty[i] = g.tz[i] = Real(0);
+  g.contacts[i] = 0;
+  g.reset[i] = 1;
+  for (int w = 0; w < n_walls; ++w) wall_spring[w * wall_stride] = Vec3<Real>{0, 0, 0};
+}
+
+}  // namespace sg
