@@ -32,3 +32,10 @@ target_compile_definitions(sandglass_tests PRIVATE
 add_dependencies(sandglass_tests sandglass)
 include(GoogleTest)
 gtest_discover_tests(sandglass_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# tools/check_format.sh run on a throw-away git repository (needs bash, git and clang-format 14; without
+# clang-format 14 or git it exits 77 and ctest reports it skipped).
+add_test(NAME CheckFormat.Script
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_check_format.sh ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/check_format_scratch)
+set_tests_properties(CheckFormat.Script PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60)

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Sets up a fresh Debian 12 machine for Sandglass, builds it (Release) and runs one job:
 #   tools/bootstrap.sh demo   install what is missing, build, run the default hopper demo
-#   tools/bootstrap.sh test   install what is missing, build, run the whole test suite
+#   tools/bootstrap.sh test   install what is missing, build, check the formatting, run the whole test suite
 #   tools/bootstrap.sh build  install what is missing and build
 # Packages are installed with apt-get, as root or through sudo. The build goes to build/release.
 set -euo pipefail
@@ -18,6 +18,7 @@ packages=(cmake ninja-build g++ pkg-config
           libavcodec-dev libavformat-dev libswscale-dev libavutil-dev libx264-dev ffmpeg  # movies; ffmpeg/ffprobe for its tests
           libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri libosmesa6-dev libimgui-dev libstb-dev fonts-dejavu-core
           python3-matplotlib python3-numpy  # plots: tools/plot_statistics.py, tools/plot_accuracy.py
+          clang-format git  # tools/check_format.sh, run by the test job (Debian 12's clang-format is version 14)
           libglfw3-dev xvfb xauth)  # sandglass gui; its test runs in Xvfb
 missing=()
 for p in "${packages[@]}"; do
@@ -45,6 +46,9 @@ case "$job" in
       --movie "$root/sandglass-output/hopper_default/discharge.mp4" --fps 30 --size 1280x720
     ;;
   test)
+    # The layout of the C/C++/CUDA sources (.clang-format; tools/format_pending.txt lists the files not
+    # formatted yet); a file out of shape fails the job.
+    "$root/tools/check_format.sh"
     # One test at a time: several tests use all cores through OpenMP, and OpenMP slows down badly
     # when its threads must share cores with another process.
     ctest --test-dir "$build" --output-on-failure --timeout 900

@@ -10,6 +10,8 @@
 namespace sg::render {
 
 // X-macro list: (function pointer type, name without the "gl" prefix).
+// Several entries a line; clang-format would re-wrap them differently at each run.
+// clang-format off
 #define SG_GL_FUNCTIONS(X)                                                                                     \
   X(PFNGLGETERRORPROC, GetError) X(PFNGLGETSTRINGPROC, GetString) X(PFNGLGETINTEGERVPROC, GetIntegerv)          \
   X(PFNGLENABLEPROC, Enable) X(PFNGLDISABLEPROC, Disable) X(PFNGLBLENDFUNCPROC, BlendFunc)                     \
@@ -48,6 +50,7 @@ namespace sg::render {
   X(PFNGLFENCESYNCPROC, FenceSync) X(PFNGLCLIENTWAITSYNCPROC, ClientWaitSync) X(PFNGLDELETESYNCPROC, DeleteSync) \
   X(PFNGLGENQUERIESPROC, GenQueries) X(PFNGLDELETEQUERIESPROC, DeleteQueries)                                  \
   X(PFNGLQUERYCOUNTERPROC, QueryCounter) X(PFNGLGETQUERYOBJECTUI64VPROC, GetQueryObjectui64v)
+// clang-format on
 
 struct GlApi {
 #define SG_GL_DECLARE(type, name) type name = nullptr;
