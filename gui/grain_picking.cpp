@@ -66,7 +66,9 @@ std::string report_line(const GrainReport& r) {
     std::snprintf(s, sizeof s, "%.9g %.9g %.9g", v.x, v.y, v.z);
     return std::string(s);
   };
-  std::snprintf(buf, sizeof buf, "picked grain %d position %s m velocity %s m/s angular_velocity %s rad/s acceleration %s m/s^2 contacts %d partners ",
+  std::snprintf(buf, sizeof buf,
+                "picked grain %d position %s m velocity %s m/s angular_velocity %s rad/s acceleration %s m/s^2 "
+                "contacts %d partners ",
                 r.id, v3(r.position).c_str(), v3(r.velocity).c_str(), v3(r.angular_velocity).c_str(),
                 v3(r.acceleration).c_str(), r.contacts);
   std::string line = buf;

@@ -8,7 +8,6 @@ namespace sg::render {
 
 namespace {
 
-
 void append_vertex(const glm::dvec3& p, const glm::dvec3& n, Rgba8 c, std::vector<MeshVertex>& out) {
   out.push_back({float(p.x), float(p.y), float(p.z), float(n.x), float(n.y), float(n.z), c});
 }

@@ -26,11 +26,10 @@ namespace sg::app::validation {
 
 namespace {
 
-
 // ψ = v_t / (μ v_n) of the test-5 curve. Chung & Ooi plot 0 … 20; the reference table's own ψ values
 // (gross sliding) are added to these.
-const double kTest5Curve[] = {0.25, 0.5, 0.75, 1, 1.25, 1.5, 2, 2.5, 3, 3.5, 4, 4.5, 5, 5.5, 6,
-                              6.5,  7,   7.5,  8, 9,    10,  11, 12, 13, 14, 15, 16, 17, 18, 20};
+const double kTest5Curve[] = {0.25, 0.5, 0.75, 1, 1.25, 1.5, 2,  2.5, 3,  3.5, 4,  4.5, 5,  5.5, 6,
+                              6.5,  7,   7.5,  8, 9,    10,  11, 12,  13, 14,  15, 16,  17, 18,  20};
 
 // ---------------------------------------------------------------------------------------------------
 // [SECTION] Embedded data
@@ -64,7 +63,8 @@ Reference::Reference()
 
 double Reference::number(const std::string& path) const {
   const auto v = table_.at_path(path).value<double>();
-  if (!v) throw std::runtime_error(std::string("validate: ") + kReferenceFile + ": " + path + " is missing or not a number");
+  if (!v)
+    throw std::runtime_error(std::string("validate: ") + kReferenceFile + ": " + path + " is missing or not a number");
   return *v;
 }
 
@@ -139,9 +139,7 @@ void set_restitution(Scene& s, double e) {
   for (auto& v : s.pair_restitution) v = e;
 }
 
-const char* law_name(NormalForceModel m) {
-  return m == NormalForceModel::Attractive ? "attractive" : "non_attractive";
-}
+const char* law_name(NormalForceModel m) { return m == NormalForceModel::Attractive ? "attractive" : "non_attractive"; }
 
 }  // namespace
 

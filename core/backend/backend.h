@@ -18,8 +18,8 @@
 namespace sg {
 
 struct BackendOptions {
-  int threads = 0;          // CPU threads (0: OpenMP's default)
-  std::string precision;    // CUDA backend: "float" (default) or "double"; the CPU backend is always double
+  int threads = 0;        // CPU threads (0: OpenMP's default)
+  std::string precision;  // CUDA backend: "float" (default) or "double"; the CPU backend is always double
   // Use the loops (CPU) or kernels (CUDA) specialised for what the scene needs: frictionless (no
   // springs, no spin), rotation off (no spin), 2D (no y, v_y, ω_x, ω_z). Off only to test and time them
   // against the general one; rotation off is honoured either way.
@@ -40,7 +40,8 @@ struct BackendCounters {
   std::uint64_t neighbor_rebuilds = 0;
   std::uint64_t list_growths = 0;    // CUDA: neighbour-list capacity grown after an overflow
   std::uint64_t graph_captures = 0;  // CUDA: step graphs captured (again after each buffer reallocation)
-  std::uint64_t host_copies = 0;     // CUDA: downloads of the whole state by host_view (the first after each change of the state)
+  std::uint64_t host_copies =
+      0;  // CUDA: downloads of the whole state by host_view (the first after each change of the state)
 };
 
 // Sums over all grains for a time-series row.
@@ -62,9 +63,9 @@ struct GrainSelection {
 // The grains near the top of the fill (recycling places grains among them): every grain whose top
 // (z + r) reaches above a level.
 struct TopLayer {
-  std::vector<std::size_t> index;    // backend order
-  std::vector<Vec3d> centre;         // m
-  std::vector<double> radius;        // m
+  std::vector<std::size_t> index;  // backend order
+  std::vector<Vec3d> centre;       // m
+  std::vector<double> radius;      // m
 };
 
 class Backend {

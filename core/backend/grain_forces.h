@@ -18,15 +18,15 @@ namespace sg {
 // Everything the force routine reads besides the grains, the list row and the wall springs.
 template <class Real>
 struct GrainForceModel {
-  Vec3<Real> gravity{0, 0, 0};                // m/s²
-  Real dt = 0;                                // s (advances the tangential springs)
-  bool clamp_normal = false;                  // no attractive normal force (NormalForceModel::NonAttractive)
+  Vec3<Real> gravity{0, 0, 0};  // m/s²
+  Real dt = 0;                  // s (advances the tangential springs)
+  bool clamp_normal = false;    // no attractive normal force (NormalForceModel::NonAttractive)
   int n_materials = 0;
   const PairMaterial<Real>* grain_pairs = nullptr;  // [material_i * n_materials + material_j]
   int n_walls = 0;
-  const Wall<Real>* walls = nullptr;                // (n_walls)
-  const PairMaterial<Real>* wall_pairs = nullptr;   // [grain material * n_walls + wall]
-  Real plane_y = 0;                                 // kPlanar: the plane every grain is in, m
+  const Wall<Real>* walls = nullptr;               // (n_walls)
+  const PairMaterial<Real>* wall_pairs = nullptr;  // [grain material * n_walls + wall]
+  Real plane_y = 0;                                // kPlanar: the plane every grain is in, m
 };
 
 // The tangential springs of one grain with each wall: spring of wall w at [w * stride].
@@ -63,9 +63,9 @@ SG_HD void grain_forces(const GrainArrays<Real>& g, int i, const NeighborRow<Rea
     // read the partner (MEM: 11 words; no spin 8, 2D 6 or 7; mostly from cache: partners are near in
     // memory once the CUDA backend has sorted the grains by cell)
     ContactPoint<Real> c;
-    const bool touching =
-        grain_grain_contact<Real, kSpin>(xi, vi, wi, ri, mi, position_of<kPlanar>(g, j), velocity_of<kPlanar>(g, j),
-                                         spin_of<kSpin, kPlanar>(g, j), g.radius[j], g.mass[j], c);
+    const bool touching = grain_grain_contact<Real, kSpin>(xi, vi, wi, ri, mi, position_of<kPlanar>(g, j),
+                                                           velocity_of<kPlanar>(g, j), spin_of<kSpin, kPlanar>(g, j),
+                                                           g.radius[j], g.mass[j], c);
     const PairMaterial<Real>& pm = p.grain_pairs[mat_i * p.n_materials + g.material[j]];
     if constexpr (!kFriction) {
       if (touching) force += hertz_normal_force(c, pm, p.clamp_normal) * c.normal, ++contacts;

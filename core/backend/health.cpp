@@ -19,9 +19,9 @@ GrainVerdict<double> check_one(const ParticleView& v, const NeighborList& list, 
   const std::int64_t first = listed ? list.offset[i] : 0;
   const int partners = listed ? static_cast<int>(list.offset[i + 1] - first) : 0;
   return check_grain(Vec3<double>{v.x[i], v.y[i], v.z[i]}, Vec3<double>{v.vx[i], v.vy[i], v.vz[i]},
-                     Vec3<double>{v.wx[i], v.wy[i], v.wz[i]}, v.radius[i], lim.domain_lo, lim.domain_hi,
-                     lim.max_speed, lim.walls.data(), static_cast<int>(lim.walls.size()), lim.max_overlap_fraction,
-                     partners, [&](int k, Vec3<double>& xj, double& rj, int& j) {
+                     Vec3<double>{v.wx[i], v.wy[i], v.wz[i]}, v.radius[i], lim.domain_lo, lim.domain_hi, lim.max_speed,
+                     lim.walls.data(), static_cast<int>(lim.walls.size()), lim.max_overlap_fraction, partners,
+                     [&](int k, Vec3<double>& xj, double& rj, int& j) {
                        j = list.partner[first + k];
                        xj = Vec3<double>{v.x[j], v.y[j], v.z[j]};
                        rj = v.radius[j];
@@ -48,9 +48,11 @@ std::string describe(const HealthReport& r) {
   char buf[512];
   const char* unit = "";
   switch (r.issue) {
-    case HealthIssue::OutsideDomain: case HealthIssue::InsideWall: unit = " m"; break;
+    case HealthIssue::OutsideDomain:
+    case HealthIssue::InsideWall: unit = " m"; break;
     case HealthIssue::TooFast: unit = " m/s"; break;
-    case HealthIssue::WallOverlap: case HealthIssue::GrainOverlap: unit = " of the radius"; break;
+    case HealthIssue::WallOverlap:
+    case HealthIssue::GrainOverlap: unit = " of the radius"; break;
     case HealthIssue::EnergyGrowth: unit = " J"; break;
     default: break;
   }

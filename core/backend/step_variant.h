@@ -40,9 +40,13 @@ using Switch = std::bool_constant<b>;
 // variant has no spin: 6 combinations).
 template <class F>
 void with_force_variant(const StepVariant& v, F&& f) {
-  if (!v.friction) v.planar ? f(Switch<false>{}, Switch<false>{}, Switch<true>{}) : f(Switch<false>{}, Switch<false>{}, Switch<false>{});
-  else if (!v.spin) v.planar ? f(Switch<true>{}, Switch<false>{}, Switch<true>{}) : f(Switch<true>{}, Switch<false>{}, Switch<false>{});
-  else v.planar ? f(Switch<true>{}, Switch<true>{}, Switch<true>{}) : f(Switch<true>{}, Switch<true>{}, Switch<false>{});
+  if (!v.friction)
+    v.planar ? f(Switch<false>{}, Switch<false>{}, Switch<true>{})
+             : f(Switch<false>{}, Switch<false>{}, Switch<false>{});
+  else if (!v.spin)
+    v.planar ? f(Switch<true>{}, Switch<false>{}, Switch<true>{}) : f(Switch<true>{}, Switch<false>{}, Switch<false>{});
+  else
+    v.planar ? f(Switch<true>{}, Switch<true>{}, Switch<true>{}) : f(Switch<true>{}, Switch<true>{}, Switch<false>{});
 }
 
 // Calls f(Switch<kSpin>, Switch<kPlanar>) for the kick and drift variant.

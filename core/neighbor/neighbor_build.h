@@ -45,8 +45,7 @@ SG_HD GridGeometry grid_geometry(const double lo[3], const double hi[3], double 
   for (int a = 0; a < 3; ++a) ext[a] = n ? hi[a] - lo[a] : 0.0, grid.origin[a] = n ? lo[a] : 0.0;
   const double max_cells = static_cast<double>(max_grid_cells(n));
   double cell = min_cell;
-  while ((floor(ext[0] / cell) + 1) * (floor(ext[1] / cell) + 1) * (floor(ext[2] / cell) + 1) > max_cells)
-    cell *= 1.26;
+  while ((floor(ext[0] / cell) + 1) * (floor(ext[1] / cell) + 1) * (floor(ext[2] / cell) + 1) > max_cells) cell *= 1.26;
   grid.cell_size = cell;
   for (int a = 0; a < 3; ++a) grid.dims[a] = static_cast<int>(floor(ext[a] / cell)) + 1;
   return grid;
@@ -103,8 +102,8 @@ SG_HD Vec3<Real> carried_spring(const NeighborRow<Real>& old, int partner_id) {
 // `old` (i's row in the previous list; count 0 when i has no history to keep) unless the partner was
 // teleported (g.reset).
 template <class Real, class Cells>
-SG_HD int build_neighbor_row(const GrainArrays<Real>& g, const GridGeometry& grid, const Cells& cells, int i,
-                             Real skin, const NeighborRow<Real>& old, const NeighborRow<Real>& out) {
+SG_HD int build_neighbor_row(const GrainArrays<Real>& g, const GridGeometry& grid, const Cells& cells, int i, Real skin,
+                             const NeighborRow<Real>& old, const NeighborRow<Real>& out) {
   int count = 0;
   for_each_candidate(g, grid, cells, i, skin, [&](int j) {
     if (count < out.count) {

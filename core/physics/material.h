@@ -30,10 +30,10 @@ struct Material {
 // The properties of one pair of materials that the contact law needs, precomputed on the host.
 template <class Real>
 struct PairMaterial {
-  Real effective_youngs = 0;   // E*, Pa
-  Real effective_shear = 0;    // G*, Pa
-  Real damping_beta = 0;       // β = ln e / √(ln²e + π²), ≤ 0 (0 for e = 1)
-  Real friction = 0;           // μ of the pair
+  Real effective_youngs = 0;  // E*, Pa
+  Real effective_shear = 0;   // G*, Pa
+  Real damping_beta = 0;      // β = ln e / √(ln²e + π²), ≤ 0 (0 for e = 1)
+  Real friction = 0;          // μ of the pair
 };
 
 // Compliance terms of one material: (1−ν²)/E and 2(2−ν)(1+ν)/E; zero for a rigid one.
@@ -55,8 +55,8 @@ inline double damping_beta_from_restitution(double e) {
 // mixing rule applied when a scene gives no [[material_pairs]] entry). β is chosen so that the normal
 // law `model` rebounds at `restitution` (restitution.h).
 template <class Real>
-PairMaterial<Real> make_pair_material(const Material& a, const Material& b, double restitution,
-                                      double friction, NormalForceModel model) {
+PairMaterial<Real> make_pair_material(const Material& a, const Material& b, double restitution, double friction,
+                                      NormalForceModel model) {
   PairMaterial<Real> p;
   p.effective_youngs = static_cast<Real>(1.0 / (normal_compliance(a) + normal_compliance(b)));
   p.effective_shear = static_cast<Real>(1.0 / (shear_compliance(a) + shear_compliance(b)));

@@ -64,12 +64,16 @@ InstabilityError::InstabilityError(const HealthReport& report, std::uint64_t las
       last_good_time_(last_good_time) {}
 
 HealthMonitor::HealthMonitor(const Scene& s)
-    : enabled_(s.stability.enabled), limits_(health_limits(s)), tolerance_(s.stability.energy_tolerance),
-      diameter_(largest_diameter(s)), margin_(s.stability.domain_margin * diameter_),
+    : enabled_(s.stability.enabled),
+      limits_(health_limits(s)),
+      tolerance_(s.stability.energy_tolerance),
+      diameter_(largest_diameter(s)),
+      margin_(s.stability.domain_margin * diameter_),
       speed_factor_(s.stability.speed_factor) {
   // The corner of the box lowest along g maximises g·x over the box.
   const Vec3d& g = limits_.gravity;
-  for (int k = 0; k < 3; ++k) lowest_potential_per_kg_ += g[k] * (g[k] > 0 ? limits_.domain_hi[k] : limits_.domain_lo[k]);
+  for (int k = 0; k < 3; ++k)
+    lowest_potential_per_kg_ += g[k] * (g[k] > 0 ? limits_.domain_hi[k] : limits_.domain_lo[k]);
 }
 
 void HealthMonitor::on_relocation(const GrainSelection& movers, const std::vector<Vec3d>& spots) {

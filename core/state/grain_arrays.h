@@ -12,16 +12,16 @@ namespace sg {
 
 template <class Real>
 struct GrainArrays {
-  int n = 0;                                         // grains
-  Real *x = nullptr, *y = nullptr, *z = nullptr;     // position of the centre, m              (n each)
-  Real *vx = nullptr, *vy = nullptr, *vz = nullptr;  // velocity, m/s                          (n each)
-  Real *wx = nullptr, *wy = nullptr, *wz = nullptr;  // angular velocity, rad/s                (n each)
-  Real *fx = nullptr, *fy = nullptr, *fz = nullptr;  // force incl. gravity at the last evaluation, N  (n each)
-  Real *tx = nullptr, *ty = nullptr, *tz = nullptr;  // contact torque at the last evaluation, N m     (n each)
-  Real *radius = nullptr, *mass = nullptr;           // m, kg                                  (n each)
-  std::int32_t *material = nullptr;                  // index into the scene's materials       (n)
-  std::int32_t *id = nullptr;                        // stable grain id                        (n)
-  std::int32_t *contacts = nullptr;                  // contacts at the last force evaluation  (n)
+  int n = 0;                                                  // grains
+  Real *x = nullptr, *y = nullptr, *z = nullptr;              // position of the centre, m              (n each)
+  Real *vx = nullptr, *vy = nullptr, *vz = nullptr;           // velocity, m/s                          (n each)
+  Real *wx = nullptr, *wy = nullptr, *wz = nullptr;           // angular velocity, rad/s                (n each)
+  Real *fx = nullptr, *fy = nullptr, *fz = nullptr;           // force incl. gravity at the last evaluation, N  (n each)
+  Real *tx = nullptr, *ty = nullptr, *tz = nullptr;           // contact torque at the last evaluation, N m     (n each)
+  Real *radius = nullptr, *mass = nullptr;                    // m, kg                                  (n each)
+  std::int32_t* material = nullptr;                           // index into the scene's materials       (n)
+  std::int32_t* id = nullptr;                                 // stable grain id                        (n)
+  std::int32_t* contacts = nullptr;                           // contacts at the last force evaluation  (n)
   Real *x_ref = nullptr, *y_ref = nullptr, *z_ref = nullptr;  // positions at the last neighbour rebuild, m  (n each)
   std::uint8_t* reset = nullptr;  // 1: drop this grain's contact history at the next rebuild (teleported)  (n)
 };

@@ -9,8 +9,7 @@
 
 namespace sg {
 
-namespace {
-}
+namespace {}
 
 double FieldGrid::cell_volume(int i) const {
   if (!axisymmetric) return cell * cell * thickness;
@@ -28,8 +27,8 @@ void FieldAccumulator::add(const ParticleView& v) {
   const FieldGridParams grid = grid_.params();
   const std::size_t stride = static_cast<std::size_t>(sums_per_cell());
   for (std::size_t p = 0; p < v.count; ++p) {
-    const GrainSample s{v.x[p],  v.y[p],  v.z[p],    v.vx[p],     v.vy[p],     v.vz[p],
-                        v.fx[p], v.fy[p], v.fz[p],   v.mass[p],   v.radius[p], v.contacts[p]};
+    const GrainSample s{v.x[p],  v.y[p],  v.z[p],  v.vx[p],   v.vy[p],     v.vz[p],
+                        v.fx[p], v.fy[p], v.fz[p], v.mass[p], v.radius[p], v.contacts[p]};
     double vu = 0, one[kFieldSumsFixed];
     const int c = field_cell(grid, s, &vu);
     if (c < 0) continue;
@@ -69,7 +68,8 @@ CellAverages FieldAccumulator::cell(int i, int k) const {
 std::string fields_csv(const FieldAccumulator& f) {
   const FieldGrid& g = f.grid();
   std::string out = std::string(g.axisymmetric ? "r_m" : "x_m") + ",z_m,samples,mean_" +
-                    (g.axisymmetric ? "vr" : "vx") + "_m_s,mean_vz_m_s,mean_speed_m_s,packing_fraction,contacts_per_grain";
+                    (g.axisymmetric ? "vr" : "vx") +
+                    "_m_s,mean_vz_m_s,mean_speed_m_s,packing_fraction,contacts_per_grain";
   char buf[64];
   for (double e : f.epsilons()) {
     std::snprintf(buf, sizeof buf, ",free_fall_fraction_eps_%g", e);
@@ -80,8 +80,8 @@ std::string fields_csv(const FieldAccumulator& f) {
   for (int k = 0; k < g.nz; ++k)
     for (int i = 0; i < g.nu; ++i) {
       const CellAverages c = f.cell(i, k);
-      std::snprintf(line, sizeof line, "%.6g,%.6g,%.0f,%.6g,%.6g,%.6g,%.6g,%.6g", g.u_centre(i), g.z_centre(k), c.samples,
-                    c.vx, c.vz, c.speed, c.packing_fraction, c.contacts);
+      std::snprintf(line, sizeof line, "%.6g,%.6g,%.0f,%.6g,%.6g,%.6g,%.6g,%.6g", g.u_centre(i), g.z_centre(k),
+                    c.samples, c.vx, c.vz, c.speed, c.packing_fraction, c.contacts);
       out += line;
       for (double ff : c.free_fall) {
         std::snprintf(line, sizeof line, ",%.6g", ff);

@@ -12,10 +12,10 @@ namespace sg {
 
 // The x–z (or r–z) grid of the fields, as plain values a kernel can take.
 struct FieldGridParams {
-  int axisymmetric = 0;     // 1: r–z grid about the z axis (silo)
-  double u0 = 0, z0 = 0;    // lower corner (x or r, and z), m
-  double cell = 0;          // cell edge, m
-  int nu = 0, nz = 0;       // cells along u and z
+  int axisymmetric = 0;   // 1: r–z grid about the z axis (silo)
+  double u0 = 0, z0 = 0;  // lower corner (x or r, and z), m
+  double cell = 0;        // cell edge, m
+  int nu = 0, nz = 0;     // cells along u and z
 };
 
 // Per-cell sums, in this order, then one free-fall count per ε: the layout of FieldAccumulator's sums

@@ -99,7 +99,8 @@ void CpuBackend::kick(double half_dt) {
   const bool rotation = variant_.rotation;
   with_motion_variant(variant_, [&](auto spin, auto planar) {
 #pragma omp parallel for schedule(static) num_threads(threads_)
-    for (int i = 0; i < g.n; ++i) kick_grain<double, decltype(spin)::value, decltype(planar)::value>(g, i, half_dt, 1, rotation);
+    for (int i = 0; i < g.n; ++i)
+      kick_grain<double, decltype(spin)::value, decltype(planar)::value>(g, i, half_dt, 1, rotation);
   });
 }
 
@@ -109,8 +110,9 @@ double CpuBackend::drift_and_max_displacement2() {
   with_motion_variant(variant_, [&](auto, auto planar) {
 #pragma omp parallel for schedule(static) num_threads(threads_) reduction(max : max_d2)
     for (int i = 0; i < g.n; ++i)
-      max_d2 = std::max(max_d2, drift_grain<double, decltype(planar)::value>(
-                                    g, i, velocity_of<decltype(planar)::value>(g, i), dt_));
+      max_d2 = std::max(max_d2,
+                        drift_grain<double, decltype(planar)::value>(g, i, velocity_of<decltype(planar)::value>(g, i),
+                                                                     dt_));
   });
   return max_d2;
 }
@@ -142,7 +144,8 @@ void CpuBackend::relocate_grains(const std::vector<std::size_t>& index, const st
   const GrainArrays<double> g = grains();
   for (std::size_t k = 0; k < index.size(); ++k) {
     const std::size_t i = index[k];
-    relocate_grain(g, static_cast<int>(i), position[k], gravity_, wall_spring_.data() + i * nw, 1, static_cast<int>(nw));
+    relocate_grain(g, static_cast<int>(i), position[k], gravity_, wall_spring_.data() + i * nw, 1,
+                   static_cast<int>(nw));
   }
   if (!index.empty()) force_rebuild_ = true;
 }

@@ -44,19 +44,19 @@ class CpuBackend final : public Backend {
   int n_materials_ = 0;
   Vec3d gravity_{0, 0, 0};
   double dt_ = 0;
-  double skin_ = 0;              // absolute Verlet skin, m
-  double trigger_ = 0;           // a displacement beyond this since the last rebuild rebuilds, m
+  double skin_ = 0;     // absolute Verlet skin, m
+  double trigger_ = 0;  // a displacement beyond this since the last rebuild rebuilds, m
   bool clamp_normal_ = false;
-  StepVariant variant_;          // the compiled variant of the loops the scene runs
-  double plane_y_ = 0;           // the plane of a 2D scene (every grain's y), m
+  StepVariant variant_;  // the compiled variant of the loops the scene runs
+  double plane_y_ = 0;   // the plane of a 2D scene (every grain's y), m
   int threads_ = 1;
   double time_ = 0;
 
   NeighborList list_;
   CellGrid grid_;
-  std::vector<Vec3d> wall_spring_;   // tangential springs with walls, m   (n x n_walls)
+  std::vector<Vec3d> wall_spring_;             // tangential springs with walls, m   (n x n_walls)
   std::vector<double> x_ref_, y_ref_, z_ref_;  // positions at the last rebuild, m  (n each)
-  std::vector<std::uint8_t> reset_;  // grains whose history must not be carried (teleported)  (n)
+  std::vector<std::uint8_t> reset_;            // grains whose history must not be carried (teleported)  (n)
   bool force_rebuild_ = true;
   BackendCounters counters_;
 };

@@ -21,7 +21,7 @@ template <class Real>
 cuda::Grains<Real> CudaBackend<Real>::grains() {
   cuda::Grains<Real> g;
   g.n = n_;
-  Real** r[kReals] = {&g.x, &g.y, &g.z, &g.vx, &g.vy, &g.vz, &g.wx, &g.wy, &g.wz, &g.fx,
+  Real** r[kReals] = {&g.x,  &g.y,  &g.z,  &g.vx, &g.vy, &g.vz,     &g.wx,   &g.wy,    &g.wz,    &g.fx,
                       &g.fy, &g.fz, &g.tx, &g.ty, &g.tz, &g.radius, &g.mass, &g.x_ref, &g.y_ref, &g.z_ref};
   for (int a = 0; a < kReals; ++a) *r[a] = real(a);
   g.material = ints_.data(), g.id = ints_.data() + n_, g.contacts = ints_.data() + 2 * static_cast<std::size_t>(n_);
@@ -55,10 +55,26 @@ CudaBackend<Real>::CudaBackend(const Scene& scene, const BackendOptions& opt)
   for (int i = 0; i < n_; ++i) {
     const ExplicitGrain& gr = scene.grains[i];
     const double m = sphere_mass(scene.materials[gr.material].density, gr.radius);
-    const double vals[kReals] = {gr.position.x, gr.position.y, gr.position.z, gr.velocity.x, gr.velocity.y,
-                                 gr.velocity.z, gr.angular_velocity.x, gr.angular_velocity.y, gr.angular_velocity.z,
-                                 m * scene.gravity.x, m * scene.gravity.y, m * scene.gravity.z, 0, 0, 0, gr.radius, m,
-                                 gr.position.x, gr.position.y, gr.position.z};
+    const double vals[kReals] = {gr.position.x,
+                                 gr.position.y,
+                                 gr.position.z,
+                                 gr.velocity.x,
+                                 gr.velocity.y,
+                                 gr.velocity.z,
+                                 gr.angular_velocity.x,
+                                 gr.angular_velocity.y,
+                                 gr.angular_velocity.z,
+                                 m * scene.gravity.x,
+                                 m * scene.gravity.y,
+                                 m * scene.gravity.z,
+                                 0,
+                                 0,
+                                 0,
+                                 gr.radius,
+                                 m,
+                                 gr.position.x,
+                                 gr.position.y,
+                                 gr.position.z};
     for (int a = 0; a < kReals; ++a) h[static_cast<std::size_t>(a) * n_ + i] = static_cast<Real>(vals[a]);
     hi[i] = gr.material, hi[n_ + i] = i, hi[2 * static_cast<std::size_t>(n_) + i] = 0;
     dmax = std::max(dmax, 2.0 * gr.radius);
@@ -105,8 +121,7 @@ int CudaBackend<Real>::read_flag(int* device_flag) {
 
 template <class Real>
 void CudaBackend<Real>::kick_drift(int half_kicks, Real drift_dt) {
-  cuda::launch_kick_drift(grains(), variant_, Real(0.5) * dt_, half_kicks, drift_dt, trigger_, need_rebuild(),
-                          stream_);
+  cuda::launch_kick_drift(grains(), variant_, Real(0.5) * dt_, half_kicks, drift_dt, trigger_, need_rebuild(), stream_);
 }
 
 template <class Real>
@@ -135,8 +150,10 @@ void CudaBackend<Real>::phase_done(int phase) {
 template <class Real>
 std::vector<std::pair<std::string, double>> CudaBackend<Real>::phase_seconds() const {
   if (!profile_) return {};
-  return {{"kick+drift", phase_total_[kKickDrift]}, {"rebuild check (flag to host)", phase_total_[kRebuildCheck]},
-          {"neighbour rebuild (sort, reorder, list)", phase_total_[kRebuild]}, {"forces", phase_total_[kForces]}};
+  return {{"kick+drift", phase_total_[kKickDrift]},
+          {"rebuild check (flag to host)", phase_total_[kRebuildCheck]},
+          {"neighbour rebuild (sort, reorder, list)", phase_total_[kRebuild]},
+          {"forces", phase_total_[kForces]}};
 }
 
 template <class Real>
@@ -179,11 +196,12 @@ void CudaBackend<Real>::advance(std::uint64_t steps) {
 }
 
 template <class Real>
-void CudaBackend<Real>::download_state(const DeviceBuffer<Real>& reals, const DeviceBuffer<std::int32_t>& ints,
-                                       int n, ParticleState& out) {
+void CudaBackend<Real>::download_state(const DeviceBuffer<Real>& reals, const DeviceBuffer<std::int32_t>& ints, int n,
+                                       ParticleState& out) {
   out.resize(n);
-  std::vector<double>* dst[kStateReals] = {&out.x,  &out.y,  &out.z,  &out.vx, &out.vy, &out.vz,     &out.wx,  &out.wy, &out.wz,
-                                  &out.fx, &out.fy, &out.fz, &out.tx, &out.ty, &out.tz, &out.radius, &out.mass};
+  std::vector<double>* dst[kStateReals] = {&out.x,  &out.y,  &out.z,  &out.vx,     &out.vy,  &out.vz,
+                                           &out.wx, &out.wy, &out.wz, &out.fx,     &out.fy,  &out.fz,
+                                           &out.tx, &out.ty, &out.tz, &out.radius, &out.mass};
   std::vector<Real> tmp;
   reals.download(tmp);
   for (int a = 0; a < kStateReals; ++a)
@@ -243,8 +261,8 @@ void CudaBackend<Real>::relocate_grains(const std::vector<std::size_t>& index, c
   DeviceBuffer<Real> dpos;
   didx.upload(idx);
   dpos.upload(pos);
-  cuda::launch_relocate(grains(), didx.data(), dpos.data(), static_cast<int>(idx.size()), gravity_,
-                        wall_spring_.data(), static_cast<int>(walls_.size()), stream_);
+  cuda::launch_relocate(grains(), didx.data(), dpos.data(), static_cast<int>(idx.size()), gravity_, wall_spring_.data(),
+                        static_cast<int>(walls_.size()), stream_);
   SG_CUDA(cudaStreamSynchronize(stream_));
   force_rebuild_ = true;
   host_copy_step_ = ~0ULL;
@@ -286,8 +304,8 @@ std::string cuda_device_name() {
     cudaGetLastError();
     return "";
   }
-  return std::string(p.name) + ", " + std::to_string(p.totalGlobalMem >> 30) + " GiB, sm_" +
-         std::to_string(p.major) + std::to_string(p.minor) + ", " + std::to_string(p.multiProcessorCount) + " SMs";
+  return std::string(p.name) + ", " + std::to_string(p.totalGlobalMem >> 30) + " GiB, sm_" + std::to_string(p.major) +
+         std::to_string(p.minor) + ", " + std::to_string(p.multiProcessorCount) + " SMs";
 }
 
 std::unique_ptr<Backend> make_cuda_backend(const Scene& scene, const BackendOptions& opt) {

@@ -32,9 +32,7 @@ struct ListBuffers {
     partner_id.resize(static_cast<std::size_t>(n) * cap);
     spring.resize(static_cast<std::size_t>(n) * cap);
   }
-  cuda::Neighbors<Real> view() {
-    return {capacity, count.data(), partner.data(), partner_id.data(), spring.data()};
-  }
+  cuda::Neighbors<Real> view() { return {capacity, count.data(), partner.data(), partner_id.data(), spring.data()}; }
 };
 
 template <class Real>
@@ -108,13 +106,13 @@ class CudaBackend final : public Backend {
   void release_graph();
 
   // Per-grain arrays, rows of n_ in one allocation each, gathered together on reorder.
-  static constexpr int kReals = 20;  // x y z vx vy vz wx wy wz fx fy fz tx ty tz radius mass xr yr zr
+  static constexpr int kReals = 20;       // x y z vx vy vz wx wy wz fx fy fz tx ty tz radius mass xr yr zr
   static constexpr int kStateReals = 17;  // the rows up to mass: the state a host view holds
-  static constexpr int kInts = 3;    // material id contacts
-  DeviceBuffer<Real> reals_;         // (kReals x n)
-  DeviceBuffer<std::int32_t> ints_;  // (kInts x n)
-  DeviceBuffer<std::uint8_t> reset_;  // (n)
-  DeviceBuffer<Vec3<Real>> wall_spring_;          // (n_walls x n)
+  static constexpr int kInts = 3;         // material id contacts
+  DeviceBuffer<Real> reals_;              // (kReals x n)
+  DeviceBuffer<std::int32_t> ints_;       // (kInts x n)
+  DeviceBuffer<std::uint8_t> reset_;      // (n)
+  DeviceBuffer<Vec3<Real>> wall_spring_;  // (n_walls x n)
   // Scratch of the reorder: the gather writes here and is copied back, so that pointers never change.
   DeviceBuffer<Real> scratch_real_;
   DeviceBuffer<std::int32_t> scratch_int_;
@@ -140,10 +138,10 @@ class CudaBackend final : public Backend {
     unsigned rebuilds;              // rebuilds done on the device
     unsigned long long steps_left;  // steps the graph's WHILE loop still has to do
   };
-  DeviceBuffer<ControlWords> control_;  // (1)
-  ControlWords* host_control_ = nullptr;       // pinned mirror of control_, valid after read_flags()
+  DeviceBuffer<ControlWords> control_;          // (1)
+  ControlWords* host_control_ = nullptr;        // pinned mirror of control_, valid after read_flags()
   unsigned long long* staged_steps_ = nullptr;  // pinned: the steps of the next graph launch
-  DeviceBuffer<std::int32_t> removal_map_;  // a removal's kept grains (old indices), in order
+  DeviceBuffer<std::int32_t> removal_map_;      // a removal's kept grains (old indices), in order
   int* need_rebuild() { return &control_.data()->need_rebuild; }
   int* max_count() { return &control_.data()->max_count; }
   int* poisoned() { return &control_.data()->poisoned; }
@@ -194,8 +192,7 @@ class CudaBackend final : public Backend {
   // Indices of the grains `find` selects, sorted, with `rows` consecutive per-grain rows from `first_row`
   // gathered for them (values[r * k + j] for the j-th index).
   template <class Find>
-  void select_grains(Find&& find, int first_row, int rows, std::vector<std::int32_t>& index,
-                     std::vector<Real>& values);
+  void select_grains(Find&& find, int first_row, int rows, std::vector<std::int32_t>& index, std::vector<Real>& values);
   DeviceBuffer<std::int32_t> select_index_;
   DeviceBuffer<int> select_count_;
   DeviceBuffer<Real> select_values_;
@@ -218,7 +215,6 @@ class CudaBackend final : public Backend {
   static void download_state(const DeviceBuffer<Real>& reals, const DeviceBuffer<std::int32_t>& ints, int n,
                              ParticleState& out);
 };
-
 
 }  // namespace cuda_detail
 }  // namespace sg

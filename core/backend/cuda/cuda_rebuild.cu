@@ -151,11 +151,11 @@ void CudaBackend<Real>::read_flags() {
   rebuilds_seen_ = done;
 }
 
-#define SG_REBUILD_MEMBERS(R)                                                                      \
-  template void CudaBackend<R>::size_scratch();                                                   \
-  template const std::int32_t* CudaBackend<R>::rebuild_device(const std::int32_t*, int, int);     \
-  template void CudaBackend<R>::rebuild(const std::vector<std::int32_t>*);                        \
-  template void CudaBackend<R>::finish_overflowed_rebuild(const std::int32_t*, int);              \
+#define SG_REBUILD_MEMBERS(R)                                                                 \
+  template void CudaBackend<R>::size_scratch();                                               \
+  template const std::int32_t* CudaBackend<R>::rebuild_device(const std::int32_t*, int, int); \
+  template void CudaBackend<R>::rebuild(const std::vector<std::int32_t>*);                    \
+  template void CudaBackend<R>::finish_overflowed_rebuild(const std::int32_t*, int);          \
   template void CudaBackend<R>::read_flags();
 SG_REBUILD_MEMBERS(float)
 SG_REBUILD_MEMBERS(double)

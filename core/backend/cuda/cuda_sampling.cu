@@ -32,7 +32,8 @@ void CudaBackend<Real>::select_grains(Find&& find, int first_row, int rows, std:
   std::vector<Real> sv(values.size());
   for (int j = 0; j < k; ++j) {
     si[j] = index[by[j]];
-    for (int r = 0; r < rows; ++r) sv[static_cast<std::size_t>(r) * k + j] = values[static_cast<std::size_t>(r) * k + by[j]];
+    for (int r = 0; r < rows; ++r)
+      sv[static_cast<std::size_t>(r) * k + j] = values[static_cast<std::size_t>(r) * k + by[j]];
   }
   index.swap(si), values.swap(sv);
 }
@@ -63,8 +64,8 @@ TopLayer CudaBackend<Real>::top_layer(double level) {
   if (n_ == 0) return t;
   std::vector<std::int32_t> idx;
   std::vector<Real> rows;  // rows 0..15: x y z, v, ω, F, T, radius (one selection: only the top layer crosses)
-  select_grains([&](std::int32_t* out, int* count) { cuda::launch_find_top(grains(), level, out, count, stream_); },
-                0, 16, idx, rows);
+  select_grains([&](std::int32_t* out, int* count) { cuda::launch_find_top(grains(), level, out, count, stream_); }, 0,
+                16, idx, rows);
   const std::size_t k = idx.size();
   for (std::size_t j = 0; j < k; ++j) {
     t.index.push_back(static_cast<std::size_t>(idx[j]));
@@ -127,12 +128,12 @@ void CudaBackend<Real>::pack_instances(GrainInstance* dst, MemorySpace space, Ve
   SG_CUDA(cudaStreamSynchronize(stream_));
 }
 
-#define SG_SAMPLING_MEMBERS(R)                                                                                   \
-  template GrainSelection CudaBackend<R>::grains_below(double);                                                 \
-  template TopLayer CudaBackend<R>::top_layer(double);                                                          \
-  template StateTotals CudaBackend<R>::totals(double);                                                          \
-  template bool CudaBackend<R>::sample_fields(const FieldGridParams&, Vec3d, const std::vector<double>&);       \
-  template bool CudaBackend<R>::take_field_sums(std::vector<double>&, double&);                                 \
+#define SG_SAMPLING_MEMBERS(R)                                                                            \
+  template GrainSelection CudaBackend<R>::grains_below(double);                                           \
+  template TopLayer CudaBackend<R>::top_layer(double);                                                    \
+  template StateTotals CudaBackend<R>::totals(double);                                                    \
+  template bool CudaBackend<R>::sample_fields(const FieldGridParams&, Vec3d, const std::vector<double>&); \
+  template bool CudaBackend<R>::take_field_sums(std::vector<double>&, double&);                           \
   template void CudaBackend<R>::pack_instances(GrainInstance*, MemorySpace, Vec3d);
 SG_SAMPLING_MEMBERS(float)
 SG_SAMPLING_MEMBERS(double)

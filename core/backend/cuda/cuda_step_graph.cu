@@ -101,9 +101,9 @@ std::uint64_t CudaBackend<Real>::graph_steps(std::uint64_t steps) {
   return left;
 }
 
-#define SG_GRAPH_MEMBERS(R)                                \
-  template void CudaBackend<R>::release_graph();           \
-  template void CudaBackend<R>::capture_graph();           \
+#define SG_GRAPH_MEMBERS(R)                      \
+  template void CudaBackend<R>::release_graph(); \
+  template void CudaBackend<R>::capture_graph(); \
   template std::uint64_t CudaBackend<R>::graph_steps(std::uint64_t);
 SG_GRAPH_MEMBERS(float)
 SG_GRAPH_MEMBERS(double)

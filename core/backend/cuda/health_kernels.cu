@@ -12,8 +12,8 @@ constexpr int kBlock = 256;
 constexpr int kSums = 4;  // kinetic, potential, mass, max v²
 
 template <class Real>
-__device__ GrainVerdict<double> check_on_device(const Grains<Real>& g, const Neighbors<Real>& nb,
-                                                const HealthParams& p, int i) {
+__device__ GrainVerdict<double> check_on_device(const Grains<Real>& g, const Neighbors<Real>& nb, const HealthParams& p,
+                                                int i) {
   const int partners = min(nb.count[i], nb.capacity);
   return check_grain(Vec3<double>{g.x[i], g.y[i], g.z[i]}, Vec3<double>{g.vx[i], g.vy[i], g.vz[i]},
                      Vec3<double>{g.wx[i], g.wy[i], g.wz[i]}, double(g.radius[i]), p.lo, p.hi, p.max_speed, p.walls,

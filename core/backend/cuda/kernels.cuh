@@ -55,8 +55,8 @@ struct ForceParams {
 // x += drift_dt v and raise *need_rebuild when a grain has moved more than `trigger` (m; half the skin
 // by default) since the last rebuild.
 template <class Real>
-void launch_kick_drift(const Grains<Real>& g, const StepVariant& variant, Real half_dt, int half_kicks,
-                       Real drift_dt, Real trigger, int* need_rebuild, cudaStream_t s);
+void launch_kick_drift(const Grains<Real>& g, const StepVariant& variant, Real half_dt, int half_kicks, Real drift_dt,
+                       Real trigger, int* need_rebuild, cudaStream_t s);
 template <class Real>
 void launch_forces(const Grains<Real>& g, const Neighbors<Real>& nb, const ForceParams<Real>& p, cudaStream_t s);
 
@@ -67,8 +67,7 @@ void launch_bounds(const Grains<Real>& g, Real* out, void* temp, std::size_t& te
 // Grid from the bounding box (device): grid_geometry() with cells no smaller than 2 r_max + skin. One
 // thread; written to *grid on the device.
 template <class Real>
-void launch_grid_geometry(const Real* bounds, Real max_radius, Real skin, int n, GridGeometry* grid,
-                          cudaStream_t s);
+void launch_grid_geometry(const Real* bounds, Real max_radius, Real skin, int n, GridGeometry* grid, cudaStream_t s);
 template <class Real>
 void launch_cell_keys(const Grains<Real>& g, const GridGeometry* grid, std::uint32_t* keys, std::int32_t* order,
                       cudaStream_t s);
@@ -93,9 +92,8 @@ inline constexpr int kNoCopy = 0, kCopyList = 1;
 // copy = kCopyList, copy `built` into `list` (same capacity and n), and in any case store the reference
 // positions, clear the reset flags and *need_rebuild, and count the rebuild.
 template <class Real>
-void launch_finish_rebuild(const Grains<Real>& g, const Neighbors<Real>& built, const Neighbors<Real>& list,
-                           int copy, const int* max_count, int* poisoned, int* need_rebuild, unsigned* rebuilds,
-                           cudaStream_t s);
+void launch_finish_rebuild(const Grains<Real>& g, const Neighbors<Real>& built, const Neighbors<Real>& list, int copy,
+                           const int* max_count, int* poisoned, int* need_rebuild, unsigned* rebuilds, cudaStream_t s);
 
 }  // namespace sg::cuda
 
@@ -142,19 +140,19 @@ void launch_sample_fields(const Grains<Real>& g, FieldGridParams grid, Vec3<doub
 namespace sg::cuda {
 // ---- stability check (health_kernels.cu) ------------------------------------------------------------
 struct HealthParams {
-  Vec3<double> lo, hi;        // domain box incl. margin, m
-  double max_speed;           // m/s
+  Vec3<double> lo, hi;  // domain box incl. margin, m
+  double max_speed;     // m/s
   double max_overlap_fraction;
   const Wall<double>* walls;  // device copy of the limits' walls
   int n_walls;
-  Vec3<double> gravity;       // m/s²
+  Vec3<double> gravity;  // m/s²
 };
 struct HealthResult {
-  double sums[4];        // Σ kinetic (incl. rotation), Σ −m g·x, Σ m, max v²
-  int bad, fastest;      // indices (−1: none)
-  int issue, other;      // HealthIssue of `bad`; wall index or partner id
+  double sums[4];    // Σ kinetic (incl. rotation), Σ −m g·x, Σ m, max v²
+  int bad, fastest;  // indices (−1: none)
+  int issue, other;  // HealthIssue of `bad`; wall index or partner id
   double value, limit;
-  int id[2];             // stable ids of bad and fastest
+  int id[2];  // stable ids of bad and fastest
   double position[2][3];
 };
 // The check of every grain; the result is written to *out (device). `partial` holds

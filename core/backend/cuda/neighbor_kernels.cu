@@ -61,11 +61,15 @@ __global__ void build_list_kernel(Grains<Real> g, const GridGeometry* grid_ptr, 
 
 struct MinOp {
   template <class T>
-  __device__ T operator()(const T& a, const T& b) const { return a < b ? a : b; }
+  __device__ T operator()(const T& a, const T& b) const {
+    return a < b ? a : b;
+  }
 };
 struct MaxOp {
   template <class T>
-  __device__ T operator()(const T& a, const T& b) const { return a > b ? a : b; }
+  __device__ T operator()(const T& a, const T& b) const {
+    return a > b ? a : b;
+  }
 };
 }  // namespace
 
@@ -94,8 +98,7 @@ void launch_bounds(const Grains<Real>& g, Real* out, void* temp, std::size_t& te
 }
 
 template <class Real>
-void launch_grid_geometry(const Real* bounds, Real max_radius, Real skin, int n, GridGeometry* grid,
-                          cudaStream_t s) {
+void launch_grid_geometry(const Real* bounds, Real max_radius, Real skin, int n, GridGeometry* grid, cudaStream_t s) {
   grid_geometry_kernel<<<1, 1, 0, s>>>(bounds, max_radius, skin, n, grid);
   SG_CUDA_LAUNCHED("grid_geometry_kernel");
 }
@@ -126,18 +129,17 @@ void launch_build_list(const Grains<Real>& g, const GridGeometry* grid, const st
                        const std::int32_t* order, const Neighbors<Real>& out, int* max_count, cudaStream_t s) {
   if (g.n == 0) return;
   build_list_kernel<<<blocks_for(g.n), kBlock, 0, s>>>(g, grid, cell_start, cell_end, skin, old, old_n, order, out,
-                                                        max_count);
+                                                       max_count);
   SG_CUDA_LAUNCHED("build_list_kernel");
 }
 
-#define SG_INSTANTIATE(R)                                                                                        \
-  template void launch_bounds<R>(const Grains<R>&, R*, void*, std::size_t&, cudaStream_t);                      \
-  template void launch_grid_geometry<R>(const R*, R, R, int, GridGeometry*, cudaStream_t);                  \
-  template void launch_cell_keys<R>(const Grains<R>&, const GridGeometry*, std::uint32_t*, std::int32_t*,    \
-                                    cudaStream_t);                                                               \
-  template void launch_build_list<R>(const Grains<R>&, const GridGeometry*, const std::int32_t*,             \
-                                     const std::int32_t*,                                                        \
-                                     R, const Neighbors<R>&, int, const std::int32_t*, const Neighbors<R>&, int*,  \
+#define SG_INSTANTIATE(R)                                                                                             \
+  template void launch_bounds<R>(const Grains<R>&, R*, void*, std::size_t&, cudaStream_t);                            \
+  template void launch_grid_geometry<R>(const R*, R, R, int, GridGeometry*, cudaStream_t);                            \
+  template void launch_cell_keys<R>(const Grains<R>&, const GridGeometry*, std::uint32_t*, std::int32_t*,             \
+                                    cudaStream_t);                                                                    \
+  template void launch_build_list<R>(const Grains<R>&, const GridGeometry*, const std::int32_t*, const std::int32_t*, \
+                                     R, const Neighbors<R>&, int, const std::int32_t*, const Neighbors<R>&, int*,     \
                                      cudaStream_t);
 SG_INSTANTIATE(float)
 SG_INSTANTIATE(double)
@@ -198,16 +200,14 @@ SG_GATHER(Vec3<double>)
 #undef SG_GATHER
 
 template <class Real>
-void launch_finish_rebuild(const Grains<Real>& g, const Neighbors<Real>& built, const Neighbors<Real>& list,
-                           int copy, const int* max_count, int* poisoned, int* need_rebuild, unsigned* rebuilds,
-                           cudaStream_t s) {
+void launch_finish_rebuild(const Grains<Real>& g, const Neighbors<Real>& built, const Neighbors<Real>& list, int copy,
+                           const int* max_count, int* poisoned, int* need_rebuild, unsigned* rebuilds, cudaStream_t s) {
   finish_rebuild_kernel<<<blocks_for(g.n > 0 ? g.n : 1), kBlock, 0, s>>>(g, built, list, copy, max_count, poisoned,
                                                                          need_rebuild, rebuilds);
   SG_CUDA_LAUNCHED("finish_rebuild_kernel");
 }
-template void launch_finish_rebuild<float>(const Grains<float>&, const Neighbors<float>&, const Neighbors<float>&,
-                                           int, const int*, int*, int*, unsigned*, cudaStream_t);
-template void launch_finish_rebuild<double>(const Grains<double>&, const Neighbors<double>&,
-                                            const Neighbors<double>&, int, const int*, int*, int*, unsigned*,
-                                            cudaStream_t);
+template void launch_finish_rebuild<float>(const Grains<float>&, const Neighbors<float>&, const Neighbors<float>&, int,
+                                           const int*, int*, int*, unsigned*, cudaStream_t);
+template void launch_finish_rebuild<double>(const Grains<double>&, const Neighbors<double>&, const Neighbors<double>&,
+                                            int, const int*, int*, int*, unsigned*, cudaStream_t);
 }  // namespace sg::cuda

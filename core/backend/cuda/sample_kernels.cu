@@ -12,9 +12,9 @@ constexpr int kTotals = 4;
 
 template <class Real>
 __device__ GrainSample sample_of(const Grains<Real>& g, int i) {
-  return GrainSample{double(g.x[i]),  double(g.y[i]),  double(g.z[i]),    double(g.vx[i]),     double(g.vy[i]),
-                     double(g.vz[i]), double(g.fx[i]), double(g.fy[i]),   double(g.fz[i]),     double(g.mass[i]),
-                     double(g.radius[i]), g.contacts[i]};
+  return GrainSample{double(g.x[i]),  double(g.y[i]),    double(g.z[i]),      double(g.vx[i]),
+                     double(g.vy[i]), double(g.vz[i]),   double(g.fx[i]),     double(g.fy[i]),
+                     double(g.fz[i]), double(g.mass[i]), double(g.radius[i]), g.contacts[i]};
 }
 
 template <class Real>
@@ -23,9 +23,9 @@ __global__ void pack_instances_kernel(Grains<Real> g, GrainInstance* dst, Vec3<d
   if (i >= g.n) return;
   // read 11 words, write 8 floats (MEM: 32 bytes out)
   const GrainSample s = sample_of(g, i);
-  dst[i] = GrainInstance{float(s.x),  float(s.y),  float(s.z),  float(s.radius),
-                         float(s.vx), float(s.vy), float(s.vz),
-                         g_norm > 0 ? float(free_fall_deviation(s, gravity, g_norm)) : 0.0f};
+  dst[i] = GrainInstance{
+      float(s.x),  float(s.y),  float(s.z),  float(s.radius),
+      float(s.vx), float(s.vy), float(s.vz), g_norm > 0 ? float(free_fall_deviation(s, gravity, g_norm)) : 0.0f};
 }
 
 // Block-level tree reduction in shared memory: a fixed order, hence the same bits every run.
@@ -123,12 +123,12 @@ void launch_sample_fields(const Grains<Real>& g, FieldGridParams grid, Vec3<doub
   SG_CUDA_LAUNCHED("sample_fields_kernel");
 }
 
-#define SG_SAMPLING(R)                                                                                         \
-  template void launch_pack_instances<R>(const Grains<R>&, GrainInstance*, Vec3<double>, cudaStream_t);       \
-  template void launch_totals<R>(const Grains<R>&, double, double*, double*, cudaStream_t);                   \
-  template void launch_find_top<R>(const Grains<R>&, double, std::int32_t*, int*, cudaStream_t);              \
-  template void launch_sample_fields<R>(const Grains<R>&, FieldGridParams, Vec3<double>, const double*, int,  \
-                                        double*, cudaStream_t);
+#define SG_SAMPLING(R)                                                                                                \
+  template void launch_pack_instances<R>(const Grains<R>&, GrainInstance*, Vec3<double>, cudaStream_t);               \
+  template void launch_totals<R>(const Grains<R>&, double, double*, double*, cudaStream_t);                           \
+  template void launch_find_top<R>(const Grains<R>&, double, std::int32_t*, int*, cudaStream_t);                      \
+  template void launch_sample_fields<R>(const Grains<R>&, FieldGridParams, Vec3<double>, const double*, int, double*, \
+                                        cudaStream_t);
 SG_SAMPLING(float)
 SG_SAMPLING(double)
 #undef SG_SAMPLING

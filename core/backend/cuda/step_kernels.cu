@@ -35,12 +35,13 @@ __global__ void forces_kernel(Grains<Real> g, Neighbors<Real> nb, ForceParams<Re
 }  // namespace
 
 template <class Real>
-void launch_kick_drift(const Grains<Real>& g, const StepVariant& variant, Real half_dt, int half_kicks,
-                       Real drift_dt, Real trigger, int* need_rebuild, cudaStream_t s) {
+void launch_kick_drift(const Grains<Real>& g, const StepVariant& variant, Real half_dt, int half_kicks, Real drift_dt,
+                       Real trigger, int* need_rebuild, cudaStream_t s) {
   if (g.n == 0) return;
   with_motion_variant(variant, [&](auto spin, auto planar) {
-    kick_drift_kernel<Real, decltype(spin)::value, decltype(planar)::value><<<blocks_for(g.n), kBlock, 0, s>>>(
-        g, half_dt, half_kicks, drift_dt, trigger * trigger, variant.rotation, need_rebuild);
+    kick_drift_kernel<Real, decltype(spin)::value, decltype(planar)::value>
+        <<<blocks_for(g.n), kBlock, 0, s>>>(g, half_dt, half_kicks, drift_dt, trigger * trigger, variant.rotation,
+                                            need_rebuild);
   });
   SG_CUDA_LAUNCHED("kick_drift_kernel");
 }
@@ -57,9 +58,10 @@ void launch_forces(const Grains<Real>& g, const Neighbors<Real>& nb, const Force
 
 template void launch_kick_drift<float>(const Grains<float>&, const StepVariant&, float, int, float, float, int*,
                                        cudaStream_t);
-template void launch_kick_drift<double>(const Grains<double>&, const StepVariant&, double, int, double, double,
-                                        int*, cudaStream_t);
-template void launch_forces<float>(const Grains<float>&, const Neighbors<float>&, const ForceParams<float>&, cudaStream_t);
+template void launch_kick_drift<double>(const Grains<double>&, const StepVariant&, double, int, double, double, int*,
+                                        cudaStream_t);
+template void launch_forces<float>(const Grains<float>&, const Neighbors<float>&, const ForceParams<float>&,
+                                   cudaStream_t);
 template void launch_forces<double>(const Grains<double>&, const Neighbors<double>&, const ForceParams<double>&,
                                     cudaStream_t);
 

@@ -70,13 +70,16 @@ TEST(GrainForces, OneContactIsTheContactLawPlusGravityAndTheSidesAreExactOpposit
   const ContactForce<double> f = hertz_mindlin(c, m.pairs[0], xi, 1e-6, false);
   EXPECT_EQ(s.fx[0], f.force.x + 0.0);
   EXPECT_EQ(s.fz[0], (1.1e-5 * -9.81) + f.force.z);
-  EXPECT_EQ(s.tx[0], f.torque.x); EXPECT_EQ(s.ty[0], f.torque.y); EXPECT_EQ(s.tz[0], f.torque.z);
+  EXPECT_EQ(s.tx[0], f.torque.x);
+  EXPECT_EQ(s.ty[0], f.torque.y);
+  EXPECT_EQ(s.tz[0], f.torque.z);
   EXPECT_EQ(spring[0], xi);
   // Newton's third law to the last bit (the contact forces, gravity aside).
   EXPECT_EQ(s.fx[0], -s.fx[1]);
   EXPECT_EQ(s.fy[0], -s.fy[1]);
   EXPECT_NE(s.fy[0], 0.0);
-  EXPECT_EQ(s.contacts[0], 1); EXPECT_EQ(s.contacts[1], 1);
+  EXPECT_EQ(s.contacts[0], 1);
+  EXPECT_EQ(s.contacts[1], 1);
   // Grain 2 rests on the floor only.
   EXPECT_EQ(s.contacts[2], 1);
   EXPECT_GT(s.fz[2], 0.0);
@@ -97,16 +100,23 @@ TEST(GrainForces, PackedAndColumnMajorStorageGiveTheSameBits) {
   for (int step = 0; step < 3; ++step)
     for (int i = 0; i < 3; ++i) {
       const int off = i == 1 ? 1 : 0;
-      grain_forces<double, true, true, false>(a.arrays(), i, {p_partner.data() + off, p_id.data() + off,
-                                                              p_spring.data() + off, 1, counts[i]},
+      grain_forces<double, true, true, false>(a.arrays(), i,
+                                              {p_partner.data() + off, p_id.data() + off, p_spring.data() + off, 1,
+                                               counts[i]},
                                               {p_wall.data() + i, 1}, m.model());
-      grain_forces<double, true, true, false>(b.arrays(), i, {c_partner.data() + i, c_id.data() + i,
-                                                              c_spring.data() + i, 3, counts[i]},
+      grain_forces<double, true, true, false>(b.arrays(), i,
+                                              {c_partner.data() + i, c_id.data() + i, c_spring.data() + i, 3,
+                                               counts[i]},
                                               {c_wall.data() + i, 3}, m.model());
     }
-  EXPECT_EQ(a.fx, b.fx); EXPECT_EQ(a.fy, b.fy); EXPECT_EQ(a.fz, b.fz);
-  EXPECT_EQ(a.tx, b.tx); EXPECT_EQ(a.ty, b.ty); EXPECT_EQ(a.tz, b.tz);
-  EXPECT_EQ(p_spring[0], c_spring[0]); EXPECT_EQ(p_spring[1], c_spring[1]);
+  EXPECT_EQ(a.fx, b.fx);
+  EXPECT_EQ(a.fy, b.fy);
+  EXPECT_EQ(a.fz, b.fz);
+  EXPECT_EQ(a.tx, b.tx);
+  EXPECT_EQ(a.ty, b.ty);
+  EXPECT_EQ(a.tz, b.tz);
+  EXPECT_EQ(p_spring[0], c_spring[0]);
+  EXPECT_EQ(p_spring[1], c_spring[1]);
   EXPECT_EQ(c_spring[3], (Vec3<double>{9, 9, 9}));  // beyond the row: untouched
 }
 
@@ -155,8 +165,14 @@ TEST(GrainMotion, ARelocatedGrainIsAtRestFeelsOnlyGravityAndLosesItsHistory) {
   s.fx[1] = 5, s.tz[1] = 7, s.contacts[1] = 4;
   std::vector<Vec3<double>> wall_spring(6, Vec3<double>{1, 1, 1});  // column-major, 2 walls x 3 grains
   relocate_grain(s.arrays(), 1, Vec3<double>{0.02, 0, 0.05}, Vec3<double>{0, 0, -9.81}, wall_spring.data() + 1, 3, 2);
-  EXPECT_EQ(s.x[1], 0.02); EXPECT_EQ(s.z[1], 0.05); EXPECT_EQ(s.vx[1], 0.0); EXPECT_EQ(s.vz[1], 0.0);
-  EXPECT_EQ(s.fx[1], 0.0); EXPECT_EQ(s.fz[1], 1.1e-5 * -9.81); EXPECT_EQ(s.tz[1], 0.0); EXPECT_EQ(s.contacts[1], 0);
+  EXPECT_EQ(s.x[1], 0.02);
+  EXPECT_EQ(s.z[1], 0.05);
+  EXPECT_EQ(s.vx[1], 0.0);
+  EXPECT_EQ(s.vz[1], 0.0);
+  EXPECT_EQ(s.fx[1], 0.0);
+  EXPECT_EQ(s.fz[1], 1.1e-5 * -9.81);
+  EXPECT_EQ(s.tz[1], 0.0);
+  EXPECT_EQ(s.contacts[1], 0);
   EXPECT_EQ(s.reset[1], 1);
   EXPECT_EQ(wall_spring[1], (Vec3<double>{0, 0, 0}));
   EXPECT_EQ(wall_spring[4], (Vec3<double>{0, 0, 0}));

@@ -20,7 +20,8 @@ TEST(NeighborBuild, GridCellsAreCappedByGrowingThemBy1_26) {
   EXPECT_GT(capped.cell_size, 0.01);
   // The cell just too small for the cap is one growth step below the one chosen.
   const double below = capped.cell_size / 1.26;
-  const double cells_below = (std::floor(1.0 / below) + 1) * (std::floor(1.0 / below) + 1) * (std::floor(1.0 / below) + 1);
+  const double cells_below = (std::floor(1.0 / below) + 1) * (std::floor(1.0 / below) + 1) *
+                             (std::floor(1.0 / below) + 1);
   EXPECT_GT(cells_below, max_grid_cells(100));
   const GridGeometry empty = grid_geometry(lo, hi, 0.1, 0);
   EXPECT_EQ(empty.dims[0] * empty.dims[1] * empty.dims[2], 1);
@@ -83,7 +84,9 @@ TEST(NeighborBuild, SpringsFollowThePartnerIdIntoPackedAndColumnMajorRows) {
   // Packed row.
   std::vector<std::int32_t> p(2), pid(2);
   std::vector<Vec3<double>> sp(2);
-  EXPECT_EQ(build_neighbor_row(s.arrays(), one_cell(), OneCell{}, 2, 0.0003, old, {p.data(), pid.data(), sp.data(), 1, 2}), 2);
+  EXPECT_EQ(build_neighbor_row(s.arrays(), one_cell(), OneCell{}, 2, 0.0003, old,
+                               {p.data(), pid.data(), sp.data(), 1, 2}),
+            2);
   EXPECT_EQ(p, (std::vector<std::int32_t>{1, 3}));
   EXPECT_EQ(sp[0], old_spring[1]);
   EXPECT_EQ(sp[1], old_spring[0]);
@@ -93,7 +96,10 @@ TEST(NeighborBuild, SpringsFollowThePartnerIdIntoPackedAndColumnMajorRows) {
   EXPECT_EQ(build_neighbor_row(s.arrays(), one_cell(), OneCell{}, 2, 0.0003, old,
                                {cp.data() + 2, cid.data() + 2, csp.data() + 2, 4, 2}),
             2);
-  EXPECT_EQ(cp[2], 1); EXPECT_EQ(cp[6], 3); EXPECT_EQ(csp[2], sp[0]); EXPECT_EQ(csp[6], sp[1]);
+  EXPECT_EQ(cp[2], 1);
+  EXPECT_EQ(cp[6], 3);
+  EXPECT_EQ(csp[2], sp[0]);
+  EXPECT_EQ(csp[6], sp[1]);
   EXPECT_EQ(cp[3], -1);
   // A teleported partner brings no history.
   s.reset[3] = 1;
