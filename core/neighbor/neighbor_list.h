@@ -52,4 +52,9 @@ void build_cell_grid(const ParticleState& s, double min_cell, CellGrid& grid);
 void rebuild_neighbor_list(const ParticleState& s, double skin, const std::vector<std::uint8_t>& reset,
                            NeighborList& list, CellGrid& grid, int threads);
 
+// The same for the grains that `g` points at (read: x, y, z, radius, id, reset), numbered 0 … g.n − 1:
+// a backend's slice of its arrays (one replica) is listed on its own, as if it were alone.
+void build_cell_grid(const GrainArrays<double>& g, double min_cell, CellGrid& grid);
+void rebuild_neighbor_list(const GrainArrays<double>& g, double skin, NeighborList& list, CellGrid& grid, int threads);
+
 }  // namespace sg

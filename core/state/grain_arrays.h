@@ -26,6 +26,21 @@ struct GrainArrays {
   std::uint8_t* reset = nullptr;  // 1: drop this grain's contact history at the next rebuild (teleported)  (n)
 };
 
+// Grains [first, first + count) of `g`, numbered from 0: one replica's slice of a backend's arrays.
+template <class Real>
+SG_HD GrainArrays<Real> slice_of(GrainArrays<Real> g, int first, int count) {
+  g.n = count;
+  Real** reals[] = {&g.x,  &g.y,  &g.z,  &g.vx, &g.vy, &g.vz,     &g.wx,   &g.wy,    &g.wz,    &g.fx,
+                    &g.fy, &g.fz, &g.tx, &g.ty, &g.tz, &g.radius, &g.mass, &g.x_ref, &g.y_ref, &g.z_ref};
+  for (Real** r : reals)
+    if (*r) *r += first;
+  std::int32_t** ints[] = {&g.material, &g.id, &g.contacts};
+  for (std::int32_t** a : ints)
+    if (*a) *a += first;
+  if (g.reset) g.reset += first;
+  return g;
+}
+
 // A grain's vectors as a step variant sees them. In a plane (kPlanar) y and v_y are 0 and the spin is
 // about y alone: those components are not read, and only differences of positions enter the
 // grain–grain geometry, which are exactly 0 in y. Without spin (kSpin = false) no spin is read.

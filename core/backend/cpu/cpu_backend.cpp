@@ -6,45 +6,87 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "core/backend/grain_motion.h"
 #include "core/physics/sphere.h"
 
 namespace sg {
 
-CpuBackend::CpuBackend(const Scene& scene, const BackendOptions& opt)
-    : walls_(scene.walls),
-      n_materials_(static_cast<int>(scene.materials.size())),
-      gravity_(scene.gravity),
-      dt_(scene.dt),
-      clamp_normal_(scene.normal_model == NormalForceModel::NonAttractive),
-      threads_(opt.threads > 0 ? opt.threads : omp_get_max_threads()) {
+CpuBackend::CpuBackend(const Scene& scene, const BackendOptions& opt) : CpuBackend(std::vector<Scene>{scene}, opt) {}
+
+CpuBackend::CpuBackend(const std::vector<Scene>& replicas, const BackendOptions& opt)
+    : threads_(opt.threads > 0 ? opt.threads : omp_get_max_threads()) {
+  if (replicas.empty()) throw std::invalid_argument("cpu backend: no replica");
+  const Scene& s0 = replicas[0];
+  n_materials_ = static_cast<int>(s0.materials.size());
+  gravity_ = s0.gravity, dt_ = s0.dt;
+  clamp_normal_ = s0.normal_model == NormalForceModel::NonAttractive;
   if (!(dt_ > 0)) throw std::runtime_error("cpu backend: the scene has no time step");
-  const std::size_t n = scene.grains.size();
+  grain_pairs_ = grain_pair_table<double>(s0);
+  variant_ = choose_step_variant(s0, opt.specialise);
+  for (std::size_t r = 1; r < replicas.size(); ++r) {
+    const Scene& s = replicas[r];
+    const StepVariant v = choose_step_variant(s, opt.specialise);
+    const std::vector<PairMaterial<double>> pairs = grain_pair_table<double>(s);
+    bool same_pairs = pairs.size() == grain_pairs_.size();
+    for (std::size_t k = 0; same_pairs && k < pairs.size(); ++k)
+      same_pairs = pairs[k].effective_youngs == grain_pairs_[k].effective_youngs &&
+                   pairs[k].effective_shear == grain_pairs_[k].effective_shear &&
+                   pairs[k].damping_beta == grain_pairs_[k].damping_beta &&
+                   pairs[k].friction == grain_pairs_[k].friction;
+    const bool same = s.dt == dt_ && s.gravity == gravity_ && s.normal_model == s0.normal_model && same_pairs &&
+                      v.rotation == variant_.rotation && v.friction == variant_.friction && v.spin == variant_.spin &&
+                      v.planar == variant_.planar;
+    if (!same)
+      throw std::invalid_argument("cpu backend: replica " + std::to_string(r) +
+                                  " differs from replica 0 in its time step, gravity, materials or physics switches; "
+                                  "replicas may differ only in their grains and walls");
+  }
+  std::size_t n = 0;
+  for (const Scene& s : replicas) n += s.grains.size();
   state_.resize(n);
+  replica_of_.resize(n);
+  int first = 0;
+  for (const Scene& s : replicas) {
+    add_replica(s, first);
+    first += static_cast<int>(s.grains.size());
+  }
+  reset_.assign(n, 0);
+  x_ref_.assign(n, 0), y_ref_.assign(n, 0), z_ref_.assign(n, 0);
+  for (int r = 0; r < replica_count(); ++r) rebuild(r);
+  compute_forces();
+}
+
+void CpuBackend::add_replica(const Scene& scene, int first) {
+  Replica rep;
+  rep.first = first, rep.count = static_cast<int>(scene.grains.size());
   double dmax = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const ExplicitGrain& g = scene.grains[i];
+  for (int k = 0; k < rep.count; ++k) {
+    const ExplicitGrain& g = scene.grains[k];
+    const std::size_t i = static_cast<std::size_t>(first + k);
     state_.x[i] = g.position.x, state_.y[i] = g.position.y, state_.z[i] = g.position.z;
     state_.vx[i] = g.velocity.x, state_.vy[i] = g.velocity.y, state_.vz[i] = g.velocity.z;
     state_.wx[i] = g.angular_velocity.x, state_.wy[i] = g.angular_velocity.y, state_.wz[i] = g.angular_velocity.z;
     state_.radius[i] = g.radius;
     state_.mass[i] = sphere_mass(scene.materials[g.material].density, g.radius);
     state_.material[i] = g.material;
-    state_.id[i] = static_cast<std::int32_t>(i);
+    state_.id[i] = k;
+    replica_of_[i] = static_cast<std::int32_t>(replicas_.size());
     dmax = std::max(dmax, 2.0 * g.radius);
   }
-  skin_ = scene.neighbor_skin * dmax;
-  trigger_ = scene.rebuild_trigger * skin_;
+  rep.skin = scene.neighbor_skin * dmax;
+  rep.trigger = scene.rebuild_trigger * rep.skin;
+  rep.walls = scene.walls;
+  rep.wall_pairs = wall_pair_table<double>(scene);
+  rep.wall_spring.assign(static_cast<std::size_t>(rep.count) * rep.walls.size(), Vec3d{0, 0, 0});
+  rep.plane_y = rep.count ? scene.grains[0].position.y : 0.0;
+  replicas_.push_back(std::move(rep));
+}
 
-  grain_pairs_ = grain_pair_table<double>(scene);
-  wall_pairs_ = wall_pair_table<double>(scene);
-  wall_spring_.assign(n * walls_.size(), Vec3d{0, 0, 0});
-  variant_ = choose_step_variant(scene, opt.specialise);
-  plane_y_ = n ? state_.y[0] : 0.0;
-  reset_.assign(n, 0);
-  rebuild();
-  compute_forces();
+std::size_t CpuBackend::replica_first(int r) const {
+  if (r < 0 || r > replica_count()) throw std::out_of_range("replica_first: no such replica");
+  return r == replica_count() ? state_.size() : static_cast<std::size_t>(replicas_[r].first);
 }
 
 GrainArrays<double> CpuBackend::grains() {
@@ -63,34 +105,46 @@ GrainArrays<double> CpuBackend::grains() {
   return g;
 }
 
-GrainForceModel<double> CpuBackend::force_model() const {
+GrainForceModel<double> CpuBackend::force_model(const Replica& rep) const {
   GrainForceModel<double> p;
   p.gravity = gravity_, p.dt = dt_, p.clamp_normal = clamp_normal_;
   p.n_materials = n_materials_, p.grain_pairs = grain_pairs_.data();
-  p.n_walls = static_cast<int>(walls_.size()), p.walls = walls_.data(), p.wall_pairs = wall_pairs_.data();
-  p.plane_y = plane_y_;
+  p.n_walls = static_cast<int>(rep.walls.size()), p.walls = rep.walls.data(), p.wall_pairs = rep.wall_pairs.data();
+  p.plane_y = rep.plane_y;
   return p;
 }
 
-void CpuBackend::rebuild() {
-  rebuild_neighbor_list(state_, skin_, reset_, list_, grid_, threads_);
-  x_ref_ = state_.x, y_ref_ = state_.y, z_ref_ = state_.z;
-  std::fill(reset_.begin(), reset_.end(), 0);
-  force_rebuild_ = false;
+void CpuBackend::rebuild(int r) {
+  Replica& rep = replicas_[r];
+  const GrainArrays<double> g = slice_of(grains(), rep.first, rep.count);
+  rebuild_neighbor_list(g, rep.skin, rep.list, rep.grid, threads_);
+  std::copy_n(g.x, rep.count, g.x_ref), std::copy_n(g.y, rep.count, g.y_ref), std::copy_n(g.z, rep.count, g.z_ref);
+  std::fill_n(g.reset, rep.count, 0);
+  rep.force_rebuild = false;
   ++counters_.neighbor_rebuilds;
 }
 
-// Every grain runs grain_forces() on its own row of the list (rows packed one after another) and its
-// own wall springs (n_walls consecutive): no shared writes, bit-identical for any thread count.
+// Every grain runs grain_forces() on its replica's slice, with its own row of the replica's list (rows
+// packed one after another) and its own wall springs (n_walls consecutive): no shared writes,
+// bit-identical for any thread count.
 void CpuBackend::compute_forces() {
-  const GrainArrays<double> g = grains();
-  const GrainForceModel<double> model = force_model();
-  const int nw = model.n_walls;
+  const GrainArrays<double> all = grains();
+  std::vector<GrainArrays<double>> slices;
+  std::vector<GrainForceModel<double>> models;
+  for (const Replica& rep : replicas_) {
+    slices.push_back(slice_of(all, rep.first, rep.count));
+    models.push_back(force_model(rep));
+  }
   with_force_variant(variant_, [&](auto friction, auto spin, auto planar) {
 #pragma omp parallel for schedule(static) num_threads(threads_)
-    for (int i = 0; i < g.n; ++i)
+    for (int i = 0; i < all.n; ++i) {
+      const int r = replica_of_[i];
+      Replica& rep = replicas_[r];
+      const int k = i - rep.first;
       grain_forces<double, decltype(friction)::value, decltype(spin)::value, decltype(planar)::value>(
-          g, i, list_.row(i), {wall_spring_.data() + static_cast<std::size_t>(i) * nw, 1}, model);
+          slices[r], k, rep.list.row(k), {rep.wall_spring.data() + static_cast<std::size_t>(k) * rep.walls.size(), 1},
+          models[r]);
+    }
   });
 }
 
@@ -104,27 +158,40 @@ void CpuBackend::kick(double half_dt) {
   });
 }
 
-double CpuBackend::drift_and_max_displacement2() {
+// Drifts every grain; max_d2[r] gets the largest squared displacement since replica r's last rebuild.
+void CpuBackend::drift_and_max_displacement2(std::vector<double>& max_d2) {
   const GrainArrays<double> g = grains();
-  double max_d2 = 0;
+  const int replicas = replica_count();
+  max_d2.assign(replicas, 0.0);
   with_motion_variant(variant_, [&](auto, auto planar) {
-#pragma omp parallel for schedule(static) num_threads(threads_) reduction(max : max_d2)
-    for (int i = 0; i < g.n; ++i)
-      max_d2 = std::max(max_d2,
-                        drift_grain<double, decltype(planar)::value>(g, i, velocity_of<decltype(planar)::value>(g, i),
-                                                                     dt_));
+    constexpr bool kPlanar = decltype(planar)::value;
+#pragma omp parallel num_threads(threads_)
+    {
+      std::vector<double> mine(replicas, 0.0);
+#pragma omp for schedule(static)
+      for (int i = 0; i < g.n; ++i) {
+        const double d2 = drift_grain<double, kPlanar>(g, i, velocity_of<kPlanar>(g, i), dt_);
+        double& m = mine[replica_of_[i]];
+        m = std::max(m, d2);
+      }
+#pragma omp critical(sg_cpu_drift_max)
+      for (int r = 0; r < replicas; ++r) max_d2[r] = std::max(max_d2[r], mine[r]);
+    }
   });
-  return max_d2;
 }
 
 void CpuBackend::advance(std::uint64_t steps) {
   const double half_dt = 0.5 * dt_;
+  std::vector<double> max_d2;
   for (std::uint64_t k = 0; k < steps; ++k) {
     kick(half_dt);
-    const double max_d2 = drift_and_max_displacement2();
-    // Rebuild once any grain has moved more than the trigger (half the skin by default: until then no
-    // pair can have come into contact unlisted).
-    if (force_rebuild_ || max_d2 > trigger_ * trigger_) rebuild();
+    drift_and_max_displacement2(max_d2);
+    // A replica rebuilds once any of its grains has moved more than its trigger (half the skin by
+    // default: until then no pair can have come into contact unlisted).
+    for (int r = 0; r < replica_count(); ++r) {
+      const Replica& rep = replicas_[r];
+      if (rep.force_rebuild || max_d2[r] > rep.trigger * rep.trigger) rebuild(r);
+    }
     compute_forces();
     kick(half_dt);
     time_ += dt_;
@@ -133,44 +200,103 @@ void CpuBackend::advance(std::uint64_t steps) {
 }
 
 void CpuBackend::set_slot_open(int wall, bool open) {
-  if (wall < 0 || wall >= static_cast<int>(walls_.size())) throw std::out_of_range("set_slot_open: no such wall");
+  if (wall < 0 || wall >= static_cast<int>(replicas_[0].walls.size()))
+    throw std::out_of_range("set_slot_open: no such wall");
   // The new geometry acts from the next force evaluation on. Forces are not re-evaluated here: that
   // would advance every tangential spring a second time in this step.
-  walls_[wall].slot_open = open;
+  for (Replica& rep : replicas_)
+    if (wall < static_cast<int>(rep.walls.size())) rep.walls[wall].slot_open = open;
 }
 
 void CpuBackend::relocate_grains(const std::vector<std::size_t>& index, const std::vector<Vec3d>& position) {
-  const std::size_t nw = walls_.size();
   const GrainArrays<double> g = grains();
   for (std::size_t k = 0; k < index.size(); ++k) {
     const std::size_t i = index[k];
-    relocate_grain(g, static_cast<int>(i), position[k], gravity_, wall_spring_.data() + i * nw, 1,
+    Replica& rep = replicas_[replica_of_[i]];
+    const std::size_t nw = rep.walls.size();
+    relocate_grain(g, static_cast<int>(i), position[k], gravity_, rep.wall_spring.data() + (i - rep.first) * nw, 1,
                    static_cast<int>(nw));
+    rep.force_rebuild = true;
   }
-  if (!index.empty()) force_rebuild_ = true;
 }
 
 void CpuBackend::remove_grains(const std::vector<char>& keep) {
-  const std::size_t n = state_.size(), nw = walls_.size();
-  // Compact the old list's rows alongside the state so that springs can still be matched by id.
-  NeighborList old;
-  old.offset.push_back(0);
-  std::vector<Vec3d> springs;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!keep[i]) continue;
-    for (std::int64_t k = list_.offset[i]; k < list_.offset[i + 1]; ++k) {
-      old.partner.push_back(0);
-      old.partner_id.push_back(list_.partner_id[k]);
-      old.spring.push_back(list_.spring[k]);
+  if (keep.size() != state_.size()) throw std::invalid_argument("remove_grains: one keep flag per grain");
+  std::vector<int> losing;
+  int first = 0;
+  for (int r = 0; r < replica_count(); ++r) {
+    Replica& rep = replicas_[r];
+    const std::size_t nw = rep.walls.size();
+    // Compact the old list's rows alongside the state so that springs can still be matched by id.
+    NeighborList old;
+    old.offset.push_back(0);
+    std::vector<Vec3d> springs;
+    for (int k = 0; k < rep.count; ++k) {
+      if (!keep[rep.first + k]) continue;
+      for (std::int64_t e = rep.list.offset[k]; e < rep.list.offset[k + 1]; ++e) {
+        old.partner.push_back(0);
+        old.partner_id.push_back(rep.list.partner_id[e]);
+        old.spring.push_back(rep.list.spring[e]);
+      }
+      old.offset.push_back(static_cast<std::int64_t>(old.partner.size()));
+      for (std::size_t w = 0; w < nw; ++w) springs.push_back(rep.wall_spring[k * nw + w]);
     }
-    old.offset.push_back(static_cast<std::int64_t>(old.partner.size()));
-    for (std::size_t w = 0; w < nw; ++w) springs.push_back(wall_spring_[i * nw + w]);
+    const int kept = static_cast<int>(old.offset.size()) - 1;
+    if (kept != rep.count) {
+      rep.list = std::move(old);
+      rep.wall_spring = std::move(springs);
+      losing.push_back(r);
+    }
+    rep.first = first, rep.count = kept;
+    first += kept;
   }
   state_.compact(keep);
-  wall_spring_ = std::move(springs);
-  list_ = std::move(old);
-  reset_.assign(state_.size(), 0);
-  rebuild();
+  std::vector<std::int32_t> replica_of;
+  for (std::size_t i = 0; i < keep.size(); ++i)
+    if (keep[i]) replica_of.push_back(replica_of_[i]);
+  replica_of_ = std::move(replica_of);
+  const std::vector<char> flags(keep.begin(), keep.end());
+  auto compact = [&flags](auto& a) {
+    std::size_t out = 0;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      if (flags[i]) a[out++] = a[i];
+    a.resize(out);
+  };
+  compact(x_ref_), compact(y_ref_), compact(z_ref_), compact(reset_);
+  for (int r : losing) {
+    std::fill_n(reset_.begin() + replicas_[r].first, replicas_[r].count, 0);
+    rebuild(r);
+  }
+}
+
+HealthReport CpuBackend::check_health(const HealthLimits& limits) {
+  const ParticleView all = host_view();
+  HealthReport total;
+  bool failed = false;
+  double fastest2 = -1;
+  for (const Replica& rep : replicas_) {
+    ParticleView v = all;
+    v.count = static_cast<std::size_t>(rep.count);
+    for (const double** p :
+         {&v.x, &v.y, &v.z, &v.vx, &v.vy, &v.vz, &v.wx, &v.wy, &v.wz, &v.fx, &v.fy, &v.fz, &v.radius, &v.mass})
+      *p += rep.first;
+    for (const std::int32_t** p : {&v.material, &v.id, &v.contacts}) *p += rep.first;
+    const HealthReport r = scan_health(v, rep.list, limits, threads_);
+    if (!failed && !r.ok()) {
+      const double ke = total.kinetic_energy, pe = total.potential_energy, m = total.total_mass;
+      total = r, failed = true;
+      total.kinetic_energy += ke, total.potential_energy += pe, total.total_mass += m;
+    } else {
+      total.kinetic_energy += r.kinetic_energy, total.potential_energy += r.potential_energy;
+      total.total_mass += r.total_mass;
+    }
+    if (r.fastest_speed * r.fastest_speed > fastest2) {
+      fastest2 = r.fastest_speed * r.fastest_speed;
+      total.fastest_id = r.fastest_id, total.fastest_speed = r.fastest_speed;
+      total.fastest_position = r.fastest_position;
+    }
+  }
+  return total;
 }
 
 }  // namespace sg

@@ -1,5 +1,11 @@
 // CPU backend: OpenMP over grains, structure-of-arrays state in double precision. Deterministic: every
 // grain sums its own forces in a fixed order, so results are bit-identical for any thread count.
+//
+// It holds one or more independent replicas of a scene (the same physics; each its own grains, walls,
+// neighbour list, skin and rebuild decisions), one after another in the same arrays, advanced by the
+// same loops. A replica never sees another's grains (each has its own list, built over its own grains
+// only), and it rebuilds exactly when and how it would alone, so replica r gives the bits of its scene
+// run alone.
 #pragma once
 
 #include "core/backend/backend.h"
@@ -12,52 +18,69 @@ namespace sg {
 class CpuBackend final : public Backend {
  public:
   CpuBackend(const Scene& scene, const BackendOptions& opt);
+  // Replicas: one scene each (same materials, time step and physics switches; grains and walls may
+  // differ). Throws std::invalid_argument naming the replica whose scene cannot share the run.
+  CpuBackend(const std::vector<Scene>& replicas, const BackendOptions& opt);
 
   std::string name() const override { return "cpu"; }
   void advance(std::uint64_t steps) override;
   double time() const override { return time_; }
   std::size_t grain_count() const override { return state_.size(); }
   ParticleView host_view() override { return make_host_view(state_); }
+  // Every replica's wall `wall` (replicas share their walls' numbering).
   void set_slot_open(int wall, bool open) override;
   void relocate_grains(const std::vector<std::size_t>& index, const std::vector<Vec3d>& position) override;
+  // Only replicas that lose grains rebuild their list (as they would alone).
   void remove_grains(const std::vector<char>& keep) override;
   BackendCounters counters() const override { return counters_; }
-  // Scans the state in place with the backend's own Verlet list (every overlapping pair is in it).
-  HealthReport check_health(const HealthLimits& limits) override {
-    return scan_health(host_view(), list_, limits, threads_);
-  }
+  // Scans each replica in place with its own Verlet list (every overlapping pair is in it), against the
+  // same limits; the first failure (lowest index) is reported, the sums are over all replicas.
+  HealthReport check_health(const HealthLimits& limits) override;
+
+  // Replicas and their grains: replica r holds grains [replica_first(r), replica_first(r + 1)) of the
+  // views, in the order its scene alone would have them; grain ids are unique within a replica.
+  int replica_count() const { return static_cast<int>(replicas_.size()); }
+  std::size_t replica_first(int r) const;
 
  private:
+  // One replica's own part of the run: its slice of the arrays, walls, list and rebuild state.
+  struct Replica {
+    int first = 0, count = 0;  // grains [first, first + count)
+    std::vector<Wall<double>> walls;
+    std::vector<PairMaterial<double>> wall_pairs;  // [grain material * n_walls + wall]
+    std::vector<Vec3d> wall_spring;                // tangential springs with walls, m  (count x n_walls)
+    double skin = 0;                               // absolute Verlet skin, m
+    double trigger = 0;                            // a displacement beyond this since the last rebuild rebuilds, m
+    double plane_y = 0;                            // the plane of a 2D scene (every grain's y), m
+    NeighborList list;                             // rows and partners in the replica's own numbering
+    CellGrid grid;
+    bool force_rebuild = true;
+  };
+
   // Each step's loops run the shared per-grain routines (grain_forces.h, grain_motion.h) in the
-  // variant chosen for the scene (step_variant.h).
+  // variant chosen for the scene (step_variant.h), over the grains of every replica.
   GrainArrays<double> grains();
-  GrainForceModel<double> force_model() const;
+  GrainForceModel<double> force_model(const Replica& rep) const;
   void compute_forces();
-  void rebuild();
+  void rebuild(int r);
   void kick(double half_dt);
-  double drift_and_max_displacement2();
+  void drift_and_max_displacement2(std::vector<double>& max_d2);
+  void add_replica(const Scene& scene, int first);
 
   ParticleState state_;
-  std::vector<Wall<double>> walls_;
+  std::vector<Replica> replicas_;
+  std::vector<std::int32_t> replica_of_;           // replica of each grain  (n)
   std::vector<PairMaterial<double>> grain_pairs_;  // [material_i * n_materials + material_j]
-  std::vector<PairMaterial<double>> wall_pairs_;   // [grain material * n_walls + wall]
   int n_materials_ = 0;
   Vec3d gravity_{0, 0, 0};
   double dt_ = 0;
-  double skin_ = 0;     // absolute Verlet skin, m
-  double trigger_ = 0;  // a displacement beyond this since the last rebuild rebuilds, m
   bool clamp_normal_ = false;
   StepVariant variant_;  // the compiled variant of the loops the scene runs
-  double plane_y_ = 0;   // the plane of a 2D scene (every grain's y), m
   int threads_ = 1;
   double time_ = 0;
 
-  NeighborList list_;
-  CellGrid grid_;
-  std::vector<Vec3d> wall_spring_;             // tangential springs with walls, m   (n x n_walls)
-  std::vector<double> x_ref_, y_ref_, z_ref_;  // positions at the last rebuild, m  (n each)
+  std::vector<double> x_ref_, y_ref_, z_ref_;  // positions at the last rebuild of their replica, m  (n each)
   std::vector<std::uint8_t> reset_;            // grains whose history must not be carried (teleported)  (n)
-  bool force_rebuild_ = true;
   BackendCounters counters_;
 };
 
