@@ -1,5 +1,6 @@
 // The constant description of a simulation, as read from a scene file (docs/scenes.md lists every key
-// with its default). Nothing here changes while a simulation runs.
+// with its default). Nothing here changes while a simulation runs: what the GUI switches during a run
+// (outlet, recycling) is the Simulation's run state, which starts from these settings.
 #pragma once
 
 #include <array>

@@ -41,7 +41,7 @@ RunSummary summarize_run(Simulation& sim, double wall_seconds, int threads, cons
   }
   std::vector<double> t, m;
   double t_end = r.simulated_time;
-  const bool deleting = sc.hopper && sc.hopper->discharge == HopperSpec::Discharge::Delete;
+  const bool deleting = sc.hopper && !sim.recycling();  // as the run ends (the GUI may have switched it)
   for (const auto& row : ts) {
     if (deleting && row.time > r.outlet_open_time && 4 * row.grains_in_hopper < r.grains) {
       t_end = row.time;

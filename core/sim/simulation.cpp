@@ -15,14 +15,23 @@ using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
+Scene with_step(Scene scene, double dt) {
+  scene.dt = dt;
+  return scene;
+}
 }  // namespace
 
 Simulation::Simulation(const Scene& scene, const std::string& backend_kind, const BackendOptions& opt)
-    : scene_(scene), time_step_(compute_time_step(scene)), rng_(scene.seed ^ 0x9e3779b97f4a7c15ULL), health_(scene) {
-  scene_.dt = time_step_.dt;
+    : time_step_(compute_time_step(scene)),
+      scene_(with_step(scene, time_step_.dt)),
+      rng_(scene.seed ^ 0x9e3779b97f4a7c15ULL),
+      health_(scene) {
   backend_ = make_backend(backend_kind, scene_, opt);
   initial_grains_ = static_cast<std::int64_t>(scene_.grains.size());
-  if (scene_.hopper) open_step_ = steps_for(scene_.hopper->settle_time);
+  if (scene_.hopper) {
+    switches_.open_step = steps_for(scene_.hopper->settle_time);
+    switches_.recycling = scene_.hopper->discharge == HopperSpec::Discharge::Recycle;
+  }
   const double sample_dt = scene_.timeseries_every > 0 ? scene_.timeseries_every : scene_.end_time / 200.0;
   sample_every_ = std::max<std::uint64_t>(1, steps_for(sample_dt));
   snapshot_every_ = scene_.snapshot_every > 0 ? std::max<std::uint64_t>(1, steps_for(scene_.snapshot_every)) : 0;
@@ -96,7 +105,7 @@ void Simulation::handle_discharge() {
   if (gone.size() == 0) return;
   for (double m : gone.mass) discharged_mass_ += m;
   discharged_grains_ += static_cast<std::int64_t>(gone.size());
-  if (scene_.hopper && scene_.hopper->discharge == HopperSpec::Discharge::Recycle) {
+  if (switches_.recycling) {
     const HopperSpec& h = *scene_.hopper;
     const TopLayer top = backend_->top_layer(recycling_obstacle_level(h));
     const std::vector<Vec3d> spots = place_at_top(top, gone.index, gone.radius, h, rng_);
@@ -111,20 +120,16 @@ void Simulation::handle_discharge() {
 
 void Simulation::set_outlet_open(bool open) {
   if (scene_.outlet_wall < 0) throw std::logic_error("set_outlet_open: the scene has no outlet");
-  open_step_ = UINT64_MAX;  // no automatic opening after a manual command
+  switches_.open_step = UINT64_MAX;  // no automatic opening after a manual command
   backend_->set_slot_open(scene_.outlet_wall, open);
   health_.set_slot_open(scene_.outlet_wall, open);
-  outlet_open_ = open;
+  switches_.outlet_open = open;
   if (open && open_time_ < 0) open_time_ = static_cast<double>(step_) * scene_.dt;
 }
 
 void Simulation::set_recycling(bool recycle) {
   if (!scene_.hopper) throw std::logic_error("set_recycling: the scene has no hopper");
-  scene_.hopper->discharge = recycle ? HopperSpec::Discharge::Recycle : HopperSpec::Discharge::Delete;
-}
-
-bool Simulation::recycling() const {
-  return scene_.hopper && scene_.hopper->discharge == HopperSpec::Discharge::Recycle;
+  switches_.recycling = recycle;
 }
 
 void Simulation::run_until(double t) {
@@ -135,7 +140,8 @@ void Simulation::run_until(double t) {
     std::uint64_t next = std::min({end, next_multiple(sample_every_), next_multiple(snapshot_every_),
                                    next_multiple(check_every_), next_multiple(fields_every_),
                                    next_multiple(health_every_)});
-    if (scene_.outlet_wall >= 0 && !outlet_open_ && open_step_ > step_) next = std::min(next, open_step_);
+    if (scene_.outlet_wall >= 0 && !switches_.outlet_open && switches_.open_step > step_)
+      next = std::min(next, switches_.open_step);
     const std::uint64_t n = next - step_;
     const auto t0 = Clock::now();
     const std::size_t grains = backend_->grain_count();
@@ -144,17 +150,17 @@ void Simulation::run_until(double t) {
     particle_steps_ += static_cast<double>(n) * static_cast<double>(grains);
     step_ = next;
 
-    if (scene_.outlet_wall >= 0 && !outlet_open_ && step_ >= open_step_) {
+    if (scene_.outlet_wall >= 0 && !switches_.outlet_open && step_ >= switches_.open_step) {
       backend_->set_slot_open(scene_.outlet_wall, true);
       health_.set_slot_open(scene_.outlet_wall, true);
-      outlet_open_ = true;
+      switches_.outlet_open = true;
       open_time_ = static_cast<double>(step_) * scene_.dt;
     }
     if (step_ % check_every_ == 0) handle_discharge();
     if (health_every_ && step_ % health_every_ == 0) health_.check(*backend_, step_, static_cast<double>(step_) * scene_.dt);
     if (step_ % sample_every_ == 0) sample();
     // Fields are averaged over the steady window only.
-    if (fields_every_ && step_ % fields_every_ == 0 && outlet_open_ &&
+    if (fields_every_ && step_ % fields_every_ == 0 && switches_.outlet_open &&
         static_cast<double>(step_) * scene_.dt >= open_time_ + scene_.steady_after)
       sample_fields();
     if (snapshot_every_ && step_ % snapshot_every_ == 0 && snapshot_hook_)

@@ -1,5 +1,7 @@
 // The simulation driver: owns a backend, applies the scene's events between steps (outlet opening,
 // discharge with recycling or deletion, time-series samples, snapshots) and keeps the run's records.
+// The Scene it holds is const: what the interactive front end switches while the run goes on (outlet,
+// recycling) is the Simulation's own run state (RunSwitches).
 #pragma once
 
 #include <cstdint>
@@ -53,6 +55,8 @@ class Simulation {
   void finish();
 
   Backend& backend() { return *backend_; }
+  // The scene as given, with dt resolved to the step in use (time_step().dt); constant for the life of
+  // the Simulation: commands change the run state, not the scene.
   const Scene& scene() const { return scene_; }
   const TimeStepReport& time_step() const { return time_step_; }
   const std::vector<TimeSeriesRow>& timeseries() const { return series_; }
@@ -69,11 +73,12 @@ class Simulation {
 
   // Commands of the interactive front end, applied between steps. Opening or closing the outlet by
   // hand overrides the scene's settle_time (the outlet then stays as set); the flow-rate window starts
-  // at the first opening. Recycling off deletes discharged grains instead (hoppers and silos only).
+  // at the first opening. Recycling off deletes discharged grains instead (hoppers and silos only);
+  // the scene's hopper.discharge is only where the run starts from.
   void set_outlet_open(bool open);
-  bool outlet_open() const { return outlet_open_; }
+  bool outlet_open() const { return switches_.outlet_open; }
   void set_recycling(bool recycle);
-  bool recycling() const;
+  bool recycling() const { return switches_.recycling; }
 
   // Grains counted as in the hopper for `v` (centre above z = 0 for hoppers; all otherwise).
   std::int64_t grains_in_hopper(const ParticleView& v) const;
@@ -85,15 +90,21 @@ class Simulation {
   void sample_fields();   // one field snapshot, on the backend's side when it can
   void collect_fields();  // move the backend's field sums into fields_
 
-  Scene scene_;
+  // What commands between steps switch; starts from the scene's settings.
+  struct RunSwitches {
+    bool recycling = false;       // discharged grains go back in at the top (hoppers and silos); else deleted
+    bool outlet_open = false;
+    std::uint64_t open_step = 0;  // step at which the outlet opens by itself (UINT64_MAX after a command)
+  };
+
   TimeStepReport time_step_;
+  const Scene scene_;  // with dt = time_step_.dt
   std::unique_ptr<Backend> backend_;
   std::mt19937_64 rng_;
   SnapshotHook snapshot_hook_;
 
+  RunSwitches switches_;
   std::uint64_t step_ = 0;
-  std::uint64_t open_step_ = 0;        // step at which the outlet opens (hoppers)
-  bool outlet_open_ = false;
   double open_time_ = -1;
   std::uint64_t sample_every_ = 1, snapshot_every_ = 0, check_every_ = 1;  // in steps
   std::int64_t discharged_grains_ = 0;

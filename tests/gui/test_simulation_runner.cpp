@@ -60,6 +60,8 @@ TEST(SimulationRunner, OutletAndRecyclingCommandsReachTheSimulation) {
   r.advance_frame();
   EXPECT_TRUE(r.simulation().outlet_open());
   EXPECT_FALSE(r.simulation().recycling());
+  // A switch of the run, not of the scene the simulation holds.
+  EXPECT_EQ(r.simulation().scene().hopper->discharge, HopperSpec::Discharge::Recycle);
   EXPECT_GE(r.simulation().outlet_open_time(), 0.0);
   // Closed by hand, the outlet stays closed past the scene's settle time.
   r.push(SetOutletOpen{false});
@@ -68,6 +70,10 @@ TEST(SimulationRunner, OutletAndRecyclingCommandsReachTheSimulation) {
   r.advance_frame();
   EXPECT_GT(r.time(), r.simulation().scene().hopper->settle_time);
   EXPECT_FALSE(r.simulation().outlet_open());
+  // Reset starts the scene again: recycling on, as the scene says.
+  r.push(Reset{});
+  r.advance_frame();
+  EXPECT_TRUE(r.simulation().recycling());
 }
 
 TEST(SimulationRunner, RefusedCommandsLeaveTheRunAsItWasAndSayWhy) {

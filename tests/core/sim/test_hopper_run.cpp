@@ -7,6 +7,7 @@
 #include "core/sim/run_summary.h"
 #include "core/sim/simulation.h"
 #include "support/impact_harness.h"
+#include "support/state_compare.h"
 #include "support/switch_runs.h"
 
 namespace sg {
@@ -79,6 +80,38 @@ TEST(HopperRun, DeletionEmptiesTheHopper) {
   const auto& last = sim.timeseries().back();
   EXPECT_EQ(static_cast<std::int64_t>(sim.backend().host_view().count) + last.discharged_grains, 500);
   EXPECT_GT(last.discharged_grains, 50);
+}
+
+// Recycling switched off between steps (the GUI's command) is a switch of the run, not of the scene: the
+// Scene the simulation holds still says "recycle", while the run deletes what discharges, step for step
+// as the same scene with hopper.discharge = "delete" does.
+TEST(HopperRun, RecyclingSwitchChangesTheRunNotTheScene) {
+  Scene s = test::load_repo_scene("tests/data/scenes/small_hopper.toml");
+  ASSERT_EQ(s.hopper->discharge, HopperSpec::Discharge::Recycle);
+  s.end_time = 0.5;
+  BackendOptions opt;
+  opt.threads = 2;
+  Simulation switched(s, "cpu", opt);
+  EXPECT_TRUE(switched.recycling());
+  switched.set_recycling(false);
+  EXPECT_FALSE(switched.recycling());
+  switched.run_until(s.end_time);
+  switched.finish();
+  EXPECT_EQ(switched.scene().hopper->discharge, HopperSpec::Discharge::Recycle);
+  EXPECT_EQ(switched.scene().hopper->settle_time, s.hopper->settle_time);
+
+  Scene deleting = s;
+  deleting.hopper->discharge = HopperSpec::Discharge::Delete;
+  Simulation reference(deleting, "cpu", opt);
+  reference.run_until(s.end_time);
+  reference.finish();
+  const auto& last = switched.timeseries().back();
+  EXPECT_GT(last.discharged_grains, 50);
+  EXPECT_EQ(static_cast<std::int64_t>(switched.backend().host_view().count) + last.discharged_grains, 500);
+  EXPECT_EQ(last.discharged_grains, reference.timeseries().back().discharged_grains);
+  EXPECT_TRUE(test::same_values(switched.backend().host_view(), reference.backend().host_view()));
+  // The summary ends the flow-rate window as for a deleting run (when the hopper is three-quarters empty).
+  EXPECT_EQ(summarize_run(switched, 1.0, 2, {}).flow_rate.window_end, summarize_run(reference, 1.0, 2, {}).flow_rate.window_end);
 }
 
 // Statistics and the stability checks only look: switched off, the run is the same bit for bit.
