@@ -4,6 +4,8 @@
 // Pareto front marked, prints the table and plots error against wall time (tools/plot_accuracy.py).
 #pragma once
 
+#include <CLI/CLI.hpp>
+
 #include <string>
 
 namespace sg::app {
@@ -29,6 +31,7 @@ struct AccuracyArgs {
   bool plot = true;                 // run tools/plot_accuracy.py when python3 and matplotlib are there
 };
 
+void add_accuracy_options(CLI::App& cmd, AccuracyArgs& args);
 int accuracy_command(const AccuracyArgs& args);
 
 }  // namespace sg::app

@@ -5,11 +5,26 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "apps/sandglass/cli_checks.h"
 #include "apps/sandglass/embedded_files.h"
 #include "core/io/atomic_file.h"
 #include "core/sim/bench.h"
 
 namespace sg::app {
+
+void add_bench_options(CLI::App& cmd, BenchArgs& a) {
+  cmd.add_option("--backend", a.backend, "cpu, cuda or auto (CUDA when a GPU is present)")
+      ->check(CLI::IsMember({"cpu", "cuda", "auto"}));
+  cmd.add_option("--precision", a.precision, "CUDA backend: float (default) or double")
+      ->check(CLI::IsMember({"float", "double"}));
+  cmd.add_option("--json", a.json, "Also write the rows as JSON to this file");
+  cmd.add_option("--threads", a.threads, "CPU threads (default: all cores)")->check(CLI::Range(1, 4096));
+  cmd.add_option("--scale", a.scale, "Multiply the steps of each case (default 1 on a GPU, 0.01 on the CPU)")
+      ->check(kPositive);
+  cmd.add_option("--only", a.only, "Run only the cases whose name contains this text");
+  cmd.add_flag("--specialisations", a.specialisations,
+               "Time the specialised loops (frictionless, rotation off, 2D) against the general loop instead");
+}
 
 int bench_command(const BenchArgs& a) {
   BackendOptions opt;

@@ -1,6 +1,8 @@
 // `sandglass bench`: the standard benchmark scenes on one backend, printed as a table (and JSON).
 #pragma once
 
+#include <CLI/CLI.hpp>
+
 #include <optional>
 #include <string>
 
@@ -16,6 +18,7 @@ struct BenchArgs {
   bool specialisations = false;  // run specialisation_bench_cases() instead of the standard cases
 };
 
+void add_bench_options(CLI::App& cmd, BenchArgs& args);
 int bench_command(const BenchArgs& a);
 
 }  // namespace sg::app

@@ -10,8 +10,10 @@
 #include <string>
 #include <vector>
 
+#include "apps/sandglass/cli_checks.h"
 #include "apps/sandglass/progress.h"
 #ifdef SANDGLASS_WITH_MOVIE
+#include "apps/sandglass/movie_flags.h"
 #include "render/movie/movie_encoder.h"
 #endif
 #include "core/scene/embedded_scene.h"
@@ -173,8 +175,12 @@ void run_with_frames(const RunArgs& a, Simulation& sim, ProgressPrinter& printer
 
 }  // namespace
 
-int check_command(const std::string& path) {
-  const LoadedScene ls = load(path);
+void add_check_options(CLI::App& cmd, CheckArgs& a) {
+  cmd.add_option("scene", a.scene, "Scene file (TOML); omit for the embedded default scene")->check(CLI::ExistingFile);
+}
+
+int check_command(const CheckArgs& a) {
+  const LoadedScene ls = load(a.scene);
   const TimeStepReport ts = compute_time_step(ls.scene);
   print_scene_header(ls.scene, ts);
   if (ls.scene.hopper) {
@@ -194,6 +200,35 @@ int check_command(const std::string& path) {
 int print_default_scene() {
   std::fputs(embedded_default_scene(), stdout);
   return 0;
+}
+
+void add_run_options(CLI::App& cmd, RunArgs& run) {
+  cmd.add_option("scene", run.scene, "Scene file (TOML); omit for the embedded default scene")->check(CLI::ExistingFile);
+  cmd.add_option("--backend", run.backend, "cpu, cuda or auto (CUDA when a GPU is present)")
+      ->check(CLI::IsMember({"cpu", "cuda", "auto"}));
+  cmd.add_option("--out", run.out, "Output folder (default sandglass-output/<scene name>)");
+  cmd.add_option("--time", run.time, "Simulated time to run, s (overrides time.end_time)")->check(kPositive);
+  cmd.add_option("--seed", run.seed,
+                 "Random seed (overrides the scene's seed): the hopper is filled again with it and it "
+                 "places recycled grains; hopper and silo scenes only");
+  cmd.add_option("--threads", run.threads, "CPU threads (default: all cores)")->check(CLI::Range(1, 4096));
+  cmd.add_flag("!--no-snapshots", run.snapshots, "Do not write VTK snapshots");
+  cmd.add_option("--precision", run.precision, "CUDA backend: float (default) or double; the CPU is double")
+      ->check(CLI::IsMember({"float", "double"}));
+  CLI::Option* frames = cmd.add_option("--frames", run.frames, "Write PNG frames into this folder (needs --every)");
+  cmd.add_option("--every", run.every, "Simulated seconds between frames (with --movie, default 1/fps: real time)")
+      ->check(kPositive);
+  frames->needs(cmd.get_option("--every"));
+  CLI::Option* movie = cmd.add_option("--movie", run.movie, "Write an H.264 MP4 movie of the run");
+  CLI::Option* fps = cmd.add_option("--fps", run.fps, "Movie frames per second (default 30)")->needs(movie);
+#ifdef SANDGLASS_WITH_MOVIE
+  movie->check(movie_path_check());
+  fps->check(fps_check());
+#else
+  (void)fps;
+#endif
+  add_render_options(&cmd, run.view, true);
+  add_readback_option(&cmd, run.view);
 }
 
 int run_command(const RunArgs& a) {

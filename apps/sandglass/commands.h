@@ -1,5 +1,7 @@
-// The `sandglass` sub-commands.
+// `sandglass run`, `sandglass check` and `sandglass default-scene`.
 #pragma once
+
+#include <CLI/CLI.hpp>
 
 #include <optional>
 #include <string>
@@ -24,8 +26,14 @@ struct RunArgs {
   RenderArgs view;               // --size, --colour-map, --gl, …
 };
 
+struct CheckArgs {
+  std::string scene;             // path; empty = the embedded default scene
+};
+
+void add_run_options(CLI::App& cmd, RunArgs& args);
 int run_command(const RunArgs& args);
-int check_command(const std::string& scene);
+void add_check_options(CLI::App& cmd, CheckArgs& args);
+int check_command(const CheckArgs& args);
 int print_default_scene();
 
 }  // namespace sg::app

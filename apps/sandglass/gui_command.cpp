@@ -11,19 +11,17 @@
 
 namespace sg::app {
 
-CLI::App* add_gui_command(CLI::App& app, GuiArgs& a) {
-  CLI::App* cmd = app.add_subcommand("gui", "Open the interactive window (needs a display; see README \"GUI\")");
-  cmd->add_option("scene", a.scene, "Scene file (TOML); omit for the embedded default scene")->check(CLI::ExistingFile);
-  cmd->add_option("--backend", a.backend, "cpu, cuda or auto (CUDA when a GPU is present)")
+void add_gui_options(CLI::App& cmd, GuiArgs& a) {
+  cmd.add_option("scene", a.scene, "Scene file (TOML); omit for the embedded default scene")->check(CLI::ExistingFile);
+  cmd.add_option("--backend", a.backend, "cpu, cuda or auto (CUDA when a GPU is present)")
       ->check(CLI::IsMember({"cpu", "cuda", "auto"}));
-  cmd->add_option("--threads", a.threads, "CPU threads (default: all cores)")->check(CLI::Range(1, 4096));
-  cmd->add_option("--size", a.size, "Window size WxH in pixels (default 1280x800)");
-  cmd->add_option("--samples", a.samples, "Multisampling of the view, 1 (none) … 16 (default 4)")->check(CLI::Range(1, 16));
-  CLI::Option* script = cmd->add_option("--script", a.script, "Commands to run, separated by ';' (README \"GUI\" lists them)");
-  cmd->add_option("--script-file", a.script_file, "The same commands from a file, one a line")
+  cmd.add_option("--threads", a.threads, "CPU threads (default: all cores)")->check(CLI::Range(1, 4096));
+  cmd.add_option("--size", a.size, "Window size WxH in pixels (default 1280x800)");
+  cmd.add_option("--samples", a.samples, "Multisampling of the view, 1 (none) … 16 (default 4)")->check(CLI::Range(1, 16));
+  CLI::Option* script = cmd.add_option("--script", a.script, "Commands to run, separated by ';' (README \"GUI\" lists them)");
+  cmd.add_option("--script-file", a.script_file, "The same commands from a file, one a line")
       ->check(CLI::ExistingFile)
       ->excludes(script);
-  return cmd;
 }
 
 int gui_command(const GuiArgs& a) {

@@ -20,8 +20,7 @@ struct GuiArgs {
 
 constexpr int kGuiMinWidth = 640, kGuiMinHeight = 400;  // px: the panels take 390 px
 
-// Adds the `gui` sub-command and its options.
-CLI::App* add_gui_command(CLI::App& app, GuiArgs& args);
+void add_gui_options(CLI::App& cmd, GuiArgs& args);
 int gui_command(const GuiArgs& args);
 
 }  // namespace sg::app

@@ -18,6 +18,14 @@
 
 namespace sg::app {
 
+void add_render_command_options(CLI::App& cmd, RenderCommandArgs& a) {
+  cmd.add_option("snapshot", a.snapshot, "Snapshot written by sandglass run")->required()->check(CLI::ExistingFile);
+  cmd.add_option("-o,--output", a.output, "PNG to write")->required();
+  cmd.add_option("--scene", a.scene, "Scene file for the walls and framing (default: none, frame the grains)")
+      ->check(CLI::ExistingFile);
+  add_render_options(&cmd, a.view, false);
+}
+
 int render_command(const RenderCommandArgs& a) {
   const render::ViewOptions view = view_options(a.view);
   double time = 0;
@@ -62,6 +70,16 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
 }
 
 }  // namespace
+
+void add_bench_render_options(CLI::App& cmd, BenchRenderArgs& a) {
+  cmd.add_option("--grains", a.grains, "Grains (default 100000)")->check(CLI::Range(1L, 100000000L));
+  cmd.add_option("--frames", a.frames, "Frames timed (default 30)")->check(CLI::Range(1, 100000));
+  cmd.add_option("--backend", a.backend, "cpu (host upload, default) or cuda (CUDA–GL interop)")
+      ->check(CLI::IsMember({"cpu", "cuda"}));
+  add_render_options(&cmd, a.view, false);
+  add_readback_option(&cmd, a.view);
+  cmd.add_flag("!--no-gpu-timing", a.gpu_timing, "Do not time the GPU phases (GL timestamp queries)");
+}
 
 int bench_render_command(const BenchRenderArgs& a) {
   if (a.grains < 1) throw std::invalid_argument("--grains " + std::to_string(a.grains) + ": must be ≥ 1");

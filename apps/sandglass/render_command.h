@@ -3,6 +3,8 @@
 // each phase).
 #pragma once
 
+#include <CLI/CLI.hpp>
+
 #include <string>
 
 #include "apps/sandglass/render_args.h"
@@ -15,6 +17,7 @@ struct RenderCommandArgs {
   std::string scene;      // optional scene file for the walls and framing
   RenderArgs view;
 };
+void add_render_command_options(CLI::App& cmd, RenderCommandArgs& args);
 int render_command(const RenderCommandArgs& args);
 
 struct BenchRenderArgs {
@@ -30,6 +33,7 @@ struct BenchRenderArgs {
     return v;
   }
 };
+void add_bench_render_options(CLI::App& cmd, BenchRenderArgs& args);
 int bench_render_command(const BenchRenderArgs& args);
 
 }  // namespace sg::app

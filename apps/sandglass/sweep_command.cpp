@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "apps/sandglass/cli_checks.h"
 #include "core/io/atomic_file.h"
 #include "core/scene/embedded_scene.h"
 #include "core/scene/scene_loader.h"
@@ -60,6 +61,17 @@ double bulk_density(const FieldAccumulator& f, const Scene& s) {
 }
 
 }  // namespace
+
+void add_sweep_options(CLI::App& cmd, SweepArgs& a) {
+  cmd.add_option("scene", a.scene, "Hopper or silo scene (TOML); omit for the embedded default")->check(CLI::ExistingFile);
+  cmd.add_option("--outlet", a.outlets, "Outlet widths: 4d,6d,8d (grain diameters) or metres")->required();
+  cmd.add_option("--backend", a.backend, "cpu, cuda or auto")->check(CLI::IsMember({"cpu", "cuda", "auto"}));
+  cmd.add_option("--precision", a.precision, "CUDA backend: float (default) or double")
+      ->check(CLI::IsMember({"float", "double"}));
+  cmd.add_option("--out", a.out, "Output folder (default sandglass-output/<scene>-sweep)");
+  cmd.add_option("--threads", a.threads, "CPU threads (default: all cores)")->check(CLI::Range(1, 4096));
+  cmd.add_option("--time", a.time, "Simulated time of each run, s (default: the scene's)")->check(kPositive);
+}
 
 int sweep_command(const SweepArgs& a) {
   const LoadedScene base = a.scene.empty() ? load_scene_string(embedded_default_scene(), "<embedded hopper_default.toml>")

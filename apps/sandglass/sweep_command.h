@@ -1,6 +1,8 @@
 // `sandglass sweep SCENE --outlet 4d,6d,...`: one run per outlet width, then the Beverloo fit.
 #pragma once
 
+#include <CLI/CLI.hpp>
+
 #include <string>
 
 namespace sg::app {
@@ -15,6 +17,7 @@ struct SweepArgs {
   double time = 0;               // override of end_time, s (0: the scene's)
 };
 
+void add_sweep_options(CLI::App& cmd, SweepArgs& args);
 int sweep_command(const SweepArgs& a);
 
 }  // namespace sg::app

@@ -91,6 +91,14 @@ std::string curve_csv(const std::vector<CurvePoint>& curve) {
 // [SECTION] The command
 // ---------------------------------------------------------------------------------------------------
 
+void add_validate_options(CLI::App& cmd, ValidateArgs& a) {
+  cmd.add_option("--backend", a.backend, "cpu, cuda or auto (CUDA when a GPU is present)")
+      ->check(CLI::IsMember({"cpu", "cuda", "auto"}));
+  cmd.add_option("--out", a.out, "Output folder (default sandglass-output/validation)");
+  cmd.add_option("--precision", a.precision, "CUDA backend: float (default) or double")
+      ->check(CLI::IsMember({"float", "double"}));
+}
+
 int validate_command(const ValidateArgs& args) {
   const auto start = std::chrono::steady_clock::now();
   const std::string out = args.out.empty() ? "sandglass-output/validation" : args.out;

@@ -3,6 +3,8 @@
 // says what each benchmark checks and lists the formulas.
 #pragma once
 
+#include <CLI/CLI.hpp>
+
 #include <string>
 
 namespace sg::app {
@@ -15,6 +17,8 @@ struct ValidateArgs {
 
 // Exit code of a validation in which at least one checked case is out of its tolerance.
 constexpr int kValidationFailed = 3;
+
+void add_validate_options(CLI::App& cmd, ValidateArgs& args);
 
 // Runs every case of tests 1, 2, 3, 5, 6 and 7, prints one table row per case and a summary, and writes
 // <out>/validation.csv (every row) and <out>/chung_ooi_test5_curve.csv (ψ, ψ′, Ω′ per material over
