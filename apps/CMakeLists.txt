@@ -28,9 +28,12 @@ add_executable(sandglass
   sandglass/render_args.cpp
   sandglass/render_command.cpp
   sandglass/gui_command.cpp
+  sandglass/ensemble_command.cpp
+  sandglass/child_runs.cpp
   ${SANDGLASS_VALIDATION_EMBED_OUT})
 target_include_directories(sandglass PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(sandglass PRIVATE sandglass_core sandglass_render sandglass_gui_logic CLI11::CLI11 tomlplusplus::tomlplusplus)
+target_link_libraries(sandglass PRIVATE sandglass_core sandglass_render sandglass_gui_logic CLI11::CLI11 tomlplusplus::tomlplusplus
+  nlohmann_json::nlohmann_json)
 target_compile_options(sandglass PRIVATE -Wall -Wextra -Wpedantic)
 if(SANDGLASS_HAVE_MOVIE)  # --movie (render/movie, FFmpeg)
   target_link_libraries(sandglass PRIVATE sandglass_movie)

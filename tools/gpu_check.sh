@@ -130,8 +130,8 @@ if has ensemble; then
   # The default scene's flow rate as the mean of ENS_SEEDS fills (seeds 1 …), ENS_JOBS runs at a time (default 1) on
   # the one GPU, in float and in double: compared with the CPU ensemble (docs/benchmarks.md).
   for p in ${ENS_PRECISION:-float double}; do
-    run ensemble-$p bash "$root/tools/flow_rate_ensemble.sh" --sandglass $B/sandglass --seeds "${ENS_SEEDS:-8}" \
-        --jobs "${ENS_JOBS:-1}" --out "$out/ensemble-$p" -- --backend cuda --precision $p --time "${LONG_TIME:-6.5}"
+    run ensemble-$p $B/sandglass ensemble --seeds "${ENS_SEEDS:-8}" --jobs "${ENS_JOBS:-1}" --out "$out/ensemble-$p" \
+        -- --backend cuda --precision $p --time "${LONG_TIME:-6.5}"
     # keep each seed's summary.json (the rows' source); the fields and states are large
     find "$out/ensemble-$p" -mindepth 2 -type f ! -name summary.json -delete
   done

@@ -9,6 +9,7 @@
 #include "apps/sandglass/accuracy_command.h"
 #include "apps/sandglass/bench_command.h"
 #include "apps/sandglass/commands.h"
+#include "apps/sandglass/ensemble_command.h"
 #include "apps/sandglass/gui_command.h"
 #include "apps/sandglass/render_command.h"
 #include "apps/sandglass/subcommand.h"
@@ -42,6 +43,9 @@ std::vector<Subcommand> subcommands() {
       subcommand<AccuracyArgs>(
           "accuracy", "Run time against error: sweep dt / T_R, precision and skin on the impact benchmarks and a hopper",
           add_accuracy_options, accuracy_command),
+      subcommand<EnsembleArgs>("ensemble",
+                               "Flow rate as the mean over seeds, one run each, with its scatter; or --compare two ensembles",
+                               add_ensemble_options, ensemble_command),
   };
 }
 
