@@ -64,8 +64,8 @@ std::vector<double> number_list(const std::string& flag, const std::string& list
     }
     if (used == 0 || used != item.size() || !(v > lo && v <= hi)) {
       std::ostringstream m;
-      m << flag << ": \"" << item << "\" is not allowed; give a comma list of numbers in (" << lo << ", " << hi
-        << "] " << unit;
+      m << flag << ": \"" << item << "\" is not allowed; give a comma list of numbers in (" << lo << ", " << hi << "] "
+        << unit;
       throw std::runtime_error(m.str());
     }
     out.push_back(v);
@@ -103,9 +103,7 @@ std::string format_g(double v) {
   return buf;
 }
 
-std::string precision_of(const std::string& backend_name) {
-  return backend_name == "cuda-float" ? "float" : "double";
-}
+std::string precision_of(const std::string& backend_name) { return backend_name == "cuda-float" ? "float" : "double"; }
 
 // ---------------------------------------------------------------------------------------------------
 // [SECTION] Impact
@@ -159,7 +157,7 @@ std::vector<AccuracyRow> impact_rows(const std::string& backend, const std::stri
   restitution.case_name = "impact_restitution";
   for (const Row& r : rows.rows) {
     if (!r.checked) continue;
-    const bool restitution_row = r.c.test == "3";  // |e′ − e|, an absolute error of a ratio
+    const bool restitution_row = r.c.test == "3";                     // |e′ − e|, an absolute error of a ratio
     if (r.kind == Tolerance::Absolute && !restitution_row) continue;  // 7a expects 0: no relative error
     AccuracyRow& into = restitution_row ? restitution : worst;
     // A pair that never separated has no error to compare: it is the worst there is.
@@ -187,12 +185,12 @@ std::string read_text_file(const std::string& path) {
 // machine) still leaves every finished row on disk. The reference (run here, or read with
 // --reference-from) is written to out/reference.json for later sweeps of the same configuration.
 std::vector<AccuracyRow> hopper_rows(const AccuracyArgs& a, const std::string& out, const std::string& double_backend,
-                                     const std::vector<std::string>& precisions,
-                                     const std::vector<double>& fractions, const std::vector<double>& skins,
-                                     const std::vector<double>& triggers,
+                                     const std::vector<std::string>& precisions, const std::vector<double>& fractions,
+                                     const std::vector<double>& skins, const std::vector<double>& triggers,
                                      const std::function<void(const std::vector<AccuracyRow>&)>& flush) {
-  const LoadedScene base = a.scene.empty() ? load_scene_string(embedded_default_scene(), "<embedded hopper_default.toml>")
-                                           : load_scene_file(a.scene);
+  const LoadedScene base = a.scene.empty()
+                               ? load_scene_string(embedded_default_scene(), "<embedded hopper_default.toml>")
+                               : load_scene_file(a.scene);
   const HopperAccuracySize size{a.grains, a.hopper_time, a.settle_time};
   BackendOptions opt;
   opt.threads = a.threads > 0 ? a.threads : omp_get_max_threads();
@@ -221,11 +219,14 @@ std::vector<AccuracyRow> hopper_rows(const AccuracyArgs& a, const std::string& o
   if (!a.reference_from.empty()) {
     ref = read_hopper_reference(a.reference_from, key);
     if (ref.made_by != sandglass_version())
-      std::fprintf(stderr, "accuracy: warning: %s was made by sandglass %s, this is %s; its key matches, so it is "
-                   "used, but run it again if the physics changed in between\n", a.reference_from.c_str(),
-                   ref.made_by.c_str(), sandglass_version());
-    std::fprintf(stderr, "accuracy: reference from %s (%s, dt = %g T_R, skin %g d, %d seed%s): W = %.5g ± %.2g kg/s, "
-                 "h = %.4g m\n", a.reference_from.c_str(), ref.backend.c_str(), ref.dt_over_rayleigh, ref.skin, ref.seeds,
+      std::fprintf(stderr,
+                   "accuracy: warning: %s was made by sandglass %s, this is %s; its key matches, so it is "
+                   "used, but run it again if the physics changed in between\n",
+                   a.reference_from.c_str(), ref.made_by.c_str(), sandglass_version());
+    std::fprintf(stderr,
+                 "accuracy: reference from %s (%s, dt = %g T_R, skin %g d, %d seed%s): W = %.5g ± %.2g kg/s, "
+                 "h = %.4g m\n",
+                 a.reference_from.c_str(), ref.backend.c_str(), ref.dt_over_rayleigh, ref.skin, ref.seeds,
                  ref.seeds > 1 ? "s" : "", ref.flow_rate.rate, ref.flow_rate.uncertainty, ref.arch_height);
   } else {
     std::vector<HopperAccuracyRun> refs;
@@ -233,9 +234,11 @@ std::vector<AccuracyRow> hopper_rows(const AccuracyArgs& a, const std::string& o
     ref = combine_reference_runs(refs);
   }
   if (ref.seeds > 1 && a.reference_from.empty())
-    std::fprintf(stderr, "accuracy: reference = mean of %d seeds: W = %.5g ± %.2g kg/s (1σ between seeds %.2g), "
-                 "h = %.4g m (1σ between seeds %.2g)\n", ref.seeds, ref.flow_rate.rate, ref.flow_rate.uncertainty,
-                 ref.flow_rate_scatter, ref.arch_height, ref.arch_height_scatter);
+    std::fprintf(stderr,
+                 "accuracy: reference = mean of %d seeds: W = %.5g ± %.2g kg/s (1σ between seeds %.2g), "
+                 "h = %.4g m (1σ between seeds %.2g)\n",
+                 ref.seeds, ref.flow_rate.rate, ref.flow_rate.uncertainty, ref.flow_rate_scatter, ref.arch_height,
+                 ref.arch_height_scatter);
   if (!ref.flow_rate.valid)
     throw std::runtime_error("accuracy: the reference run has no flow rate (" + ref.flow_rate.note +
                              "); give a longer --hopper-time");
@@ -245,8 +248,8 @@ std::vector<AccuracyRow> hopper_rows(const AccuracyArgs& a, const std::string& o
   // dt / T_R is compared to rounding (the run reports (f T_R) / T_R), and a stored reference of another
   // backend is not this sweep's run.
   const auto is_reference = [&](const std::string& p, double f, double skin, double trigger) {
-    return p == "double" && std::abs(f - ref.dt_over_rayleigh) <= 1e-9 * f && std::abs(skin - ref.skin) <= 1e-9 * skin &&
-           trigger == ref.rebuild_trigger && ref.backend == double_backend;
+    return p == "double" && std::abs(f - ref.dt_over_rayleigh) <= 1e-9 * f &&
+           std::abs(skin - ref.skin) <= 1e-9 * skin && trigger == ref.rebuild_trigger && ref.backend == double_backend;
   };
   flush(rows);
   for (const std::string& p : precisions)
@@ -304,7 +307,8 @@ void plot(const std::string& out, bool run_it) {
 
 void add_accuracy_options(CLI::App& cmd, AccuracyArgs& a) {
   cmd.add_option("--backend", a.backend, "cpu, cuda or auto")->check(CLI::IsMember({"cpu", "cuda", "auto"}));
-  cmd.add_option("--precision", a.precisions, "Comma list of float, double (default: double on the CPU, float,double on CUDA)");
+  cmd.add_option("--precision", a.precisions,
+                 "Comma list of float, double (default: double on the CPU, float,double on CUDA)");
   cmd.add_option("--dt", a.dt_fractions, "Comma list of dt / T_R (default 0.02,0.05,0.1,0.2,0.3,0.5)");
   cmd.add_option("--skin", a.skins, "Hopper neighbour skins, largest diameters (default 0.15,0.3,0.6)");
   cmd.add_option("--rebuild", a.rebuild_triggers,
@@ -312,7 +316,8 @@ void add_accuracy_options(CLI::App& cmd, AccuracyArgs& a) {
                  "the list is rebuilt (default 0.5, which misses no contact; up to 1)");
   cmd.add_option("--reference-dt", a.reference_dt, "dt / T_R of the hopper reference run (default 0.02, double)")
       ->check(CLI::Range(1e-4, 1.0));
-  cmd.add_option("--reference-skin", a.reference_skin, "Skin of the reference run (default 0.3)")->check(CLI::Range(1e-3, 2.0));
+  cmd.add_option("--reference-skin", a.reference_skin, "Skin of the reference run (default 0.3)")
+      ->check(CLI::Range(1e-3, 2.0));
   cmd.add_option("--reference-seeds", a.reference_seeds,
                  "Reference runs with seeds seed, seed+1, ... (default 1): their mean is the reference, "
                  "their spread the scatter of one run")
@@ -325,8 +330,10 @@ void add_accuracy_options(CLI::App& cmd, AccuracyArgs& a) {
       ->excludes("--reference-skin")
       ->excludes("--reference-seeds");
   cmd.add_option("--cases", a.cases, "Comma list of impact, hopper (default both)");
-  cmd.add_option("--scene", a.scene, "Hopper or silo scene (default: the embedded default hopper)")->check(CLI::ExistingFile);
-  cmd.add_option("--grains", a.grains, "Grains poured into the hopper (default: the scene's)")->check(CLI::Range(10, 200000000));
+  cmd.add_option("--scene", a.scene, "Hopper or silo scene (default: the embedded default hopper)")
+      ->check(CLI::ExistingFile);
+  cmd.add_option("--grains", a.grains, "Grains poured into the hopper (default: the scene's)")
+      ->check(CLI::Range(10, 200000000));
   cmd.add_option("--hopper-time", a.hopper_time, "Simulated time of each hopper run, s (default: the scene's)")
       ->check(kPositive);
   cmd.add_option("--settle-time", a.settle_time, "s with the outlet closed (default: the scene's)")

@@ -10,11 +10,11 @@ namespace sg::app {
 
 struct BenchArgs {
   std::string backend = "auto";
-  std::string precision;      // CUDA: float (default) | double
-  std::string json;           // also write JSON here
-  int threads = 0;            // CPU threads, 0 = all
-  std::optional<double> scale;  // step multiplier; default 1 (GPU) or 0.01 (CPU)
-  std::string only;           // substring filter on case names
+  std::string precision;         // CUDA: float (default) | double
+  std::string json;              // also write JSON here
+  int threads = 0;               // CPU threads, 0 = all
+  std::optional<double> scale;   // step multiplier; default 1 (GPU) or 0.01 (CPU)
+  std::string only;              // substring filter on case names
   bool specialisations = false;  // run specialisation_bench_cases() instead of the standard cases
 };
 

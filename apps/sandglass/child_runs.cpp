@@ -84,15 +84,16 @@ pid_t spawn(const ChildRun& run, const sigset_t& mask) {
   posix_spawnattr_destroy(&attr);
   posix_spawn_file_actions_destroy(&files);
   ::close(fd);
-  if (err != 0) throw std::runtime_error("cannot start the run of " + run.name + " (/proc/self/exe): " + std::strerror(err));
+  if (err != 0)
+    throw std::runtime_error("cannot start the run of " + run.name + " (/proc/self/exe): " + std::strerror(err));
   return pid;
 }
 
 // "the run of seed 5 failed (exit code 1), see DIR/seed-5.log" and the log's last lines, if any.
 std::string failure(const ChildRun& run, int status) {
-  std::string how = WIFEXITED(status) ? "exit code " + std::to_string(WEXITSTATUS(status))
-                                      : "killed by signal " + std::to_string(WTERMSIG(status)) + ", " +
-                                            strsignal(WTERMSIG(status));
+  std::string how = WIFEXITED(status)
+                        ? "exit code " + std::to_string(WEXITSTATUS(status))
+                        : "killed by signal " + std::to_string(WTERMSIG(status)) + ", " + strsignal(WTERMSIG(status));
   std::string message = "the run of " + run.name + " failed (" + how + "), see " + run.log;
   std::string text;
   if (!read_whole_file(run.log, text)) return message;

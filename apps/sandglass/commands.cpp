@@ -90,11 +90,11 @@ void print_flow(const RunSummary& r) {
   if (r.flow_rate.valid)
     std::printf("flow rate    %.5g ± %.2g kg/s over [%.3f, %.3f] s (%s)\n", r.flow_rate.rate, r.flow_rate.uncertainty,
                 r.flow_rate.window_start, r.flow_rate.window_end, r.flow_rate.note.c_str());
-  else
-    std::printf("flow rate    not measured: %s\n", r.flow_rate.note.c_str());
+  else std::printf("flow rate    not measured: %s\n", r.flow_rate.note.c_str());
   if (r.steady.found)
     std::printf("steady from  %.3f s: %.5g ± %.2g kg/s over [%.3f, %.3f] s (detected; summary.json steady_state)\n",
-                r.steady.start, r.steady.rate.rate, r.steady.rate.uncertainty, r.steady.start, r.steady.rate.window_end);
+                r.steady.start, r.steady.rate.rate, r.steady.rate.uncertainty, r.steady.start,
+                r.steady.rate.window_end);
   for (const auto& w : r.warnings)
     if (w.rfind("steady state:", 0) == 0) std::fprintf(stderr, "warning: %s\n", w.c_str());
 }
@@ -160,15 +160,17 @@ void run_with_frames(const RunArgs& a, Simulation& sim, ProgressPrinter& printer
   if (png) std::printf("frames       %d written to %s\n", recorder.frames(), a.frames.c_str());
   const FrameRecorder::Times t = recorder.times();
   const double per = 1e3 / std::max(recorder.frames(), 1);
-  std::printf("renderer     %d frames, %.2f ms each on the run's thread (fill %.2f, describe %.2f, draw calls %.2f, readback %.2f "
+  std::printf("renderer     %d frames, %.2f ms each on the run's thread (fill %.2f, describe %.2f, draw calls %.2f, "
+              "readback %.2f "
               "of which waiting %.2f); set-up %.2f s (movie encoder %.2f s)\n",
-              recorder.frames(), per * t.per_frame_s(), per * t.fill_s, per * t.describe_s, per * t.draw_s, per * t.readback_s,
-              per * t.waiting_s, t.set_up_s + encoder_set_up_s, encoder_set_up_s);
+              recorder.frames(), per * t.per_frame_s(), per * t.fill_s, per * t.describe_s, per * t.draw_s,
+              per * t.readback_s, per * t.waiting_s, t.set_up_s + encoder_set_up_s, encoder_set_up_s);
 #ifdef SANDGLASS_WITH_MOVIE
   if (movie) {
     const auto st = movie->stats();
-    std::printf("movie        %lld frames written to %s (the run waited %.2f s for the encoder, %.2f s copying frames)\n",
-                static_cast<long long>(st.frames_pushed), a.movie.c_str(), st.blocked_s, st.copy_s);
+    std::printf(
+        "movie        %lld frames written to %s (the run waited %.2f s for the encoder, %.2f s copying frames)\n",
+        static_cast<long long>(st.frames_pushed), a.movie.c_str(), st.blocked_s, st.copy_s);
   }
 #endif
 }
@@ -190,8 +192,8 @@ int check_command(const CheckArgs& a) {
                 h.discharge == HopperSpec::Discharge::Recycle ? "recycling" : "deleting discharged grains");
   }
   const Scene& sc = ls.scene;
-  std::printf("neighbours   skin %.3g d, rebuilt once a grain moved %.3g of it%s\n", sc.neighbor_skin, sc.rebuild_trigger,
-              sc.rebuild_trigger > 0.5 ? " (above 0.5: contacts can be missed)" : "");
+  std::printf("neighbours   skin %.3g d, rebuilt once a grain moved %.3g of it%s\n", sc.neighbor_skin,
+              sc.rebuild_trigger, sc.rebuild_trigger > 0.5 ? " (above 0.5: contacts can be missed)" : "");
   std::printf("memory       ≈ %.1f MiB (CPU backend)\n", memory_estimate_bytes(ls.scene) / (1024.0 * 1024.0));
   std::printf("ok: %s is valid\n", ls.scene.source_path.c_str());
   return 0;
@@ -203,7 +205,8 @@ int print_default_scene() {
 }
 
 void add_run_options(CLI::App& cmd, RunArgs& run) {
-  cmd.add_option("scene", run.scene, "Scene file (TOML); omit for the embedded default scene")->check(CLI::ExistingFile);
+  cmd.add_option("scene", run.scene, "Scene file (TOML); omit for the embedded default scene")
+      ->check(CLI::ExistingFile);
   cmd.add_option("--backend", run.backend, "cpu, cuda or auto (CUDA when a GPU is present)")
       ->check(CLI::IsMember({"cpu", "cuda", "auto"}));
   cmd.add_option("--out", run.out, "Output folder (default sandglass-output/<scene name>)");

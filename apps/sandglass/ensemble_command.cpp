@@ -48,7 +48,8 @@ std::string printf_string(const char* format, ...) {
 
 // Decimal digits only, at most `max_digits` of them ("05" is 5, "0x10" and "1e3" are refused).
 bool whole_number(const std::string& text, std::size_t max_digits, std::uint64_t& value) {
-  if (text.empty() || text.size() > max_digits || text.find_first_not_of("0123456789") != std::string::npos) return false;
+  if (text.empty() || text.size() > max_digits || text.find_first_not_of("0123456789") != std::string::npos)
+    return false;
   value = std::stoull(text);
   return true;
 }
@@ -66,10 +67,12 @@ bool finite_number(const std::string& text, double& value) {
 // ---------------------------------------------------------------------------------------------------
 
 // The number at `key` of `object` (a part of `file` that `where` names, e.g. "mean_flow_rate.").
-double number_at(const nlohmann::json& object, const std::string& key, const std::string& file, const std::string& where) {
+double number_at(const nlohmann::json& object, const std::string& key, const std::string& file,
+                 const std::string& where) {
   const auto it = object.find(key);
   if (it == object.end()) throw std::runtime_error(file + ": no " + where + key + " in it (a number)");
-  if (!it->is_number()) throw std::runtime_error(file + ": " + where + key + " is " + it->dump() + "; a number is allowed");
+  if (!it->is_number())
+    throw std::runtime_error(file + ": " + where + key + " is " + it->dump() + "; a number is allowed");
   return it->get<double>();
 }
 
@@ -77,17 +80,20 @@ double number_at(const nlohmann::json& object, const std::string& key, const std
 SeedRun read_summary(const std::string& file, std::uint64_t seed) {
   const std::string of_run = "seed " + std::to_string(seed) + ": ";
   std::string text;
-  if (!read_whole_file(file, text)) throw std::runtime_error(of_run + "cannot read " + file + ": " + std::strerror(errno));
+  if (!read_whole_file(file, text))
+    throw std::runtime_error(of_run + "cannot read " + file + ": " + std::strerror(errno));
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     std::string why = e.what();  // "[json.exception.parse_error.101] parse error at line 3, column 1: …"
     if (const std::size_t p = why.find("] "); p != std::string::npos) why.erase(0, p + 2);
-    throw std::runtime_error(of_run + file + ": " + why + " (a summary.json is the JSON object `sandglass run` writes)");
+    throw std::runtime_error(of_run + file + ": " + why +
+                             " (a summary.json is the JSON object `sandglass run` writes)");
   }
   if (!j.is_object())
-    throw std::runtime_error(of_run + file + ": a JSON object is allowed (as `sandglass run` writes), not a " + j.type_name());
+    throw std::runtime_error(of_run + file + ": a JSON object is allowed (as `sandglass run` writes), not a " +
+                             j.type_name());
   const auto flow = j.find("mean_flow_rate");
   if (flow == j.end() || !flow->is_object())
     throw std::runtime_error(of_run + file + ": no mean_flow_rate object in it (as `sandglass run` writes)");
@@ -136,8 +142,10 @@ std::vector<SeedRun> read_ensemble_csv(const std::string& file) {
     const std::string at = file + ":" + std::to_string(number) + ": ";
     if (number == 1) {
       if (line != kHeader)
-        throw std::runtime_error(at + "the header is \"" + line + "\"; an ensemble.csv (as `sandglass ensemble` writes it) "
-                                 "starts with the line " + kHeader);
+        throw std::runtime_error(at + "the header is \"" + line +
+                                 "\"; an ensemble.csv (as `sandglass ensemble` writes it) "
+                                 "starts with the line " +
+                                 kHeader);
       continue;
     }
     if (line.find_first_not_of(" \t") == std::string::npos) continue;  // a blank line
@@ -147,7 +155,8 @@ std::vector<SeedRun> read_ensemble_csv(const std::string& file) {
     if (line.back() == ',') fields.emplace_back();
     if (fields.size() != 4) throw std::runtime_error(at + std::to_string(fields.size()) + " fields" + allowed);
     SeedRun r;
-    if (!whole_number(fields[0], 19, r.seed)) throw std::runtime_error(at + "seed \"" + fields[0] + "\" is not a whole number" + allowed);
+    if (!whole_number(fields[0], 19, r.seed))
+      throw std::runtime_error(at + "seed \"" + fields[0] + "\" is not a whole number" + allowed);
     const char* names[] = {"flow_rate_kg_s", "block_uncertainty_kg_s", "wall_s"};
     double* values[] = {&r.rate, &r.block_error, &r.wall};
     for (int k = 0; k < 3; ++k)
@@ -202,8 +211,9 @@ std::string ensemble_report(const std::string& run_line, const std::vector<SeedR
                           r.rate, r.block_error, r.wall);
   const Stats s = stats_of(rows);
   const std::string share = s.mean != 0 ? printf_string(" = %.1f %%", 100 * s.scatter / s.mean) : "";
-  text += printf_string("ensemble     %.6g ± %.2g kg/s (mean ± standard error of %zu seeds; one run scatters by %.2g kg/s%s)\n",
-                        s.mean, s.standard_error, s.n, s.scatter, share.c_str());
+  text += printf_string(
+      "ensemble     %.6g ± %.2g kg/s (mean ± standard error of %zu seeds; one run scatters by %.2g kg/s%s)\n", s.mean,
+      s.standard_error, s.n, s.scatter, share.c_str());
   return text;
 }
 
@@ -212,20 +222,26 @@ std::string ensemble_report(const std::string& run_line, const std::vector<SeedR
 std::string compare_report(const std::string& a_file, const std::string& b_file) {
   const Stats a = stats_of(read_ensemble_csv(a_file)), b = stats_of(read_ensemble_csv(b_file));
   if (a.n < 2 || b.n < 2)
-    throw std::runtime_error(printf_string("%s has %zu seeds, %s %zu: each ensemble needs at least 2 seeds for a standard error",
-                                           a_file.c_str(), a.n, b_file.c_str(), b.n));
+    throw std::runtime_error(
+        printf_string("%s has %zu seeds, %s %zu: each ensemble needs at least 2 seeds for a standard error",
+                      a_file.c_str(), a.n, b_file.c_str(), b.n));
   if (!(a.mean > 0))
     throw std::runtime_error(printf_string("%s: the mean rate is %.8g kg/s; a relative difference needs a mean > 0",
                                            a_file.c_str(), a.mean));
   const double d = b.mean / a.mean - 1;
   const double e = std::hypot(b.standard_error / a.mean, b.mean * a.standard_error / (a.mean * a.mean));
-  std::string text = printf_string("A            %s: %.6g ± %.2g kg/s (%zu seeds)\n", a_file.c_str(), a.mean, a.standard_error, a.n);
-  text += printf_string("B            %s: %.6g ± %.2g kg/s (%zu seeds)\n", b_file.c_str(), b.mean, b.standard_error, b.n);
+  std::string text = printf_string("A            %s: %.6g ± %.2g kg/s (%zu seeds)\n", a_file.c_str(), a.mean,
+                                   a.standard_error, a.n);
+  text += printf_string("B            %s: %.6g ± %.2g kg/s (%zu seeds)\n", b_file.c_str(), b.mean, b.standard_error,
+                        b.n);
   if (e > 0)
-    text += printf_string("difference   (B - A) / A = %+.2f %% ± %.2f %% (%.1f standard errors)\n", 100 * d, 100 * e, d / e);
+    text += printf_string("difference   (B - A) / A = %+.2f %% ± %.2f %% (%.1f standard errors)\n", 100 * d, 100 * e,
+                          d / e);
   else
-    text += printf_string("difference   (B - A) / A = %+.2f %% (no standard error: every seed gave the same rate; does the "
-                          "scene have any randomness?)\n", 100 * d);
+    text +=
+        printf_string("difference   (B - A) / A = %+.2f %% (no standard error: every seed gave the same rate; does the "
+                      "scene have any randomness?)\n",
+                      100 * d);
   return text;
 }
 
@@ -246,10 +262,11 @@ void add_ensemble_options(CLI::App& cmd, EnsembleArgs& a) {
   CLI::Option* first =
       cmd.add_option("--first-seed", a.first_seed, "The first seed (default 1): seeds S, S+1, ...")->type_name("S");
   CLI::Option* jobs = cmd.add_option("--jobs", a.jobs, "Runs at a time (default 1)")->type_name("J");
-  CLI::Option* out =
-      cmd.add_option("--out", a.out, "Output folder: seed-S/ and seed-S.log per run, ensemble.csv, ensemble.txt")
-          ->type_name("DIR");
-  cmd.add_option("--compare", a.compare, "A/ensemble.csv B/ensemble.csv: print (B - A) / A and its standard error instead")
+  CLI::Option* out = cmd.add_option("--out", a.out,
+                                    "Output folder: seed-S/ and seed-S.log per run, ensemble.csv, ensemble.txt")
+                         ->type_name("DIR");
+  cmd.add_option("--compare", a.compare,
+                 "A/ensemble.csv B/ensemble.csv: print (B - A) / A and its standard error instead")
       ->type_name("CSV")
       ->excludes(seeds)
       ->excludes(first)
@@ -273,13 +290,15 @@ void add_ensemble_options(CLI::App& cmd, EnsembleArgs& a) {
 int ensemble_command(const EnsembleArgs& a) {
   if (!a.compare.empty()) {
     if (a.compare.size() != 2) throw std::runtime_error("--compare needs two ensemble.csv files");
-    if (!a.run_args.empty()) throw std::runtime_error("--compare runs nothing: no run arguments (after --) are allowed");
+    if (!a.run_args.empty())
+      throw std::runtime_error("--compare runs nothing: no run arguments (after --) are allowed");
     std::fputs(compare_report(a.compare[0], a.compare[1]).c_str(), stdout);
     return 0;
   }
   const std::uint64_t seeds = count_option("--seeds", a.seeds), first = count_option("--first-seed", a.first_seed),
                       jobs = count_option("--jobs", a.jobs);
-  if (seeds < 2) throw std::runtime_error("--seeds " + std::to_string(seeds) + ": give at least 2 (one seed has no scatter)");
+  if (seeds < 2)
+    throw std::runtime_error("--seeds " + std::to_string(seeds) + ": give at least 2 (one seed has no scatter)");
   if (jobs < 1) throw std::runtime_error("--jobs 0: give at least 1");
   if (a.out.empty()) throw std::runtime_error("--out DIR is required");
   ensure_directory(a.out);
@@ -300,8 +319,9 @@ int ensemble_command(const EnsembleArgs& a) {
   write_shared_file(a.out + "/ensemble.csv", ensemble_csv(rows));
   std::string command = "sandglass run";
   for (const std::string& arg : a.run_args) command += " " + arg;
-  const std::string report =
-      ensemble_report(command + " (seeds " + std::to_string(first) + " … " + std::to_string(first + seeds - 1) + ")", rows);
+  const std::string report = ensemble_report(command + " (seeds " + std::to_string(first) + " … " +
+                                                 std::to_string(first + seeds - 1) + ")",
+                                             rows);
   write_shared_file(a.out + "/ensemble.txt", report);
   std::fputs(report.c_str(), stdout);
   return 0;

@@ -17,8 +17,10 @@ void add_gui_options(CLI::App& cmd, GuiArgs& a) {
       ->check(CLI::IsMember({"cpu", "cuda", "auto"}));
   cmd.add_option("--threads", a.threads, "CPU threads (default: all cores)")->check(CLI::Range(1, 4096));
   cmd.add_option("--size", a.size, "Window size WxH in pixels (default 1280x800)");
-  cmd.add_option("--samples", a.samples, "Multisampling of the view, 1 (none) … 16 (default 4)")->check(CLI::Range(1, 16));
-  CLI::Option* script = cmd.add_option("--script", a.script, "Commands to run, separated by ';' (README \"GUI\" lists them)");
+  cmd.add_option("--samples", a.samples, "Multisampling of the view, 1 (none) … 16 (default 4)")
+      ->check(CLI::Range(1, 16));
+  CLI::Option* script = cmd.add_option("--script", a.script,
+                                       "Commands to run, separated by ';' (README \"GUI\" lists them)");
   cmd.add_option("--script-file", a.script_file, "The same commands from a file, one a line")
       ->check(CLI::ExistingFile)
       ->excludes(script);
@@ -32,8 +34,8 @@ int gui_command(const GuiArgs& a) {
   o.threads = a.threads;
   parse_size(a.size, o.width, o.height);
   if (o.width < kGuiMinWidth || o.height < kGuiMinHeight)
-    throw std::invalid_argument("--size " + a.size + ": the window must be at least " + std::to_string(kGuiMinWidth) + "x" +
-                                std::to_string(kGuiMinHeight) + " px (the panels take 390 px)");
+    throw std::invalid_argument("--size " + a.size + ": the window must be at least " + std::to_string(kGuiMinWidth) +
+                                "x" + std::to_string(kGuiMinHeight) + " px (the panels take 390 px)");
   o.samples = a.samples;
   o.script = a.script;
   if (!a.script_file.empty()) {

@@ -9,13 +9,13 @@
 namespace sg::app {
 
 struct GuiArgs {
-  std::string scene;             // empty: the embedded default scene
+  std::string scene;  // empty: the embedded default scene
   std::string backend = "auto";
   int threads = 0;
-  std::string size = "1280x800"; // window, WxH px
+  std::string size = "1280x800";  // window, WxH px
   int samples = 4;
-  std::string script;            // --script "cmd; cmd; …"
-  std::string script_file;       // --script-file FILE (the same commands, one a line)
+  std::string script;       // --script "cmd; cmd; …"
+  std::string script_file;  // --script-file FILE (the same commands, one a line)
 };
 
 constexpr int kGuiMinWidth = 640, kGuiMinHeight = 400;  // px: the panels take 390 px

@@ -34,18 +34,22 @@ std::vector<Subcommand> subcommands() {
       subcommand<CheckArgs>("check", "Validate a scene and print its derived quantities", add_check_options,
                             check_command),
       subcommand("default-scene", "Print the embedded default scene (a starting point)", print_default_scene),
-      subcommand<ValidateArgs>("validate", "Run the Chung & Ooi (2011) impact benchmarks against their analytical values",
+      subcommand<ValidateArgs>("validate",
+                               "Run the Chung & Ooi (2011) impact benchmarks against their analytical values",
                                add_validate_options, validate_command),
-      subcommand<BenchArgs>("bench", "Time the standard benchmark scenes, one row each", add_bench_options, bench_command),
-      subcommand<SweepArgs>("sweep", "One run per outlet width, then the Beverloo fit", add_sweep_options, sweep_command),
+      subcommand<BenchArgs>("bench", "Time the standard benchmark scenes, one row each", add_bench_options,
+                            bench_command),
+      subcommand<SweepArgs>("sweep", "One run per outlet width, then the Beverloo fit", add_sweep_options,
+                            sweep_command),
       subcommand<GuiArgs>("gui", "Open the interactive window (needs a display; see README \"GUI\")", add_gui_options,
                           gui_command),
       subcommand<AccuracyArgs>(
-          "accuracy", "Run time against error: sweep dt / T_R, precision and skin on the impact benchmarks and a hopper",
+          "accuracy",
+          "Run time against error: sweep dt / T_R, precision and skin on the impact benchmarks and a hopper",
           add_accuracy_options, accuracy_command),
-      subcommand<EnsembleArgs>("ensemble",
-                               "Flow rate as the mean over seeds, one run each, with its scatter; or --compare two ensembles",
-                               add_ensemble_options, ensemble_command),
+      subcommand<EnsembleArgs>(
+          "ensemble", "Flow rate as the mean over seeds, one run each, with its scatter; or --compare two ensembles",
+          add_ensemble_options, ensemble_command),
   };
 }
 

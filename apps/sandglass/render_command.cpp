@@ -46,7 +46,8 @@ int render_command(const RenderCommandArgs& a) {
   render::FrameInfo info;
   info.time = time;
   session.renderer->upload_instances(grains.data(), grains.size());
-  session.renderer->draw(render::build_render_scene(geometry, view, info, render::max_speed(grains.data(), grains.size())),
+  session.renderer->draw(render::build_render_scene(geometry, view, info,
+                                                    render::max_speed(grains.data(), grains.size())),
                          grains.size());
   render::write_png(a.output, session.renderer->read_pixels());
   std::printf("wrote        %s (%dx%d, %zu grains at t = %.4g s, %s)\n", a.output.c_str(), view.width, view.height,
@@ -96,7 +97,8 @@ int bench_render_command(const BenchRenderArgs& a) {
   RenderSession session = open_render_session(a.view);
   render::GlRenderer& r = *session.renderer;
   render::FrameInfo info;
-  const render::RenderScene frame = render::build_render_scene(geometry, view, info, render::max_speed(grains.data(), grains.size()));
+  const render::RenderScene frame = render::build_render_scene(geometry, view, info,
+                                                               render::max_speed(grains.data(), grains.size()));
 
   // One frame's worth of work: fill the instance buffer, draw, read back, hand the pixels on.
   std::function<void()> fill = [&] { r.upload_instances(grains.data(), grains.size()); };
@@ -109,7 +111,8 @@ int bench_render_command(const BenchRenderArgs& a) {
     fill = [&] { buffer->fill(grains.size(), [&](GrainInstance* d) { device->copy_to(d); }); };
   }
 #else
-  if (a.backend == "cuda") throw std::runtime_error("--backend cuda: this build has no CUDA–OpenGL interop (built without CUDA)");
+  if (a.backend == "cuda")
+    throw std::runtime_error("--backend cuda: this build has no CUDA–OpenGL interop (built without CUDA)");
 #endif
   // What a frame sink does first with a frame (the movie encoder's push()): copy it into its own memory.
   std::vector<std::uint8_t> sink_frame;
@@ -117,10 +120,12 @@ int bench_render_command(const BenchRenderArgs& a) {
   double deliver_s = 0;
   const auto deliver = [&](const std::uint8_t* rgba, std::size_t stride, int width, int height, std::int64_t index) {
     const auto t0 = std::chrono::steady_clock::now();
-    if (index != delivered) throw std::logic_error("bench-render: frame " + std::to_string(index) + " arrived out of order");
+    if (index != delivered)
+      throw std::logic_error("bench-render: frame " + std::to_string(index) + " arrived out of order");
     const std::size_t row = std::size_t(width) * 4;
     sink_frame.resize(row * std::size_t(height));
-    for (int y = 0; y < height; ++y) std::memcpy(&sink_frame[row * std::size_t(y)], rgba + stride * std::size_t(y), row);
+    for (int y = 0; y < height; ++y)
+      std::memcpy(&sink_frame[row * std::size_t(y)], rgba + stride * std::size_t(y), row);
     ++delivered;
     deliver_s += seconds_since(t0);
   };
@@ -132,7 +137,7 @@ int bench_render_command(const BenchRenderArgs& a) {
           deliver(rgba, stride, w, h, tag.index);
         },
         render::FrameReadback::Delivery::OwnThread);  // as `sandglass run` does
-  render::RgbaImage image;  // the synchronous path reads into this
+  render::RgbaImage image;                            // the synchronous path reads into this
   r.set_gpu_timing(a.gpu_timing);
 
   double fill_s = 0, draw_s = 0, read_s = 0, wall_s = 0;
@@ -176,9 +181,10 @@ int bench_render_command(const BenchRenderArgs& a) {
   }
 
   const double n = a.frames;
-  std::printf("bench-render %ld grains, %dx%d, %d samples, %d frames, %s grains, %s, on %s\n", a.grains, view.width, view.height,
-              view.samples, a.frames, a.backend == "cpu" ? "host-uploaded" : "interop",
-              readback ? ("pipelined readback (" + std::to_string(readback->buffers()) + " pixel buffers)").c_str() : "synchronous readback",
+  std::printf("bench-render %ld grains, %dx%d, %d samples, %d frames, %s grains, %s, on %s\n", a.grains, view.width,
+              view.height, view.samples, a.frames, a.backend == "cpu" ? "host-uploaded" : "interop",
+              readback ? ("pipelined readback (" + std::to_string(readback->buffers()) + " pixel buffers)").c_str()
+                       : "synchronous readback",
               session.context->description().c_str());
   if (gpu) {
     const render::GpuPhaseTimes& g = *gpu;
@@ -191,7 +197,8 @@ int bench_render_command(const BenchRenderArgs& a) {
     }
     std::printf(" = %.3f ms (GL timestamps, mean of %lld frames)\n", total, static_cast<long long>(g.frames_timed));
   }
-  std::printf("CPU ms/frame fill %.3f, draw calls %.3f, readback %.3f", 1e3 * fill_s / n, 1e3 * draw_s / n, 1e3 * read_s / n);
+  std::printf("CPU ms/frame fill %.3f, draw calls %.3f, readback %.3f", 1e3 * fill_s / n, 1e3 * draw_s / n,
+              1e3 * read_s / n);
   if (readback) {
     const render::FrameReadback::Stats st = readback->stats();
     std::printf(" (waiting %.3f in %lld waits, map + unmap %.3f); copying each frame out %.3f on the delivery thread\n",
@@ -202,8 +209,10 @@ int bench_render_command(const BenchRenderArgs& a) {
   }
   std::printf("fill         %.3f ms/frame\n", 1e3 * fill_s / n);
   std::printf("draw+read    %.3f ms/frame = %.2f frames/s\n", 1e3 * (draw_s + read_s) / n, n / (draw_s + read_s));
-  if (readback) std::printf("pixels       the pipelined frame %s the synchronous read\n", same_pixels ? "equals" : "DIFFERS FROM");
-  std::printf("all          %.2f frames/s (fill + draw + readback + copy out, %d frames in %.3f s)\n", n / wall_s, a.frames, wall_s);
+  if (readback)
+    std::printf("pixels       the pipelined frame %s the synchronous read\n", same_pixels ? "equals" : "DIFFERS FROM");
+  std::printf("all          %.2f frames/s (fill + draw + readback + copy out, %d frames in %.3f s)\n", n / wall_s,
+              a.frames, wall_s);
   return same_pixels ? 0 : 1;
 }
 

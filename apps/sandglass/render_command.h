@@ -12,9 +12,9 @@
 namespace sg::app {
 
 struct RenderCommandArgs {
-  std::string snapshot;   // .vtu written by `sandglass run`
-  std::string output;     // PNG
-  std::string scene;      // optional scene file for the walls and framing
+  std::string snapshot;  // .vtu written by `sandglass run`
+  std::string output;    // PNG
+  std::string scene;     // optional scene file for the walls and framing
   RenderArgs view;
 };
 void add_render_command_options(CLI::App& cmd, RenderCommandArgs& args);

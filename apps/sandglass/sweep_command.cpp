@@ -36,7 +36,8 @@ std::vector<double> parse_outlets(const std::string& list, double d) {
       used = 0;
     }
     if (used == 0 || used != item.size() - (in_d ? 1 : 0) || !(v > 0))
-      throw std::runtime_error("--outlet: \"" + item + "\" is not a width; give e.g. 4d,6d (grain diameters) or 0.016 (m)");
+      throw std::runtime_error("--outlet: \"" + item +
+                               "\" is not a width; give e.g. 4d,6d (grain diameters) or 0.016 (m)");
     out.push_back(in_d ? v * d : v);
   }
   if (out.size() < 3) throw std::runtime_error("--outlet: give at least 3 widths for the Beverloo fit");
@@ -63,7 +64,8 @@ double bulk_density(const FieldAccumulator& f, const Scene& s) {
 }  // namespace
 
 void add_sweep_options(CLI::App& cmd, SweepArgs& a) {
-  cmd.add_option("scene", a.scene, "Hopper or silo scene (TOML); omit for the embedded default")->check(CLI::ExistingFile);
+  cmd.add_option("scene", a.scene, "Hopper or silo scene (TOML); omit for the embedded default")
+      ->check(CLI::ExistingFile);
   cmd.add_option("--outlet", a.outlets, "Outlet widths: 4d,6d,8d (grain diameters) or metres")->required();
   cmd.add_option("--backend", a.backend, "cpu, cuda or auto")->check(CLI::IsMember({"cpu", "cuda", "auto"}));
   cmd.add_option("--precision", a.precision, "CUDA backend: float (default) or double")
@@ -74,9 +76,11 @@ void add_sweep_options(CLI::App& cmd, SweepArgs& a) {
 }
 
 int sweep_command(const SweepArgs& a) {
-  const LoadedScene base = a.scene.empty() ? load_scene_string(embedded_default_scene(), "<embedded hopper_default.toml>")
-                                           : load_scene_file(a.scene);
-  if (!base.scene.hopper) throw std::runtime_error("sweep: " + base.scene.source_path + " is not a hopper or silo scene");
+  const LoadedScene base = a.scene.empty()
+                               ? load_scene_string(embedded_default_scene(), "<embedded hopper_default.toml>")
+                               : load_scene_file(a.scene);
+  if (!base.scene.hopper)
+    throw std::runtime_error("sweep: " + base.scene.source_path + " is not a hopper or silo scene");
   const HopperSpec& h = *base.scene.hopper;
   const double d = h.sizes.largest();
   const std::vector<double> widths = parse_outlets(a.outlets, d);
@@ -107,7 +111,8 @@ int sweep_command(const SweepArgs& a) {
     const RunSummary sum = summarize_run(sim, wall, opt.threads, {});
     output.write_final(sum);
     for (const auto& warning : sum.warnings) std::fprintf(stderr, "warning: D0 = %.3g d: %s\n", w / d, warning.c_str());
-    if (!sum.flow_rate.valid) throw std::runtime_error("sweep: no steady flow rate for D0 = " + std::to_string(w) + ": " + sum.flow_rate.note);
+    if (!sum.flow_rate.valid)
+      throw std::runtime_error("sweep: no steady flow rate for D0 = " + std::to_string(w) + ": " + sum.flow_rate.note);
     const double rho = sim.fields() ? bulk_density(*sim.fields(), s) : 0.0;
     const auto arches = sim.fields() ? find_arches(*sim.fields(), s.statistics, 0.5 * w, g) : std::vector<ArchResult>{};
     const double hff = arches.empty() ? NAN : arches[0].height, hc = arches.empty() ? NAN : arches[1].height;
@@ -115,11 +120,12 @@ int sweep_command(const SweepArgs& a) {
     rates.push_back({w, sum.flow_rate.rate, sum.flow_rate.uncertainty});
     rho_sum += rho;
     char line[256];
-    std::snprintf(line, sizeof line, "%.6g,%.4g,%.6g,%.3g,%.5g,%.5g,%.4g,%.5g,%.5g,%.4g\n", w, w / d, sum.flow_rate.rate,
-                  sum.flow_rate.uncertainty, rho, hff, hff / w, hc, hv, hv / w);
+    std::snprintf(line, sizeof line, "%.6g,%.4g,%.6g,%.3g,%.5g,%.5g,%.4g,%.5g,%.5g,%.4g\n", w, w / d,
+                  sum.flow_rate.rate, sum.flow_rate.uncertainty, rho, hff, hff / w, hc, hv, hv / w);
     table += line;
     std::printf("D0 = %.3g d: W = %.5g ± %.2g kg/s, rho_b = %.5g kg/m3, h = %.4g m (h/D0 = %.3f; contact %.3f, "
-                "velocity %.3f)\n", w / d, sum.flow_rate.rate, sum.flow_rate.uncertainty, rho, hff, hff / w, hc / w, hv / w);
+                "velocity %.3f)\n",
+                w / d, sum.flow_rate.rate, sum.flow_rate.uncertainty, rho, hff, hff / w, hc / w, hv / w);
     std::fflush(stdout);
   }
   write_file_atomically(out + "/sweep.csv", table);

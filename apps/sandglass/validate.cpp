@@ -70,8 +70,10 @@ std::string validation_csv(const std::vector<Row>& rows) {
       << (r.c.parameter.empty() ? "" : csv_number(r.c.value)) << ',' << r.quantity << ',' << csv_number(r.measured)
       << ',' << csv_number(r.expected) << ',' << csv_number(std::isnan(r.expected) ? kNaN : r.error()) << ','
       << (r.checked ? csv_number(r.tolerance) : "") << ','
-      << (std::isnan(r.expected) ? "" : r.kind == Tolerance::Relative ? "relative" : "absolute") << ',' << r.result()
-      << '\n';
+      << (std::isnan(r.expected)          ? ""
+          : r.kind == Tolerance::Relative ? "relative"
+                                          : "absolute")
+      << ',' << r.result() << '\n';
   }
   return s.str();
 }
@@ -80,8 +82,8 @@ std::string curve_csv(const std::vector<CurvePoint>& curve) {
   std::ostringstream s;
   s << "material,psi,psi_out,Omega_out,contact_psi_out\n";
   for (const auto& p : curve)
-    s << p.material << ',' << csv_number(p.psi) << ',' << csv_number(p.psi_out) << ',' << csv_number(p.omega_out)
-      << ',' << csv_number(p.contact_psi_out) << '\n';
+    s << p.material << ',' << csv_number(p.psi) << ',' << csv_number(p.psi_out) << ',' << csv_number(p.omega_out) << ','
+      << csv_number(p.contact_psi_out) << '\n';
   return s.str();
 }
 

@@ -28,11 +28,11 @@ struct ExplicitGrain {
 // Grain sizes of a generated scene.
 struct SizeDistribution {
   enum class Kind { Monodisperse, Uniform, Gaussian } kind = Kind::Monodisperse;
-  double diameter = 0;      // monodisperse diameter, m
-  double min_diameter = 0;  // uniform / truncated-gaussian lower bound, m
-  double max_diameter = 0;  // upper bound, m
-  double mean_diameter = 0; // gaussian mean, m
-  double std_diameter = 0;  // gaussian standard deviation, m
+  double diameter = 0;       // monodisperse diameter, m
+  double min_diameter = 0;   // uniform / truncated-gaussian lower bound, m
+  double max_diameter = 0;   // upper bound, m
+  double mean_diameter = 0;  // gaussian mean, m
+  double std_diameter = 0;   // gaussian standard deviation, m
   double largest() const { return kind == Kind::Monodisperse ? diameter : max_diameter; }
   double smallest() const { return kind == Kind::Monodisperse ? diameter : min_diameter; }
 };
@@ -43,12 +43,12 @@ struct SizeDistribution {
 // diameter, `outlet_width` the diameter of the round outlet, `thickness` is unused (= width).
 struct HopperSpec {
   enum class Shape { Quasi2D, Cylinder } shape = Shape::Quasi2D;
-  double width = 0;           // L, m
-  double thickness = 0;       // W, m
-  double height = 0;          // H, m (walls reach this high; grains are recycled to just below it)
-  double outlet_width = 0;    // D0, m
-  int grain_count = 0;        // grains poured in
-  int grain_material = 0;     // index into Scene::materials
+  double width = 0;         // L, m
+  double thickness = 0;     // W, m
+  double height = 0;        // H, m (walls reach this high; grains are recycled to just below it)
+  double outlet_width = 0;  // D0, m
+  int grain_count = 0;      // grains poured in
+  int grain_material = 0;   // index into Scene::materials
   SizeDistribution sizes;
   int wall_material = 0;      // side, front and back walls
   int bottom_material = 0;    // the bottom plate
@@ -56,58 +56,58 @@ struct HopperSpec {
   // Cubic: layers straight above each other, s apart. Staggered: every other layer shifted by s/2 and
   // layers s/√2 apart (bcc): a dense start, as for benchmarks of settled packings.
   enum class Lattice { Cubic, Staggered } lattice = Lattice::Cubic;
-  double settle_time = 0.4;   // s with the outlet closed before it opens
+  double settle_time = 0.4;  // s with the outlet closed before it opens
   enum class Discharge { Recycle, Delete } discharge = Discharge::Recycle;
-  double removal_depth = 0;   // grains below z = −removal_depth leave the hopper, m
-  bool planar = false;        // physics.dimensions = 2: one row of grains at y = W/2 (fill and recycling)
+  double removal_depth = 0;  // grains below z = −removal_depth leave the hopper, m
+  bool planar = false;       // physics.dimensions = 2: one row of grains at y = W/2 (fill and recycling)
 };
 
 // Time-averaged fields near the outlet (core/stats/fields.h), sampled over the steady window.
 struct StatisticsSpec {
-  bool enabled = true;              // hopper and silo scenes; particles scenes have no outlet
-  double sample_every = 0.002;      // s between snapshots
-  double cell_size = 1.0;           // cell edge, in largest grain diameters
+  bool enabled = true;                           // hopper and silo scenes; particles scenes have no outlet
+  double sample_every = 0.002;                   // s between snapshots
+  double cell_size = 1.0;                        // cell edge, in largest grain diameters
   std::vector<double> epsilons{0.05, 0.1, 0.2};  // free-fall tolerances ε, |a − g| < ε|g|
-  double epsilon = 0.1;             // the ε of the free-fall arch (must be one of epsilons)
-  double level = 0.5;               // λ: the arch is the iso-line free-fall fraction = λ
-  double height = 0;                // top of the grid above the bottom, m (0: min(H, 10 D0))
-  double min_samples = 20;          // cells with fewer grain-samples are masked
-  double contact_level = 1.0;       // the contact-number arch: iso-line contacts per grain = this
+  double epsilon = 0.1;                          // the ε of the free-fall arch (must be one of epsilons)
+  double level = 0.5;                            // λ: the arch is the iso-line free-fall fraction = λ
+  double height = 0;                             // top of the grid above the bottom, m (0: min(H, 10 D0))
+  double min_samples = 20;                       // cells with fewer grain-samples are masked
+  double contact_level = 1.0;                    // the contact-number arch: iso-line contacts per grain = this
   double acceleration_level = 0.5;  // the velocity arch: iso-line mean-flow downward acceleration = this |g|
 };
 
 // Stability detection (core/sim/health_monitor.h): what is checked, how often, and the limits.
 struct StabilitySpec {
   bool enabled = true;
-  double check_every = 1e-3;      // s of simulated time between checks
-  double max_overlap = 0.25;      // grain–grain / grain–wall overlap limit, fraction of the (smaller) radius
-  double domain_margin = 5.0;     // added around the domain's bounding box, largest grain diameters
-  double speed_factor = 2.0;      // limit = this × the fastest fall the domain allows
-  double energy_tolerance = 0.05; // E_kin + E_pot may exceed the energy budget by this fraction
+  double check_every = 1e-3;       // s of simulated time between checks
+  double max_overlap = 0.25;       // grain–grain / grain–wall overlap limit, fraction of the (smaller) radius
+  double domain_margin = 5.0;      // added around the domain's bounding box, largest grain diameters
+  double speed_factor = 2.0;       // limit = this × the fastest fall the domain allows
+  double energy_tolerance = 0.05;  // E_kin + E_pot may exceed the energy budget by this fraction
 };
 
 struct Scene {
   std::string name;
   std::string source_path;  // file the scene came from ("<embedded>" for the built-in one)
   enum class Type { Hopper, Particles } type = Type::Particles;  // Hopper: quasi-2D hopper or silo
-  bool silo = false;  // scene.type = "silo" (a Hopper of shape Cylinder)
+  bool silo = false;                                             // scene.type = "silo" (a Hopper of shape Cylinder)
   std::uint64_t seed = 1;
 
   // [time]
-  double dt = 0;                  // s, absolute, if given (exclusive with dt_fraction)
-  double dt_fraction = 0;         // dt as a fraction of the Rayleigh time, if given
-  double end_time = 0;            // simulated time to run, s
-  bool allow_unsafe_dt = false;   // permit dt > 0.5 T_R
+  double dt = 0;                     // s, absolute, if given (exclusive with dt_fraction)
+  double dt_fraction = 0;            // dt as a fraction of the Rayleigh time, if given
+  double end_time = 0;               // simulated time to run, s
+  bool allow_unsafe_dt = false;      // permit dt > 0.5 T_R
   double expected_impact_speed = 0;  // m/s, for the Hertz contact time; 0 = derived (see docs)
 
   // [output]
-  double snapshot_every = 0;      // s between VTK snapshots (0: none)
-  double timeseries_every = 0;    // s between time-series rows
+  double snapshot_every = 0;    // s between VTK snapshots (0: none)
+  double timeseries_every = 0;  // s between time-series rows
 
   // [physics]
-  Vec3d gravity{0, 0, -9.81};     // m/s²
+  Vec3d gravity{0, 0, -9.81};                                       // m/s²
   NormalForceModel normal_model = NormalForceModel::NonAttractive;  // see contact_law.h
-  double neighbor_skin = 0.3;     // Verlet skin, in largest grain diameters
+  double neighbor_skin = 0.3;                                       // Verlet skin, in largest grain diameters
   // physics.rebuild_trigger: the Verlet list is rebuilt once a grain has moved this fraction of the skin
   // since the last rebuild. 0.5 (default) misses no contact: two grains closing on each other then
   // close by less than the skin. Larger values rebuild less often and may miss contacts (a speed
@@ -123,7 +123,7 @@ struct Scene {
   std::optional<double> removal_below_z;  // grains whose centre falls below this z are removed, m
 
   // [flow]
-  double steady_after = 0.3;      // s after the outlet opens before the flow-rate window starts
+  double steady_after = 0.3;  // s after the outlet opens before the flow-rate window starts
 
   // [statistics]
   StatisticsSpec statistics;
@@ -135,9 +135,9 @@ struct Scene {
   // Pair restitution and friction, indexed [a * materials.size() + b] (symmetric).
   std::vector<double> pair_restitution, pair_friction;
 
-  std::vector<Wall<double>> walls;          // explicit walls, plus the hopper's when type = Hopper
-  std::vector<ExplicitGrain> grains;        // explicit grains (type = Particles)
-  std::optional<HopperSpec> hopper;         // type = Hopper
+  std::vector<Wall<double>> walls;    // explicit walls, plus the hopper's when type = Hopper
+  std::vector<ExplicitGrain> grains;  // explicit grains (type = Particles)
+  std::optional<HopperSpec> hopper;   // type = Hopper
 
   // Index of the wall that carries the outlet slot (hopper bottom), −1 if none.
   int outlet_wall = -1;

@@ -12,9 +12,7 @@ namespace sg {
 
 namespace {
 using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 Scene with_step(Scene scene, double dt) {
   scene.dt = dt;
   return scene;
@@ -62,9 +60,7 @@ FieldGrid statistics_grid(const Scene& s) {
   return g;
 }
 
-std::uint64_t Simulation::steps_for(double t) const {
-  return static_cast<std::uint64_t>(std::llround(t / scene_.dt));
-}
+std::uint64_t Simulation::steps_for(double t) const { return static_cast<std::uint64_t>(std::llround(t / scene_.dt)); }
 
 std::int64_t Simulation::grains_in_hopper(const ParticleView& v) const {
   if (!scene_.hopper) return static_cast<std::int64_t>(v.count);
@@ -157,7 +153,8 @@ void Simulation::run_until(double t) {
       open_time_ = static_cast<double>(step_) * scene_.dt;
     }
     if (step_ % check_every_ == 0) handle_discharge();
-    if (health_every_ && step_ % health_every_ == 0) health_.check(*backend_, step_, static_cast<double>(step_) * scene_.dt);
+    if (health_every_ && step_ % health_every_ == 0)
+      health_.check(*backend_, step_, static_cast<double>(step_) * scene_.dt);
     if (step_ % sample_every_ == 0) sample();
     // Fields are averaged over the steady window only.
     if (fields_every_ && step_ % fields_every_ == 0 && switches_.outlet_open &&
@@ -200,7 +197,8 @@ void Simulation::run(double end, const std::function<void(const Progress&)>& pro
 void Simulation::finish() {
   collect_fields();
   // The last steps since the last check are checked too.
-  if (health_every_ && step_ % health_every_ != 0) health_.check(*backend_, step_, static_cast<double>(step_) * scene_.dt);
+  if (health_every_ && step_ % health_every_ != 0)
+    health_.check(*backend_, step_, static_cast<double>(step_) * scene_.dt);
   if (series_.empty() || series_.back().time < static_cast<double>(step_) * scene_.dt - 0.5 * scene_.dt) sample();
 }
 

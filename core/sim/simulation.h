@@ -20,19 +20,19 @@
 namespace sg {
 
 struct TimeSeriesRow {
-  double time = 0;                 // s
+  double time = 0;                     // s
   std::int64_t grains_in_hopper = 0;   // grains with centre above the bottom (all grains if no hopper)
   std::int64_t discharged_grains = 0;  // cumulative
-  double discharged_mass = 0;      // cumulative, kg
-  double kinetic_translational = 0;  // J
-  double kinetic_rotational = 0;     // J
-  double mean_contacts = 0;        // contacts per grain (grains and walls)
+  double discharged_mass = 0;          // cumulative, kg
+  double kinetic_translational = 0;    // J
+  double kinetic_rotational = 0;       // J
+  double mean_contacts = 0;            // contacts per grain (grains and walls)
 };
 
 struct Progress {
-  double time = 0, end_time = 0;   // s
+  double time = 0, end_time = 0;  // s
   std::uint64_t steps = 0;
-  double steps_per_second = 0;     // over the last report interval
+  double steps_per_second = 0;  // over the last report interval
   std::int64_t grains_in_hopper = 0;
   double eta_seconds = 0;
 };
@@ -63,7 +63,7 @@ class Simulation {
   double outlet_open_time() const { return open_time_; }  // s, < 0 if the outlet never opened
   std::uint64_t steps() const { return step_; }
   double particle_steps() const { return particle_steps_; }  // Σ grains over steps
-  double step_seconds() const { return step_seconds_; }     // wall time inside the backend, s
+  double step_seconds() const { return step_seconds_; }      // wall time inside the backend, s
   std::int64_t initial_grains() const { return initial_grains_; }
   void set_snapshot_hook(SnapshotHook hook) { snapshot_hook_ = std::move(hook); }
   // Time-averaged fields over the steady window (null when the scene has no statistics); complete
@@ -92,7 +92,7 @@ class Simulation {
 
   // What commands between steps switch; starts from the scene's settings.
   struct RunSwitches {
-    bool recycling = false;       // discharged grains go back in at the top (hoppers and silos); else deleted
+    bool recycling = false;  // discharged grains go back in at the top (hoppers and silos); else deleted
     bool outlet_open = false;
     std::uint64_t open_step = 0;  // step at which the outlet opens by itself (UINT64_MAX after a command)
   };

@@ -52,9 +52,10 @@ TEST(EnsembleCommand, RowsAreTheRunsRatesAndTheMeanTheirMean) {
   const std::string out = test::fresh_temp_dir("ensemble_a"), cwd = test::fresh_temp_dir("ensemble_cwd");
   test::run_shell("mkdir -p '" + cwd + "'");
   // "05": a decimal 5, not an octal number. Run from an empty folder: nothing may be written outside --out.
-  const test::CliResult r = test::run_shell("cd '" + cwd + "' && " + test::cli_path() + " ensemble --seeds 3 --first-seed 05 "
-                                            "--jobs 2 --out " + out + " -- " + small_hopper() +
-                                            " --backend cpu --threads 1 --time 0.35");
+  const test::CliResult r = test::run_shell("cd '" + cwd + "' && " + test::cli_path() +
+                                            " ensemble --seeds 3 --first-seed 05 "
+                                            "--jobs 2 --out " +
+                                            out + " -- " + small_hopper() + " --backend cpu --threads 1 --time 0.35");
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_EQ(test::run_shell("ls -A '" + cwd + "'").output, "") << "written outside --out";
   const std::vector<Row> rows = read_rows(test::read_text(out + "/ensemble.csv"));
@@ -76,10 +77,13 @@ TEST(EnsembleCommand, RowsAreTheRunsRatesAndTheMeanTheirMean) {
   for (const Row& row : rows) var += (row.rate - mean) * (row.rate - mean);
   const double sem = std::sqrt(var / 2) / std::sqrt(3.0);
   char expected[128];
-  std::snprintf(expected, sizeof expected, "ensemble     %.6g ± %.2g kg/s (mean ± standard error of 3 seeds", mean, sem);
+  std::snprintf(expected, sizeof expected, "ensemble     %.6g ± %.2g kg/s (mean ± standard error of 3 seeds", mean,
+                sem);
   EXPECT_NE(r.output.find(expected), std::string::npos) << "expected \"" << expected << "\" in\n" << r.output;
-  EXPECT_NE(r.output.find("run          sandglass run " + small_hopper() + " --backend cpu --threads 1 --time 0.35 (seeds 5 … 7)\n"),
-            std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("run          sandglass run " + small_hopper() +
+                          " --backend cpu --threads 1 --time 0.35 (seeds 5 … 7)\n"),
+            std::string::npos)
+      << r.output;
   EXPECT_EQ(test::read_text(out + "/ensemble.txt"), r.output);
 
   // An ensemble against itself: no difference.
@@ -115,12 +119,14 @@ TEST(EnsembleCommand, BadOptionsAreRefusedWithTheReason) {
     EXPECT_EQ(refused.code, r.code) << r.args << ": " << refused.output;
     EXPECT_NE(refused.output.find(r.message), std::string::npos) << r.args << ": " << refused.output;
   }
-  EXPECT_EQ(test::run_shell("[ ! -e '" + out + "' ] || ls -A '" + out + "'").output, "") << "a refused ensemble ran something";
+  EXPECT_EQ(test::run_shell("[ ! -e '" + out + "' ] || ls -A '" + out + "'").output, "")
+      << "a refused ensemble ran something";
 
   // A run that fails (here: a flag `run` does not know) stops the ensemble, naming its seed, exit code and log.
   const test::CliResult failed = test::run_sandglass("ensemble --seeds 2 --out " + out + " -- --no-such-flag");
   EXPECT_EQ(failed.code, 1);
-  EXPECT_NE(failed.output.find("the run of seed 1 failed (exit code 109), see " + out + "/seed-1.log"), std::string::npos)
+  EXPECT_NE(failed.output.find("the run of seed 1 failed (exit code 109), see " + out + "/seed-1.log"),
+            std::string::npos)
       << failed.output;
   EXPECT_NE(failed.output.find("not expected: --no-such-flag"), std::string::npos) << failed.output;  // the log's end
   EXPECT_TRUE(test::read_text(out + "/ensemble.csv").empty());
@@ -132,7 +138,8 @@ TEST(EnsembleCommand, ARunWithoutAFlowRateIsNamed) {
   const test::CliResult r = ensemble("--seeds 2 --jobs 2", out, "0.1");
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.output.find("seed 1: no valid flow rate in " + out + "/seed-1/summary.json (the outlet did not open"),
-            std::string::npos) << r.output;
+            std::string::npos)
+      << r.output;
   EXPECT_TRUE(test::read_text(out + "/ensemble.csv").empty());
 }
 
@@ -153,7 +160,8 @@ TEST(EnsembleCommand, CompareGivesTheRelativeDifferenceAndItsError) {
   // Two ensembles without scatter: the difference, and no pretence of a standard error.
   const test::CliResult flat = compare(dir + "/same.csv", dir + "/same.csv");
   ASSERT_EQ(flat.code, 0) << flat.output;
-  EXPECT_NE(flat.output.find("+0.00 % (no standard error: every seed gave the same rate"), std::string::npos) << flat.output;
+  EXPECT_NE(flat.output.find("+0.00 % (no standard error: every seed gave the same rate"), std::string::npos)
+      << flat.output;
   // The ensembles kept in docs/ are read as they are.
   const std::string docs = test::source_dir() + "/docs/ensembles/";
   const test::CliResult kept = compare(docs + "cpu_double_16_seeds.csv", docs + "h100_float_8_seeds.csv");
@@ -173,14 +181,17 @@ TEST(EnsembleCommand, MalformedCsvNamesTheFileTheLineAndWhatIsAllowed) {
     std::string text, message;
   } cases[] = {
       {"header.csv", "seed,rate\n1,2\n", "header.csv:1: the header is \"seed,rate\"; an ensemble.csv"},
-      {"word.csv", head + "1,1,0.1,5\n2,fast,0.1,5\n", "word.csv:3: flow_rate_kg_s \"fast\" is not a finite number; each row is"},
-      {"short.csv", head + "1,1,0.1\n", "short.csv:2: 3 fields; each row is seed,flow_rate_kg_s,block_uncertainty_kg_s,wall_s"},
+      {"word.csv", head + "1,1,0.1,5\n2,fast,0.1,5\n",
+       "word.csv:3: flow_rate_kg_s \"fast\" is not a finite number; each row is"},
+      {"short.csv", head + "1,1,0.1\n",
+       "short.csv:2: 3 fields; each row is seed,flow_rate_kg_s,block_uncertainty_kg_s,wall_s"},
       {"seed.csv", head + "-1,1,0.1,5\n", "seed.csv:2: seed \"-1\" is not a whole number"},
       {"nan.csv", head + "1,nan,0.1,5\n2,1,0.1,5\n", "nan.csv:2: flow_rate_kg_s \"nan\" is not a finite number"},
       {"empty.csv", "", "empty.csv: empty; an ensemble.csv starts with the line seed,"},
       {"rows.csv", head, "rows.csv: no rows, only the header"},
       {"lone.csv", head + "1,1,0.1,5\n", "each ensemble needs at least 2 seeds for a standard error"},
-      {"zero.csv", head + "1,0,0.1,5\n2,0,0.1,5\n", "zero.csv: the mean rate is 0 kg/s; a relative difference needs a mean > 0"},
+      {"zero.csv", head + "1,0,0.1,5\n2,0,0.1,5\n",
+       "zero.csv: the mean rate is 0 kg/s; a relative difference needs a mean > 0"},
   };
   for (const auto& c : cases) {
     std::ofstream(dir + "/" + c.name) << c.text;

@@ -111,12 +111,14 @@ TEST(HopperRun, RecyclingSwitchChangesTheRunNotTheScene) {
   EXPECT_EQ(last.discharged_grains, reference.timeseries().back().discharged_grains);
   EXPECT_TRUE(test::same_values(switched.backend().host_view(), reference.backend().host_view()));
   // The summary ends the flow-rate window as for a deleting run (when the hopper is three-quarters empty).
-  EXPECT_EQ(summarize_run(switched, 1.0, 2, {}).flow_rate.window_end, summarize_run(reference, 1.0, 2, {}).flow_rate.window_end);
+  EXPECT_EQ(summarize_run(switched, 1.0, 2, {}).flow_rate.window_end,
+            summarize_run(reference, 1.0, 2, {}).flow_rate.window_end);
 }
 
 // Statistics and the stability checks only look: switched off, the run is the same bit for bit.
 TEST(HopperRun, StatisticsAndChecksLeaveTheTrajectoryAlone) {
-  EXPECT_TRUE(test::switches_leave_the_trajectory_alone(test::load_repo_scene("tests/data/scenes/small_hopper.toml"), "cpu"));
+  EXPECT_TRUE(test::switches_leave_the_trajectory_alone(test::load_repo_scene("tests/data/scenes/small_hopper.toml"),
+                                                        "cpu"));
 }
 
 }  // namespace
