@@ -46,8 +46,8 @@ struct WallSprings {
 // Components a variant does not compute (F_y in a plane, the torques without spin) are not written:
 // they keep the value given at upload and relocation (0, or m g_y).
 template <class Real, bool kFriction, bool kSpin, bool kPlanar>
-SG_HD void grain_forces(const GrainArrays<Real>& g, int i, const NeighborRow<Real>& row, WallSprings<Real> walls,
-                        const GrainForceModel<Real>& p) {
+SG_HD_LOOP_BODY void grain_forces(const GrainArrays<Real>& g, int i, const NeighborRow<Real>& row,
+                                  WallSprings<Real> walls, const GrainForceModel<Real>& p) {
   static_assert(kFriction || !kSpin, "the frictionless loop has no spin");
   // read the grain (MEM: 11 words; no spin 8, 2D 6)
   const Vec3<Real> xi = position_of<kPlanar>(g, i), vi = velocity_of<kPlanar>(g, i);

@@ -17,7 +17,7 @@ namespace sg {
 // kSpin = false leaves ω as it is (rotation off, or no torques: μ = 0); kPlanar changes only v_x, v_z
 // and ω_y. `rotation` = false (physics.rotation) integrates ω with 1/I = 0 in every variant.
 template <class Real, bool kSpin, bool kPlanar>
-SG_HD Vec3<Real> kick_grain(const GrainArrays<Real>& g, int i, Real half_dt, int half_kicks, bool rotation) {
+SG_HD_LOOP_BODY Vec3<Real> kick_grain(const GrainArrays<Real>& g, int i, Real half_dt, int half_kicks, bool rotation) {
   // read velocity, force, mass (MEM: 7 words; 2D 5) and spin, torque, radius (7 words; 2D 3)
   Vec3<Real> v = velocity_of<kPlanar>(g, i), w = spin_of<kSpin, kPlanar>(g, i);
   const Vec3<Real> force{g.fx[i], kPlanar ? Real(0) : g.fy[i], g.fz[i]};
@@ -40,7 +40,7 @@ SG_HD Vec3<Real> kick_grain(const GrainArrays<Real>& g, int i, Real half_dt, int
 // x += dt v for grain i (v as kick_grain returns it), stored; returns the squared distance from the
 // position at the last rebuild, m² (a rebuild is due once it exceeds the trigger²).
 template <class Real, bool kPlanar>
-SG_HD Real drift_grain(const GrainArrays<Real>& g, int i, const Vec3<Real>& v, Real dt) {
+SG_HD_LOOP_BODY Real drift_grain(const GrainArrays<Real>& g, int i, const Vec3<Real>& v, Real dt) {
   // read the position and the reference (MEM: 6 words, 3 written; 2D 4 and 2)
   Vec3<Real> x = position_of<kPlanar>(g, i);
   verlet_drift(x, v, dt);

@@ -38,11 +38,17 @@ struct GridGeometry {
 SG_HD int max_grid_cells(int n) { return 2 * n + 8; }
 
 // Cells no smaller than min_cell (m) over the box [lo, hi], enlarged by 1.26 until there are at most
-// max_grid_cells(n). n = 0 gives one cell at the origin.
+// max_grid_cells(n). n = 0 gives one cell at the origin. An axis whose extent is not a finite number
+// ≥ 0 (a state that has blown up: NaN or infinite positions) gets one cell from 0, so that the grid
+// stays within max_grid_cells and the health check, not the rebuild, reports the state.
 SG_HD GridGeometry grid_geometry(const double lo[3], const double hi[3], double min_cell, int n) {
   double ext[3];
   GridGeometry grid;
-  for (int a = 0; a < 3; ++a) ext[a] = n ? hi[a] - lo[a] : 0.0, grid.origin[a] = n ? lo[a] : 0.0;
+  for (int a = 0; a < 3; ++a) {
+    ext[a] = n ? hi[a] - lo[a] : 0.0, grid.origin[a] = n ? lo[a] : 0.0;
+    if (!(ext[a] >= 0.0 && ext[a] <= 1e300 && grid.origin[a] >= -1e300 && grid.origin[a] <= 1e300))
+      ext[a] = 0.0, grid.origin[a] = 0.0;
+  }
   const double max_cells = static_cast<double>(max_grid_cells(n));
   double cell = min_cell;
   while ((floor(ext[0] / cell) + 1) * (floor(ext[1] / cell) + 1) * (floor(ext[2] / cell) + 1) > max_cells) cell *= 1.26;
@@ -51,10 +57,11 @@ SG_HD GridGeometry grid_geometry(const double lo[3], const double hi[3], double 
   return grid;
 }
 
-// The cell coordinate of p along axis a, clamped to the grid.
+// The cell coordinate of p along axis a, clamped to the grid (NaN: 0).
 SG_HD int grid_coord(const GridGeometry& grid, int a, double p) {
-  const int c = static_cast<int>((p - grid.origin[a]) / grid.cell_size);
-  return c < 0 ? 0 : (c >= grid.dims[a] ? grid.dims[a] - 1 : c);
+  const double q = (p - grid.origin[a]) / grid.cell_size;
+  if (!(q >= 0.0)) return 0;
+  return q < static_cast<double>(grid.dims[a]) ? static_cast<int>(q) : grid.dims[a] - 1;
 }
 SG_HD int grid_cell_index(const GridGeometry& grid, int cx, int cy, int cz) {
   return (cz * grid.dims[1] + cy) * grid.dims[0] + cx;
@@ -69,8 +76,8 @@ SG_HD int grid_cell_of(const GridGeometry& grid, Real x, Real y, Real z) {
 // x, then the cell's grains in the order `cells` keeps them. `cells` gives a cell's slots
 // [begin(c), end(c)) and the grain in a slot, grain(k).
 template <class Real, class Cells, class Visit>
-SG_HD void for_each_candidate(const GrainArrays<Real>& g, const GridGeometry& grid, const Cells& cells, int i,
-                              Real skin, Visit&& visit) {
+SG_HD_LOOP_BODY void for_each_candidate(const GrainArrays<Real>& g, const GridGeometry& grid, const Cells& cells, int i,
+                                        Real skin, Visit&& visit) {
   const Vec3<Real> xi{g.x[i], g.y[i], g.z[i]};
   const Real ri = g.radius[i];
   const int cx = grid_coord(grid, 0, double(xi.x)), cy = grid_coord(grid, 1, double(xi.y));
@@ -102,8 +109,8 @@ SG_HD Vec3<Real> carried_spring(const NeighborRow<Real>& old, int partner_id) {
 // `old` (i's row in the previous list; count 0 when i has no history to keep) unless the partner was
 // teleported (g.reset).
 template <class Real, class Cells>
-SG_HD int build_neighbor_row(const GrainArrays<Real>& g, const GridGeometry& grid, const Cells& cells, int i, Real skin,
-                             const NeighborRow<Real>& old, const NeighborRow<Real>& out) {
+SG_HD_LOOP_BODY int build_neighbor_row(const GrainArrays<Real>& g, const GridGeometry& grid, const Cells& cells, int i,
+                                       Real skin, const NeighborRow<Real>& old, const NeighborRow<Real>& out) {
   int count = 0;
   for_each_candidate(g, grid, cells, i, skin, [&](int j) {
     if (count < out.count) {

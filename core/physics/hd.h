@@ -11,6 +11,17 @@
 #define SG_HD inline
 #endif
 
+// SG_HD_LOOP_BODY: the per-grain routines of a step (core/backend/grain_*.h, the neighbour build),
+// inlined into the host's OpenMP loops too, as they are into the kernels: a call per grain keeps the
+// compiler from scheduling the contact law with the loop (measured: 10 % slower on the CPU).
+#if defined(__CUDACC__)
+#define SG_HD_LOOP_BODY __host__ __device__ __forceinline__
+#elif defined(__GNUC__)
+#define SG_HD_LOOP_BODY inline __attribute__((always_inline))
+#else
+#define SG_HD_LOOP_BODY inline
+#endif
+
 // GLM marks its functions __host__ __device__ itself when compiled by nvcc; we use its vectors in the
 // physics so that no second vector library exists in the project.
 #include <glm/geometric.hpp>

@@ -4,6 +4,10 @@
 // CUDA backend's layout).
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
 #include <vector>
 
 #include "core/backend/grain_forces.h"
@@ -177,6 +181,30 @@ TEST(GrainMotion, ARelocatedGrainIsAtRestFeelsOnlyGravityAndLosesItsHistory) {
   EXPECT_EQ(wall_spring[1], (Vec3<double>{0, 0, 0}));
   EXPECT_EQ(wall_spring[4], (Vec3<double>{0, 0, 0}));
   EXPECT_EQ(wall_spring[0], (Vec3<double>{1, 1, 1}));  // another grain's
+}
+
+}  // namespace
+}  // namespace sg
+
+namespace sg {
+namespace {
+
+// The loops are written once: no backend source calls the contact law or the wall contact itself, they
+// all go through grain_forces(). (A source that did would be a second copy of the force loop.)
+TEST(GrainForces, NoBackendSourceCallsTheContactLawDirectly) {
+  const std::filesystem::path root = std::filesystem::path(SANDGLASS_SOURCE_DIR) / "core/backend";
+  int sources = 0;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(root)) {
+    const std::string ext = entry.path().extension().string();
+    if (ext != ".cpp" && ext != ".cu" && ext != ".cuh" && ext != ".h") continue;
+    if (entry.path().filename() == "grain_forces.h") continue;
+    std::ifstream in(entry.path());
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    for (const char* call : {"hertz_mindlin(", "hertz_normal_force(", "grain_grain_contact", "grain_wall_contact"})
+      EXPECT_EQ(text.find(call), std::string::npos) << entry.path() << " calls " << call;
+    ++sources;
+  }
+  EXPECT_GT(sources, 20);  // both backends were read
 }
 
 }  // namespace

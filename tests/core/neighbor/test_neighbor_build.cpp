@@ -3,6 +3,8 @@
 // partner id (not by position in the row), and rows built into packed and column-major storage alike.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <vector>
 
 #include "core/neighbor/neighbor_build.h"
@@ -25,6 +27,21 @@ TEST(NeighborBuild, GridCellsAreCappedByGrowingThemBy1_26) {
   EXPECT_GT(cells_below, max_grid_cells(100));
   const GridGeometry empty = grid_geometry(lo, hi, 0.1, 0);
   EXPECT_EQ(empty.dims[0] * empty.dims[1] * empty.dims[2], 1);
+}
+
+TEST(NeighborBuild, ABlownUpStateGetsAGridWithinTheCap) {
+  // NaN and infinite bounds (a state that has blown up) and a huge finite one: every grid stays
+  // within max_grid_cells, so no cell index can run past the cell arrays.
+  const double nan = std::nan(""), inf = std::numeric_limits<double>::infinity();
+  const double lo[3] = {0, nan, -inf}, hi[3] = {1e12, 0.01, inf};
+  const GridGeometry g = grid_geometry(lo, hi, 0.005, 1000);
+  EXPECT_LE(static_cast<double>(g.dims[0]) * g.dims[1] * g.dims[2], max_grid_cells(1000));
+  for (int a = 0; a < 3; ++a) EXPECT_GE(g.dims[a], 1);
+  EXPECT_EQ(g.dims[1], 1);
+  EXPECT_EQ(g.dims[2], 1);
+  EXPECT_EQ(grid_coord(g, 0, nan), 0);
+  EXPECT_EQ(grid_coord(g, 0, inf), g.dims[0] - 1);
+  EXPECT_EQ(grid_coord(g, 2, -inf), 0);
 }
 
 TEST(NeighborBuild, CellCoordinatesAreClampedToTheGrid) {
