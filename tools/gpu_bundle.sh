@@ -13,5 +13,10 @@ for b in "$bin"/sandglass "$bin"/sandglass_tests "$bin"/sandglass_movie_bench; d
   >"$root/.gpulibs/libs.txt"
 tar -chf - -T "$root/.gpulibs/libs.txt" 2>/dev/null | xz -T0 -9e >"$root/.gpulibs/libs.tar.xz"
 cp /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf "$root/.gpulibs/"
+# The GL loader (glvnd's libEGL and libGLdispatch), which every binary links: gpu_check.sh uses this copy
+# when no .gl packages were carried, so that the simulation, its tests and benchmarks load without them
+# (rendering on the GPU still needs .gl).
+mkdir -p "$root/.gpulibs/egl"
+cp -L /lib/x86_64-linux-gnu/libEGL.so.1 /lib/x86_64-linux-gnu/libGLdispatch.so.0 "$root/.gpulibs/egl/"
 rm -rf "$bin/lib"
 du -sh "$root/.gpulibs" "$bin"

@@ -2,7 +2,9 @@
 # Runs on the GPU machine: GPU tests, the whole suite, validation, the simulation, render and movie
 # benchmarks, a long default-scene run, then a short table last. How to send it there:
 #   tools/gpu_bundle.sh      (here: the shared libraries and the font a bare GPU machine lacks, into .gpulibs/)
-#   device run, carrying build/release/bin, .gpulibs and .gl (the GL loader packages, see the device README):
+#   device run, carrying build/release/bin, .gpulibs and .gl (the GL loader packages, see the device README;
+#   without .gl, .gpulibs/egl's copy of the loader lets everything but the GPU rendering run; the 64 MiB
+#   carry limit may leave no room for .gl, the tests binary and the font all at once):
 #     bash tools/gpu_check.sh [PARTS]     PARTS: any of tests racecheck ensemble bench dram render movie long accuracy switches paper (default: tests bench render movie long)
 # Everything it writes goes to $OUT (or gpu-check-output/). Environment switches (all optional):
 #   tests:     GPU_TEST_FILTER, MEMCHECK_FILTER, MEMCHECK_S (time limit, s), SKIP_ALL_TESTS, SKIP_SANITIZER, SKIP_RACECHECK, SKIP_VALIDATE
@@ -19,11 +21,13 @@ export SANDGLASS_SOURCE_DIR=$root SANDGLASS_CLI=$build/bin/sandglass
 B=$build/bin
 
 # ---- a bare machine: GL loaders (.gl), shared libraries and the font (.gpulibs) -------------------
-if [ -d "$root/.gl" ]; then for f in "$root"/.gl/*.deb; do dpkg -x "$f" /; done; ldconfig; fi
+if [ -d "$root/.gl" ]; then for f in "$root"/.gl/*.deb; do dpkg -x "$f" /; done; ldconfig
+elif [ -d "$root/.gpulibs/egl" ]; then export LD_LIBRARY_PATH=$root/.gpulibs/egl${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}; fi
 if [ -f "$root/.gpulibs/libs.tar.xz" ]; then
   mkdir -p /tmp/gpulibs && for t in "$root"/.gpulibs/libs*.tar.xz; do tar -xJf "$t" -C /tmp/gpulibs; done
   export LD_LIBRARY_PATH=/tmp/gpulibs/lib/x86_64-linux-gnu:/tmp/gpulibs/usr/lib/x86_64-linux-gnu${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}
-  mkdir -p /usr/share/fonts/truetype/dejavu && cp "$root/.gpulibs/DejaVuSans.ttf" /usr/share/fonts/truetype/dejavu/
+  [ -f "$root/.gpulibs/DejaVuSans.ttf" ] && mkdir -p /usr/share/fonts/truetype/dejavu &&
+    cp "$root/.gpulibs/DejaVuSans.ttf" /usr/share/fonts/truetype/dejavu/
 fi
 [ -e /usr/local/nvidia/share/glvnd/egl_vendor.d/10_nvidia.json ] &&
   export __EGL_VENDOR_LIBRARY_FILENAMES=/usr/local/nvidia/share/glvnd/egl_vendor.d/10_nvidia.json
