@@ -25,6 +25,7 @@ add_executable(sandglass
   sandglass/bench_command.cpp
   sandglass/sweep_command.cpp
   sandglass/accuracy_command.cpp
+  sandglass/accuracy_options.cpp
   sandglass/render_args.cpp
   sandglass/render_command.cpp
   sandglass/gui_command.cpp

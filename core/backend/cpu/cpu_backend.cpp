@@ -251,18 +251,13 @@ void CpuBackend::remove_grains(const std::vector<char>& keep) {
     first += kept;
   }
   state_.compact(keep);
-  std::vector<std::int32_t> replica_of;
-  for (std::size_t i = 0; i < keep.size(); ++i)
-    if (keep[i]) replica_of.push_back(replica_of_[i]);
-  replica_of_ = std::move(replica_of);
-  const std::vector<char> flags(keep.begin(), keep.end());
-  auto compact = [&flags](auto& a) {
+  auto compact = [&keep](auto& a) {
     std::size_t out = 0;
     for (std::size_t i = 0; i < a.size(); ++i)
-      if (flags[i]) a[out++] = a[i];
+      if (keep[i]) a[out++] = a[i];
     a.resize(out);
   };
-  compact(x_ref_), compact(y_ref_), compact(z_ref_), compact(reset_);
+  compact(replica_of_), compact(x_ref_), compact(y_ref_), compact(z_ref_), compact(reset_);
   for (int r : losing) {
     std::fill_n(reset_.begin() + replicas_[r].first, replicas_[r].count, 0);
     rebuild(r);
