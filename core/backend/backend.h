@@ -95,6 +95,20 @@ class Backend {
 
   virtual BackendCounters counters() const = 0;
 
+  // Replicas: independent copies of a scene advanced together (make_backend with several scenes).
+  // Replica r holds grains [replica_first(r), replica_first(r + 1)) of every view and of the indices
+  // the commands and selections use; replica_first(replica_count()) is grain_count(). One by default.
+  virtual int replica_count() const { return 1; }
+  virtual std::size_t replica_first(int r) const { return r <= 0 ? 0 : grain_count(); }
+  // totals() of each replica, `z_level[r]` its level. The default: totals() for one replica, else the
+  // host view's slices.
+  virtual std::vector<StateTotals> replica_totals(const std::vector<double>& z_level);
+  // check_health() of each replica against its own limits; replicas whose `active` flag is 0 are not
+  // checked (their report is healthy and empty). The default: check_health() for one replica, else
+  // the host view's slices, each with a list built for it.
+  virtual std::vector<HealthReport> check_replica_health(const std::vector<HealthLimits>& limits,
+                                                         const std::vector<char>& active);
+
   // Grains whose centre is below z, with their state. The default reads the host view; the CUDA
   // backend finds them on the device and copies only those.
   virtual GrainSelection grains_below(double z);
@@ -144,6 +158,10 @@ class Backend {
 // "cpu", "cuda" or "auto" (CUDA when built with it and a GPU is present, else CPU). Throws
 // std::runtime_error with the reason when the kind cannot be made.
 std::unique_ptr<Backend> make_backend(const std::string& kind, const Scene& scene, const BackendOptions& opt);
+// A backend holding one replica per scene (the scenes share materials, time step and physics; their
+// grains and walls may differ).
+std::unique_ptr<Backend> make_backend(const std::string& kind, const std::vector<Scene>& replicas,
+                                      const BackendOptions& opt);
 
 // Whether this build has the CUDA backend and a usable GPU (with the reason when not).
 bool cuda_available(std::string* reason);

@@ -28,8 +28,8 @@ GrainSelection Backend::grains_below(double z) {
   return s;
 }
 
-StateTotals Backend::totals(double z_level) {
-  const ParticleView v = host_view();
+namespace {
+StateTotals totals_of(const ParticleView& v, double z_level) {
   StateTotals t;
   for (std::size_t i = 0; i < v.count; ++i) {
     const double v2 = v.vx[i] * v.vx[i] + v.vy[i] * v.vy[i] + v.vz[i] * v.vz[i];
@@ -40,6 +40,21 @@ StateTotals Backend::totals(double z_level) {
     t.above += v.z[i] > z_level;
   }
   return t;
+}
+}  // namespace
+
+StateTotals Backend::totals(double z_level) { return totals_of(host_view(), z_level); }
+
+std::vector<StateTotals> Backend::replica_totals(const std::vector<double>& z_level) {
+  const int replicas = replica_count();
+  if (static_cast<int>(z_level.size()) != replicas)
+    throw std::invalid_argument("replica_totals: one level per replica");
+  if (replicas == 1) return {totals(z_level[0])};
+  const ParticleView all = host_view();
+  std::vector<StateTotals> out(replicas);
+  for (int r = 0; r < replicas; ++r)
+    out[r] = totals_of(slice_of(all, replica_first(r), replica_first(r + 1) - replica_first(r)), z_level[r]);
+  return out;
 }
 
 TopLayer Backend::top_layer(double level) {
@@ -99,10 +114,16 @@ bool cuda_available(std::string* reason) {
 }
 
 std::unique_ptr<Backend> make_backend(const std::string& kind, const Scene& scene, const BackendOptions& opt) {
+  return make_backend(kind, std::vector<Scene>{scene}, opt);
+}
+
+std::unique_ptr<Backend> make_backend(const std::string& kind, const std::vector<Scene>& replicas,
+                                      const BackendOptions& opt) {
+  if (replicas.empty()) throw std::invalid_argument("make_backend: no scene");
   if (kind == "cpu") {
     if (!opt.precision.empty() && opt.precision != "double")
       throw std::runtime_error("--precision " + opt.precision + ": the CPU backend computes in double only");
-    return std::make_unique<CpuBackend>(scene, opt);
+    return std::make_unique<CpuBackend>(replicas, opt);
   }
   if (kind == "cuda" || kind == "auto") {
     // Every scene the loader accepts runs on either backend: the CUDA kernels have the CPU loops'
@@ -110,13 +131,13 @@ std::unique_ptr<Backend> make_backend(const std::string& kind, const Scene& scen
     std::string why;
     if (cuda_available(&why)) {
 #ifdef SANDGLASS_WITH_CUDA
-      return make_cuda_backend(scene, opt);
+      return make_cuda_backend(replicas, opt);
 #endif
     }
     if (kind == "cuda") throw std::runtime_error("--backend cuda: not available: " + why);
     BackendOptions cpu = opt;
     cpu.precision.clear();  // auto on a machine without a GPU: the CPU, in double
-    return std::make_unique<CpuBackend>(scene, cpu);
+    return std::make_unique<CpuBackend>(replicas, cpu);
   }
   throw std::runtime_error("unknown backend \"" + kind + "\"; one of cpu, cuda, auto");
 }

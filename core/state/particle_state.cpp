@@ -9,8 +9,8 @@ namespace sg {
 namespace {
 template <class F>
 void for_each_array(ParticleState& s, F&& f) {
-  for (auto* a : {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz, &s.wx, &s.wy, &s.wz, &s.fx, &s.fy, &s.fz,
-                  &s.tx, &s.ty, &s.tz, &s.radius, &s.mass})
+  for (auto* a : {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz, &s.wx, &s.wy, &s.wz, &s.fx, &s.fy, &s.fz, &s.tx, &s.ty, &s.tz,
+                  &s.radius, &s.mass})
     f(*a);
   for (auto* a : {&s.material, &s.id, &s.contacts}) f(*a);
 }
@@ -36,13 +36,36 @@ ParticleView make_host_view(const ParticleState& s) {
   ParticleView v;
   v.space = MemorySpace::Host;
   v.count = s.size();
-  v.x = s.x.data(); v.y = s.y.data(); v.z = s.z.data();
-  v.vx = s.vx.data(); v.vy = s.vy.data(); v.vz = s.vz.data();
-  v.wx = s.wx.data(); v.wy = s.wy.data(); v.wz = s.wz.data();
-  v.fx = s.fx.data(); v.fy = s.fy.data(); v.fz = s.fz.data();
-  v.radius = s.radius.data(); v.mass = s.mass.data();
-  v.material = s.material.data(); v.id = s.id.data(); v.contacts = s.contacts.data();
+  v.x = s.x.data();
+  v.y = s.y.data();
+  v.z = s.z.data();
+  v.vx = s.vx.data();
+  v.vy = s.vy.data();
+  v.vz = s.vz.data();
+  v.wx = s.wx.data();
+  v.wy = s.wy.data();
+  v.wz = s.wz.data();
+  v.fx = s.fx.data();
+  v.fy = s.fy.data();
+  v.fz = s.fz.data();
+  v.radius = s.radius.data();
+  v.mass = s.mass.data();
+  v.material = s.material.data();
+  v.id = s.id.data();
+  v.contacts = s.contacts.data();
   return v;
+}
+
+ParticleView slice_of(const ParticleView& v, std::size_t first, std::size_t count) {
+  if (first + count > v.count) throw std::out_of_range("slice_of: grains beyond the view");
+  ParticleView s = v;
+  s.count = count;
+  for (const double** p :
+       {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz, &s.wx, &s.wy, &s.wz, &s.fx, &s.fy, &s.fz, &s.radius, &s.mass})
+    if (*p) *p += first;
+  for (const std::int32_t** p : {&s.material, &s.id, &s.contacts})
+    if (*p) *p += first;
+  return s;
 }
 
 ResidentView resident_view_of(const ParticleView& v) {

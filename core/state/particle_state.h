@@ -14,13 +14,13 @@ enum class MemorySpace { Host, Device };
 // Grain state, one entry per grain in the simulation, in the backend's current order (which may
 // change: use `id` to follow a grain). SI units.
 struct ParticleState {
-  std::vector<double> x, y, z;     // position of the centre, m                    (n each)
-  std::vector<double> vx, vy, vz;  // velocity, m/s                                (n each)
-  std::vector<double> wx, wy, wz;  // angular velocity, rad/s                      (n each)
-  std::vector<double> fx, fy, fz;  // total force at the last evaluation incl. gravity, N  (n each)
-  std::vector<double> tx, ty, tz;  // total contact torque at the last evaluation, N m      (n each)
-  std::vector<double> radius;      // m                                            (n)
-  std::vector<double> mass;        // kg                                           (n)
+  std::vector<double> x, y, z;         // position of the centre, m                    (n each)
+  std::vector<double> vx, vy, vz;      // velocity, m/s                                (n each)
+  std::vector<double> wx, wy, wz;      // angular velocity, rad/s                      (n each)
+  std::vector<double> fx, fy, fz;      // total force at the last evaluation incl. gravity, N  (n each)
+  std::vector<double> tx, ty, tz;      // total contact torque at the last evaluation, N m      (n each)
+  std::vector<double> radius;          // m                                            (n)
+  std::vector<double> mass;            // kg                                           (n)
   std::vector<std::int32_t> material;  // index into the scene's materials          (n)
   std::vector<std::int32_t> id;        // stable grain id, 0 … N−1 at creation      (n)
   std::vector<std::int32_t> contacts;  // contacts at the last force evaluation (grains + walls)  (n)
@@ -70,8 +70,7 @@ struct ResidentView {
   template <class T>
   const T* as(const void* field) const {
     static_assert(sizeof(T) == 4 || sizeof(T) == 8, "float or double");
-    if ((sizeof(T) == 8) != (scalar == ScalarType::Float64))
-      throw_scalar_mismatch(sizeof(T) == 8 ? "double" : "float");
+    if ((sizeof(T) == 8) != (scalar == ScalarType::Float64)) throw_scalar_mismatch(sizeof(T) == 8 ? "double" : "float");
     return static_cast<const T*>(field);
   }
 
@@ -84,6 +83,9 @@ ResidentView resident_view_of(const ParticleView& v);
 
 // View of a host-side state.
 ParticleView make_host_view(const ParticleState& s);
+
+// Grains [first, first + count) of host view `v` (one replica's part of a view of several).
+ParticleView slice_of(const ParticleView& v, std::size_t first, std::size_t count);
 
 // A copy of host view `v` (torques, which a view does not carry, are zero).
 ParticleState copy_of(const ParticleView& v);

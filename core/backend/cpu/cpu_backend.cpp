@@ -264,29 +264,38 @@ void CpuBackend::remove_grains(const std::vector<char>& keep) {
   }
 }
 
-HealthReport CpuBackend::check_health(const HealthLimits& limits) {
+std::vector<HealthReport> CpuBackend::check_replica_health(const std::vector<HealthLimits>& limits,
+                                                           const std::vector<char>& active) {
+  if (static_cast<int>(limits.size()) != replica_count() || static_cast<int>(active.size()) != replica_count())
+    throw std::invalid_argument("check_replica_health: limits and an active flag per replica");
   const ParticleView all = host_view();
+  std::vector<HealthReport> out(replicas_.size());
+  for (int r = 0; r < replica_count(); ++r)
+    if (active[r])
+      out[r] = scan_health(slice_of(all, replicas_[r].first, replicas_[r].count), replicas_[r].list, limits[r],
+                           threads_);
+  return out;
+}
+
+HealthReport CpuBackend::check_health(const HealthLimits& limits) {
+  const std::vector<HealthReport> each = check_replica_health(std::vector<HealthLimits>(replicas_.size(), limits),
+                                                              std::vector<char>(replicas_.size(), 1));
   HealthReport total;
   bool failed = false;
-  double fastest2 = -1;
-  for (const Replica& rep : replicas_) {
-    ParticleView v = all;
-    v.count = static_cast<std::size_t>(rep.count);
-    for (const double** p :
-         {&v.x, &v.y, &v.z, &v.vx, &v.vy, &v.vz, &v.wx, &v.wy, &v.wz, &v.fx, &v.fy, &v.fz, &v.radius, &v.mass})
-      *p += rep.first;
-    for (const std::int32_t** p : {&v.material, &v.id, &v.contacts}) *p += rep.first;
-    const HealthReport r = scan_health(v, rep.list, limits, threads_);
+  for (const HealthReport& r : each) {
     if (!failed && !r.ok()) {
       const double ke = total.kinetic_energy, pe = total.potential_energy, m = total.total_mass;
+      const std::int32_t fid = total.fastest_id;
+      const double fs = total.fastest_speed;
+      const Vec3d fp = total.fastest_position;
       total = r, failed = true;
       total.kinetic_energy += ke, total.potential_energy += pe, total.total_mass += m;
+      total.fastest_id = fid, total.fastest_speed = fs, total.fastest_position = fp;
     } else {
       total.kinetic_energy += r.kinetic_energy, total.potential_energy += r.potential_energy;
       total.total_mass += r.total_mass;
     }
-    if (r.fastest_speed * r.fastest_speed > fastest2) {
-      fastest2 = r.fastest_speed * r.fastest_speed;
+    if (r.fastest_speed > total.fastest_speed || total.fastest_id < 0) {
       total.fastest_id = r.fastest_id, total.fastest_speed = r.fastest_speed;
       total.fastest_position = r.fastest_position;
     }

@@ -34,13 +34,16 @@ class CpuBackend final : public Backend {
   void remove_grains(const std::vector<char>& keep) override;
   BackendCounters counters() const override { return counters_; }
   // Scans each replica in place with its own Verlet list (every overlapping pair is in it), against the
-  // same limits; the first failure (lowest index) is reported, the sums are over all replicas.
+  // same limits; the first failure (lowest replica, then lowest index) is reported, the sums are over
+  // all replicas.
   HealthReport check_health(const HealthLimits& limits) override;
+  std::vector<HealthReport> check_replica_health(const std::vector<HealthLimits>& limits,
+                                                 const std::vector<char>& active) override;
 
-  // Replicas and their grains: replica r holds grains [replica_first(r), replica_first(r + 1)) of the
-  // views, in the order its scene alone would have them; grain ids are unique within a replica.
-  int replica_count() const { return static_cast<int>(replicas_.size()); }
-  std::size_t replica_first(int r) const;
+  // Replica r's grains are in the order its scene alone would have them; grain ids are unique within a
+  // replica.
+  int replica_count() const override { return static_cast<int>(replicas_.size()); }
+  std::size_t replica_first(int r) const override;
 
  private:
   // One replica's own part of the run: its slice of the arrays, walls, list and rebuild state.

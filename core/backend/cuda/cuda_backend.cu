@@ -308,7 +308,11 @@ std::string cuda_device_name() {
          std::to_string(p.minor) + ", " + std::to_string(p.multiProcessorCount) + " SMs";
 }
 
-std::unique_ptr<Backend> make_cuda_backend(const Scene& scene, const BackendOptions& opt) {
+std::unique_ptr<Backend> make_cuda_backend(const std::vector<Scene>& replicas, const BackendOptions& opt) {
+  if (replicas.size() != 1)
+    throw std::runtime_error("--backend cuda: this build's CUDA backend runs one replica per run; run replicas with "
+                             "--backend cpu");
+  const Scene& scene = replicas[0];
   std::string why;
   if (!cuda_device_usable(&why)) throw std::runtime_error("--backend cuda: not available: " + why);
   if (opt.precision == "double") return std::make_unique<CudaBackend<double>>(scene, opt);

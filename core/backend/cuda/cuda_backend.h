@@ -4,14 +4,15 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "core/backend/backend.h"
 
 namespace sg {
 
-// Make a CUDA backend in the precision of opt.precision ("float" or "double"). Throws with the reason
-// when no GPU can be used.
-std::unique_ptr<Backend> make_cuda_backend(const Scene& scene, const BackendOptions& opt);
+// Make a CUDA backend holding one replica per scene, in the precision of opt.precision ("float" or
+// "double"). Throws with the reason when no GPU can be used.
+std::unique_ptr<Backend> make_cuda_backend(const std::vector<Scene>& replicas, const BackendOptions& opt);
 
 // Whether a CUDA device can be used (with the reason when not).
 bool cuda_device_usable(std::string* reason);
