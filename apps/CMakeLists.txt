@@ -20,6 +20,7 @@ add_executable(sandglass
   sandglass/main.cpp
   sandglass/progress.cpp
   sandglass/commands.cpp
+  sandglass/replica_run.cpp
   sandglass/validate.cpp
   sandglass/validate_cases.cpp
   sandglass/bench_command.cpp

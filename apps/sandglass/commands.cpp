@@ -12,12 +12,14 @@
 
 #include "apps/sandglass/cli_checks.h"
 #include "apps/sandglass/progress.h"
+#include "apps/sandglass/replica_run.h"
 #ifdef SANDGLASS_WITH_MOVIE
 #include "apps/sandglass/movie_flags.h"
 #include "render/movie/movie_encoder.h"
 #endif
 #include "core/scene/embedded_scene.h"
 #include "core/scene/hopper_builder.h"
+#include "core/scene/replicas.h"
 #include "core/scene/scene_loader.h"
 #include "core/sim/instability_output.h"
 #include "core/sim/run_output.h"
@@ -73,30 +75,6 @@ void reseed(Scene& scene, const std::string& seed_text) {
 double memory_estimate_bytes(const Scene& s) {
   const double n = static_cast<double>(s.grains.size());
   return n * (17 * 8 + 3 * 4 + 3 * 8 + 1 + 24.0 * static_cast<double>(s.walls.size()) + 8 + 14 * (4 + 4 + 24));
-}
-
-void print_scene_header(const Scene& s, const TimeStepReport& ts) {
-  std::printf("scene        %s (%s)\n", s.name.c_str(), s.source_path.c_str());
-  std::printf("grains       %zu, walls %zu, materials %zu\n", s.grains.size(), s.walls.size(), s.materials.size());
-  std::printf("Rayleigh     T_R = %.4g s\n", ts.rayleigh_time);
-  std::printf("Hertz        t_c = %.4g s at %.3g m/s (%s)\n", ts.contact_time, ts.impact_speed,
-              ts.impact_speed_source.c_str());
-  std::printf("time step    dt = %.4g s = %.3f T_R = t_c/%.1f\n", ts.dt, ts.dt_over_rayleigh,
-              ts.dt_over_contact > 0 ? 1.0 / ts.dt_over_contact : 0.0);
-  std::printf("run          %.4g s simulated, %.0f steps\n", s.end_time, s.end_time / ts.dt);
-}
-
-void print_flow(const RunSummary& r) {
-  if (r.flow_rate.valid)
-    std::printf("flow rate    %.5g ± %.2g kg/s over [%.3f, %.3f] s (%s)\n", r.flow_rate.rate, r.flow_rate.uncertainty,
-                r.flow_rate.window_start, r.flow_rate.window_end, r.flow_rate.note.c_str());
-  else std::printf("flow rate    not measured: %s\n", r.flow_rate.note.c_str());
-  if (r.steady.found)
-    std::printf("steady from  %.3f s: %.5g ± %.2g kg/s over [%.3f, %.3f] s (detected; summary.json steady_state)\n",
-                r.steady.start, r.steady.rate.rate, r.steady.rate.uncertainty, r.steady.start,
-                r.steady.rate.window_end);
-  for (const auto& w : r.warnings)
-    if (w.rfind("steady state:", 0) == 0) std::fprintf(stderr, "warning: %s\n", w.c_str());
 }
 
 // A run stopped by a failed stability check: keep what it has, say where, exit kExitUnstable.
@@ -177,6 +155,30 @@ void run_with_frames(const RunArgs& a, Simulation& sim, ProgressPrinter& printer
 
 }  // namespace
 
+void print_scene_header(const Scene& s, const TimeStepReport& ts) {
+  std::printf("scene        %s (%s)\n", s.name.c_str(), s.source_path.c_str());
+  std::printf("grains       %zu, walls %zu, materials %zu\n", s.grains.size(), s.walls.size(), s.materials.size());
+  std::printf("Rayleigh     T_R = %.4g s\n", ts.rayleigh_time);
+  std::printf("Hertz        t_c = %.4g s at %.3g m/s (%s)\n", ts.contact_time, ts.impact_speed,
+              ts.impact_speed_source.c_str());
+  std::printf("time step    dt = %.4g s = %.3f T_R = t_c/%.1f\n", ts.dt, ts.dt_over_rayleigh,
+              ts.dt_over_contact > 0 ? 1.0 / ts.dt_over_contact : 0.0);
+  std::printf("run          %.4g s simulated, %.0f steps\n", s.end_time, s.end_time / ts.dt);
+}
+
+void print_flow(const RunSummary& r) {
+  if (r.flow_rate.valid)
+    std::printf("flow rate    %.5g ± %.2g kg/s over [%.3f, %.3f] s (%s)\n", r.flow_rate.rate, r.flow_rate.uncertainty,
+                r.flow_rate.window_start, r.flow_rate.window_end, r.flow_rate.note.c_str());
+  else std::printf("flow rate    not measured: %s\n", r.flow_rate.note.c_str());
+  if (r.steady.found)
+    std::printf("steady from  %.3f s: %.5g ± %.2g kg/s over [%.3f, %.3f] s (detected; summary.json steady_state)\n",
+                r.steady.start, r.steady.rate.rate, r.steady.rate.uncertainty, r.steady.start,
+                r.steady.rate.window_end);
+  for (const auto& w : r.warnings)
+    if (w.rfind("steady state:", 0) == 0) std::fprintf(stderr, "warning: %s\n", w.c_str());
+}
+
 void add_check_options(CLI::App& cmd, CheckArgs& a) {
   cmd.add_option("scene", a.scene, "Scene file (TOML); omit for the embedded default scene")->check(CLI::ExistingFile);
 }
@@ -214,6 +216,10 @@ void add_run_options(CLI::App& cmd, RunArgs& run) {
   cmd.add_option("--seed", run.seed,
                  "Random seed (overrides the scene's seed): the hopper is filled again with it and it "
                  "places recycled grains; hopper and silo scenes only");
+  cmd.add_option("--replicas", run.replicas,
+                 "Run N independent replicas of the scene at once (seeds seed, seed + 1, ...; the scene's "
+                 "[replicas] lists may set seeds, outlet widths and grain counts); outputs in DIR/replica_NNN/")
+      ->check(CLI::Range(1, 65536));
   cmd.add_option("--threads", run.threads, "CPU threads (default: all cores)")->check(CLI::Range(1, 4096));
   cmd.add_flag("!--no-snapshots", run.snapshots, "Do not write VTK snapshots");
   cmd.add_option("--precision", run.precision, "CUDA backend: float (default) or double; the CPU is double")
@@ -240,11 +246,13 @@ int run_command(const RunArgs& a) {
   Scene& scene = ls.scene;
   if (a.time) scene.end_time = *a.time;
   if (a.seed) reseed(scene, *a.seed);
+  if (a.replicas) set_replica_count(scene, *a.replicas);
   const std::string out = a.out.empty() ? "sandglass-output/" + scene.name : a.out;
 
   BackendOptions opt;
   opt.threads = a.threads > 0 ? a.threads : omp_get_max_threads();
   opt.precision = a.precision;
+  if (scene.replicas.count > 0) return run_replicas(a, ls, out, opt, start);
   Simulation sim(scene, a.backend, opt);
   print_scene_header(sim.scene(), sim.time_step());
   std::printf("backend      %s, %d threads\noutput       %s\n", sim.backend().name().c_str(), opt.threads, out.c_str());
@@ -272,8 +280,8 @@ int run_command(const RunArgs& a) {
   print_flow(summary);
   if (sim.health().enabled())
     std::printf("stability    %llu checks, healthy; %.3g s in checks = %.2f %% of the step time\n",
-                static_cast<unsigned long long>(sim.health().checks()), sim.health().seconds(),
-                100.0 * sim.health().seconds() / std::max(1e-12, sim.step_seconds()));
+                static_cast<unsigned long long>(sim.health().checks()), sim.health_seconds(),
+                100.0 * sim.health_seconds() / std::max(1e-12, sim.step_seconds()));
   std::printf("wrote        %s/{summary.json, timeseries.csv, particles_final.csv%s%s}\n", out.c_str(),
               sim.fields() && sim.fields()->snapshots() ? ", fields.csv, arch.csv, centerline.csv" : "",
               a.snapshots && scene.snapshot_every > 0 ? ", snapshots.pvd, snapshots/*.vtu" : "");

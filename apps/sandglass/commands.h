@@ -16,6 +16,7 @@ struct RunArgs {
   std::string out;                  // output folder; empty = sandglass-output/<scene name>
   std::optional<double> time;       // override of time.end_time, s
   std::optional<std::string> seed;  // override of the scene's seed (decimal digits); the hopper is filled again
+  std::optional<int> replicas;      // --replicas N: N replicas of the scene in one run (seeds seed + r)
   int threads = 0;                  // CPU threads; 0 = all cores
   bool snapshots = true;
   std::string precision;  // CUDA: float | double ("" = float)

@@ -86,6 +86,16 @@ struct StabilitySpec {
   double energy_tolerance = 0.05;  // E_kin + E_pot may exceed the energy budget by this fraction
 };
 
+// [replicas]: independent copies of a hopper or silo scene in one run (core/scene/replicas.h). Each
+// list has one entry per replica, or is empty (every replica keeps the scene's value).
+struct ReplicaSpec {
+  int count = 0;                      // 0: no [replicas] table (a run of the scene alone)
+  std::vector<std::uint64_t> seeds;   // default: scene.seed + r
+  std::vector<double> outlet_width;   // m (hopper.outlet_width or silo.outlet_diameter)
+  std::vector<int> grain_count;       // grains.count
+  int line = 0;                       // line of the [replicas] table in the scene file, for messages
+};
+
 struct Scene {
   std::string name;
   std::string source_path;  // file the scene came from ("<embedded>" for the built-in one)
@@ -130,6 +140,9 @@ struct Scene {
 
   // [stability]
   StabilitySpec stability;
+
+  // [replicas]
+  ReplicaSpec replicas;
 
   std::vector<Material> materials;
   // Pair restitution and friction, indexed [a * materials.size() + b] (symmetric).

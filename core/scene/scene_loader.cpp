@@ -11,6 +11,7 @@
 
 #include "core/scene/hopper_builder.h"
 #include "core/io/atomic_file.h"
+#include "core/scene/replicas.h"
 #include "core/scene/stability_section.h"
 #include "core/scene/time_step.h"
 
@@ -306,7 +307,9 @@ LoadedScene parse_document(const toml::table& doc, const std::string& source, Di
   read_walls(top, s, index);
   if (s.type == Scene::Type::Hopper) {
     read_hopper(top, s, index.by_name, s.silo ? HopperSpec::Shape::Cylinder : HopperSpec::Shape::Quasi2D);
+    read_replicas_section(top, s);
   } else {
+    read_replicas_section(top, s);
     read_particles(top, s, index);
     if (s.grains.empty() && diag.errors.empty())
       top.require(false, "particles", "a particles scene needs at least one [[particles]] entry");

@@ -198,6 +198,24 @@ std::vector<double> TomlReader::number_list(const std::string& key, const std::v
   return out;
 }
 
+std::vector<long long> TomlReader::integer_list(const std::string& key) {
+  const toml::node* n = node(key);
+  if (!n) return {};
+  const toml::array* a = n->as_array();
+  std::vector<long long> out;
+  bool ok = a && !a->empty();
+  for (std::size_t i = 0; ok && i < a->size(); ++i) {
+    const toml::node& e = *a->get(i);
+    ok = e.is_integer();
+    if (ok) out.push_back(*e.value<long long>());
+  }
+  if (!ok) {
+    diag_.error(line_of(key), path(key), "expected a non-empty array of whole numbers");
+    return {};
+  }
+  return out;
+}
+
 const toml::table* TomlReader::table(const std::string& key) {
   const toml::node* n = node(key);
   if (!n) return nullptr;

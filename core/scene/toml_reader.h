@@ -63,6 +63,8 @@ class TomlReader {
   // A non-empty array of finite numbers.
   std::vector<double> number_list(const std::string& key, const std::vector<double>& fallback,
                                   const std::string& unit);
+  // A non-empty array of whole numbers (empty when absent).
+  std::vector<long long> integer_list(const std::string& key);
   std::optional<Vec3<double>> optional_vec3(const std::string& key, const std::string& unit);
 
   // Sub-tables and arrays of tables (nullptr / empty when absent; a wrong type is an error).

@@ -93,10 +93,7 @@ void HealthMonitor::on_relocation(const GrainSelection& movers, const std::vecto
   limits_.max_speed = std::max(limits_.max_speed, speed_factor_ * fall);
 }
 
-void HealthMonitor::check(Backend& backend, std::uint64_t step, double time) {
-  if (!enabled_) return;
-  const auto t0 = std::chrono::steady_clock::now();
-  HealthReport rep = backend.check_health(limits_);
+HealthReport HealthMonitor::judge(HealthReport rep, std::uint64_t step, double time) {
   rep.step = step, rep.time = time;
   const double energy = rep.kinetic_energy + rep.potential_energy + rep.total_mass * lowest_potential_per_kg_;
   if (checks_ == 0) budget_ = energy;
@@ -109,9 +106,18 @@ void HealthMonitor::check(Backend& backend, std::uint64_t step, double time) {
   }
   ++checks_;
   last_energy_ = energy;
-  if (!rep.ok()) throw InstabilityError(rep, good_step_, good_time_);
+  if (rep.ok()) good_step_ = step, good_time_ = time;
+  return rep;
+}
+
+void HealthMonitor::check(Backend& backend, std::uint64_t step, double time) {
+  if (!enabled_) return;
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::uint64_t last_good_step = good_step_;
+  const double last_good_time = good_time_;
+  const HealthReport rep = judge(backend.check_health(limits_), step, time);
+  if (!rep.ok()) throw InstabilityError(rep, last_good_step, last_good_time);
   backend.keep_checkpoint();
-  good_step_ = step, good_time_ = time;
   seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 

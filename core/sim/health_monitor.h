@@ -52,6 +52,12 @@ class HealthMonitor {
   // Check the backend's state. The first call sets the energy budget. Passing: the backend keeps the
   // state as its checkpoint. Failing: throws InstabilityError naming the last passing check.
   void check(Backend& backend, std::uint64_t step, double time);
+  // The energy check added to a backend's report of this monitor's grains (one replica's), at `step`:
+  // returns the report with the step, the time and any energy violation. The first call sets the
+  // budget; a passing report becomes the last good step. (check() is this plus the checkpoint.)
+  HealthReport judge(HealthReport report, std::uint64_t step, double time);
+  std::uint64_t last_good_step() const { return good_step_; }
+  double last_good_time() const { return good_time_; }  // s
 
   // E_kin + E_pot (from the domain's lowest point) of the last check, and the budget, J.
   double last_energy() const { return last_energy_; }

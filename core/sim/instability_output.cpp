@@ -7,10 +7,10 @@
 
 namespace sg {
 
-std::string instability_json(const InstabilityError& e, const Simulation& sim) {
-  const HealthReport& r = e.report();
-  nlohmann::json j;
-  j["message"] = e.what();
+std::string instability_json(const HealthReport& r, std::uint64_t last_good_step, double last_good_time,
+                             const Simulation& sim, int replica) {
+  nlohmann::ordered_json j;
+  j["message"] = describe(r);
   j["issue"] = health_issue_name(r.issue);
   j["issue_code"] = static_cast<int>(r.issue);
   j["step"] = r.step;
@@ -20,20 +20,37 @@ std::string instability_json(const InstabilityError& e, const Simulation& sim) {
   j["value"] = r.value;
   j["limit"] = r.limit;
   j["position_m"] = {r.position.x, r.position.y, r.position.z};
-  j["energy_J"] = {{"kinetic", r.kinetic_energy}, {"budget", sim.health().energy_budget()}};
-  j["last_good_step"] = e.last_good_step();
-  j["last_good_time_s"] = e.last_good_time();
-  j["scene"] = sim.scene().name;
+  j["energy_J"] = {{"kinetic", r.kinetic_energy}, {"budget", sim.health(replica).energy_budget()}};
+  j["last_good_step"] = last_good_step;
+  j["last_good_time_s"] = last_good_time;
+  j["scene"] = sim.scene(replica).name;
+  if (sim.replica_count() > 1) {
+    j["replica"] = replica;
+    j["seed"] = sim.scene(replica).seed;
+  }
   return j.dump(2) + "\n";
 }
 
-std::string write_instability(const std::string& dir, Simulation& sim, const InstabilityError& e) {
+std::string instability_json(const InstabilityError& e, const Simulation& sim) {
+  return instability_json(e.report(), e.last_good_step(), e.last_good_time(), sim, 0);
+}
+
+namespace {
+std::string write_both(const std::string& dir, const ParticleView& last_good, const std::string& json) {
   const std::string csv = dir + "/particles_last_good.csv";
-  write_particles_csv(csv, sim.backend().checkpoint_view());
-  AtomicFile json(dir + "/instability.json");
-  json.stream() << instability_json(e, sim);
-  json.commit();
+  write_particles_csv(csv, last_good);
+  write_file_atomically(dir + "/instability.json", json);
   return csv;
+}
+}  // namespace
+
+std::string write_instability(const std::string& dir, Simulation& sim, const InstabilityError& e) {
+  return write_both(dir, sim.backend().checkpoint_view(), instability_json(e, sim));
+}
+
+std::string write_replica_instability(const std::string& dir, Simulation& sim, int r) {
+  const ReplicaFailure& f = *sim.failure(r);
+  return write_both(dir, sim.replica_view(r), instability_json(f.report, f.last_good_step, f.last_good_time, sim, r));
 }
 
 }  // namespace sg

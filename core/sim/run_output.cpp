@@ -4,6 +4,7 @@
 
 #include "core/io/atomic_file.h"
 #include "core/io/particles_csv.h"
+#include "core/sim/instability_output.h"
 #include "core/stats/arch.h"
 
 #include <cmath>
@@ -24,13 +25,16 @@ std::string timeseries_csv(const std::vector<TimeSeriesRow>& rows) {
   return out;
 }
 
-RunOutput::RunOutput(const std::string& dir, Simulation& sim, bool snapshots) : dir_(dir), sim_(sim) {
+RunOutput::RunOutput(const std::string& dir, Simulation& sim, bool snapshots, int replica)
+    : dir_(dir), sim_(sim), replica_(replica) {
   ensure_directory(dir_);
-  if (!snapshots || sim.scene().snapshot_every <= 0) return;
+  if (!snapshots || sim.scene(replica).snapshot_every <= 0) return;
   ensure_directory(dir_ + "/snapshots");
   snapshots_ = true;
-  sim.set_snapshot_hook([this](double t, const ParticleView& v) { write_snapshot(t, v); });
-  write_snapshot(0.0, sim.backend().host_view());
+  sim.add_snapshot_hook([this](double t, const ParticleView& all) {
+    if (!sim_.failure(replica_)) write_snapshot(t, sim_.replica_slice(all, replica_));
+  });
+  write_snapshot(0.0, sim.replica_view(replica));
 }
 
 void RunOutput::write_snapshot(double time, const ParticleView& v) {
@@ -44,25 +48,29 @@ void RunOutput::write_snapshot(double time, const ParticleView& v) {
 }
 
 void RunOutput::write_timeseries() const {
-  write_file_atomically(dir_ + "/timeseries.csv", timeseries_csv(sim_.timeseries()));
+  write_file_atomically(dir_ + "/timeseries.csv", timeseries_csv(sim_.timeseries(replica_)));
 }
 
 void RunOutput::write_final(const RunSummary& summary) {
   const double now = static_cast<double>(sim_.steps()) * sim_.scene().dt;
-  if (snapshots_ && now > last_snapshot_time_ + 0.5 * sim_.scene().dt) write_snapshot(now, sim_.backend().host_view());
+  const bool stopped = sim_.failure(replica_) != nullptr;
+  if (snapshots_ && !stopped && now > last_snapshot_time_ + 0.5 * sim_.scene().dt)
+    write_snapshot(now, sim_.replica_view(replica_));
   write_timeseries();
-  write_particles_csv(dir_ + "/particles_final.csv", sim_.backend().host_view());
-  if (sim_.fields() && sim_.fields()->snapshots() > 0) {
-    const Scene& sc = sim_.scene();
+  if (stopped) write_replica_instability(dir_, sim_, replica_);
+  else write_particles_csv(dir_ + "/particles_final.csv", sim_.replica_view(replica_));
+  const FieldAccumulator* fields = sim_.fields(replica_);
+  if (fields && fields->snapshots() > 0) {
+    const Scene& sc = sim_.scene(replica_);
     const double half = 0.5 * sc.hopper->outlet_width;
-    write_file_atomically(dir_ + "/fields.csv", fields_csv(*sim_.fields()));
+    write_file_atomically(dir_ + "/fields.csv", fields_csv(*fields));
     const double g = std::sqrt(glm::dot(sc.gravity, sc.gravity));
-    const auto arches = find_arches(*sim_.fields(), sc.statistics, half, g);
+    const auto arches = find_arches(*fields, sc.statistics, half, g);
     // arch.csv also holds the free-fall arch for each sampled ε, after the three definitions.
     std::vector<ArchResult> all = arches;
-    for (ArchResult& a : free_fall_arches_by_epsilon(*sim_.fields(), sc.statistics, half)) all.push_back(std::move(a));
+    for (ArchResult& a : free_fall_arches_by_epsilon(*fields, sc.statistics, half)) all.push_back(std::move(a));
     write_file_atomically(dir_ + "/arch.csv", arch_csv(all, half));
-    write_file_atomically(dir_ + "/centerline.csv", centerline_csv(*sim_.fields(), sc.statistics, arches[0].height, g));
+    write_file_atomically(dir_ + "/centerline.csv", centerline_csv(*fields, sc.statistics, arches[0].height, g));
   }
   write_file_atomically(dir_ + "/summary.json", summary_json(summary));
 }

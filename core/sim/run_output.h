@@ -1,5 +1,8 @@
 // Writes a run's files into its output folder, each atomically:
-//   summary.json, timeseries.csv, particles_final.csv, snapshots/snapshot_NNNNNN.vtu + snapshots.pvd.
+//   summary.json, timeseries.csv, particles_final.csv, snapshots/snapshot_NNNNNN.vtu + snapshots.pvd,
+//   and with statistics fields.csv, arch.csv, centerline.csv.
+// In a run of several replicas, one RunOutput per replica writes that replica's files into its own
+// folder (core/sim/replica_output.h).
 #pragma once
 
 #include <string>
@@ -12,12 +15,14 @@ namespace sg {
 
 class RunOutput {
  public:
-  // Creates the folder, hooks snapshot writing into `sim` and writes the t = 0 snapshot.
-  RunOutput(const std::string& dir, Simulation& sim, bool snapshots);
+  // Creates the folder, hooks snapshot writing into `sim` and writes the t = 0 snapshot, of replica
+  // `replica`.
+  RunOutput(const std::string& dir, Simulation& sim, bool snapshots, int replica = 0);
 
   // Rewritten whole at every snapshot and at the end, so it is always complete.
   void write_timeseries() const;
-  // Also writes a last snapshot of the final state unless one was just written.
+  // Also writes a last snapshot of the final state unless one was just written. A replica stopped by
+  // a failed check gets particles_last_good.csv and instability.json instead of the final state.
   void write_final(const RunSummary& summary);
 
   const std::string& dir() const { return dir_; }
@@ -27,6 +32,7 @@ class RunOutput {
 
   std::string dir_;
   Simulation& sim_;
+  int replica_ = 0;
   PvdCollection pvd_;
   int snapshot_index_ = 0;
   bool snapshots_ = false;

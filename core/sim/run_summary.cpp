@@ -4,20 +4,44 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdio>
+
+#include "core/stats/arch.h"
 
 namespace sg {
 
-RunSummary summarize_run(Simulation& sim, double wall_seconds, int threads, const std::vector<std::string>& warnings) {
+namespace {
+std::vector<std::pair<std::string, double>> arch_heights_of(const Simulation& sim, int replica) {
+  const FieldAccumulator* f = sim.fields(replica);
+  if (!f || f->snapshots() == 0) return {};
+  const Scene& sc = sim.scene(replica);
+  const double g = std::sqrt(glm::dot(sc.gravity, sc.gravity));
+  std::vector<std::pair<std::string, double>> out;
+  for (const ArchResult& a : find_arches(*f, sc.statistics, 0.5 * sc.hopper->outlet_width, g))
+    out.emplace_back(a.definition, a.arch ? a.height : std::nan(""));
+  return out;
+}
+}  // namespace
+
+RunSummary summarize_run(Simulation& sim, double wall_seconds, int threads, const std::vector<std::string>& warnings,
+                         int replica) {
   RunSummary r;
-  const Scene& sc = sim.scene();
+  const Scene& sc = sim.scene(replica);
+  if (sim.replica_count() > 1 || sc.replicas.count > 0) r.replica = replica;
+  r.replicas = sim.replica_count();
+  r.outlet_width = sc.hopper ? sc.hopper->outlet_width : 0.0;
+  if (const ReplicaFailure* f = sim.failure(replica)) {
+    r.unstable = true;
+    r.instability = describe(f->report);
+  }
   r.scene = sc.name;
   r.scene_file = sc.source_path;
   r.seed = sc.seed;
   r.backend = sim.backend().name();
   r.threads = threads;
-  r.grains = sim.initial_grains();
-  r.grains_final = static_cast<std::int64_t>(sim.backend().host_view().count);
+  r.grains = sim.initial_grains(replica);
+  r.grains_final = static_cast<std::int64_t>(sim.replica_view(replica).count);
   r.steps = sim.steps();
   r.neighbor_rebuilds = sim.backend().counters().neighbor_rebuilds;
   r.dt = sc.dt;
@@ -29,7 +53,8 @@ RunSummary summarize_run(Simulation& sim, double wall_seconds, int threads, cons
   r.step_seconds = sim.step_seconds();
   r.particle_steps_per_second = wall_seconds > 0 ? sim.particle_steps() / wall_seconds : 0.0;
   r.warnings = warnings;
-  const auto& ts = sim.timeseries();
+  r.arch_heights = arch_heights_of(sim, replica);
+  const auto& ts = sim.timeseries(replica);
   if (!ts.empty()) {
     r.discharged_grains = ts.back().discharged_grains;
     r.discharged_mass = ts.back().discharged_mass;
@@ -40,7 +65,7 @@ RunSummary summarize_run(Simulation& sim, double wall_seconds, int threads, cons
     return r;
   }
   std::vector<double> t, m;
-  double t_end = r.simulated_time;
+  double t_end = ts.empty() ? r.simulated_time : ts.back().time;  // an unstable replica's records end early
   const bool deleting = sc.hopper && !sim.recycling();  // as the run ends (the GUI may have switched it)
   for (const auto& row : ts) {
     if (deleting && row.time > r.outlet_open_time && 4 * row.grains_in_hopper < r.grains) {
@@ -83,6 +108,13 @@ std::string summary_json(const RunSummary& s) {
   j["scene_file"] = s.scene_file;
   j["backend"] = s.backend;
   j["seed"] = s.seed;
+  if (s.replica >= 0) {
+    j["replica"] = s.replica;
+    j["replicas"] = s.replicas;
+    j["outlet_width_m"] = s.outlet_width;
+    j["status"] = s.unstable ? "unstable" : "completed";
+    if (s.unstable) j["instability"] = s.instability;
+  }
   j["threads"] = s.threads;
   j["grains"] = s.grains;
   j["grains_final"] = s.grains_final;
@@ -122,6 +154,11 @@ std::string summary_json(const RunSummary& s) {
     st["second_half_uncertainty_kg_per_s"] = s.steady.second_half.uncertainty;
     st["drifting"] = s.steady.drifting;
     st["fixed_window_starts_before_steady_state"] = s.flow_rate.window_start < s.steady.start - 1e-9;
+  }
+  if (!s.arch_heights.empty()) {
+    auto& a = j["arch_height_m"];
+    for (const auto& [definition, h] : s.arch_heights)
+      a[definition] = std::isfinite(h) ? nlohmann::ordered_json(h) : nullptr;
   }
   j["warnings"] = s.warnings;
   return j.dump(2) + "\n";

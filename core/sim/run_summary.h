@@ -26,7 +26,16 @@ struct RunSummary {
   double outlet_open_time = -1;          // s
   FlowRateEstimate flow_rate;            // over the steady window
   SteadyState steady;                    // detected from the discharged mass (core/stats/flow_rate.h)
+  // The arches of the time-averaged fields (free-fall, contact-number, velocity): height above the
+  // outlet, m (NaN where none was found); empty without statistics.
+  std::vector<std::pair<std::string, double>> arch_heights;
   std::vector<std::string> warnings;
+
+  // One replica of a run of several (replica < 0: a run of the scene alone).
+  int replica = -1, replicas = 1;
+  double outlet_width = 0;    // m (0: no outlet)
+  bool unstable = false;      // stopped by a failed stability check (its records end there)
+  std::string instability;    // the failed check, described
 };
 
 // The steady window: from steady_after past the outlet opening to the end of the run, or, when grains
@@ -34,7 +43,9 @@ struct RunSummary {
 // The fields are averaged over the same fixed window, so the flow rate keeps it; the detected steady
 // state is reported beside it, with a warning when the fixed window starts before it, when none is
 // found, or when its two halves disagree (drift).
-RunSummary summarize_run(Simulation& sim, double wall_seconds, int threads, const std::vector<std::string>& warnings);
+// `replica`: which replica of `sim` (the counters of the whole run, steps and wall time, are shared).
+RunSummary summarize_run(Simulation& sim, double wall_seconds, int threads, const std::vector<std::string>& warnings,
+                         int replica = 0);
 
 // summary.json content.
 std::string summary_json(const RunSummary& s);

@@ -13,35 +13,70 @@ namespace sg {
 namespace {
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-Scene with_step(Scene scene, double dt) {
-  scene.dt = dt;
-  return scene;
+
+// The replicas' scenes with dt resolved; they must agree on everything the run's clock and events
+// share (each may differ in its grains, walls and seed).
+std::vector<Scene> resolved(const std::vector<Scene>& replicas, const TimeStepReport& ts) {
+  if (replicas.empty()) throw std::invalid_argument("Simulation: no scene");
+  std::vector<Scene> out = replicas;
+  const Scene& a = out[0];
+  for (std::size_t r = 0; r < out.size(); ++r) {
+    Scene& s = out[r];
+    const double dt = compute_time_step(s).dt;
+    const bool hopper_same = !a.hopper == !s.hopper &&
+                             (!a.hopper || (a.hopper->settle_time == s.hopper->settle_time &&
+                                            a.hopper->discharge == s.hopper->discharge));
+    const bool same = dt == ts.dt && s.end_time == a.end_time && s.timeseries_every == a.timeseries_every &&
+                      s.snapshot_every == a.snapshot_every && s.steady_after == a.steady_after &&
+                      s.statistics.enabled == a.statistics.enabled &&
+                      s.statistics.sample_every == a.statistics.sample_every &&
+                      s.stability.enabled == a.stability.enabled &&
+                      s.stability.check_every == a.stability.check_every && s.outlet_wall == a.outlet_wall &&
+                      hopper_same;
+    if (!same)
+      throw std::invalid_argument("Simulation: replica " + std::to_string(r) +
+                                  " differs from replica 0 in its time step, end time, outlet opening, discharge or "
+                                  "output cadences; replicas may differ only in their grains, walls and seed");
+    s.dt = ts.dt;
+  }
+  return out;
 }
 }  // namespace
 
+Simulation::Lane::Lane(const Scene& s)
+    : scene(s),
+      rng(s.seed ^ 0x9e3779b97f4a7c15ULL),
+      initial_grains(static_cast<std::int64_t>(s.grains.size())),
+      health(s) {}
+
 Simulation::Simulation(const Scene& scene, const std::string& backend_kind, const BackendOptions& opt)
-    : time_step_(compute_time_step(scene)),
-      scene_(with_step(scene, time_step_.dt)),
-      rng_(scene.seed ^ 0x9e3779b97f4a7c15ULL),
-      health_(scene) {
-  backend_ = make_backend(backend_kind, scene_, opt);
-  initial_grains_ = static_cast<std::int64_t>(scene_.grains.size());
-  if (scene_.hopper) {
-    switches_.open_step = steps_for(scene_.hopper->settle_time);
-    switches_.recycling = scene_.hopper->discharge == HopperSpec::Discharge::Recycle;
+    : Simulation(std::vector<Scene>{scene}, backend_kind, opt) {}
+
+Simulation::Simulation(const std::vector<Scene>& replicas, const std::string& backend_kind, const BackendOptions& opt)
+    : time_step_(compute_time_step(replicas.at(0))) {
+  std::vector<Scene> scenes = resolved(replicas, time_step_);
+  lanes_.reserve(scenes.size());
+  for (const Scene& s : scenes) lanes_.emplace_back(s);
+  backend_ = make_backend(backend_kind, scenes, opt);
+  const Scene& b = base();
+  if (b.hopper) {
+    switches_.open_step = steps_for(b.hopper->settle_time);
+    switches_.recycling = b.hopper->discharge == HopperSpec::Discharge::Recycle;
   }
-  const double sample_dt = scene_.timeseries_every > 0 ? scene_.timeseries_every : scene_.end_time / 200.0;
+  const double sample_dt = b.timeseries_every > 0 ? b.timeseries_every : b.end_time / 200.0;
   sample_every_ = std::max<std::uint64_t>(1, steps_for(sample_dt));
-  snapshot_every_ = scene_.snapshot_every > 0 ? std::max<std::uint64_t>(1, steps_for(scene_.snapshot_every)) : 0;
+  snapshot_every_ = b.snapshot_every > 0 ? std::max<std::uint64_t>(1, steps_for(b.snapshot_every)) : 0;
   // Discharged grains are looked for every simulated millisecond: they fall a few mm in that time,
   // far less than the removal depth below the outlet.
   check_every_ = std::max<std::uint64_t>(1, steps_for(1e-3));
-  if (scene_.hopper && scene_.statistics.enabled) {
-    fields_ = std::make_unique<FieldAccumulator>(statistics_grid(scene_), scene_.gravity, scene_.statistics.epsilons);
-    fields_every_ = std::max<std::uint64_t>(1, steps_for(scene_.statistics.sample_every));
+  if (b.hopper && b.statistics.enabled) {
+    for (Lane& l : lanes_)
+      l.fields = std::make_unique<FieldAccumulator>(statistics_grid(l.scene), l.scene.gravity,
+                                                    l.scene.statistics.epsilons);
+    fields_every_ = std::max<std::uint64_t>(1, steps_for(b.statistics.sample_every));
   }
-  if (health_.enabled()) health_every_ = std::max<std::uint64_t>(1, steps_for(scene_.stability.check_every));
-  health_.check(*backend_, 0, 0.0);
+  if (lanes_[0].health.enabled()) health_every_ = std::max<std::uint64_t>(1, steps_for(b.stability.check_every));
+  check_health();
   sample();
 }
 
@@ -60,83 +95,142 @@ FieldGrid statistics_grid(const Scene& s) {
   return g;
 }
 
-std::uint64_t Simulation::steps_for(double t) const { return static_cast<std::uint64_t>(std::llround(t / scene_.dt)); }
+std::uint64_t Simulation::steps_for(double t) const { return static_cast<std::uint64_t>(std::llround(t / base().dt)); }
 
 std::int64_t Simulation::grains_in_hopper(const ParticleView& v) const {
-  if (!scene_.hopper) return static_cast<std::int64_t>(v.count);
+  if (!base().hopper) return static_cast<std::int64_t>(v.count);
   std::int64_t n = 0;
   for (std::size_t i = 0; i < v.count; ++i) n += v.z[i] > 0.0;
   return n;
 }
 
+ParticleView Simulation::replica_slice(const ParticleView& all, int r) const {
+  const std::size_t first = backend_->replica_first(r);
+  return slice_of(all, first, backend_->replica_first(r + 1) - first);
+}
+
+ParticleView Simulation::replica_view(int r) {
+  if (const ReplicaFailure* f = failure(r)) return make_host_view(f->last_good);
+  return replica_slice(backend_->host_view(), r);
+}
+
+bool Simulation::all_stopped() const {
+  for (const Lane& l : lanes_)
+    if (!l.failure) return false;
+  return true;
+}
+
 void Simulation::sample() {
   // Grains in the hopper: centre above the bottom (z = 0) for hoppers, all grains otherwise.
-  const StateTotals t = backend_->totals(scene_.hopper ? 0.0 : -std::numeric_limits<double>::infinity());
-  TimeSeriesRow row;
-  row.time = static_cast<double>(step_) * scene_.dt;
-  row.grains_in_hopper = t.above;
-  row.discharged_grains = discharged_grains_;
-  row.discharged_mass = discharged_mass_;
-  row.kinetic_translational = t.kinetic_translational;
-  row.kinetic_rotational = t.kinetic_rotational;
-  const std::size_t n = backend_->grain_count();
-  row.mean_contacts = n ? t.contacts / static_cast<double>(n) : 0.0;
-  series_.push_back(row);
+  const double level = base().hopper ? 0.0 : -std::numeric_limits<double>::infinity();
+  const std::vector<StateTotals> totals = backend_->replica_totals(std::vector<double>(lanes_.size(), level));
+  for (std::size_t r = 0; r < lanes_.size(); ++r) {
+    Lane& l = lanes_[r];
+    if (l.failure) continue;
+    const StateTotals& t = totals[r];
+    TimeSeriesRow row;
+    row.time = static_cast<double>(step_) * base().dt;
+    row.grains_in_hopper = t.above;
+    row.discharged_grains = l.discharged_grains;
+    row.discharged_mass = l.discharged_mass;
+    row.kinetic_translational = t.kinetic_translational;
+    row.kinetic_rotational = t.kinetic_rotational;
+    const std::size_t n = backend_->replica_first(static_cast<int>(r) + 1) - backend_->replica_first(static_cast<int>(r));
+    row.mean_contacts = n ? t.contacts / static_cast<double>(n) : 0.0;
+    l.series.push_back(row);
+  }
 }
 
 void Simulation::sample_fields() {
-  const Vec3d g = scene_.gravity;
-  if (!backend_->sample_fields(fields_->grid().params(), g, fields_->epsilons())) fields_->add(backend_->host_view());
+  if (lanes_.size() == 1) {
+    FieldAccumulator& f = *lanes_[0].fields;
+    if (!backend_->sample_fields(f.grid().params(), base().gravity, f.epsilons())) f.add(backend_->host_view());
+    return;
+  }
+  const ParticleView all = backend_->host_view();
+  for (int r = 0; r < replica_count(); ++r)
+    if (!lanes_[r].failure) lanes_[r].fields->add(replica_slice(all, r));
 }
 
 void Simulation::collect_fields() {
   std::vector<double> sums;
   double snapshots = 0;
-  if (fields_ && backend_->take_field_sums(sums, snapshots)) fields_->add_sums(sums, snapshots);
+  if (lanes_[0].fields && backend_->take_field_sums(sums, snapshots)) lanes_[0].fields->add_sums(sums, snapshots);
 }
 
 void Simulation::handle_discharge() {
-  if (!scene_.removal_below_z) return;
-  const GrainSelection gone = backend_->grains_below(*scene_.removal_below_z);
+  if (!base().removal_below_z) return;
+  double below = -std::numeric_limits<double>::infinity();
+  for (const Lane& l : lanes_) below = std::max(below, *l.scene.removal_below_z);
+  const GrainSelection gone = backend_->grains_below(below);
   if (gone.size() == 0) return;
-  for (double m : gone.mass) discharged_mass_ += m;
-  discharged_grains_ += static_cast<std::int64_t>(gone.size());
+  // Each replica's share of the selection (indices ascend, replicas hold consecutive ranges).
+  std::vector<GrainSelection> mine(lanes_.size());
+  for (std::size_t k = 0; k < gone.size(); ++k) {
+    int r = 0;
+    while (gone.index[k] >= backend_->replica_first(r + 1)) ++r;
+    if (!(gone.centre[k].z < *lanes_[r].scene.removal_below_z)) continue;
+    GrainSelection& m = mine[r];
+    m.index.push_back(gone.index[k]), m.centre.push_back(gone.centre[k]), m.velocity.push_back(gone.velocity[k]);
+    m.spin.push_back(gone.spin[k]), m.radius.push_back(gone.radius[k]), m.mass.push_back(gone.mass[k]);
+  }
+  for (std::size_t r = 0; r < lanes_.size(); ++r) {
+    for (double m : mine[r].mass) lanes_[r].discharged_mass += m;
+    lanes_[r].discharged_grains += static_cast<std::int64_t>(mine[r].size());
+  }
   if (switches_.recycling) {
-    const HopperSpec& h = *scene_.hopper;
-    const TopLayer top = backend_->top_layer(recycling_obstacle_level(h));
-    const std::vector<Vec3d> spots = place_at_top(top, gone.index, gone.radius, h, rng_);
-    health_.on_relocation(gone, spots);
-    backend_->relocate_grains(gone.index, spots);
+    double level = std::numeric_limits<double>::infinity();
+    for (const Lane& l : lanes_) level = std::min(level, recycling_obstacle_level(*l.scene.hopper));
+    const TopLayer top = backend_->top_layer(level);
+    std::vector<std::size_t> index;
+    std::vector<Vec3d> spots;
+    for (int r = 0; r < replica_count(); ++r) {
+      if (mine[r].size() == 0) continue;
+      Lane& l = lanes_[r];
+      const HopperSpec& h = *l.scene.hopper;
+      const double own = recycling_obstacle_level(h);
+      const std::size_t first = backend_->replica_first(r), end = backend_->replica_first(r + 1);
+      TopLayer t;
+      for (std::size_t k = 0; k < top.index.size(); ++k)
+        if (top.index[k] >= first && top.index[k] < end && top.centre[k].z + top.radius[k] >= own)
+          t.index.push_back(top.index[k]), t.centre.push_back(top.centre[k]), t.radius.push_back(top.radius[k]);
+      const std::vector<Vec3d> placed = place_at_top(t, mine[r].index, mine[r].radius, h, l.rng);
+      l.health.on_relocation(mine[r], placed);
+      index.insert(index.end(), mine[r].index.begin(), mine[r].index.end());
+      spots.insert(spots.end(), placed.begin(), placed.end());
+    }
+    backend_->relocate_grains(index, spots);
   } else {
     std::vector<char> keep(backend_->grain_count(), 1);
-    for (std::size_t i : gone.index) keep[i] = 0;
+    for (const GrainSelection& m : mine)
+      for (std::size_t i : m.index) keep[i] = 0;
     backend_->remove_grains(keep);
   }
 }
 
 void Simulation::set_outlet_open(bool open) {
-  if (scene_.outlet_wall < 0) throw std::logic_error("set_outlet_open: the scene has no outlet");
+  if (base().outlet_wall < 0) throw std::logic_error("set_outlet_open: the scene has no outlet");
   switches_.open_step = UINT64_MAX;  // no automatic opening after a manual command
-  backend_->set_slot_open(scene_.outlet_wall, open);
-  health_.set_slot_open(scene_.outlet_wall, open);
+  backend_->set_slot_open(base().outlet_wall, open);
+  for (Lane& l : lanes_) l.health.set_slot_open(base().outlet_wall, open);
   switches_.outlet_open = open;
-  if (open && open_time_ < 0) open_time_ = static_cast<double>(step_) * scene_.dt;
+  if (open && open_time_ < 0) open_time_ = static_cast<double>(step_) * base().dt;
 }
 
 void Simulation::set_recycling(bool recycle) {
-  if (!scene_.hopper) throw std::logic_error("set_recycling: the scene has no hopper");
+  if (!base().hopper) throw std::logic_error("set_recycling: the scene has no hopper");
   switches_.recycling = recycle;
 }
 
 void Simulation::run_until(double t) {
   const std::uint64_t end = steps_for(t);
-  while (step_ < end) {
+  while (step_ < end && !all_stopped()) {
     // Next step at which something is due.
     auto next_multiple = [this](std::uint64_t every) { return every ? (step_ / every + 1) * every : UINT64_MAX; };
     std::uint64_t next = std::min({end, next_multiple(sample_every_), next_multiple(snapshot_every_),
                                    next_multiple(check_every_), next_multiple(fields_every_),
                                    next_multiple(health_every_)});
-    if (scene_.outlet_wall >= 0 && !switches_.outlet_open && switches_.open_step > step_)
+    if (base().outlet_wall >= 0 && !switches_.outlet_open && switches_.open_step > step_)
       next = std::min(next, switches_.open_step);
     const std::uint64_t n = next - step_;
     const auto t0 = Clock::now();
@@ -145,23 +239,24 @@ void Simulation::run_until(double t) {
     step_seconds_ += seconds_since(t0);
     particle_steps_ += static_cast<double>(n) * static_cast<double>(grains);
     step_ = next;
+    const double now = static_cast<double>(step_) * base().dt;
 
-    if (scene_.outlet_wall >= 0 && !switches_.outlet_open && step_ >= switches_.open_step) {
-      backend_->set_slot_open(scene_.outlet_wall, true);
-      health_.set_slot_open(scene_.outlet_wall, true);
+    if (base().outlet_wall >= 0 && !switches_.outlet_open && step_ >= switches_.open_step) {
+      backend_->set_slot_open(base().outlet_wall, true);
+      for (Lane& l : lanes_) l.health.set_slot_open(base().outlet_wall, true);
       switches_.outlet_open = true;
-      open_time_ = static_cast<double>(step_) * scene_.dt;
+      open_time_ = now;
     }
     if (step_ % check_every_ == 0) handle_discharge();
-    if (health_every_ && step_ % health_every_ == 0)
-      health_.check(*backend_, step_, static_cast<double>(step_) * scene_.dt);
+    if (health_every_ && step_ % health_every_ == 0) check_health();
     if (step_ % sample_every_ == 0) sample();
     // Fields are averaged over the steady window only.
-    if (fields_every_ && step_ % fields_every_ == 0 && switches_.outlet_open &&
-        static_cast<double>(step_) * scene_.dt >= open_time_ + scene_.steady_after)
+    if (fields_every_ && step_ % fields_every_ == 0 && switches_.outlet_open && now >= open_time_ + base().steady_after)
       sample_fields();
-    if (snapshot_every_ && step_ % snapshot_every_ == 0 && snapshot_hook_)
-      snapshot_hook_(static_cast<double>(step_) * scene_.dt, backend_->host_view());
+    if (snapshot_every_ && step_ % snapshot_every_ == 0 && !snapshot_hooks_.empty()) {
+      const ParticleView all = backend_->host_view();
+      for (const SnapshotHook& hook : snapshot_hooks_) hook(now, all);
+    }
   }
 }
 
@@ -169,21 +264,23 @@ void Simulation::run(double end, const std::function<void(const Progress&)>& pro
   const auto start = Clock::now();
   auto last = start;
   std::uint64_t last_step = step_;
+  const double dt = base().dt;
   // Advance in slices of simulated time small enough to report about every report_seconds.
-  double slice = std::max(scene_.dt, std::min(end / 100.0, 200.0 * scene_.dt));
-  while (static_cast<double>(step_) * scene_.dt < end - 0.5 * scene_.dt) {
-    const double target = std::min(end, static_cast<double>(step_) * scene_.dt + slice);
+  double slice = std::max(dt, std::min(end / 100.0, 200.0 * dt));
+  while (static_cast<double>(step_) * dt < end - 0.5 * dt && !all_stopped()) {
+    const double target = std::min(end, static_cast<double>(step_) * dt + slice);
     run_until(target);
     const double since = seconds_since(last);
     if (since < 0.2 * report_seconds) slice *= 2.0;
-    else if (since > 2.0 * report_seconds && slice > scene_.dt) slice *= 0.5;
-    if (progress && (since >= report_seconds || static_cast<double>(step_) * scene_.dt >= end - 0.5 * scene_.dt)) {
+    else if (since > 2.0 * report_seconds && slice > dt) slice *= 0.5;
+    if (progress && (since >= report_seconds || static_cast<double>(step_) * dt >= end - 0.5 * dt)) {
       Progress p;
-      p.time = static_cast<double>(step_) * scene_.dt;
+      p.time = static_cast<double>(step_) * dt;
       p.end_time = end;
       p.steps = step_;
       p.steps_per_second = static_cast<double>(step_ - last_step) / std::max(1e-9, since);
-      p.grains_in_hopper = series_.empty() ? 0 : series_.back().grains_in_hopper;
+      for (const Lane& l : lanes_)
+        if (!l.failure && !l.series.empty()) p.grains_in_hopper += l.series.back().grains_in_hopper;
       const double elapsed = seconds_since(start);
       p.eta_seconds = p.time > 0 ? elapsed * (end - p.time) / p.time : 0.0;
       progress(p);
@@ -197,9 +294,12 @@ void Simulation::run(double end, const std::function<void(const Progress&)>& pro
 void Simulation::finish() {
   collect_fields();
   // The last steps since the last check are checked too.
-  if (health_every_ && step_ % health_every_ != 0)
-    health_.check(*backend_, step_, static_cast<double>(step_) * scene_.dt);
-  if (series_.empty() || series_.back().time < static_cast<double>(step_) * scene_.dt - 0.5 * scene_.dt) sample();
+  if (health_every_ && step_ % health_every_ != 0) check_health();
+  const double now = static_cast<double>(step_) * base().dt;
+  bool due = false;
+  for (const Lane& l : lanes_)
+    due = due || (!l.failure && (l.series.empty() || l.series.back().time < now - 0.5 * base().dt));
+  if (due) sample();
 }
 
 }  // namespace sg

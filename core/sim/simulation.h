@@ -2,6 +2,11 @@
 // discharge with recycling or deletion, time-series samples, snapshots) and keeps the run's records.
 // The Scene it holds is const: what the interactive front end switches while the run goes on (outlet,
 // recycling) is the Simulation's own run state (RunSwitches).
+//
+// A run may hold several replicas (independent copies of a scene, core/scene/replicas.h) in one
+// backend: each has its own scene, random draws, discharge, records, statistics and stability check,
+// and replica r gives what its scene would alone. An unstable replica is stopped alone (its grains
+// leave the backend, its last good state is kept here) while the others go on.
 #pragma once
 
 #include <cstdint>
@@ -40,13 +45,25 @@ struct Progress {
 // Called for each snapshot due (time, view); the run writer uses it for VTK files.
 using SnapshotHook = std::function<void(double, const ParticleView&)>;
 
+// A replica stopped by a failed stability check.
+struct ReplicaFailure {
+  HealthReport report;             // the failed check
+  std::uint64_t last_good_step = 0;
+  double last_good_time = 0;       // s
+  ParticleState last_good;         // its grains at the last passing check
+};
+
 class Simulation {
  public:
   Simulation(const Scene& scene, const std::string& backend_kind, const BackendOptions& opt);
+  // One replica per scene; they must share materials, time step, end time and physics switches
+  // (std::invalid_argument names the first that does not).
+  Simulation(const std::vector<Scene>& replicas, const std::string& backend_kind, const BackendOptions& opt);
 
   // Advance to simulated time `t` (rounded to whole steps), applying every event on the way. Every
-  // stability.check_every the state is checked; a violation throws InstabilityError (the backend's
-  // checkpoint_view() then holds the state of the last passing check).
+  // stability.check_every the state is checked. With one replica a violation throws InstabilityError
+  // (the backend's checkpoint_view() then holds the state of the last passing check); with several,
+  // the replica is stopped (failure(r)) and the others go on. Returns early once every replica stopped.
   void run_until(double t);
   // run_until(end), calling `progress` about every `report_seconds` of wall time.
   void run(double end, const std::function<void(const Progress&)>& progress, double report_seconds = 0.5);
@@ -55,21 +72,31 @@ class Simulation {
   void finish();
 
   Backend& backend() { return *backend_; }
-  // The scene as given, with dt resolved to the step in use (time_step().dt); constant for the life of
-  // the Simulation: commands change the run state, not the scene.
-  const Scene& scene() const { return scene_; }
+  int replica_count() const { return static_cast<int>(lanes_.size()); }
+  // Replica r's scene as given, with dt resolved to the step in use (time_step().dt); constant for the
+  // life of the Simulation: commands change the run state, not the scene.
+  const Scene& scene(int r = 0) const { return lanes_.at(r).scene; }
   const TimeStepReport& time_step() const { return time_step_; }
-  const std::vector<TimeSeriesRow>& timeseries() const { return series_; }
+  const std::vector<TimeSeriesRow>& timeseries(int r = 0) const { return lanes_.at(r).series; }
   double outlet_open_time() const { return open_time_; }  // s, < 0 if the outlet never opened
   std::uint64_t steps() const { return step_; }
-  double particle_steps() const { return particle_steps_; }  // Σ grains over steps
+  double particle_steps() const { return particle_steps_; }  // Σ grains over steps (all replicas)
   double step_seconds() const { return step_seconds_; }      // wall time inside the backend, s
-  std::int64_t initial_grains() const { return initial_grains_; }
-  void set_snapshot_hook(SnapshotHook hook) { snapshot_hook_ = std::move(hook); }
+  std::int64_t initial_grains(int r = 0) const { return lanes_.at(r).initial_grains; }
+  // Called with the whole backend's view (every replica; replica_slice() cuts one out), in the order added.
+  void add_snapshot_hook(SnapshotHook hook) { snapshot_hooks_.push_back(std::move(hook)); }
   // Time-averaged fields over the steady window (null when the scene has no statistics); complete
   // after finish() (a GPU backend keeps its sums on the device until then).
-  const FieldAccumulator* fields() const { return fields_.get(); }
-  const HealthMonitor& health() const { return health_; }
+  const FieldAccumulator* fields(int r = 0) const { return lanes_.at(r).fields.get(); }
+  const HealthMonitor& health(int r = 0) const { return lanes_.at(r).health; }
+  double health_seconds() const { return health_seconds_; }  // wall time of every stability check, s
+  // Replica r's grains now, or its last good state once stopped.
+  ParticleView replica_view(int r);
+  // Replica r's grains within a view of the whole backend (the snapshot hook's).
+  ParticleView replica_slice(const ParticleView& all, int r) const;
+  // Set when replica r was stopped by a failed check (null while it runs).
+  const ReplicaFailure* failure(int r) const { return lanes_.at(r).failure.get(); }
+  bool all_stopped() const;
 
   // Commands of the interactive front end, applied between steps. Opening or closing the outlet by
   // hand overrides the scene's settle_time (the outlet then stays as set); the flow-rate window starts
@@ -84,11 +111,26 @@ class Simulation {
   std::int64_t grains_in_hopper(const ParticleView& v) const;
 
  private:
+  // One replica's part of the run.
+  struct Lane {
+    explicit Lane(const Scene& s);
+    Scene scene;  // with dt = time_step_.dt
+    std::mt19937_64 rng;
+    std::int64_t initial_grains = 0, discharged_grains = 0;
+    double discharged_mass = 0;  // kg
+    std::vector<TimeSeriesRow> series;
+    std::unique_ptr<FieldAccumulator> fields;
+    HealthMonitor health;
+    std::unique_ptr<ReplicaFailure> failure;
+  };
+
   std::uint64_t steps_for(double t) const;
   void handle_discharge();
   void sample();
   void sample_fields();   // one field snapshot, on the backend's side when it can
-  void collect_fields();  // move the backend's field sums into fields_
+  void collect_fields();  // move the backend's field sums into the fields
+  void check_health();    // every running replica; stops (or, with one, throws for) a failing one
+                          // (replica_health.cpp)
 
   // What commands between steps switch; starts from the scene's settings.
   struct RunSwitches {
@@ -97,25 +139,23 @@ class Simulation {
     std::uint64_t open_step = 0;  // step at which the outlet opens by itself (UINT64_MAX after a command)
   };
 
+  // What every replica shares (time step, end time, events, cadences): replica 0's scene.
+  const Scene& base() const { return lanes_[0].scene; }
+
   TimeStepReport time_step_;
-  const Scene scene_;  // with dt = time_step_.dt
+  std::vector<Lane> lanes_;
   std::unique_ptr<Backend> backend_;
-  std::mt19937_64 rng_;
-  SnapshotHook snapshot_hook_;
+  std::vector<SnapshotHook> snapshot_hooks_;
+  std::vector<std::size_t> checkpoint_first_;  // replica_first of every replica when the checkpoint was kept
 
   RunSwitches switches_;
   std::uint64_t step_ = 0;
   double open_time_ = -1;
   std::uint64_t sample_every_ = 1, snapshot_every_ = 0, check_every_ = 1;  // in steps
-  std::int64_t discharged_grains_ = 0;
-  double discharged_mass_ = 0;
   double particle_steps_ = 0;
   double step_seconds_ = 0;
-  std::int64_t initial_grains_ = 0;
-  std::vector<TimeSeriesRow> series_;
-  std::unique_ptr<FieldAccumulator> fields_;
+  double health_seconds_ = 0;
   std::uint64_t fields_every_ = 0;  // steps between field snapshots (0: none)
-  HealthMonitor health_;
   std::uint64_t health_every_ = 0;  // steps between stability checks (0: none)
 };
 
