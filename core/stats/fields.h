@@ -52,6 +52,7 @@ class FieldAccumulator {
   void add_sums(const std::vector<double>& cell_sums, double snapshots);
   int sums_per_cell() const { return kFieldSumsFixed + static_cast<int>(eps_.size()); }
   std::size_t snapshots() const { return static_cast<std::size_t>(snapshots_); }
+  const std::vector<double>& sums() const { return sums_; }  // (cells x sums_per_cell()), for comparisons
 
   const FieldGrid& grid() const { return grid_; }
   const std::vector<double>& epsilons() const { return eps_; }

@@ -1,0 +1,161 @@
+// A run of several replicas (Simulation over one backend): replica r gives, to the bit, the time series,
+// fields and final state of its scene run alone — through settling, the outlet opening, recycling or
+// deletion — and an unstable replica stops alone while the others go on unchanged.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "core/physics/timestep.h"
+#include "core/scene/replicas.h"
+#include "core/sim/simulation.h"
+#include "support/scene_samples.h"
+
+namespace sg {
+namespace {
+
+// The 60-grain test hopper, opening at 0.05 s, with fields from 0.02 s after the opening; replicas
+// of other seeds, outlet widths and grain counts.
+Scene replicated_hopper(const std::string& discharge) {
+  std::string text = test::edited(test::kUnnamedHopper, "outlet_width = 0.012",
+                                  "outlet_width = 0.012\nsettle_time = 0.05\ndischarge = \"" + discharge + "\"");
+  text += "\n[flow]\nsteady_after = 0.02\n\n[statistics]\nsample_every = 0.002\n";
+  text += "\n[replicas]\nseeds = [7, 8, 9]\noutlet_width = [0.012, 0.010, 0.016]\ngrain_count = [60, 50, 70]\n";
+  return test::load(text);
+}
+
+void expect_same_view(const ParticleView& a, const ParticleView& b, int replica) {
+  ASSERT_EQ(a.count, b.count) << "replica " << replica;
+  const double* const pa[] = {a.x, a.y, a.z, a.vx, a.vy, a.vz, a.wx, a.wy, a.wz, a.fx, a.fy, a.fz, a.radius, a.mass};
+  const double* const pb[] = {b.x, b.y, b.z, b.vx, b.vy, b.vz, b.wx, b.wy, b.wz, b.fx, b.fy, b.fz, b.radius, b.mass};
+  for (int f = 0; f < 14; ++f)
+    EXPECT_EQ(std::memcmp(pa[f], pb[f], a.count * sizeof(double)), 0) << "replica " << replica << " field " << f;
+  EXPECT_EQ(std::memcmp(a.id, b.id, a.count * sizeof(std::int32_t)), 0) << "replica " << replica;
+  EXPECT_EQ(std::memcmp(a.contacts, b.contacts, a.count * sizeof(std::int32_t)), 0) << "replica " << replica;
+}
+
+void expect_same_series(const std::vector<TimeSeriesRow>& a, const std::vector<TimeSeriesRow>& b, int replica) {
+  ASSERT_EQ(a.size(), b.size()) << "replica " << replica;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(a[k].time, b[k].time);
+    EXPECT_EQ(a[k].grains_in_hopper, b[k].grains_in_hopper) << "replica " << replica << " row " << k;
+    EXPECT_EQ(a[k].discharged_grains, b[k].discharged_grains) << "replica " << replica << " row " << k;
+    EXPECT_EQ(a[k].discharged_mass, b[k].discharged_mass) << "replica " << replica << " row " << k;
+    EXPECT_EQ(a[k].kinetic_translational, b[k].kinetic_translational) << "replica " << replica << " row " << k;
+    EXPECT_EQ(a[k].kinetic_rotational, b[k].kinetic_rotational) << "replica " << replica << " row " << k;
+    EXPECT_EQ(a[k].mean_contacts, b[k].mean_contacts) << "replica " << replica << " row " << k;
+  }
+}
+
+void expect_replicas_equal_their_scenes_alone(const std::string& discharge) {
+  const Scene base = replicated_hopper(discharge);
+  const std::vector<Scene> scenes = replica_scenes(base);
+  BackendOptions opt;
+  opt.threads = 2;
+  Simulation batch(scenes, "cpu", opt);
+  ASSERT_EQ(batch.replica_count(), 3);
+  const double end = 0.12;
+  batch.run(end, nullptr);
+  for (int r = 0; r < 3; ++r) {
+    Simulation alone(scenes[r], "cpu", opt);
+    alone.run(end, nullptr);
+    SCOPED_TRACE("replica " + std::to_string(r) + ", " + discharge);
+    EXPECT_EQ(batch.failure(r), nullptr);
+    EXPECT_GT(alone.timeseries().back().discharged_grains, 0) << "the outlet let grains through";
+    expect_same_series(batch.timeseries(r), alone.timeseries(), r);
+    expect_same_view(batch.replica_view(r), alone.backend().host_view(), r);
+    ASSERT_NE(batch.fields(r), nullptr);
+    ASSERT_GT(alone.fields()->snapshots(), 0u);
+    EXPECT_EQ(batch.fields(r)->snapshots(), alone.fields()->snapshots());
+    EXPECT_EQ(batch.fields(r)->sums(), alone.fields()->sums()) << "the fields, to the bit";
+    EXPECT_EQ(batch.health(r).last_energy(), alone.health().last_energy());
+  }
+  // The replicas did differ: other outlets and fills give other discharges.
+  EXPECT_NE(batch.timeseries(0).back().discharged_grains, batch.timeseries(2).back().discharged_grains);
+}
+
+TEST(ReplicaRun, EachReplicaGivesItsSceneAloneToTheBitWhileRecycling) {
+  expect_replicas_equal_their_scenes_alone("recycle");
+}
+
+TEST(ReplicaRun, EachReplicaGivesItsSceneAloneToTheBitWhileDeleting) {
+  expect_replicas_equal_their_scenes_alone("delete");
+}
+
+// A column of 20 glass grains (d = 4 mm) 1 mm apart above a rigid floor, checked every step.
+Scene column() {
+  Scene s;
+  s.name = "column";
+  s.type = Scene::Type::Particles;
+  s.materials.push_back(Material{"glass", 5e7, 0.3, 2500, 0.5, 0.5, false});
+  s.materials.push_back(Material{"floor", 0, 0, 0, 0.5, 0.5, true});
+  s.pair_restitution.assign(4, 0.5);
+  s.pair_friction.assign(4, 0.5);
+  Wall<double> floor;
+  floor.material = 1;
+  s.walls.push_back(floor);
+  for (int k = 0; k < 20; ++k) {
+    ExplicitGrain g;
+    g.radius = 0.002;
+    g.position = {0.0001 * k, 0, 0.0025 + 0.005 * k};
+    s.grains.push_back(g);
+  }
+  s.dt = 0.1 * rayleigh_time(0.002, 2500, 5e7, 0.3);
+  s.end_time = 0.01;
+  s.stability.check_every = s.dt;
+  return s;
+}
+
+TEST(ReplicaRun, AnUnstableReplicaStopsAloneAndTheOthersGoOnUnchanged) {
+  // Replica 1's lowest grain is fired into the floor at 20 m/s: it sinks in by more than a quarter of
+  // its radius (Hertz: ~0.7 mm of 2 mm), which the overlap check stops.
+  std::vector<Scene> scenes(3, column());
+  scenes[1].grains[0].velocity = {0, 0, -20.0};
+  scenes[2].grains[5].velocity = {0.1, 0, 0};  // replica 2 differs from replica 0 too
+  Simulation batch(scenes, "cpu", BackendOptions{});
+  batch.run(scenes[0].end_time, nullptr);
+  EXPECT_EQ(batch.steps(), static_cast<std::uint64_t>(std::llround(scenes[0].end_time / scenes[0].dt)))
+      << "the run went on to its end";
+  const ReplicaFailure* f = batch.failure(1);
+  ASSERT_NE(f, nullptr) << "replica 1 was not stopped";
+  EXPECT_EQ(f->report.issue, HealthIssue::WallOverlap);
+  EXPECT_EQ(f->report.grain_id, 0);
+  EXPECT_EQ(f->report.step, f->last_good_step + 1) << "checked every step";
+  EXPECT_EQ(batch.backend().replica_first(2) - batch.backend().replica_first(1), 0u) << "its grains left the run";
+  // Its last good state is kept, and it passes every check.
+  const ParticleView good = batch.replica_view(1);
+  ASSERT_EQ(good.count, 20u);
+  EXPECT_TRUE(scan_health(good, NeighborList{}, batch.health(1).limits(), 1).ok());
+  EXPECT_EQ(batch.timeseries(1).back().time <= f->report.time, true) << "its records end at the failure";
+  for (int r : {0, 2}) {
+    EXPECT_EQ(batch.failure(r), nullptr);
+    Simulation alone(scenes[r], "cpu", BackendOptions{});
+    alone.run(scenes[r].end_time, nullptr);
+    expect_same_view(batch.replica_view(r), alone.backend().host_view(), r);
+    expect_same_series(batch.timeseries(r), alone.timeseries(), r);
+  }
+  // Alone, replica 1 stops the run with the same report.
+  Simulation bad(scenes[1], "cpu", BackendOptions{});
+  try {
+    bad.run(scenes[1].end_time, nullptr);
+    FAIL() << "replica 1 alone did not stop";
+  } catch (const InstabilityError& e) {
+    EXPECT_EQ(e.report().step, f->report.step);
+    EXPECT_EQ(e.last_good_step(), f->last_good_step);
+  }
+}
+
+TEST(ReplicaRun, ReplicasThatCannotShareAClockAreRefusedByIndex) {
+  std::vector<Scene> scenes(3, column());
+  scenes[2].end_time = 0.02;
+  try {
+    Simulation sim(scenes, "cpu", BackendOptions{});
+    FAIL() << "replicas of different end times were accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("replica 2"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace sg
