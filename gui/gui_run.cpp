@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "core/scene/replicas.h"
 #include "gui/gui_app.h"
 
 namespace sg::gui {
@@ -53,8 +54,8 @@ bool GuiApp::run_script_command() {
     quit_ = true;
   }
   // Commands that take frames make the script wait: steps (owed steps), frames, a screenshot.
-  const bool waits = verb == "play" || verb == "step" || verb == "frames" || verb == "screenshot" ||
-                     verb == "reset" || verb == "restart" || verb == "open" || verb == "close";
+  const bool waits = verb == "play" || verb == "step" || verb == "frames" || verb == "screenshot" || verb == "reset" ||
+                     verb == "restart" || verb == "open" || verb == "close";
   return !waits;
 }
 
@@ -64,6 +65,8 @@ int run_gui(const GuiOptions& options) {
   SceneSource source = read_scene_source(options.scene_path);
   const LoadedScene loaded = load_scene_string(source.text, source.name);
   for (const auto& w : loaded.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  if (const std::string w = replicas_ignored(loaded.scene, "gui"); !w.empty())
+    std::fprintf(stderr, "warning: %s\n", w.c_str());
 
   const auto no_display = [](const std::string& why) {
     std::fprintf(stderr,

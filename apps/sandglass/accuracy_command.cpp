@@ -24,6 +24,7 @@
 
 #include "apps/sandglass/embedded_files.h"
 #include "apps/sandglass/validate_cases.h"
+#include "core/scene/replicas.h"
 #include "core/io/atomic_file.h"
 #include "core/scene/embedded_scene.h"
 #include "core/scene/scene_loader.h"
@@ -190,6 +191,8 @@ std::vector<AccuracyRow> hopper_rows(const AccuracyArgs& a, const std::string& o
   const LoadedScene base = a.scene.empty()
                                ? load_scene_string(embedded_default_scene(), "<embedded hopper_default.toml>")
                                : load_scene_file(a.scene);
+  if (const std::string w = replicas_ignored(base.scene, "accuracy"); !w.empty())
+    std::fprintf(stderr, "warning: %s\n", w.c_str());
   const HopperAccuracySize size{a.grains, a.hopper_time, a.settle_time};
   BackendOptions opt;
   opt.threads = a.threads > 0 ? a.threads : omp_get_max_threads();

@@ -24,6 +24,12 @@ void add_bench_options(CLI::App& cmd, BenchArgs& a) {
   cmd.add_option("--only", a.only, "Run only the cases whose name contains this text");
   cmd.add_flag("--specialisations", a.specialisations,
                "Time the specialised loops (frictionless, rotation off, 2D) against the general loop instead");
+  cmd.add_option("--replicas", a.replicas,
+                 "Time the default hopper discharging as R replicas in one run instead, for each R listed "
+                 "(e.g. 1,16,64,256)")
+      ->delimiter(',')
+      ->check(CLI::Range(1, 65536))
+      ->excludes("--specialisations");
 }
 
 int bench_command(const BenchArgs& a) {
@@ -35,7 +41,7 @@ int bench_command(const BenchArgs& a) {
   // On the CPU the 1M-grain cases run 1 % of the GPU's steps, so that the table takes minutes.
   // The specialisation cases are 3,000 grains or fewer, full length on either; a GPU also runs them
   // on the 1M-grain wide hopper.
-  const double scale = a.scale.value_or(gpu || a.specialisations ? 1.0 : 0.01);
+  const double scale = a.scale.value_or(gpu || a.specialisations || !a.replicas.empty() ? 1.0 : 0.01);
   auto text = [](const std::string& name) {
     const char* t = embedded_file(name);
     if (!t) throw std::runtime_error("bench: scene " + name + " is not embedded in this binary");
@@ -43,7 +49,8 @@ int bench_command(const BenchArgs& a) {
   };
   std::vector<BenchRow> rows;
   std::string device;
-  const std::vector<BenchCase> cases = a.specialisations
+  const std::vector<BenchCase> cases = !a.replicas.empty() ? replica_bench_cases(a.replicas, scale)
+                                       : a.specialisations
                                            ? specialisation_bench_cases(scale, gpu ? text("wide_hopper_1m.toml") : "")
                                            : standard_bench_cases(text, scale);
   std::vector<const BenchCase*> selected;

@@ -5,6 +5,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace sg::app {
 
@@ -16,6 +17,7 @@ struct BenchArgs {
   std::optional<double> scale;   // step multiplier; default 1 (GPU) or 0.01 (CPU)
   std::string only;              // substring filter on case names
   bool specialisations = false;  // run specialisation_bench_cases() instead of the standard cases
+  std::vector<int> replicas;     // --replicas 1,16,64,256: replica_bench_cases() instead
 };
 
 void add_bench_options(CLI::App& cmd, BenchArgs& args);

@@ -94,6 +94,11 @@ SeedRun read_summary(const std::string& file, std::uint64_t seed) {
   if (!j.is_object())
     throw std::runtime_error(of_run + file + ": a JSON object is allowed (as `sandglass run` writes), not a " +
                              j.type_name());
+  if (j.contains("groups") && j.contains("replicas"))
+    throw std::runtime_error(of_run + file +
+                             ": the summary of a run of replicas ([replicas] in the scene, or --replicas); an ensemble "
+                             "runs the scene alone once per seed: leave them out, or use `sandglass run --replicas N`, "
+                             "whose summary.json holds the mean over the replicas");
   const auto flow = j.find("mean_flow_rate");
   if (flow == j.end() || !flow->is_object())
     throw std::runtime_error(of_run + file + ": no mean_flow_rate object in it (as `sandglass run` writes)");

@@ -61,7 +61,8 @@ int run_replicas(const RunArgs& a, const LoadedScene& ls, const std::string& out
 
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::vector<RunSummary> summaries;
-  for (int r = 0; r < sim.replica_count(); ++r) summaries.push_back(summarize_run(sim, wall, opt.threads, ls.warnings, r));
+  for (int r = 0; r < sim.replica_count(); ++r)
+    summaries.push_back(summarize_run(sim, wall, opt.threads, ls.warnings, r));
   output.write_final(summaries);
   const RunSummary& run = summaries[0];
   std::printf("done         %llu steps in %.2f s wall (%.3g particle-steps/s over all replicas), %llu neighbour "

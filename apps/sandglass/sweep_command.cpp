@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "apps/sandglass/cli_checks.h"
+#include "core/scene/replicas.h"
 #include "core/io/atomic_file.h"
 #include "core/scene/embedded_scene.h"
 #include "core/scene/scene_loader.h"
@@ -79,6 +80,8 @@ int sweep_command(const SweepArgs& a) {
   const LoadedScene base = a.scene.empty()
                                ? load_scene_string(embedded_default_scene(), "<embedded hopper_default.toml>")
                                : load_scene_file(a.scene);
+  if (const std::string w = replicas_ignored(base.scene, "sweep"); !w.empty())
+    std::fprintf(stderr, "warning: %s\n", w.c_str());
   if (!base.scene.hopper)
     throw std::runtime_error("sweep: " + base.scene.source_path + " is not a hopper or silo scene");
   const HopperSpec& h = *base.scene.hopper;

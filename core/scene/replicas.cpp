@@ -71,9 +71,15 @@ void set_replica_count(Scene& s, int count) {
   for (const auto& [key, size] : lists)
     if (size > 0 && static_cast<int>(size) != count)
       throw std::runtime_error(flag + ": " + s.source_path + ":" + std::to_string(rs.line) + ": replicas." + key +
-                               " has " + std::to_string(size) + " entries; give --replicas " +
-                               std::to_string(size) + " or list one per replica");
+                               " has " + std::to_string(size) + " entries; give --replicas " + std::to_string(size) +
+                               " or list one per replica");
   rs.count = count;
+}
+
+std::string replicas_ignored(const Scene& s, const std::string& command) {
+  if (s.replicas.count == 0) return "";
+  return s.source_path + ":" + std::to_string(s.replicas.line) + ": replicas: ignored: `sandglass " + command +
+         "` runs the scene alone (replicas run with `sandglass run`)";
 }
 
 std::uint64_t replica_seed(const Scene& s, int r) {

@@ -25,6 +25,10 @@ void set_replica_count(Scene& s, int count);
 // replica's fill does not fit below the hopper's top.
 std::vector<Scene> replica_scenes(const Scene& scene);
 
+// For the commands that run a scene alone (sweep, accuracy, gui): the warning that its [replicas]
+// table is not used ("" when it has none).
+std::string replicas_ignored(const Scene& scene, const std::string& command);
+
 // The seed of replica r.
 std::uint64_t replica_seed(const Scene& scene, int r);
 

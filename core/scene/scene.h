@@ -89,11 +89,11 @@ struct StabilitySpec {
 // [replicas]: independent copies of a hopper or silo scene in one run (core/scene/replicas.h). Each
 // list has one entry per replica, or is empty (every replica keeps the scene's value).
 struct ReplicaSpec {
-  int count = 0;                      // 0: no [replicas] table (a run of the scene alone)
-  std::vector<std::uint64_t> seeds;   // default: scene.seed + r
-  std::vector<double> outlet_width;   // m (hopper.outlet_width or silo.outlet_diameter)
-  std::vector<int> grain_count;       // grains.count
-  int line = 0;                       // line of the [replicas] table in the scene file, for messages
+  int count = 0;                     // 0: no [replicas] table (a run of the scene alone)
+  std::vector<std::uint64_t> seeds;  // default: scene.seed + r
+  std::vector<double> outlet_width;  // m (hopper.outlet_width or silo.outlet_diameter)
+  std::vector<int> grain_count;      // grains.count
+  int line = 0;                      // line of the [replicas] table in the scene file, for messages
 };
 
 struct Scene {

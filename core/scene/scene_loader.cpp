@@ -32,8 +32,8 @@ struct MaterialIndex {
     if (it != by_name.end()) return it->second;
     std::string known;
     for (const auto& [n, i] : by_name) known += (known.empty() ? "\"" : ", \"") + n + "\"";
-    r.require(false, key, "unknown material \"" + name + "\"; defined: " +
-                              (known.empty() ? std::string("none") : known));
+    r.require(false, key,
+              "unknown material \"" + name + "\"; defined: " + (known.empty() ? std::string("none") : known));
     return 0;
   }
 };
@@ -158,8 +158,9 @@ void read_materials(TomlReader& top, Scene& s, MaterialIndex& index) {
     m.name = r.string("name", "");
     r.require(!m.name.empty(), "name", "missing or empty; every material needs a unique name");
     if (index.by_name.count(m.name))
-      r.require(false, "name", "material \"" + m.name + "\" is defined twice (first as materials[" +
-                                   std::to_string(index.by_name[m.name]) + "]); names must be unique");
+      r.require(false, "name",
+                "material \"" + m.name + "\" is defined twice (first as materials[" +
+                    std::to_string(index.by_name[m.name]) + "]); names must be unique");
     m.rigid = r.boolean("rigid", false);
     if (m.rigid) {
       r.require(!r.has("youngs_modulus") && !r.has("poisson_ratio"), "rigid",
@@ -240,8 +241,8 @@ void read_particles(TomlReader& top, Scene& s, MaterialIndex& index) {
       const double reach = s.grains[i].radius + s.grains[j].radius;
       if (s.grains[i].radius > 0 && s.grains[j].radius > 0 && glm::dot(d, d) < reach * reach)
         top.diagnostics().error(lines[j], "particles[" + std::to_string(j) + "].position",
-                                "overlaps particles[" + std::to_string(i) + "] (line " +
-                                    std::to_string(lines[i]) + "); explicit grains must start apart");
+                                "overlaps particles[" + std::to_string(i) + "] (line " + std::to_string(lines[i]) +
+                                    "); explicit grains must start apart");
     }
 }
 
@@ -331,11 +332,15 @@ LoadedScene parse_document(const toml::table& doc, const std::string& source, Di
   frac.precision(3);
   frac << ts.dt_over_rayleigh;
   if (ts.dt_over_rayleigh > kDtRefuseFraction && !s.allow_unsafe_dt)
-    diag.error(line, key, "dt = " + frac.str() + " T_R exceeds the safe limit 0.5 T_R; lower it or set "
-                          "time.allow_unsafe_dt = true to run anyway");
+    diag.error(line, key,
+               "dt = " + frac.str() +
+                   " T_R exceeds the safe limit 0.5 T_R; lower it or set "
+                   "time.allow_unsafe_dt = true to run anyway");
   else if (ts.dt_over_rayleigh > kDtRefuseFraction)
-    diag.warning(line, key, "dt = " + frac.str() + " T_R exceeds the safe limit 0.5 T_R; running anyway "
-                            "because time.allow_unsafe_dt = true");
+    diag.warning(line, key,
+                 "dt = " + frac.str() +
+                     " T_R exceeds the safe limit 0.5 T_R; running anyway "
+                     "because time.allow_unsafe_dt = true");
   else if (ts.dt_over_rayleigh > kDtWarnFraction)
     diag.warning(line, key, "dt = " + frac.str() + " T_R is above 0.2 T_R; contacts may be under-resolved");
   if (!diag.errors.empty()) throw SceneError(diag.errors);

@@ -45,9 +45,7 @@ std::string type_name(const toml::node& n) {
 
 int line_of_node(const toml::node& n) { return static_cast<int>(n.source().begin.line); }
 
-std::string Diagnostics::location(int line) const {
-  return line > 0 ? file + ":" + std::to_string(line) : file;
-}
+std::string Diagnostics::location(int line) const { return line > 0 ? file + ":" + std::to_string(line) : file; }
 void Diagnostics::error(int line, const std::string& key, const std::string& message) {
   errors.push_back(location(line) + ": " + key + ": " + message);
 }
@@ -67,9 +65,7 @@ int TomlReader::line_of(const std::string& key) const {
   const toml::node* n = table_.get(key);
   return n ? line_of_node(*n) : table_line();
 }
-std::string TomlReader::path(const std::string& key) const {
-  return prefix_.empty() ? key : prefix_ + "." + key;
-}
+std::string TomlReader::path(const std::string& key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
 
 const toml::node* TomlReader::node(const std::string& key) {
   if (std::find(known_.begin(), known_.end(), key) == known_.end()) known_.push_back(key);
@@ -77,8 +73,7 @@ const toml::node* TomlReader::node(const std::string& key) {
 }
 
 void TomlReader::type_error(const std::string& key, const std::string& expected) {
-  diag_.error(line_of(key), path(key),
-              "expected " + expected + ", got " + type_name(*table_.get(key)));
+  diag_.error(line_of(key), path(key), "expected " + expected + ", got " + type_name(*table_.get(key)));
 }
 
 void TomlReader::require(bool ok, const std::string& key, const std::string& message) {
@@ -155,8 +150,7 @@ std::string TomlReader::choice(const std::string& key, const std::string& fallba
   return fallback;
 }
 
-std::optional<Vec3<double>> TomlReader::optional_vec3(const std::string& key,
-                                                      const std::string& unit) {
+std::optional<Vec3<double>> TomlReader::optional_vec3(const std::string& key, const std::string& unit) {
   const toml::node* n = node(key);
   if (!n) return std::nullopt;
   const toml::array* a = n->as_array();
@@ -174,8 +168,7 @@ std::optional<Vec3<double>> TomlReader::optional_vec3(const std::string& key,
   return out;
 }
 
-Vec3<double> TomlReader::vec3(const std::string& key, const Vec3<double>& fallback,
-                              const std::string& unit) {
+Vec3<double> TomlReader::vec3(const std::string& key, const Vec3<double>& fallback, const std::string& unit) {
   return optional_vec3(key, unit).value_or(fallback);
 }
 
@@ -250,8 +243,7 @@ void TomlReader::finish() {
     std::string allowed;
     for (const auto& cand : known_) allowed += (allowed.empty() ? "" : ", ") + cand;
     std::string msg = "unknown key";
-    if (!best.empty() && best_d <= std::max<std::size_t>(2, key.size() / 3))
-      msg += " (did you mean \"" + best + "\"?)";
+    if (!best.empty() && best_d <= std::max<std::size_t>(2, key.size() / 3)) msg += " (did you mean \"" + best + "\"?)";
     msg += "; allowed here: " + (allowed.empty() ? std::string("none") : allowed);
     diag_.error(line_of_node(v), path(key), msg);
   }

@@ -57,12 +57,10 @@ class TomlReader {
   std::string string(const std::string& key, const std::string& fallback);
   std::optional<std::string> optional_string(const std::string& key);
   // One of `allowed`; anything else is an error listing them.
-  std::string choice(const std::string& key, const std::string& fallback,
-                     const std::vector<std::string>& allowed);
+  std::string choice(const std::string& key, const std::string& fallback, const std::vector<std::string>& allowed);
   Vec3<double> vec3(const std::string& key, const Vec3<double>& fallback, const std::string& unit);
   // A non-empty array of finite numbers.
-  std::vector<double> number_list(const std::string& key, const std::vector<double>& fallback,
-                                  const std::string& unit);
+  std::vector<double> number_list(const std::string& key, const std::vector<double>& fallback, const std::string& unit);
   // A non-empty array of whole numbers (empty when absent).
   std::vector<long long> integer_list(const std::string& key);
   std::optional<Vec3<double>> optional_vec3(const std::string& key, const std::string& unit);

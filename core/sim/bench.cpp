@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/scene/embedded_scene.h"
+#include "core/scene/replicas.h"
 #include "core/scene/scene_loader.h"
 #include "core/sim/simulation.h"
 #include "core/version.h"
@@ -44,6 +45,18 @@ std::vector<BenchCase> standard_bench_cases(const std::function<std::string(cons
   return cases;
 }
 
+std::vector<BenchCase> replica_bench_cases(const std::vector<int>& replicas, double scale) {
+  const BenchCase def = standard_bench_cases([](const std::string&) { return std::string(); }, scale).at(0);
+  std::vector<BenchCase> cases;
+  for (int r : replicas) {
+    BenchCase c = def;
+    c.name = "hopper_default/discharging/replicas-" + std::to_string(r);
+    c.replicas = r;
+    cases.push_back(c);
+  }
+  return cases;
+}
+
 namespace {
 
 // `text` with the line starting `key =` of section `[section]` replaced by `key = value`, or the line
@@ -63,7 +76,8 @@ std::string with_key(std::string text, const std::string& section, const std::st
 }  // namespace
 
 std::vector<BenchCase> specialisation_bench_cases(double scale, const std::string& wide_hopper_text) {
-  const long warm = std::max(10L, static_cast<long>(2000 * scale)), timed = std::max(10L, static_cast<long>(3000 * scale));
+  const long warm = std::max(10L, static_cast<long>(2000 * scale)),
+             timed = std::max(10L, static_cast<long>(3000 * scale));
   std::vector<BenchCase> cases;
   std::string scene_name = "hopper_default.toml";
   auto pair = [&](const std::string& name, const std::string& text, bool frictionless, bool rotation_off) {
@@ -88,7 +102,8 @@ std::vector<BenchCase> specialisation_bench_cases(double scale, const std::strin
   pair("hopper_default/rotation-off", hopper, false, true);
   // One row at y = W/2 (physics.dimensions = 2) of 1,000 grains, on the cubic lattice: a staggered one
   // would overlap within a single row.
-  pair("hopper_2d_1000", with_key(with_key(dense, "physics", "dimensions", "2"), "grains", "count", "1000"), false, false);
+  pair("hopper_2d_1000", with_key(with_key(dense, "physics", "dimensions", "2"), "grains", "count", "1000"), false,
+       false);
   if (wide_hopper_text.empty()) return cases;
   // Sizes at which a GPU's kernels, not its launches, take the time: the 1M-grain wide hopper (a touching
   // bcc lattice), and in 2D 250 rows of its 1,000 grains on the cubic lattice.
@@ -97,8 +112,8 @@ std::vector<BenchCase> specialisation_bench_cases(double scale, const std::strin
   pair("wide_hopper_1m/frictionless", wide_hopper_text, true, false);
   pair("wide_hopper_1m/rotation-off", wide_hopper_text, false, true);
   const std::string flat = with_key(wide_hopper_text, "hopper", "fill_lattice", "\"cubic\"");
-  pair("wide_hopper_2d_250k", with_key(with_key(flat, "physics", "dimensions", "2"), "grains", "count", "250000"), false,
-       false);
+  pair("wide_hopper_2d_250k", with_key(with_key(flat, "physics", "dimensions", "2"), "grains", "count", "250000"),
+       false, false);
   return cases;
 }
 
@@ -115,7 +130,8 @@ BenchRow run_bench_case(const BenchCase& c, const std::string& backend, const Ba
     for (auto& m : scene.materials) m.friction = 0;
     for (auto& mu : scene.pair_friction) mu = 0;
   }
-  Simulation sim(scene, backend, opt);
+  if (c.replicas > 1) set_replica_count(scene, c.replicas);
+  Simulation sim(replica_scenes(scene), backend, opt);
   const double warm = c.mode == BenchCase::Mode::AsScene ? c.warmup_time : c.warmup_steps * scene.dt;
   sim.run_until(warm);
   const auto before = sim.backend().counters();
@@ -131,6 +147,7 @@ BenchRow run_bench_case(const BenchCase& c, const std::string& backend, const Ba
   r.precision = r.backend == "cuda-float" ? "float" : "double";
   r.device = compute_device_description(sim.backend());
   r.grains = static_cast<long long>(sim.backend().grain_count());
+  r.replicas = sim.replica_count();
   r.steps = static_cast<long long>(sim.backend().counters().steps - before.steps);
   r.wall_seconds = wall;
   if (dev0 >= 0) r.device_seconds = sim.backend().device_seconds() - dev0;
@@ -172,7 +189,8 @@ std::string bench_json(const std::vector<BenchRow>& rows, const std::string& dev
   j["device"] = device;
   for (const auto& r : rows) {
     nlohmann::ordered_json row;
-    row["scene"] = r.scene, row["grains"] = r.grains, row["backend"] = r.backend, row["precision"] = r.precision;
+    row["scene"] = r.scene, row["grains"] = r.grains, row["replicas"] = r.replicas, row["backend"] = r.backend,
+    row["precision"] = r.precision;
     row["steps"] = r.steps, row["wall_seconds"] = r.wall_seconds;
     row["device_seconds"] = r.device_seconds >= 0 ? nlohmann::ordered_json(r.device_seconds) : nlohmann::ordered_json();
     row["particle_steps_per_second"] = r.particle_steps_per_second;

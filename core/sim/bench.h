@@ -20,18 +20,20 @@ struct BenchCase {
   bool frictionless = false;  // set μ = 0 everywhere (the specialised force loop runs)
   bool rotation_off = false;  // physics.rotation = false
   bool general_loop = false;  // BackendOptions::specialise = false: the general loop on the same scene
+  int replicas = 1;           // replicas of the scene in one run (seeds seed + r)
 };
 
 struct BenchRow {
   std::string scene, backend, precision;
-  std::string device;  // what it ran on (GPU name, or CPU model and cores)
-  long long grains = 0;
+  std::string device;    // what it ran on (GPU name, or CPU model and cores)
+  long long grains = 0;  // in all replicas
+  int replicas = 1;
   long long steps = 0;
-  double wall_seconds = 0;              // timed part only, s
-  double device_seconds = -1;           // CUDA-event time of the timed part (−1 on the CPU), s
-  double particle_steps_per_second = 0; // Σ grains over timed steps / wall_seconds
-  long long neighbor_rebuilds = 0;      // during the timed part
-  double mean_contacts = 0;             // contacts per grain at the end
+  double wall_seconds = 0;                             // timed part only, s
+  double device_seconds = -1;                          // CUDA-event time of the timed part (−1 on the CPU), s
+  double particle_steps_per_second = 0;                // Σ grains over timed steps / wall_seconds
+  long long neighbor_rebuilds = 0;                     // during the timed part
+  double mean_contacts = 0;                            // contacts per grain at the end
   std::vector<std::pair<std::string, double>> phases;  // SANDGLASS_PROFILE=1 on CUDA
 };
 
@@ -50,6 +52,10 @@ std::vector<BenchCase> standard_bench_cases(const std::function<std::string(cons
 // wide_hopper_1m.toml (the GPU's cases), the same pairs follow on its 1,000,000 grains (friction,
 // frictionless, rotation off) and on a 2D version of it with 250,000 grains.
 std::vector<BenchCase> specialisation_bench_cases(double scale, const std::string& wide_hopper_text = "");
+
+// `sandglass bench --replicas R1,R2,...`: the default hopper discharging (as its standard row: 0.6 s of
+// warm-up, then 20,000 steps × scale) as R replicas of seeds seed … seed + R − 1 in one run, for each R.
+std::vector<BenchCase> replica_bench_cases(const std::vector<int>& replicas, double scale);
 
 BenchRow run_bench_case(const BenchCase& c, const std::string& backend, const BackendOptions& opt);
 

@@ -114,8 +114,9 @@ std::string ensemble_json(const RunSummary& run, const std::vector<RunSummary>& 
       if (s->steady.found) ++steady, steady_rate.push_back(s->steady.rate.rate);
     }
     g["replica_indices"] = index;
-    g["completed"] = static_cast<int>(members.size()) - static_cast<int>(std::count_if(
-                         members.begin(), members.end(), [](const RunSummary* s) { return s->unstable; }));
+    g["completed"] = static_cast<int>(members.size()) -
+                     static_cast<int>(std::count_if(members.begin(), members.end(),
+                                                    [](const RunSummary* s) { return s->unstable; }));
     g["steady_detected"] = steady;
     g["flow_rate_kg_per_s"] = mean_json(ensemble_mean(rate));
     g["steady_flow_rate_kg_per_s"] = mean_json(ensemble_mean(steady_rate));

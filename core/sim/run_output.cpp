@@ -12,9 +12,8 @@
 namespace sg {
 
 std::string timeseries_csv(const std::vector<TimeSeriesRow>& rows) {
-  std::string out =
-      "time_s,grains_in_hopper,discharged_grains,discharged_mass_kg,kinetic_energy_translational_J,"
-      "kinetic_energy_rotational_J,mean_contacts\n";
+  std::string out = "time_s,grains_in_hopper,discharged_grains,discharged_mass_kg,kinetic_energy_translational_J,"
+                    "kinetic_energy_rotational_J,mean_contacts\n";
   char line[256];
   for (const auto& r : rows) {
     std::snprintf(line, sizeof line, "%.9g,%lld,%lld,%.9g,%.9g,%.9g,%.6g\n", r.time,

@@ -66,7 +66,7 @@ RunSummary summarize_run(Simulation& sim, double wall_seconds, int threads, cons
   }
   std::vector<double> t, m;
   double t_end = ts.empty() ? r.simulated_time : ts.back().time;  // an unstable replica's records end early
-  const bool deleting = sc.hopper && !sim.recycling();  // as the run ends (the GUI may have switched it)
+  const bool deleting = sc.hopper && !sim.recycling();            // as the run ends (the GUI may have switched it)
   for (const auto& row : ts) {
     if (deleting && row.time > r.outlet_open_time && 4 * row.grains_in_hopper < r.grains) {
       t_end = row.time;

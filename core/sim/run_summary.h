@@ -22,10 +22,10 @@ struct RunSummary {
   double step_seconds = 0;               // inside the backend, s
   double particle_steps_per_second = 0;  // Σ grains over steps / wall_seconds
   std::int64_t discharged_grains = 0;
-  double discharged_mass = 0;            // kg
-  double outlet_open_time = -1;          // s
-  FlowRateEstimate flow_rate;            // over the steady window
-  SteadyState steady;                    // detected from the discharged mass (core/stats/flow_rate.h)
+  double discharged_mass = 0;    // kg
+  double outlet_open_time = -1;  // s
+  FlowRateEstimate flow_rate;    // over the steady window
+  SteadyState steady;            // detected from the discharged mass (core/stats/flow_rate.h)
   // The arches of the time-averaged fields (free-fall, contact-number, velocity): height above the
   // outlet, m (NaN where none was found); empty without statistics.
   std::vector<std::pair<std::string, double>> arch_heights;
@@ -33,9 +33,9 @@ struct RunSummary {
 
   // One replica of a run of several (replica < 0: a run of the scene alone).
   int replica = -1, replicas = 1;
-  double outlet_width = 0;    // m (0: no outlet)
-  bool unstable = false;      // stopped by a failed stability check (its records end there)
-  std::string instability;    // the failed check, described
+  double outlet_width = 0;  // m (0: no outlet)
+  bool unstable = false;    // stopped by a failed stability check (its records end there)
+  std::string instability;  // the failed check, described
 };
 
 // The steady window: from steady_after past the outlet opening to the end of the run, or, when grains

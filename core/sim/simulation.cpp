@@ -23,9 +23,8 @@ std::vector<Scene> resolved(const std::vector<Scene>& replicas, const TimeStepRe
   for (std::size_t r = 0; r < out.size(); ++r) {
     Scene& s = out[r];
     const double dt = compute_time_step(s).dt;
-    const bool hopper_same = !a.hopper == !s.hopper &&
-                             (!a.hopper || (a.hopper->settle_time == s.hopper->settle_time &&
-                                            a.hopper->discharge == s.hopper->discharge));
+    const bool hopper_same = !a.hopper == !s.hopper && (!a.hopper || (a.hopper->settle_time == s.hopper->settle_time &&
+                                                                      a.hopper->discharge == s.hopper->discharge));
     const bool same = dt == ts.dt && s.end_time == a.end_time && s.timeseries_every == a.timeseries_every &&
                       s.snapshot_every == a.snapshot_every && s.steady_after == a.steady_after &&
                       s.statistics.enabled == a.statistics.enabled &&
@@ -135,7 +134,8 @@ void Simulation::sample() {
     row.discharged_mass = l.discharged_mass;
     row.kinetic_translational = t.kinetic_translational;
     row.kinetic_rotational = t.kinetic_rotational;
-    const std::size_t n = backend_->replica_first(static_cast<int>(r) + 1) - backend_->replica_first(static_cast<int>(r));
+    const std::size_t n = backend_->replica_first(static_cast<int>(r) + 1) -
+                          backend_->replica_first(static_cast<int>(r));
     row.mean_contacts = n ? t.contacts / static_cast<double>(n) : 0.0;
     l.series.push_back(row);
   }

@@ -47,10 +47,10 @@ using SnapshotHook = std::function<void(double, const ParticleView&)>;
 
 // A replica stopped by a failed stability check.
 struct ReplicaFailure {
-  HealthReport report;             // the failed check
+  HealthReport report;  // the failed check
   std::uint64_t last_good_step = 0;
-  double last_good_time = 0;       // s
-  ParticleState last_good;         // its grains at the last passing check
+  double last_good_time = 0;  // s
+  ParticleState last_good;    // its grains at the last passing check
 };
 
 class Simulation {

@@ -30,14 +30,14 @@ struct FieldGrid {
 };
 
 struct CellAverages {
-  double samples = 0;          // grain-samples that fell in the cell
-  double snapshots = 0;        // snapshots taken (same for every cell)
-  double vx = 0, vz = 0;       // mean velocity (vx: radial velocity for r–z grids), m/s
-  double speed = 0;            // mean |v|, m/s
-  double packing_fraction = 0; // mean solid fraction of the cell
-  double contacts = 0;         // mean contacts per grain
+  double samples = 0;             // grain-samples that fell in the cell
+  double snapshots = 0;           // snapshots taken (same for every cell)
+  double vx = 0, vz = 0;          // mean velocity (vx: radial velocity for r–z grids), m/s
+  double speed = 0;               // mean |v|, m/s
+  double packing_fraction = 0;    // mean solid fraction of the cell
+  double contacts = 0;            // mean contacts per grain
   std::vector<double> free_fall;  // share of free-falling grains, one per ε
-  double no_contact = 0;       // share of grains without contacts
+  double no_contact = 0;          // share of grains without contacts
 };
 
 class FieldAccumulator {

@@ -14,7 +14,8 @@ namespace {
 
 // The 60-grain test hopper, opening at 0.05 s, with a flow-rate window from 0.1 s.
 std::string hopper_scene() {
-  std::string text = test::edited(test::kNamedHopper, "outlet_width = 0.012", "outlet_width = 0.012\nsettle_time = 0.05");
+  std::string text = test::edited(test::kNamedHopper, "outlet_width = 0.012",
+                                  "outlet_width = 0.012\nsettle_time = 0.05");
   return text + "\n[flow]\nsteady_after = 0.05\n";
 }
 
@@ -23,8 +24,8 @@ TEST(CliReplicas, ReplicasFlagWritesEachReplicaAndTheEnsemble) {
   std::system(("mkdir -p '" + dir + "'").c_str());
   std::ofstream(dir + "/hopper.toml") << hopper_scene() << "\n[replicas]\noutlet_width = [0.012, 0.012, 0.016]\n";
   const std::string out = dir + "/out";
-  const test::CliResult r =
-      test::run_sandglass("run " + dir + "/hopper.toml --backend cpu --time 0.3 --seed 40 --out " + out);
+  const test::CliResult r = test::run_sandglass("run " + dir +
+                                                "/hopper.toml --backend cpu --time 0.3 --seed 40 --out " + out);
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("replicas     3 (180 grains in all): seeds 40, 41, 42"), std::string::npos) << r.output;
   for (const char* d : {"replica_000", "replica_001", "replica_002"})
@@ -46,15 +47,17 @@ TEST(CliReplicas, ReplicasFlagWritesEachReplicaAndTheEnsemble) {
   EXPECT_EQ(g["replica_indices"], nlohmann::json::array({0, 1}));
   // The ensemble mean is the mean of the two replicas' rates.
   const nlohmann::json r0 = nlohmann::json::parse(test::read_text(out + "/replica_000/summary.json"));
-  const double w0 = r0["mean_flow_rate"]["kg_per_s"].get<double>(), w1 = one["mean_flow_rate"]["kg_per_s"].get<double>();
+  const double w0 = r0["mean_flow_rate"]["kg_per_s"].get<double>(),
+               w1 = one["mean_flow_rate"]["kg_per_s"].get<double>();
   ASSERT_TRUE(r0["mean_flow_rate"]["valid"].get<bool>());
   EXPECT_DOUBLE_EQ(g["flow_rate_kg_per_s"]["mean"].get<double>(), 0.5 * (w0 + w1));
   EXPECT_NEAR(g["flow_rate_kg_per_s"]["standard_error"].get<double>(), 0.5 * std::abs(w0 - w1), 1e-12);
   // Replica 1 alone, with its seed, writes the same final state.
   const std::string alone = dir + "/alone";
   std::ofstream(dir + "/alone.toml") << hopper_scene();
-  const test::CliResult a =
-      test::run_sandglass("run " + dir + "/alone.toml --backend cpu --time 0.3 --seed 41 --no-snapshots --out " + alone);
+  const test::CliResult a = test::run_sandglass("run " + dir +
+                                                "/alone.toml --backend cpu --time 0.3 --seed 41 --no-snapshots --out " +
+                                                alone);
   ASSERT_EQ(a.code, 0) << a.output;
   EXPECT_EQ(test::read_text(alone + "/particles_final.csv"), test::read_text(out + "/replica_001/particles_final.csv"));
 }
@@ -63,7 +66,8 @@ TEST(CliReplicas, ACountTheListsDoNotHaveIsRefusedWithWhatToChange) {
   const std::string dir = test::fresh_temp_dir("cli_replicas_refused");
   std::system(("mkdir -p '" + dir + "'").c_str());
   std::ofstream(dir + "/hopper.toml") << hopper_scene() << "\n[replicas]\nseeds = [1, 2]\n";
-  const test::CliResult r = test::run_sandglass("run " + dir + "/hopper.toml --backend cpu --replicas 3 --out " + dir + "/o");
+  const test::CliResult r = test::run_sandglass("run " + dir + "/hopper.toml --backend cpu --replicas 3 --out " + dir +
+                                                "/o");
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.output.find("--replicas 3"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("replicas.seeds has 2 entries"), std::string::npos) << r.output;

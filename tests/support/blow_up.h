@@ -1,4 +1,5 @@
-// A run that must blow up: shared by the CPU and CUDA stability tests.
+// A run that must blow up, and the grain column the stability tests use: shared by the CPU and CUDA
+// stability tests.
 #pragma once
 
 #include <cstdint>
@@ -7,6 +8,10 @@
 #include "core/scene/scene.h"
 
 namespace sg::test {
+
+// A column of `n` glass grains (d = 4 mm) resting 1 mm apart above a rigid floor, with gravity, at
+// dt = dt_fraction T_R, for 0.2 s (a particles scene).
+Scene column(int n, double dt_fraction);
 
 // Runs `s` (a scene whose dt cannot resolve its contacts, checked every `check_steps` steps) on
 // `backend` to its end time and expects the run to stop with an InstabilityError that names the step

@@ -37,16 +37,18 @@ TEST(SceneReplicas, ValuesRead) {
 }
 
 TEST(SceneReplicas, RefusedValuesNameKeyAndRange) {
-  struct Bad { std::string from, to, key, says; };
-  for (const Bad& b : {Bad{"count = 3", "count = 0", "replicas.count", "[1, 65536]"},
-                       Bad{"seeds = [11, 12, 13]", "seeds = [11, 12]", "replicas.seeds", "one per replica (3)"},
-                       Bad{"seeds = [11, 12, 13]", "seeds = [11, -1, 13]", "replicas.seeds", "≥ 0"},
-                       Bad{"seeds = [11, 12, 13]", "seeds = [11, 1.5, 13]", "replicas.seeds", "whole numbers"},
-                       Bad{"outlet_width = [0.010, 0.012, 0.016]", "outlet_width = [0.010, 0.05, 0.016]",
-                           "replicas.outlet_width", "smaller than the hopper.width"},
-                       Bad{"grain_count = [50, 60, 70]", "grain_count = [50, 0, 70]", "replicas.grain_count",
-                           "[1, 2e8]"},
-                       Bad{"count = 3", "cuont = 3", "replicas.cuont", "count"}}) {
+  struct Bad {
+    std::string from, to, key, says;
+  };
+  for (const Bad& b :
+       {Bad{"count = 3", "count = 0", "replicas.count", "[1, 65536]"},
+        Bad{"seeds = [11, 12, 13]", "seeds = [11, 12]", "replicas.seeds", "one per replica (3)"},
+        Bad{"seeds = [11, 12, 13]", "seeds = [11, -1, 13]", "replicas.seeds", "≥ 0"},
+        Bad{"seeds = [11, 12, 13]", "seeds = [11, 1.5, 13]", "replicas.seeds", "whole numbers"},
+        Bad{"outlet_width = [0.010, 0.012, 0.016]", "outlet_width = [0.010, 0.05, 0.016]", "replicas.outlet_width",
+            "smaller than the hopper.width"},
+        Bad{"grain_count = [50, 60, 70]", "grain_count = [50, 0, 70]", "replicas.grain_count", "[1, 2e8]"},
+        Bad{"count = 3", "cuont = 3", "replicas.cuont", "count"}}) {
     const std::string text = edited(kReplicas, b.from, b.to);
     EXPECT_TRUE(rejected(text, line_of(text, b.to), b.key, {b.says})) << b.to;
   }

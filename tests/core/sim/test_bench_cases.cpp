@@ -1,5 +1,6 @@
 // The cases of `sandglass bench --specialisations`: pairs of the specialised and the general loop on
-// one scene, and the GPU's cases on the wide hopper, whose scenes the loader accepts.
+// one scene, and the GPU's cases on the wide hopper, whose scenes the loader accepts; the replica cases of
+// `sandglass bench --replicas`.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -8,6 +9,7 @@
 #include "core/scene/scene_loader.h"
 #include "core/sim/bench.h"
 #include "support/paths.h"
+#include "support/scene_samples.h"
 
 namespace sg {
 namespace {
@@ -47,6 +49,33 @@ TEST(BenchCases, WideHopper2dLoads) {
   EXPECT_EQ(s.dimensions, 2);
   EXPECT_EQ(s.grains.size(), 250000u);
   for (const auto& g : s.grains) ASSERT_EQ(g.position.y, s.grains[0].position.y);
+}
+
+}  // namespace
+}  // namespace sg
+
+namespace sg {
+namespace {
+
+TEST(BenchCases, ReplicaCasesTimeThatManyReplicasOfTheDefaultHopper) {
+  const std::vector<BenchCase> cases = replica_bench_cases({1, 16}, 1.0);
+  ASSERT_EQ(cases.size(), 2u);
+  EXPECT_EQ(cases[0].name, "hopper_default/discharging/replicas-1");
+  EXPECT_EQ(cases[1].replicas, 16);
+  EXPECT_EQ(cases[1].timed_steps, 20000);
+  EXPECT_DOUBLE_EQ(cases[1].warmup_time, 0.6);
+  // A short case on the 60-grain test hopper: the row counts every replica's grains.
+  BenchCase c = cases[1];
+  c.replicas = 3;
+  c.scene_text = test::kNamedHopper;
+  c.warmup_time = 0.002;
+  c.timed_steps = 20;
+  BackendOptions opt;
+  opt.threads = 1;
+  const BenchRow r = run_bench_case(c, "cpu", opt);
+  EXPECT_EQ(r.replicas, 3);
+  EXPECT_EQ(r.grains, 180);
+  EXPECT_EQ(r.steps, 20);
 }
 
 }  // namespace

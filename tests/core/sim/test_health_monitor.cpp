@@ -13,28 +13,7 @@
 namespace sg {
 namespace {
 
-// A column of `n` glass grains (d = 4 mm) resting 1 mm apart above a rigid floor, with gravity.
-Scene column(int n, double dt_fraction) {
-  Scene s;
-  s.name = "column";
-  s.type = Scene::Type::Particles;
-  s.materials.push_back(Material{"glass", 5e7, 0.3, 2500, 0.5, 0.5, false});
-  s.materials.push_back(Material{"floor", 0, 0, 0, 0.5, 0.5, true});
-  s.pair_restitution.assign(4, 0.5);
-  s.pair_friction.assign(4, 0.5);
-  Wall<double> floor;
-  floor.material = 1;
-  s.walls.push_back(floor);
-  for (int k = 0; k < n; ++k) {
-    ExplicitGrain g;
-    g.radius = 0.002;
-    g.position = {0.0001 * k, 0, 0.0025 + 0.005 * k};
-    s.grains.push_back(g);
-  }
-  s.dt = dt_fraction * rayleigh_time(0.002, 2500, 5e7, 0.3);
-  s.end_time = 0.2;
-  return s;
-}
+using test::column;
 
 TEST(HealthScan, CpuBackendAndDefaultScanAgree) {
   const Scene s = column(20, 0.1);

@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "core/physics/timestep.h"
 #include "core/scene/replicas.h"
 #include "core/sim/simulation.h"
+#include "support/blow_up.h"
 #include "support/scene_samples.h"
 
 namespace sg {
@@ -83,25 +83,9 @@ TEST(ReplicaRun, EachReplicaGivesItsSceneAloneToTheBitWhileDeleting) {
   expect_replicas_equal_their_scenes_alone("delete");
 }
 
-// A column of 20 glass grains (d = 4 mm) 1 mm apart above a rigid floor, checked every step.
+// test::column (20 grains above a floor) at dt = 0.1 T_R for 0.01 s, checked every step.
 Scene column() {
-  Scene s;
-  s.name = "column";
-  s.type = Scene::Type::Particles;
-  s.materials.push_back(Material{"glass", 5e7, 0.3, 2500, 0.5, 0.5, false});
-  s.materials.push_back(Material{"floor", 0, 0, 0, 0.5, 0.5, true});
-  s.pair_restitution.assign(4, 0.5);
-  s.pair_friction.assign(4, 0.5);
-  Wall<double> floor;
-  floor.material = 1;
-  s.walls.push_back(floor);
-  for (int k = 0; k < 20; ++k) {
-    ExplicitGrain g;
-    g.radius = 0.002;
-    g.position = {0.0001 * k, 0, 0.0025 + 0.005 * k};
-    s.grains.push_back(g);
-  }
-  s.dt = 0.1 * rayleigh_time(0.002, 2500, 5e7, 0.3);
+  Scene s = test::column(20, 0.1);
   s.end_time = 0.01;
   s.stability.check_every = s.dt;
   return s;
