@@ -25,12 +25,15 @@ struct NeighborRow {
 };
 
 // The grid: cubic cells of `cell_size` from `origin`, dims[0] x dims[1] x dims[2] cells, cell
-// (cx, cy, cz) at index (cz * dims[1] + cy) * dims[0] + cx. Computed in double on both backends, so
-// that the grid does not depend on the backend's precision.
+// (cx, cy, cz) at index first_cell + (cz * dims[1] + cy) * dims[0] + cx. Computed in double on both
+// backends, so that the grid does not depend on the backend's precision. first_cell numbers several
+// grids in one cell index space (the CUDA backend's replicas: replica r's cells follow replica r − 1's,
+// so that one sort by cell keeps each replica's grains together); a lone grid starts at 0.
 struct GridGeometry {
   double origin[3] = {0, 0, 0};  // lower corner, m
   double cell_size = 0;          // m
   int dims[3] = {1, 1, 1};
+  int first_cell = 0;  // index of cell (0, 0, 0)
 };
 
 // The largest number of cells a grid may have for n grains: a few far-flung grains cannot exhaust
@@ -64,8 +67,10 @@ SG_HD int grid_coord(const GridGeometry& grid, int a, double p) {
   return q < static_cast<double>(grid.dims[a]) ? static_cast<int>(q) : grid.dims[a] - 1;
 }
 SG_HD int grid_cell_index(const GridGeometry& grid, int cx, int cy, int cz) {
-  return (cz * grid.dims[1] + cy) * grid.dims[0] + cx;
+  return grid.first_cell + (cz * grid.dims[1] + cy) * grid.dims[0] + cx;
 }
+// The number of cells of the grid (at most max_grid_cells(n) for a grid_geometry() of n grains).
+SG_HD int grid_cell_count(const GridGeometry& grid) { return grid.dims[0] * grid.dims[1] * grid.dims[2]; }
 template <class Real>
 SG_HD int grid_cell_of(const GridGeometry& grid, Real x, Real y, Real z) {
   return grid_cell_index(grid, grid_coord(grid, 0, double(x)), grid_coord(grid, 1, double(y)),
