@@ -1,5 +1,13 @@
-// CudaBackend<Real>: the CUDA backend's class, shared by cuda_backend.cu (set-up, stepping, commands)
-// and cuda_rebuild.cu (neighbour rebuild and reorder). Included only by those two files.
+// CudaBackend<Real>: the CUDA backend's class, shared by its .cu drivers: cuda_backend.cu (set-up,
+// stepping, commands), cuda_rebuild.cu (neighbour rebuild and reorder), cuda_step_graph.cu,
+// cuda_sampling.cu and cuda_health.cu. Included only by those.
+//
+// It holds one or more replicas of a scene (make_backend with several scenes): replica r's grains are
+// [first_[r], first_[r + 1]) of every per-grain array, each grain knows its replica (a row of ints_),
+// and every kernel launch works on the grains of all replicas at once, each grain with its replica's
+// walls, plane, skin, trigger and grid. A replica's list is rebuilt only when one of its own grains
+// passed its trigger (or a command asks), exactly when and how it would be alone, so that replica r
+// gives the bits of its scene run alone (ARCHITECTURE.md, "Replicas").
 #pragma once
 
 #include <algorithm>
@@ -11,6 +19,7 @@
 #include "core/backend/cuda/cuda_backend.h"
 #include "core/backend/cuda/device_buffer.cuh"
 #include "core/backend/cuda/kernels.cuh"
+#include "core/backend/replica_layout.h"
 #include "core/physics/sphere.h"
 
 namespace sg {
@@ -35,10 +44,25 @@ struct ListBuffers {
   cuda::Neighbors<Real> view() { return {capacity, count.data(), partner.data(), partner_id.data(), spring.data()}; }
 };
 
+// The chunks of a reduction over segments of the grains (replica_layout.h's ReductionChunks), on the
+// device.
+struct SegmentTable {
+  int segments = 0, chunks = 0;
+  DeviceBuffer<std::int32_t> begin, segment, first_chunk;
+  void upload(const ReductionChunks& c, cudaStream_t s) {
+    segments = static_cast<int>(c.first_chunk.size()) - 1, chunks = c.chunks();
+    begin.upload(c.begin, s), segment.upload(c.segment, s), first_chunk.upload(c.first_chunk, s);
+  }
+  cuda::Segments view() const { return {segments, chunks, begin.data(), segment.data(), first_chunk.data()}; }
+};
+
 template <class Real>
 class CudaBackend final : public Backend {
  public:
-  CudaBackend(const Scene& scene, const BackendOptions& opt);
+  // One replica per scene (they share materials, time step, gravity, physics switches and the number
+  // of walls; grains and wall geometry may differ). Throws std::invalid_argument naming the replica
+  // that cannot share the run.
+  CudaBackend(const std::vector<Scene>& replicas, const BackendOptions& opt);
   ~CudaBackend() override {
     release_graph();
     cudaEventDestroy(start_);
@@ -56,36 +80,56 @@ class CudaBackend final : public Backend {
   void pack_instances(GrainInstance* dst, MemorySpace space, Vec3d gravity) override;
   StateTotals totals(double z_level) override;
   TopLayer top_layer(double level) override;
+  // With several replicas: false (the caller samples the host view's slices).
   bool sample_fields(const FieldGridParams& grid, Vec3d gravity, const std::vector<double>& epsilons) override;
   bool take_field_sums(std::vector<double>& sums, double& snapshots) override;
+  // Over all grains of all replicas against one set of limits (the first failure: lowest replica, then
+  // lowest index; sums over all); replicas whose walls differ want check_replica_health.
   HealthReport check_health(const HealthLimits& limits) override;
+  // Each replica on the device against its own limits, one copy back.
+  std::vector<HealthReport> check_replica_health(const std::vector<HealthLimits>& limits,
+                                                 const std::vector<char>& active) override;
+  // Each replica's totals on the device (a segmented fixed-order reduction: each replica's sums have
+  // the bits of its totals alone), one copy back.
+  std::vector<StateTotals> replica_totals(const std::vector<double>& z_level) override;
+  int replica_count() const override { return replicas_; }
+  std::size_t replica_first(int r) const override;
   void keep_checkpoint() override;
   ParticleView checkpoint_view() override;
   double device_seconds() const override { return device_seconds_; }
   std::vector<std::pair<std::string, double>> phase_seconds() const override;
   ParticleView host_view() override;
   ResidentView resident_view() override;
+  // Every replica's wall `wall` (replicas share their walls' numbering).
   void set_slot_open(int wall, bool open) override;
   void relocate_grains(const std::vector<std::size_t>& index, const std::vector<Vec3d>& position) override;
+  // Only replicas that lose grains rebuild their lists (as they would alone); the others keep theirs.
   void remove_grains(const std::vector<char>& keep) override;
   BackendCounters counters() const override { return counters_; }
   bool uses_graph() const { return use_graph_; }
 
  private:
   cuda::Grains<Real> grains();
+  cuda::Replicas<Real> replicas();
   Real* real(int row) { return reals_.data() + static_cast<std::size_t>(row) * n_; }
-  // Size every scratch array, the cell arrays and the CUB temporary storage for n_ grains, so that a
-  // rebuild allocates nothing (required inside a CUDA graph).
+  // Replica r's grains are [first[r], first[r + 1]) (set-up, removal): the device copy, the reductions'
+  // chunk tables, and size_scratch().
+  void set_layout(const std::vector<std::size_t>& first);
+  // Size every scratch array, the cell arrays and the CUB temporary storage for n_ grains in first_'s
+  // replicas, so that a rebuild allocates nothing (required inside a CUDA graph).
   void size_scratch();
-  // The neighbour rebuild as device work only (no host sync, no allocation, fixed pointers): the cell
-  // sort, the gather of every per-grain array into cell order, cell ranges, the list build into
-  // next_list_ and, with copy = kCopyList, its copy into list_. `pre_map` (device, may be null) maps
-  // the current grains to the rows of list_ (old_n of them) when a removal reordered them first.
-  // Returns the row map it used (device).
+  // The neighbour rebuild of the flagged replicas as device work only (no host sync, no allocation,
+  // fixed pointers): the cell sort, the gather of their per-grain arrays into cell order, cell ranges,
+  // the list build into next_list_ and, with copy = kCopyList, its copy into list_ (with kNoCopy the
+  // other replicas' rows are copied into next_list_ too). `pre_map` (device, may be null) maps the
+  // current grains to the rows of list_ (old_n of them) when a removal reordered them first. Returns
+  // the row map it used (device).
   const std::int32_t* rebuild_device(const std::int32_t* pre_map, int old_n, int copy);
-  // A rebuild driven from the host (between steps or in the stepwise path): rebuild_device, then
-  // grow the list if it overflowed (see finish_overflowed_rebuild).
-  void rebuild(const std::vector<std::int32_t>* keep_order);
+  // A rebuild driven from the host (between steps or in the stepwise path), of the replicas whose
+  // flag is raised: rebuild_device, then grow the list if it overflowed (see finish_overflowed_rebuild).
+  // With `removal`, its kept grains first (the caller flags the replicas that lost grains; the others'
+  // rows are kept, shifted by shift_dev_).
+  void rebuild(const ReplicaRemoval* removal);
   // After a build that overflowed (*poisoned): grow next_list_, build again from list_ until it
   // fits, make it list_. `map`: the list_ row of each grain.
   void finish_overflowed_rebuild(const std::int32_t* map, int old_n);
@@ -108,7 +152,9 @@ class CudaBackend final : public Backend {
   // Per-grain arrays, rows of n_ in one allocation each, gathered together on reorder.
   static constexpr int kReals = 20;       // x y z vx vy vz wx wy wz fx fy fz tx ty tz radius mass xr yr zr
   static constexpr int kStateReals = 17;  // the rows up to mass: the state a host view holds
-  static constexpr int kInts = 3;         // material id contacts
+  static constexpr int kInts = 4;         // material id contacts replica
+  static constexpr int kStateInts = 3;    // the rows up to contacts: the state a host view holds
+  static constexpr int kReplicaRow = 3;   // the replica of each grain
   DeviceBuffer<Real> reals_;              // (kReals x n)
   DeviceBuffer<std::int32_t> ints_;       // (kInts x n)
   DeviceBuffer<std::uint8_t> reset_;      // (n)
@@ -121,18 +167,29 @@ class CudaBackend final : public Backend {
   ListBuffers<Real> list_, next_list_;
   bool have_list_ = false;
 
-  // Neighbour-search scratch.
+  // Neighbour-search scratch. max_cells_: replica_cell_cap() of the replicas (2n + 8 for one).
   DeviceBuffer<std::uint32_t> keys_, keys_sorted_;
   DeviceBuffer<std::int32_t> order_, order_sorted_, cell_start_, cell_end_, composed_map_;
-  DeviceBuffer<unsigned char> bounds_temp_, sort_temp_;
-  std::size_t bounds_temp_bytes_ = 0, sort_temp_bytes_ = 0;
+  DeviceBuffer<unsigned char> sort_temp_;
+  std::size_t sort_temp_bytes_ = 0;
   int key_bits_ = 1, max_cells_ = 0;
-  DeviceBuffer<GridGeometry> grid_;
-  DeviceBuffer<Real> bounds_;
+  DeviceBuffer<GridGeometry> grid_;          // each replica's grid  (replicas)
+  DeviceBuffer<unsigned long long> bounds_;  // each replica's bounding box as ordered keys  (6 x replicas)
+
+  // The replicas (one for the backend of one scene).
+  int replicas_ = 1;
+  std::vector<std::size_t> first_;              // first grain of each replica; first_[replicas_] = n_  (replicas + 1)
+  std::vector<cuda::ReplicaPart<Real>> parts_;  // skin, trigger, largest radius, plane  (replicas)
+  DeviceBuffer<std::int32_t> first_dev_;        // first_ on the device  (replicas + 1)
+  DeviceBuffer<cuda::ReplicaPart<Real>> parts_dev_;
+  DeviceBuffer<int> rebuild_flags_;           // 1: the replica rebuilds at the next rebuild  (replicas)
+  DeviceBuffer<std::int32_t> shift_dev_;      // a removal's index shift of each replica's kept rows, else 0
+  SegmentTable replica_chunks_, all_chunks_;  // reductions per replica, and over all grains
+  bool rebuild_all_ = false;                  // SANDGLASS_CUDA_REBUILD=all: every replica rebuilds when one must
   // The control words the kernels set and the host reads (read_flags), one struct on the device and
   // its pinned mirror on the host.
   struct ControlWords {
-    int need_rebuild;               // a grain moved more than the trigger since the last rebuild
+    int need_rebuild;               // some replica's rebuild flag is raised (a grain passed its trigger, a command)
     int max_count;                  // the largest partner count of a list build that overflowed
     int poisoned;                   // a build overflowed inside the graph: the step was not done
     unsigned rebuilds;              // rebuilds done on the device
@@ -157,23 +214,21 @@ class CudaBackend final : public Backend {
   cudaGraphExec_t graph_exec_ = nullptr;
   std::uint64_t layout_ = 0, graph_layout_ = ~0ULL;
 
-  DeviceBuffer<PairMaterial<Real>> grain_pairs_, wall_pairs_;
-  DeviceBuffer<Wall<Real>> walls_dev_;
-  std::vector<Wall<Real>> walls_;
+  DeviceBuffer<PairMaterial<Real>> grain_pairs_;
+  DeviceBuffer<PairMaterial<Real>> wall_pairs_;  // [(replica * n_materials + grain material) * n_walls + wall]
+  DeviceBuffer<Wall<Real>> walls_dev_;           // [replica * n_walls + wall]
+  std::vector<Wall<Real>> walls_;                // the same on the host
 
-  int n_ = 0, n_materials_ = 0;
-  Real dt_, skin_, max_radius_ = 0;
-  Real trigger_ = 0;  // rebuild once a grain moved more than this since the last rebuild, m
+  int n_ = 0, n_materials_ = 0, n_walls_ = 0;  // n_walls_: each replica's
+  Real dt_;
   Vec3<Real> gravity_;
   bool clamp_normal_;
   // The compiled variant of the step kernels the scene runs (the CPU backend's switches): no friction,
   // no spin (rotation off or μ = 0), in a plane; all off with BackendOptions::specialise = false,
   // except `rotation`, which every variant honours.
   StepVariant variant_;
-  Real plane_y_ = 0;  // a 2D scene's plane (every grain's y), m
   double time_ = 0;
   double dt_seconds_ = 0;  // dt in double, for the clock
-  bool force_rebuild_ = false;
   std::uint64_t host_copy_step_ = ~0ULL;
   ParticleState host_;
   BackendCounters counters_;
@@ -196,12 +251,19 @@ class CudaBackend final : public Backend {
   DeviceBuffer<std::int32_t> select_index_;
   DeviceBuffer<int> select_count_;
   DeviceBuffer<Real> select_values_;
-  DeviceBuffer<double> partial_, totals_out_;
+  DeviceBuffer<double> partial_, totals_out_, levels_;
+  // The totals of each segment of `table`, z_level[s] its level.
+  std::vector<StateTotals> segment_totals(const SegmentTable& table, const std::vector<double>& z_level);
   DeviceBuffer<double> field_sums_, field_eps_;
   double field_snapshots_ = 0;
   DeviceBuffer<GrainInstance> instances_;  // host-space pack_instances goes through here
   // Stability check (cuda_health.cu) and the last good state, kept on the device.
+  // The check of each segment of `table` against limits[s]; segments whose active flag is 0 get an
+  // empty report.
+  std::vector<HealthReport> segment_health(const SegmentTable& table, const std::vector<HealthLimits>& limits,
+                                           const std::vector<char>& active);
   DeviceBuffer<Wall<double>> health_walls_;
+  DeviceBuffer<cuda::HealthParams> health_params_;
   DeviceBuffer<unsigned long long> health_keys_;
   DeviceBuffer<int> health_scratch_;
   DeviceBuffer<cuda::HealthResult> health_result_;
@@ -211,7 +273,7 @@ class CudaBackend final : public Backend {
   bool have_checkpoint_ = false;
   ParticleState checkpoint_host_;
   // Rows of `reals` and `ints` (n grains each) into a host state.
-  // (The first kStateReals rows of `reals` are the state a host view holds: x … mass.)
+  // (The first kStateReals rows of `reals` and kStateInts of `ints` are the state a host view holds.)
   static void download_state(const DeviceBuffer<Real>& reals, const DeviceBuffer<std::int32_t>& ints, int n,
                              ParticleState& out);
 };

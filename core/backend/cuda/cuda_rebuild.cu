@@ -1,19 +1,14 @@
-// CudaBackend<Real>'s neighbour rebuild: the device-only sequence (bounding box, grid, cell sort, reorder
-// of every per-grain array, Verlet list build with springs carried by partner id) that the step graph
-// captures, and the host-driven rebuilds around it (removals, growth of the list on overflow).
+// CudaBackend<Real>'s neighbour rebuild: the device-only sequence (bounding boxes, grids, cell sort,
+// reorder of every per-grain array, Verlet list build with springs carried by partner id) that the step
+// graph captures, and the host-driven rebuilds around it (removals, growth of the list on overflow).
+// Every step of it covers all replicas in one launch and rebuilds only the flagged ones (a grain of
+// theirs passed its trigger, or a command asked): the others keep their grain order, rows and
+// reference positions untouched, as they would alone.
 #include "core/backend/cuda/cuda_backend_impl.cuh"
 
 namespace sg::cuda_detail {
 
 namespace {
-// Gather `rows` rows of n into `order` and copy the result back, so that the buffer keeps its address.
-template <class T>
-void gather_in_place(DeviceBuffer<T>& buf, DeviceBuffer<T>& scratch, int n, int rows, const std::int32_t* order,
-                     cudaStream_t s) {
-  if (n == 0 || rows == 0) return;
-  cuda::launch_gather(buf.data(), n, scratch.data(), n, order, rows, s);
-  SG_CUDA(cudaMemcpyAsync(buf.data(), scratch.data(), sizeof(T) * n * rows, cudaMemcpyDeviceToDevice, s));
-}
 // Gather `rows` rows of old_n into new rows of n (a removal): the buffer is reallocated.
 template <class T>
 void gather_resize(DeviceBuffer<T>& buf, DeviceBuffer<T>& scratch, int old_n, int n, int rows,
@@ -25,24 +20,31 @@ void gather_resize(DeviceBuffer<T>& buf, DeviceBuffer<T>& scratch, int old_n, in
 }  // namespace
 
 template <class Real>
+void CudaBackend<Real>::set_layout(const std::vector<std::size_t>& first) {
+  first_ = first;
+  first_dev_.upload(std::vector<std::int32_t>(first.begin(), first.end()), stream_);
+  replica_chunks_.upload(reduction_chunks(first_, cuda::kReductionChunk), stream_);
+  all_chunks_.upload(reduction_chunks({0, first_.back()}, cuda::kReductionChunk), stream_);
+  size_scratch();
+}
+
+template <class Real>
 void CudaBackend<Real>::size_scratch() {
   const int n1 = std::max(n_, 1);
-  const int nw = static_cast<int>(walls_.size());
   scratch_real_.resize(static_cast<std::size_t>(kReals) * n_);
   scratch_int_.resize(static_cast<std::size_t>(kInts) * n_);
   scratch_u8_.resize(n_);
-  scratch_wall_.resize(static_cast<std::size_t>(nw) * n_);
+  scratch_wall_.resize(static_cast<std::size_t>(n_walls_) * n_);
   for (auto* b : {&keys_, &keys_sorted_}) b->resize(n1);
   for (auto* b : {&order_, &order_sorted_, &composed_map_}) b->resize(n1);
-  max_cells_ = max_grid_cells(n_);
+  // One grid per replica, numbered one after another: at most Σ (2 n_r + 8) cells (2n + 8 for one).
+  max_cells_ = replica_cell_cap(first_);
   cell_start_.resize(max_cells_), cell_end_.resize(max_cells_);
   key_bits_ = 1;
   while ((1LL << key_bits_) < max_cells_) ++key_bits_;
-  grid_.resize(1);
-  bounds_.resize(6);
-  // CUB's temporary storage for this n (the sizes depend only on n and the key bits).
-  cuda::launch_bounds(grains(), bounds_.data(), nullptr, bounds_temp_bytes_, stream_);
-  bounds_temp_.resize(std::max<std::size_t>(bounds_temp_bytes_, 1));
+  grid_.resize(replicas_);
+  bounds_.resize(6 * static_cast<std::size_t>(replicas_));
+  // CUB's temporary storage for this n (the size depends only on n and the key bits).
   cuda::sort_by_cell(keys_.data(), keys_sorted_.data(), order_.data(), order_sorted_.data(), n_, key_bits_, nullptr,
                      sort_temp_bytes_, stream_);
   sort_temp_.resize(std::max<std::size_t>(sort_temp_bytes_, 1));
@@ -53,20 +55,22 @@ template <class Real>
 const std::int32_t* CudaBackend<Real>::rebuild_device(const std::int32_t* pre_map, int old_n, int copy) {
   cudaStream_t s = stream_;
   const cuda::Grains<Real> g = grains();
-  // 1. Grid from the bounding box, cell keys, sort by cell.
-  std::size_t bytes = bounds_temp_bytes_;
-  cuda::launch_bounds(g, bounds_.data(), bounds_temp_.data(), bytes, s);
-  cuda::launch_grid_geometry(bounds_.data(), max_radius_, skin_, n_, grid_.data(), s);
-  cuda::launch_cell_keys(g, grid_.data(), keys_.data(), order_.data(), s);
-  bytes = sort_temp_bytes_;
+  const cuda::Replicas<Real> rep = replicas();
+  if (rebuild_all_) cuda::launch_flag_all(rep.rebuild, replicas_, s);
+  // 1. Each flagged replica's grid from its bounding box, cell keys, sort by cell (the replicas' cells
+  // are numbered one after another, so each replica's grains stay in its slice).
+  cuda::launch_bounds(g, replica_chunks_.view(), rep, bounds_.data(), s);
+  cuda::launch_grid_geometry(bounds_.data(), rep, grid_.data(), s);
+  cuda::launch_cell_keys(g, grid_.data(), rep, keys_.data(), order_.data(), s);
+  std::size_t bytes = sort_temp_bytes_;
   cuda::sort_by_cell(keys_.data(), keys_sorted_.data(), order_.data(), order_sorted_.data(), n_, key_bits_,
                      sort_temp_.data(), bytes, s);
-  // 2. Every per-grain array into cell order (locality for the force loop).
+  // 2. The flagged replicas' per-grain arrays into cell order (locality for the force loop).
   const std::int32_t* order = order_sorted_.data();
-  gather_in_place(reals_, scratch_real_, n_, kReals, order, s);
-  gather_in_place(ints_, scratch_int_, n_, kInts, order, s);
-  gather_in_place(reset_, scratch_u8_, n_, 1, order, s);
-  gather_in_place(wall_spring_, scratch_wall_, n_, static_cast<int>(walls_.size()), order, s);
+  cuda::launch_reorder_flagged(reals_.data(), scratch_real_.data(), n_, kReals, order, rep, s);
+  cuda::launch_reorder_flagged(ints_.data(), scratch_int_.data(), n_, kInts, order, rep, s);
+  cuda::launch_reorder_flagged(reset_.data(), scratch_u8_.data(), n_, 1, order, rep, s);
+  cuda::launch_reorder_flagged(wall_spring_.data(), scratch_wall_.data(), n_, n_walls_, order, rep, s);
   // The row of list_ that each grain had: the sort's order, composed with a removal's if there was one.
   const std::int32_t* map = have_list_ ? order : nullptr;
   if (pre_map) {
@@ -78,26 +82,26 @@ const std::int32_t* CudaBackend<Real>::rebuild_device(const std::int32_t* pre_ma
   SG_CUDA(cudaMemsetAsync(cell_end_.data(), 0, sizeof(std::int32_t) * max_cells_, s));
   cuda::launch_cell_ranges(keys_sorted_.data(), n_, cell_start_.data(), cell_end_.data(), s);
   SG_CUDA(cudaMemsetAsync(max_count(), 0, sizeof(int), s));
-  cuda::launch_build_list(g, grid_.data(), cell_start_.data(), cell_end_.data(), skin_, list_.view(), old_n, map,
-                          next_list_.view(), max_count(), s);
-  cuda::launch_finish_rebuild(g, next_list_.view(), list_.view(), copy, max_count(), poisoned(), need_rebuild(),
+  cuda::launch_build_list(g, grid_.data(), cell_start_.data(), cell_end_.data(), rep, list_.view(), old_n, map,
+                          copy == cuda::kNoCopy, next_list_.view(), max_count(), s);
+  cuda::launch_finish_rebuild(g, next_list_.view(), list_.view(), copy, rep, max_count(), poisoned(), need_rebuild(),
                               rebuild_count(), s);
   return map;
 }
 
 template <class Real>
-void CudaBackend<Real>::rebuild(const std::vector<std::int32_t>* keep_order) {
+void CudaBackend<Real>::rebuild(const ReplicaRemoval* removal) {
   const int old_n = n_;
   const std::int32_t* pre_map = nullptr;
-  if (keep_order) {  // a removal: keep these grains, in this order, then sort as usual
-    removal_map_.upload(*keep_order);
-    n_ = static_cast<int>(keep_order->size());
+  if (removal) {  // keep these grains, in this order (replicas stay contiguous), then sort as usual
+    removal_map_.upload(removal->kept, stream_);
+    n_ = static_cast<int>(removal->kept.size());
     const std::int32_t* order = removal_map_.data();
     gather_resize(reals_, scratch_real_, old_n, n_, kReals, order, stream_);
     gather_resize(ints_, scratch_int_, old_n, n_, kInts, order, stream_);
     gather_resize(reset_, scratch_u8_, old_n, n_, 1, order, stream_);
-    gather_resize(wall_spring_, scratch_wall_, old_n, n_, static_cast<int>(walls_.size()), order, stream_);
-    size_scratch();
+    gather_resize(wall_spring_, scratch_wall_, old_n, n_, n_walls_, order, stream_);
+    set_layout(removal->first);
     pre_map = order;
   }
   // The list is built into next_list_; it is copied into list_ when both have the same shape, else
@@ -107,7 +111,7 @@ void CudaBackend<Real>::rebuild(const std::vector<std::int32_t>* keep_order) {
     next_list_.allocate(n1, capacity);
     ++layout_;
   }
-  const bool same_shape = have_list_ && !keep_order && list_.capacity == capacity;
+  const bool same_shape = have_list_ && !removal && list_.capacity == capacity;
   const std::int32_t* map = rebuild_device(pre_map, old_n, same_shape ? cuda::kCopyList : cuda::kNoCopy);
   read_flags();
   if (host_control_->poisoned) {
@@ -118,7 +122,6 @@ void CudaBackend<Real>::rebuild(const std::vector<std::int32_t>* keep_order) {
     ++layout_;
   }
   have_list_ = true;
-  force_rebuild_ = false;
 }
 
 template <class Real>
@@ -130,10 +133,10 @@ void CudaBackend<Real>::finish_overflowed_rebuild(const std::int32_t* map, int o
     ++counters_.list_growths;
     SG_CUDA(cudaMemsetAsync(max_count(), 0, sizeof(int), stream_));
     SG_CUDA(cudaMemsetAsync(poisoned(), 0, sizeof(int), stream_));
-    cuda::launch_build_list(grains(), grid_.data(), cell_start_.data(), cell_end_.data(), skin_, list_.view(), old_n,
-                            map, next_list_.view(), max_count(), stream_);
-    cuda::launch_finish_rebuild(grains(), next_list_.view(), list_.view(), cuda::kNoCopy, max_count(), poisoned(),
-                                need_rebuild(), rebuild_count(), stream_);
+    cuda::launch_build_list(grains(), grid_.data(), cell_start_.data(), cell_end_.data(), replicas(), list_.view(),
+                            old_n, map, /*keep_rows=*/true, next_list_.view(), max_count(), stream_);
+    cuda::launch_finish_rebuild(grains(), next_list_.view(), list_.view(), cuda::kNoCopy, replicas(), max_count(),
+                                poisoned(), need_rebuild(), rebuild_count(), stream_);
     read_flags();
     if (!host_control_->poisoned) break;
   }
@@ -152,9 +155,10 @@ void CudaBackend<Real>::read_flags() {
 }
 
 #define SG_REBUILD_MEMBERS(R)                                                                 \
+  template void CudaBackend<R>::set_layout(const std::vector<std::size_t>&);                  \
   template void CudaBackend<R>::size_scratch();                                               \
   template const std::int32_t* CudaBackend<R>::rebuild_device(const std::int32_t*, int, int); \
-  template void CudaBackend<R>::rebuild(const std::vector<std::int32_t>*);                    \
+  template void CudaBackend<R>::rebuild(const ReplicaRemoval*);                               \
   template void CudaBackend<R>::finish_overflowed_rebuild(const std::int32_t*, int);          \
   template void CudaBackend<R>::read_flags();
 SG_REBUILD_MEMBERS(float)

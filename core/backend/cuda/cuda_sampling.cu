@@ -76,21 +76,40 @@ TopLayer CudaBackend<Real>::top_layer(double level) {
 }
 
 template <class Real>
-StateTotals CudaBackend<Real>::totals(double z_level) {
-  partial_.resize(4 * static_cast<std::size_t>(cuda::reduction_blocks(n_)));
-  totals_out_.resize(4);
-  cuda::launch_totals(grains(), z_level, partial_.data(), totals_out_.data(), stream_);
-  double h[4];
-  SG_CUDA(cudaMemcpyAsync(h, totals_out_.data(), sizeof h, cudaMemcpyDeviceToHost, stream_));
+std::vector<StateTotals> CudaBackend<Real>::segment_totals(const SegmentTable& table,
+                                                           const std::vector<double>& z_level) {
+  const int segments = table.segments;
+  levels_.upload(z_level, stream_);
+  partial_.resize(4 * static_cast<std::size_t>(std::max(table.chunks, 1)));
+  totals_out_.resize(4 * static_cast<std::size_t>(segments));
+  cuda::launch_totals(grains(), table.view(), levels_.data(), partial_.data(), totals_out_.data(), stream_);
+  std::vector<double> h(4 * static_cast<std::size_t>(segments));
+  SG_CUDA(cudaMemcpyAsync(h.data(), totals_out_.data(), h.size() * sizeof(double), cudaMemcpyDeviceToHost, stream_));
   SG_CUDA(cudaStreamSynchronize(stream_));
-  StateTotals t;
-  t.kinetic_translational = h[0], t.kinetic_rotational = h[1], t.contacts = h[2];
-  t.above = static_cast<std::int64_t>(h[3]);
-  return t;
+  std::vector<StateTotals> out(segments);
+  for (int k = 0; k < segments; ++k) {
+    StateTotals& t = out[k];
+    t.kinetic_translational = h[4 * k], t.kinetic_rotational = h[4 * k + 1], t.contacts = h[4 * k + 2];
+    t.above = static_cast<std::int64_t>(h[4 * k + 3]);
+  }
+  return out;
+}
+
+template <class Real>
+StateTotals CudaBackend<Real>::totals(double z_level) {
+  return segment_totals(all_chunks_, {z_level})[0];
+}
+
+template <class Real>
+std::vector<StateTotals> CudaBackend<Real>::replica_totals(const std::vector<double>& z_level) {
+  if (static_cast<int>(z_level.size()) != replicas_)
+    throw std::invalid_argument("replica_totals: one level per replica");
+  return segment_totals(replica_chunks_, z_level);
 }
 
 template <class Real>
 bool CudaBackend<Real>::sample_fields(const FieldGridParams& grid, Vec3d gravity, const std::vector<double>& eps) {
+  if (replicas_ > 1) return false;  // the Simulation samples each replica's slice of the host view
   const std::size_t size = static_cast<std::size_t>(grid.nu) * grid.nz * (kFieldSumsFixed + eps.size());
   if (field_sums_.size() != size) {  // first sample (or a new grid): start from zero
     field_sums_.resize(size);
@@ -128,12 +147,14 @@ void CudaBackend<Real>::pack_instances(GrainInstance* dst, MemorySpace space, Ve
   SG_CUDA(cudaStreamSynchronize(stream_));
 }
 
-#define SG_SAMPLING_MEMBERS(R)                                                                            \
-  template GrainSelection CudaBackend<R>::grains_below(double);                                           \
-  template TopLayer CudaBackend<R>::top_layer(double);                                                    \
-  template StateTotals CudaBackend<R>::totals(double);                                                    \
-  template bool CudaBackend<R>::sample_fields(const FieldGridParams&, Vec3d, const std::vector<double>&); \
-  template bool CudaBackend<R>::take_field_sums(std::vector<double>&, double&);                           \
+#define SG_SAMPLING_MEMBERS(R)                                                                                       \
+  template GrainSelection CudaBackend<R>::grains_below(double);                                                      \
+  template TopLayer CudaBackend<R>::top_layer(double);                                                               \
+  template std::vector<StateTotals> CudaBackend<R>::segment_totals(const SegmentTable&, const std::vector<double>&); \
+  template StateTotals CudaBackend<R>::totals(double);                                                               \
+  template std::vector<StateTotals> CudaBackend<R>::replica_totals(const std::vector<double>&);                      \
+  template bool CudaBackend<R>::sample_fields(const FieldGridParams&, Vec3d, const std::vector<double>&);            \
+  template bool CudaBackend<R>::take_field_sums(std::vector<double>&, double&);                                      \
   template void CudaBackend<R>::pack_instances(GrainInstance*, MemorySpace, Vec3d);
 SG_SAMPLING_MEMBERS(float)
 SG_SAMPLING_MEMBERS(double)

@@ -35,6 +35,11 @@ class DeviceBuffer {
     resize(host.size());
     if (size_) SG_CUDA(cudaMemcpy(ptr_, host.data(), size_ * sizeof(T), cudaMemcpyHostToDevice));
   }
+  // The same, queued on stream s (the host vector may go once this returns: pageable memory is staged).
+  void upload(const std::vector<T>& host, cudaStream_t s) {
+    resize(host.size());
+    if (size_) SG_CUDA(cudaMemcpyAsync(ptr_, host.data(), size_ * sizeof(T), cudaMemcpyHostToDevice, s));
+  }
   void download(std::vector<T>& host) const {
     host.resize(size_);
     if (size_) SG_CUDA(cudaMemcpy(host.data(), ptr_, size_ * sizeof(T), cudaMemcpyDeviceToHost));

@@ -39,12 +39,57 @@ __host__ __device__ inline NeighborRow<Real> column_row(const Neighbors<Real>& n
   return {nb.partner + i, nb.partner_id + i, nb.spring + i, n, count};
 }
 
+// ---- replicas ------------------------------------------------------------------------------------
+// One replica's own parameters (replicas of one scene differ in their grains and walls).
+template <class Real>
+struct ReplicaPart {
+  Real skin = 0;        // absolute Verlet skin, m
+  Real trigger2 = 0;    // (rebuild trigger)², m²: a grain that moved farther since the last rebuild rebuilds
+  Real max_radius = 0;  // the replica's largest grain radius, m (its grid's cells are ≥ 2 r_max + skin)
+  Real plane_y = 0;     // a 2D scene's plane (every grain's y), m
+};
+
+// The replicas as the kernels see them: replica r holds grains [first[r], first[r + 1]), contiguous
+// after every reorder (the cell sort's keys number replica r's cells after replica r − 1's). One
+// replica: the backend of one scene.
+template <class Real>
+struct Replicas {
+  int count = 1;
+  const std::int32_t* of = nullptr;         // replica of each grain (a row of the backend's ints)  (n)
+  const std::int32_t* first = nullptr;      // first grain of each replica; first[count] = n        (count + 1)
+  const ReplicaPart<Real>* part = nullptr;  //                                                      (count)
+  // 1: the replica's list is rebuilt at the next rebuild (a grain passed its trigger, a command); the
+  // others keep their rows, grain order and reference positions.                                  (count)
+  int* rebuild = nullptr;
+  // New − old index of each replica's grains since the list was built (a removal; else 0): the
+  // partner indices of a kept row move by it.                                                     (count)
+  const std::int32_t* shift = nullptr;
+};
+
+// The reductions' fixed-order chunks (core/backend/replica_layout.h's ReductionChunks on the device):
+// chunk c is grains [begin[c], begin[c + 1]), at most kReductionChunk of them, all of segment
+// segment[c]; segment s has chunks [first_chunk[s], first_chunk[s + 1]). One segment per replica, or
+// one over all grains. Block c of a reduction sums chunk c; one block of a lone segment is what the
+// block of a plain reduction over its grains would be, so the sums have the same bits.
+inline constexpr int kReductionChunk = 256;
+struct Segments {
+  int count = 0;                              // segments
+  int chunks = 0;                             // chunks in all
+  const std::int32_t* begin = nullptr;        // (chunks + 1)
+  const std::int32_t* segment = nullptr;      // (chunks)
+  const std::int32_t* first_chunk = nullptr;  // (count + 1)
+};
+
 // Everything the force kernel reads besides the grains and the list.
 template <class Real>
 struct ForceParams {
-  GrainForceModel<Real> model;  // what grain_forces() reads: gravity, dt, pair tables, walls
-  Vec3<Real>* wall_spring;      // [w * n + i]
-  StepVariant variant;          // which forces kernel to launch
+  // What grain_forces() reads: gravity, dt, pair tables, and replica 0's walls and wall pairs; replica
+  // r's are model.n_walls (walls) and n_materials x n_walls (wall pairs) further, its plane in
+  // replicas.part[r].
+  GrainForceModel<Real> model;
+  Replicas<Real> replicas;
+  Vec3<Real>* wall_spring;  // [w * n + i]
+  StepVariant variant;      // which forces kernel to launch
   // Inside a CUDA graph: when *poisoned is set (a list build overflowed) the kernel does nothing, so
   // that the host can finish the step with a larger list. Null outside graphs.
   const int* poisoned = nullptr;
@@ -52,48 +97,69 @@ struct ForceParams {
 
 // ---- step kernels (step_kernels.cu) --------------------------------------------------------------
 // half_kicks (1 or 2) times v += half_dt F/m, ω += half_dt T/I (as `variant` says); then, if drift_dt > 0,
-// x += drift_dt v and raise *need_rebuild when a grain has moved more than `trigger` (m; half the skin
-// by default) since the last rebuild.
+// x += drift_dt v, and a grain that has moved more than its replica's trigger (half the skin by default)
+// since the replica's last rebuild raises the replica's rebuild flag and *need_rebuild.
 template <class Real>
 void launch_kick_drift(const Grains<Real>& g, const StepVariant& variant, Real half_dt, int half_kicks, Real drift_dt,
-                       Real trigger, int* need_rebuild, cudaStream_t s);
+                       const Replicas<Real>& rep, int* need_rebuild, cudaStream_t s);
 template <class Real>
 void launch_forces(const Grains<Real>& g, const Neighbors<Real>& nb, const ForceParams<Real>& p, cudaStream_t s);
 
 // ---- neighbour search (neighbor_kernels.cu) --------------------------------------------------------
-// Bounding box of the positions: lo, hi written to out[0..2], out[3..5] (device), using temp storage.
+// Every replica's rebuild flag raised (SANDGLASS_CUDA_REBUILD=all: all replicas rebuild when one must).
+void launch_flag_all(int* rebuild, int count, cudaStream_t s);
+// Bounding box of each replica whose rebuild flag is raised, over the chunks of `chunks` (one segment
+// per replica): bounds[k * count + r] for k = 0..2 the lowest x, y, z and k = 3..5 the highest, as
+// ordered keys of the doubles (ordered_key), for atomicMin/atomicMax. The rows are reset first.
 template <class Real>
-void launch_bounds(const Grains<Real>& g, Real* out, void* temp, std::size_t& temp_bytes, cudaStream_t s);
-// Grid from the bounding box (device): grid_geometry() with cells no smaller than 2 r_max + skin. One
-// thread; written to *grid on the device.
+void launch_bounds(const Grains<Real>& g, const Segments& chunks, const Replicas<Real>& rep, unsigned long long* bounds,
+                   cudaStream_t s);
+// Each flagged replica's grid from its bounding box: grid_geometry() of its grains with cells no
+// smaller than 2 r_max + skin; a replica that is not rebuilt gets one cell. Their cells are numbered
+// one replica after another (GridGeometry::first_cell), at most replica_cell_cap() in all. One block.
 template <class Real>
-void launch_grid_geometry(const Real* bounds, Real max_radius, Real skin, int n, GridGeometry* grid, cudaStream_t s);
+void launch_grid_geometry(const unsigned long long* bounds, const Replicas<Real>& rep, GridGeometry* grids,
+                          cudaStream_t s);
+// The sort key of each grain, its cell in its replica's grid (the replica's one cell when it is not
+// rebuilt, so that the stable sort keeps its grains in place), and order[i] = i.
 template <class Real>
-void launch_cell_keys(const Grains<Real>& g, const GridGeometry* grid, std::uint32_t* keys, std::int32_t* order,
-                      cudaStream_t s);
+void launch_cell_keys(const Grains<Real>& g, const GridGeometry* grids, const Replicas<Real>& rep, std::uint32_t* keys,
+                      std::int32_t* order, cudaStream_t s);
 void sort_by_cell(std::uint32_t* keys_in, std::uint32_t* keys_out, std::int32_t* order_in, std::int32_t* order_out,
                   int n, int key_bits, void* temp, std::size_t& temp_bytes, cudaStream_t s);
 void launch_cell_ranges(const std::uint32_t* sorted_keys, int n, std::int32_t* cell_start, std::int32_t* cell_end,
                         cudaStream_t s);
-// Build the new list from grains already in cell order; springs are copied from `old` (rows in the same
-// order) by partner id. *overflow gets the largest partner count when it exceeds the capacity.
-// `order[i]` is the index grain i had when `old` was built (old_n grains then); null: no old list.
+// Build the rows of the flagged replicas' grains, already in cell order, into `out`, on their replica's
+// grid; springs are copied from `old` by partner id. *max_count gets the largest partner count when it
+// exceeds the capacity. `order[i]` is the row grain i had in `old` (old_n grains then); null: no old
+// list (every replica is flagged). With keep_rows, the rows of the other replicas are copied from `old`
+// into `out` (their partners shifted by the replica's shift): `out` replaces the list; without, they
+// are left alone (the built rows are copied into the list).
 template <class Real>
-void launch_build_list(const Grains<Real>& g, const GridGeometry* grid, const std::int32_t* cell_start,
-                       const std::int32_t* cell_end, Real skin, const Neighbors<Real>& old, int old_n,
-                       const std::int32_t* order, const Neighbors<Real>& out, int* max_count, cudaStream_t s);
+void launch_build_list(const Grains<Real>& g, const GridGeometry* grids, const std::int32_t* cell_start,
+                       const std::int32_t* cell_end, const Replicas<Real>& rep, const Neighbors<Real>& old, int old_n,
+                       const std::int32_t* order, bool keep_rows, const Neighbors<Real>& out, int* max_count,
+                       cudaStream_t s);
 // out[r * out_n + i] = in[r * in_n + order[i]] for i < out_n and `rows` rows (row r of an array of
 // rows x n is at r * n).
 template <class T>
 void launch_gather(const T* in, int in_n, T* out, int out_n, const std::int32_t* order, int rows, cudaStream_t s);
+// The reorder of a rebuild in place: buf[r * n + i] = buf[r * n + order[i]] for the grains of flagged
+// replicas (through `scratch`, rows x n; a flagged replica's order stays within it), so that the
+// buffer keeps its address and the grains of the other replicas are not touched.
+template <class T, class Real>
+void launch_reorder_flagged(T* buf, T* scratch, int n, int rows, const std::int32_t* order, const Replicas<Real>& rep,
+                            cudaStream_t s);
 inline constexpr int kNoCopy = 0, kCopyList = 1;
 // Close a rebuild: if *max_count (the largest overflowing partner count) exceeds built.capacity, set
-// *poisoned and change nothing else (the host grows the list and builds again). Otherwise, with
-// copy = kCopyList, copy `built` into `list` (same capacity and n), and in any case store the reference
-// positions, clear the reset flags and *need_rebuild, and count the rebuild.
+// *poisoned and change nothing else (the host grows the list and builds again). Otherwise, for the
+// grains of flagged replicas: with copy = kCopyList, copy their rows of `built` into `list` (same
+// capacity and n); store their reference positions and clear their reset flags. Then lower the flags
+// and *need_rebuild, and count one rebuild per flagged replica.
 template <class Real>
 void launch_finish_rebuild(const Grains<Real>& g, const Neighbors<Real>& built, const Neighbors<Real>& list, int copy,
-                           const int* max_count, int* poisoned, int* need_rebuild, unsigned* rebuilds, cudaStream_t s);
+                           const Replicas<Real>& rep, const int* max_count, int* poisoned, int* need_rebuild,
+                           unsigned* rebuilds, cudaStream_t s);
 
 }  // namespace sg::cuda
 
@@ -101,10 +167,12 @@ namespace sg::cuda {
 // Indices of the grains with z < z_cut, appended at *count (any order).
 template <class Real>
 void launch_find_below(const Grains<Real>& g, Real z_cut, std::int32_t* index, int* count, cudaStream_t s);
-// Put grains idx[0..k) at rest at (px, py, pz), feeling only gravity, history to be dropped.
+// Put grains idx[0..k) at rest at (px, py, pz), feeling only gravity, history to be dropped; their
+// replicas' rebuild flags and *need_rebuild are raised.
 template <class Real>
 void launch_relocate(const Grains<Real>& g, const std::int32_t* idx, const Real* pos, int k, Vec3<Real> gravity,
-                     Vec3<Real>* wall_spring, int n_walls, cudaStream_t s);
+                     Vec3<Real>* wall_spring, int n_walls, const Replicas<Real>& rep, int* need_rebuild,
+                     cudaStream_t s);
 
 // ---- step control inside a CUDA graph (step_graph_kernels.cu) ---------------------------------------
 // Sets the IF condition of the rebuild to *need_rebuild.
@@ -123,11 +191,12 @@ namespace sg::cuda {
 // Render records of every grain into dst (device memory, e.g. a mapped OpenGL buffer).
 template <class Real>
 void launch_pack_instances(const Grains<Real>& g, GrainInstance* dst, Vec3<double> gravity, cudaStream_t s);
-// Reductions over all grains, in a fixed order (the same bits every run): out[0] Σ ½mv², out[1] Σ ½Iω²,
-// out[2] Σ contacts, out[3] grains with z > z_level. `partial` holds reduction_blocks(n) x 4 doubles.
-int reduction_blocks(int n);
+// Reductions over each segment's grains, in a fixed order (the same bits every run): out[4 s + 0]
+// Σ ½mv², [4 s + 1] Σ ½Iω², [4 s + 2] Σ contacts, [4 s + 3] grains with z > z_level[s] (device, one
+// level per segment). `partial` holds max(chunks, 1) x 4 doubles.
 template <class Real>
-void launch_totals(const Grains<Real>& g, double z_level, double* partial, double* out, cudaStream_t s);
+void launch_totals(const Grains<Real>& g, const Segments& seg, const double* z_level, double* partial, double* out,
+                   cudaStream_t s);
 // Indices of the grains with z + r >= min_top, appended at *count (any order).
 template <class Real>
 void launch_find_top(const Grains<Real>& g, double min_top, std::int32_t* index, int* count, cudaStream_t s);
@@ -139,6 +208,7 @@ void launch_sample_fields(const Grains<Real>& g, FieldGridParams grid, Vec3<doub
 
 namespace sg::cuda {
 // ---- stability check (health_kernels.cu) ------------------------------------------------------------
+// One segment's limits (a replica's, or those of all grains).
 struct HealthParams {
   Vec3<double> lo, hi;  // domain box incl. margin, m
   double max_speed;     // m/s
@@ -146,6 +216,7 @@ struct HealthParams {
   const Wall<double>* walls;  // device copy of the limits' walls
   int n_walls;
   Vec3<double> gravity;  // m/s²
+  int active = 1;        // 0: the segment is not checked (its result is empty)
 };
 struct HealthResult {
   double sums[4];    // Σ kinetic (incl. rotation), Σ −m g·x, Σ m, max v²
@@ -155,9 +226,10 @@ struct HealthResult {
   int id[2];  // stable ids of bad and fastest
   double position[2][3];
 };
-// The check of every grain; the result is written to *out (device). `partial` holds
-// reduction_blocks(n) x 4 doubles, `keys` reduction_blocks(n) words; `first_bad` is one int of scratch.
+// The check of every grain of each active segment against the segment's params[s] (device, one per
+// segment); segment s's result is written to out[s] (device). `partial` holds max(chunks, 1) x 4
+// doubles, `keys` max(chunks, 1) words; `first_bad` is one int of scratch per segment.
 template <class Real>
-void launch_health(const Grains<Real>& g, const Neighbors<Real>& nb, const HealthParams& p, double* partial,
-                   unsigned long long* keys, int* first_bad, HealthResult* out, cudaStream_t s);
+void launch_health(const Grains<Real>& g, const Neighbors<Real>& nb, const Segments& seg, const HealthParams* params,
+                   double* partial, unsigned long long* keys, int* first_bad, HealthResult* out, cudaStream_t s);
 }  // namespace sg::cuda

@@ -8,6 +8,7 @@ namespace sg::cuda {
 
 namespace {
 constexpr int kBlock = 256;
+static_assert(kBlock == kReductionChunk, "a reduction's block sums one chunk");
 constexpr int kTotals = 4;
 
 template <class Real>
@@ -28,13 +29,17 @@ __global__ void pack_instances_kernel(Grains<Real> g, GrainInstance* dst, Vec3<d
       float(s.vx), float(s.vy), float(s.vz), g_norm > 0 ? float(free_fall_deviation(s, gravity, g_norm)) : 0.0f};
 }
 
-// Block-level tree reduction in shared memory: a fixed order, hence the same bits every run.
+// Block c: chunk c of the segments, a tree reduction in shared memory: a fixed order, hence the same
+// bits every run (and, for a segment, those of the same reduction over its grains alone).
 template <class Real>
-__global__ void totals_kernel(Grains<Real> g, double z_level, double* partial) {
+__global__ void totals_kernel(Grains<Real> g, Segments seg, const double* z_levels, double* partial) {
   __shared__ double acc[kTotals][kBlock];
-  const int t = threadIdx.x, i = blockIdx.x * blockDim.x + t;
+  const int c = blockIdx.x, t = threadIdx.x;
+  if (c >= seg.chunks) return;  // the whole block
+  const int i = seg.begin[c] + t;
+  const double z_level = z_levels[seg.segment[c]];
   double v[kTotals] = {0, 0, 0, 0};
-  if (i < g.n) {
+  if (i < seg.begin[c + 1]) {
     const double m = g.mass[i], r = g.radius[i];
     const double vx = g.vx[i], vy = g.vy[i], vz = g.vz[i], wx = g.wx[i], wy = g.wy[i], wz = g.wz[i];
     v[0] = translational_kinetic_energy(m, vx * vx + vy * vy + vz * vz);
@@ -51,15 +56,17 @@ __global__ void totals_kernel(Grains<Real> g, double z_level, double* partial) {
     __syncthreads();
   }
   if (t == 0)
-    for (int q = 0; q < kTotals; ++q) partial[blockIdx.x * kTotals + q] = acc[q][0];
+    for (int q = 0; q < kTotals; ++q) partial[c * kTotals + q] = acc[q][0];
 }
 
-// One thread sums the block partials in block order.
-__global__ void totals_final_kernel(const double* partial, int blocks, double* out) {
+// One thread per segment sums its chunks' partials in chunk order.
+__global__ void totals_final_kernel(const double* partial, Segments seg, double* out) {
+  const int s = blockIdx.x * blockDim.x + threadIdx.x;
+  if (s >= seg.count) return;
   double v[kTotals] = {0, 0, 0, 0};
-  for (int b = 0; b < blocks; ++b)
+  for (int b = seg.first_chunk[s]; b < seg.first_chunk[s + 1]; ++b)
     for (int q = 0; q < kTotals; ++q) v[q] += partial[b * kTotals + q];
-  for (int q = 0; q < kTotals; ++q) out[q] = v[q];
+  for (int q = 0; q < kTotals; ++q) out[s * kTotals + q] = v[q];
 }
 
 template <class Real>
@@ -89,8 +96,6 @@ __global__ void sample_fields_kernel(Grains<Real> g, FieldGridParams grid, Vec3<
 int blocks_for(int n) { return (n + kBlock - 1) / kBlock; }
 }  // namespace
 
-int reduction_blocks(int n) { return n > 0 ? blocks_for(n) : 1; }
-
 template <class Real>
 void launch_pack_instances(const Grains<Real>& g, GrainInstance* dst, Vec3<double> gravity, cudaStream_t s) {
   if (g.n == 0) return;
@@ -99,11 +104,12 @@ void launch_pack_instances(const Grains<Real>& g, GrainInstance* dst, Vec3<doubl
 }
 
 template <class Real>
-void launch_totals(const Grains<Real>& g, double z_level, double* partial, double* out, cudaStream_t s) {
-  const int blocks = reduction_blocks(g.n);
-  totals_kernel<<<blocks, kBlock, 0, s>>>(g, z_level, partial);
+void launch_totals(const Grains<Real>& g, const Segments& seg, const double* z_level, double* partial, double* out,
+                   cudaStream_t s) {
+  const int blocks = seg.chunks > 0 ? seg.chunks : 1;  // one chunk a block (none: one that does nothing)
+  totals_kernel<<<blocks, kBlock, 0, s>>>(g, seg, z_level, partial);
   SG_CUDA_LAUNCHED("totals_kernel");
-  totals_final_kernel<<<1, 1, 0, s>>>(partial, blocks, out);
+  totals_final_kernel<<<blocks_for(seg.count), kBlock, 0, s>>>(partial, seg, out);
   SG_CUDA_LAUNCHED("totals_final_kernel");
 }
 
@@ -125,7 +131,7 @@ void launch_sample_fields(const Grains<Real>& g, FieldGridParams grid, Vec3<doub
 
 #define SG_SAMPLING(R)                                                                                                \
   template void launch_pack_instances<R>(const Grains<R>&, GrainInstance*, Vec3<double>, cudaStream_t);               \
-  template void launch_totals<R>(const Grains<R>&, double, double*, double*, cudaStream_t);                           \
+  template void launch_totals<R>(const Grains<R>&, const Segments&, const double*, double*, double*, cudaStream_t);   \
   template void launch_find_top<R>(const Grains<R>&, double, std::int32_t*, int*, cudaStream_t);                      \
   template void launch_sample_fields<R>(const Grains<R>&, FieldGridParams, Vec3<double>, const double*, int, double*, \
                                         cudaStream_t);

@@ -13,35 +13,44 @@ int blocks_for(int n) { return (n + kBlock - 1) / kBlock; }
 // The closing half kick of a step fused with the opening half kick and the drift of the next
 // (half_kicks = 2; kick_grain keeps them two additions, in the CPU's order). The same order, not the
 // same bits as the CPU: nvcc contracts each kick into a fused multiply-add, the CPU build does not.
-// Raises *need_rebuild when the grain moved more than the trigger since the last rebuild.
+// A grain that moved more than its replica's trigger since the replica's last rebuild raises the
+// replica's rebuild flag and *need_rebuild.
 template <class Real, bool kSpin, bool kPlanar>
-__global__ void kick_drift_kernel(Grains<Real> g, Real half_dt, int half_kicks, Real drift_dt, Real trigger2,
+__global__ void kick_drift_kernel(Grains<Real> g, Real half_dt, int half_kicks, Real drift_dt, Replicas<Real> rep,
                                   bool rotation, int* need_rebuild) {
   const int i = blockIdx.x * blockDim.x + threadIdx.x;
   if (i >= g.n) return;
   const Vec3<Real> v = kick_grain<Real, kSpin, kPlanar>(g, i, half_dt, half_kicks, rotation);
   if (drift_dt == Real(0)) return;
-  if (drift_grain<Real, kPlanar>(g, i, v, drift_dt) > trigger2) *need_rebuild = 1;
+  // read the replica and its trigger (MEM: 1 word, the trigger from cache)
+  const int r = rep.of[i];
+  if (drift_grain<Real, kPlanar>(g, i, v, drift_dt) > rep.part[r].trigger2) rep.rebuild[r] = 1, *need_rebuild = 1;
 }
 
 // grain_forces() of every grain on its column of the list (entry k of grain i at k * n + i: a warp
-// reads consecutive grains) and its wall springs (wall w at w * n + i).
+// reads consecutive grains) and its wall springs (wall w at w * n + i), with its replica's walls and
+// plane.
 template <class Real, bool kFriction, bool kSpin, bool kPlanar>
 __global__ void forces_kernel(Grains<Real> g, Neighbors<Real> nb, ForceParams<Real> p) {
   const int i = blockIdx.x * blockDim.x + threadIdx.x;
   if (i >= g.n || (p.poisoned && *p.poisoned)) return;
-  grain_forces<Real, kFriction, kSpin, kPlanar>(g, i, column_row(nb, g.n, i), {p.wall_spring + i, g.n}, p.model);
+  // read the replica (MEM: 1 word; its plane from cache)
+  const int r = p.replicas.of[i];
+  GrainForceModel<Real> model = p.model;
+  model.walls += r * model.n_walls;
+  model.wall_pairs += r * model.n_materials * model.n_walls;
+  model.plane_y = p.replicas.part[r].plane_y;
+  grain_forces<Real, kFriction, kSpin, kPlanar>(g, i, column_row(nb, g.n, i), {p.wall_spring + i, g.n}, model);
 }
 }  // namespace
 
 template <class Real>
 void launch_kick_drift(const Grains<Real>& g, const StepVariant& variant, Real half_dt, int half_kicks, Real drift_dt,
-                       Real trigger, int* need_rebuild, cudaStream_t s) {
+                       const Replicas<Real>& rep, int* need_rebuild, cudaStream_t s) {
   if (g.n == 0) return;
   with_motion_variant(variant, [&](auto spin, auto planar) {
     kick_drift_kernel<Real, decltype(spin)::value, decltype(planar)::value>
-        <<<blocks_for(g.n), kBlock, 0, s>>>(g, half_dt, half_kicks, drift_dt, trigger * trigger, variant.rotation,
-                                            need_rebuild);
+        <<<blocks_for(g.n), kBlock, 0, s>>>(g, half_dt, half_kicks, drift_dt, rep, variant.rotation, need_rebuild);
   });
   SG_CUDA_LAUNCHED("kick_drift_kernel");
 }
@@ -56,10 +65,10 @@ void launch_forces(const Grains<Real>& g, const Neighbors<Real>& nb, const Force
   SG_CUDA_LAUNCHED("forces_kernel");
 }
 
-template void launch_kick_drift<float>(const Grains<float>&, const StepVariant&, float, int, float, float, int*,
-                                       cudaStream_t);
-template void launch_kick_drift<double>(const Grains<double>&, const StepVariant&, double, int, double, double, int*,
-                                        cudaStream_t);
+template void launch_kick_drift<float>(const Grains<float>&, const StepVariant&, float, int, float,
+                                       const Replicas<float>&, int*, cudaStream_t);
+template void launch_kick_drift<double>(const Grains<double>&, const StepVariant&, double, int, double,
+                                        const Replicas<double>&, int*, cudaStream_t);
 template void launch_forces<float>(const Grains<float>&, const Neighbors<float>&, const ForceParams<float>&,
                                    cudaStream_t);
 template void launch_forces<double>(const Grains<double>&, const Neighbors<double>&, const ForceParams<double>&,
@@ -71,25 +80,27 @@ namespace sg::cuda {
 namespace {
 template <class Real>
 __global__ void relocate_kernel(Grains<Real> g, const std::int32_t* idx, const Real* pos, int k, Vec3<Real> gravity,
-                                Vec3<Real>* wall_spring, int n_walls) {
+                                Vec3<Real>* wall_spring, int n_walls, Replicas<Real> rep, int* need_rebuild) {
   const int t = blockIdx.x * blockDim.x + threadIdx.x;
   if (t >= k) return;
   const int i = idx[t];
   relocate_grain(g, i, Vec3<Real>{pos[3 * t], pos[3 * t + 1], pos[3 * t + 2]}, gravity, wall_spring + i, g.n, n_walls);
+  rep.rebuild[rep.of[i]] = 1, *need_rebuild = 1;  // its replica rebuilds at the next step, dropping its history
 }
 }  // namespace
 
 template <class Real>
 void launch_relocate(const Grains<Real>& g, const std::int32_t* idx, const Real* pos, int k, Vec3<Real> gravity,
-                     Vec3<Real>* wall_spring, int n_walls, cudaStream_t s) {
+                     Vec3<Real>* wall_spring, int n_walls, const Replicas<Real>& rep, int* need_rebuild,
+                     cudaStream_t s) {
   if (k == 0) return;
-  relocate_kernel<<<(k + 127) / 128, 128, 0, s>>>(g, idx, pos, k, gravity, wall_spring, n_walls);
+  relocate_kernel<<<(k + 127) / 128, 128, 0, s>>>(g, idx, pos, k, gravity, wall_spring, n_walls, rep, need_rebuild);
   SG_CUDA_LAUNCHED("relocate_kernel");
 }
 template void launch_relocate<float>(const Grains<float>&, const std::int32_t*, const float*, int, Vec3<float>,
-                                     Vec3<float>*, int, cudaStream_t);
+                                     Vec3<float>*, int, const Replicas<float>&, int*, cudaStream_t);
 template void launch_relocate<double>(const Grains<double>&, const std::int32_t*, const double*, int, Vec3<double>,
-                                      Vec3<double>*, int, cudaStream_t);
+                                      Vec3<double>*, int, const Replicas<double>&, int*, cudaStream_t);
 }  // namespace sg::cuda
 
 namespace sg::cuda {
