@@ -63,10 +63,11 @@ if has tests; then
   if [ -n "${SKIP_SANITIZER:-}" ]; then
     echo "compute-sanitizer: skipped (SKIP_SANITIZER)" >"$out/sanitizer.txt"
   elif [ -n "$cs" ]; then
-    # Not CudaValidate (it runs the CLI as child processes, which the tool would follow) nor the CPU-only
-    # CudaSiloScene; a time limit, so that the parts after it still run.
+    # Not CudaValidate (it runs the CLI as child processes, which the tool would follow), the CPU-only
+    # CudaSiloScene and CudaReplicasScene, nor the timing of 768k grains in CudaReplicaThroughput; a time
+    # limit, so that the parts after it still run.
     run memcheck timeout "${MEMCHECK_S:-450}" "$cs" --tool memcheck --error-exitcode 9 $B/sandglass_tests \
-        --gtest_filter="${MEMCHECK_FILTER:-Cuda*:GlInterop*-CudaValidate.*:CudaSiloScene.*}"
+        --gtest_filter="${MEMCHECK_FILTER:-Cuda*:GlInterop*-CudaValidate.*:CudaSiloScene.*:CudaReplicasScene.*:CudaReplicaThroughput.*}"
     [ -z "${SKIP_RACECHECK:-}" ] && ! has racecheck && racecheck  # (the racecheck part runs it below)
   else
     echo "compute-sanitizer: not on this machine ($(ls -d /usr/local/cuda* 2>/dev/null | tr '\n' ' '))" | tee "$out/sanitizer.txt"
