@@ -14,11 +14,11 @@
 
 namespace sg::test {
 
-// The 60-grain test hopper with `count` grains on a touching staggered lattice, another outlet width (m)
-// and the fill of `seed`.
+// The 60-grain test hopper with `count` grains on a nearly touching staggered lattice, another outlet
+// width (m) and the fill of `seed`.
 Scene hopper_replica(int count, double outlet, std::uint64_t seed);
 
-// Three such hoppers of 300, 170 and 280 grains, outlets of 12, 8 and 16 mm and fills 11, 12, 13: each
+// Three such hoppers of 300, 170 and 280 grains, outlets of 12, 10 and 16 mm and fills 11, 12, 13: each
 // more than a block of 256 grains, so that replicas share blocks of every kernel and span several.
 std::vector<Scene> three_hopper_replicas();
 

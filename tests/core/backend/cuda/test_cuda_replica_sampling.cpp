@@ -89,9 +89,10 @@ TEST(CudaReplicaSampling, TotalsAndHealthOfEachReplicaAreThoseOfItsSceneAlone) {
 TEST(CudaReplicaSampling, AReplicaWithAnOverlappingPairReportsItWhileTheOthersAreHealthy) {
   SKIP_WITHOUT_GPU();
   std::vector<Scene> scenes = test::three_hopper_replicas();
-  // Replica 1's grain 1 half a radius from grain 0: an overlap of 1.5 radii, far beyond the limit.
+  // Replica 1's grain 1 a tenth of a radius from grain 0: an overlap of 1.9 radii with it, far beyond
+  // the limit, and at most a tenth of a radius with grain 0's neighbours (a nearly touching lattice).
   std::vector<ExplicitGrain>& g = scenes[1].grains;
-  g[1].position = g[0].position + Vec3d{0.5 * g[0].radius, 0, 0};
+  g[1].position = g[0].position + Vec3d{0.1 * g[0].radius, 0, 0};
   ReplicaRuns gpu("cuda", scenes, double_precision());
   const std::vector<HealthLimits> limits = limits_of(scenes);
   const std::vector<HealthReport> health = gpu.batch->check_replica_health(limits, {1, 1, 1});
@@ -188,15 +189,15 @@ TEST(CudaReplicaSampling, RemovingAWholeReplicaLeavesTheOthersGoing) {
   EXPECT_EQ(gpu.batch->totals(0.0).contacts, 0.0);
 }
 
-// Particle-steps per second of the default hopper's replicas (3,000 grains each; a touching fill with
-// the outlet open, so that contacts and rebuilds act throughout), in float, per rebuild policy. Printed
-// for docs/benchmarks.md; the targets (H100: R = 64 ≥ 1.5e9, R = 256 ≥ 2.5e9) are not asserted here:
-// a timing depends on the machine.
+// Particle-steps per second of the default hopper's replicas (3,000 grains each, each its own fill of a
+// nearly touching lattice, with the outlet open, so that contacts and rebuilds act throughout), in
+// float, per rebuild policy. Printed for docs/benchmarks.md; the targets (H100: R = 64 ≥ 1.5e9,
+// R = 256 ≥ 2.5e9) are not asserted here: a timing depends on the machine.
 TEST(CudaReplicaThroughput, DefaultHopperReplicasFillTheGpu) {
   SKIP_WITHOUT_GPU();
   const std::string text = test::edited(embedded_default_scene(), "[hopper]\n",
-                                        "[hopper]\nfill_spacing = 1.0\nfill_lattice = \"staggered\"\n");
-  const Scene base = load_scene_string(text, "touching hopper_default").scene;
+                                        "[hopper]\nfill_spacing = 1.05\nfill_lattice = \"staggered\"\n");
+  const Scene base = load_scene_string(text, "dense hopper_default").scene;
   std::printf("replicas  grains  policy      steps  device s  particle-steps/s  rebuilds\n");
   for (const char* policy : {"own", "all"}) {
     for (int replicas : {1, 64, 256}) {

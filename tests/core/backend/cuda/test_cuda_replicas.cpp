@@ -92,7 +92,9 @@ TEST(CudaReplicasScene, EachReplicaDischargesThroughItsOwnOutletOnTheCpu) {
                 out[r], scenes[r].grains.size());
     EXPECT_GE(out[r], 3) << "replica " << r;
   }
-  EXPECT_GT(out[2], out[1]) << "the 16 mm outlet passes more than the 8 mm one";
+  EXPECT_GT(out[2], out[1]) << "the 16 mm outlet passes more than the 10 mm one";
+  // The seeds give different fills.
+  EXPECT_NE(scenes[0].grains[7].position.x, test::hopper_replica(300, 0.012, 99).grains[7].position.x);
 }
 
 TEST(CudaReplicas, EachReplicaGivesTheBitsOfItsSceneRunAloneOnTheGpu) {
@@ -141,9 +143,10 @@ TEST(CudaReplicas, EachReplicaGivesTheBitsOfItsSceneRunAloneOnTheGpu) {
 }
 
 // CPU replicas against GPU replicas in double: within 1e-9 d while the outlets are shut, and never more
-// than 1e-9 d or what one ulp in every grain grows to on the CPU alone, replica by replica (on the CPU,
-// 2026-12-17: the yardstick grows to 1e-12 … 3e-11 d in these 6,000 steps; a wrong wall or a grain of
-// another replica would differ by a good part of an overlap, 1e-3 d, the first time it acted).
+// than 1e-9 d or what one ulp in every grain grows to on the CPU alone, replica by replica (measured on
+// the CPU, 2026-12-17: the yardstick is 9e-16 d after the closed 1,000 steps and grows to 5e-10, 3e-8
+// and 2e-9 d by step 6,000; a wrong wall or a grain of another replica would differ by a good part of
+// an overlap, 1e-3 d, the first time it acted).
 TEST(CudaReplicas, MatchTheCpuReplicasWithinTheOneUlpYardstick) {
   SKIP_WITHOUT_GPU();
   const std::vector<Scene> scenes = test::three_hopper_replicas();
@@ -210,7 +213,7 @@ TEST(CudaReplicas, PlanarReplicasStayInTheirOwnPlanes) {
     std::string text = test::edited(test::kUnnamedHopper, "[hopper]", "[physics]\ndimensions = 2\n\n[hopper]");
     text = test::edited(text, "thickness = 0.012", "thickness = " + thickness);
     text = test::edited(text, "count = 60", "count = 120");
-    text = test::edited(text, "wall_material = \"perspex\"\n", "wall_material = \"perspex\"\nfill_spacing = 1.0\n");
+    text = test::edited(text, "wall_material = \"perspex\"\n", "wall_material = \"perspex\"\nfill_spacing = 1.05\n");
     Scene s = test::load(text);
     s.walls[s.outlet_wall].slot_half_width = 0.5 * outlet;
     s.hopper->outlet_width = outlet;
