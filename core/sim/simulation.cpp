@@ -164,11 +164,15 @@ void Simulation::handle_discharge() {
   for (const Lane& l : lanes_) below = std::max(below, *l.scene.removal_below_z);
   const GrainSelection gone = backend_->grains_below(below);
   if (gone.size() == 0) return;
-  // Each replica's share of the selection (indices ascend, replicas hold consecutive ranges).
+  // Each replica's share of the selection: replicas hold consecutive ranges of backend indices.
+  std::vector<std::size_t> first(lanes_.size() + 1);
+  for (int r = 0; r <= replica_count(); ++r) first[r] = backend_->replica_first(r);
+  auto replica_of = [&first](std::size_t i) {
+    return static_cast<int>(std::upper_bound(first.begin() + 1, first.end(), i) - first.begin()) - 1;
+  };
   std::vector<GrainSelection> mine(lanes_.size());
   for (std::size_t k = 0; k < gone.size(); ++k) {
-    int r = 0;
-    while (gone.index[k] >= backend_->replica_first(r + 1)) ++r;
+    const int r = replica_of(gone.index[k]);
     if (!(gone.centre[k].z < *lanes_[r].scene.removal_below_z)) continue;
     GrainSelection& m = mine[r];
     m.index.push_back(gone.index[k]), m.centre.push_back(gone.centre[k]), m.velocity.push_back(gone.velocity[k]);
@@ -182,19 +186,21 @@ void Simulation::handle_discharge() {
     double level = std::numeric_limits<double>::infinity();
     for (const Lane& l : lanes_) level = std::min(level, recycling_obstacle_level(*l.scene.hopper));
     const TopLayer top = backend_->top_layer(level);
+    // Each replica's top layer, above its own level, in the backend's order.
+    std::vector<TopLayer> tops(lanes_.size());
+    for (std::size_t k = 0; k < top.index.size(); ++k) {
+      const int r = replica_of(top.index[k]);
+      if (mine[r].size() == 0 || !(top.centre[k].z + top.radius[k] >= recycling_obstacle_level(*lanes_[r].scene.hopper)))
+        continue;
+      TopLayer& t = tops[r];
+      t.index.push_back(top.index[k]), t.centre.push_back(top.centre[k]), t.radius.push_back(top.radius[k]);
+    }
     std::vector<std::size_t> index;
     std::vector<Vec3d> spots;
     for (int r = 0; r < replica_count(); ++r) {
       if (mine[r].size() == 0) continue;
       Lane& l = lanes_[r];
-      const HopperSpec& h = *l.scene.hopper;
-      const double own = recycling_obstacle_level(h);
-      const std::size_t first = backend_->replica_first(r), end = backend_->replica_first(r + 1);
-      TopLayer t;
-      for (std::size_t k = 0; k < top.index.size(); ++k)
-        if (top.index[k] >= first && top.index[k] < end && top.centre[k].z + top.radius[k] >= own)
-          t.index.push_back(top.index[k]), t.centre.push_back(top.centre[k]), t.radius.push_back(top.radius[k]);
-      const std::vector<Vec3d> placed = place_at_top(t, mine[r].index, mine[r].radius, h, l.rng);
+      const std::vector<Vec3d> placed = place_at_top(tops[r], mine[r].index, mine[r].radius, *l.scene.hopper, l.rng);
       l.health.on_relocation(mine[r], placed);
       index.insert(index.end(), mine[r].index.begin(), mine[r].index.end());
       spots.insert(spots.end(), placed.begin(), placed.end());

@@ -1,5 +1,6 @@
 #include "core/backend/cpu/cpu_backend.h"
 #include "core/backend/pair_tables.h"
+#include "core/backend/replica_layout.h"
 
 #include <omp.h>
 
@@ -25,24 +26,7 @@ CpuBackend::CpuBackend(const std::vector<Scene>& replicas, const BackendOptions&
   if (!(dt_ > 0)) throw std::runtime_error("cpu backend: the scene has no time step");
   grain_pairs_ = grain_pair_table<double>(s0);
   variant_ = choose_step_variant(s0, opt.specialise);
-  for (std::size_t r = 1; r < replicas.size(); ++r) {
-    const Scene& s = replicas[r];
-    const StepVariant v = choose_step_variant(s, opt.specialise);
-    const std::vector<PairMaterial<double>> pairs = grain_pair_table<double>(s);
-    bool same_pairs = pairs.size() == grain_pairs_.size();
-    for (std::size_t k = 0; same_pairs && k < pairs.size(); ++k)
-      same_pairs = pairs[k].effective_youngs == grain_pairs_[k].effective_youngs &&
-                   pairs[k].effective_shear == grain_pairs_[k].effective_shear &&
-                   pairs[k].damping_beta == grain_pairs_[k].damping_beta &&
-                   pairs[k].friction == grain_pairs_[k].friction;
-    const bool same = s.dt == dt_ && s.gravity == gravity_ && s.normal_model == s0.normal_model && same_pairs &&
-                      v.rotation == variant_.rotation && v.friction == variant_.friction && v.spin == variant_.spin &&
-                      v.planar == variant_.planar;
-    if (!same)
-      throw std::invalid_argument("cpu backend: replica " + std::to_string(r) +
-                                  " differs from replica 0 in its time step, gravity, materials or physics switches; "
-                                  "replicas may differ only in their grains and walls");
-  }
+  check_replicas_share_physics(replicas, opt.specialise, "cpu");
   std::size_t n = 0;
   for (const Scene& s : replicas) n += s.grains.size();
   state_.resize(n);
