@@ -26,6 +26,7 @@
 #include "apps/sandglass/validate_cases.h"
 #include "core/scene/replicas.h"
 #include "core/io/atomic_file.h"
+#include "core/io/text.h"
 #include "core/scene/embedded_scene.h"
 #include "core/scene/scene_loader.h"
 #include "core/scene/time_step.h"
@@ -42,27 +43,13 @@ namespace {
 // [SECTION] Flags
 // ---------------------------------------------------------------------------------------------------
 
-std::vector<std::string> split_list(const std::string& list) {
-  std::vector<std::string> out;
-  std::stringstream in(list);
-  std::string item;
-  while (std::getline(in, item, ',')) out.push_back(item);
-  return out;
-}
-
 // "0.05,0.1" → numbers in (lo, hi]; anything else names the flag and what is allowed.
 std::vector<double> number_list(const std::string& flag, const std::string& list, double lo, double hi,
                                 const std::string& unit) {
   std::vector<double> out;
   for (const std::string& item : split_list(list)) {
-    std::size_t used = 0;
     double v = 0;
-    try {
-      v = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != item.size() || !(v > lo && v <= hi)) {
+    if (!finite_number(item, v) || !(v > lo && v <= hi)) {
       std::ostringstream m;
       m << flag << ": \"" << item << "\" is not allowed; give a comma list of numbers in (" << lo << ", " << hi << "] "
         << unit;

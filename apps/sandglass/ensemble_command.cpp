@@ -8,9 +8,7 @@
 
 #include <sys/stat.h>
 
-#include <cerrno>
 #include <cmath>
-#include <cstdarg>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -21,6 +19,7 @@
 
 #include "apps/sandglass/child_runs.h"
 #include "core/io/atomic_file.h"
+#include "core/io/text.h"
 
 namespace sg::app {
 
@@ -35,32 +34,6 @@ struct SeedRun {
   double block_error = 0;  // mean_flow_rate.uncertainty_kg_per_s: the run's block error, kg/s
   double wall = 0;         // wall_seconds, s
 };
-
-std::string printf_string(const char* format, ...) __attribute__((format(printf, 1, 2)));
-std::string printf_string(const char* format, ...) {
-  char line[1024];
-  va_list args;
-  va_start(args, format);
-  std::vsnprintf(line, sizeof line, format, args);
-  va_end(args);
-  return line;
-}
-
-// Decimal digits only, at most `max_digits` of them ("05" is 5, "0x10" and "1e3" are refused).
-bool whole_number(const std::string& text, std::size_t max_digits, std::uint64_t& value) {
-  if (text.empty() || text.size() > max_digits || text.find_first_not_of("0123456789") != std::string::npos)
-    return false;
-  value = std::stoull(text);
-  return true;
-}
-
-// A finite number and nothing else.
-bool finite_number(const std::string& text, double& value) {
-  char* end = nullptr;
-  errno = 0;
-  value = std::strtod(text.c_str(), &end);
-  return !text.empty() && end == text.c_str() + text.size() && errno == 0 && std::isfinite(value);
-}
 
 // ---------------------------------------------------------------------------------------------------
 // [SECTION] Files

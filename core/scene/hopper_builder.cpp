@@ -1,7 +1,9 @@
 #include "core/scene/hopper_builder.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 namespace sg {
 
@@ -21,8 +23,7 @@ int material_key(TomlReader& r, const std::string& key, const std::map<std::stri
   if (!present) return 0;
   std::string known;
   for (const auto& [n, i] : materials) known += (known.empty() ? "\"" : ", \"") + n + "\"";
-  r.require(false, key, "unknown material \"" + name + "\"; defined: " +
-                            (known.empty() ? std::string("none") : known));
+  r.require(false, key, "unknown material \"" + name + "\"; defined: " + (known.empty() ? std::string("none") : known));
   return 0;
 }
 
@@ -117,6 +118,18 @@ int build_silo_walls(const HopperSpec& h, std::vector<Wall<double>>& walls) {
   return static_cast<int>(walls.size()) - 1;
 }
 
+void rebuild_hopper_walls(Scene& s) {
+  if (!s.hopper || s.outlet_wall < 0) throw std::invalid_argument("rebuild_hopper_walls: not a hopper or silo scene");
+  std::vector<Wall<double>> fresh;
+  const HopperSpec& h = *s.hopper;
+  const int bottom = h.shape == HopperSpec::Shape::Cylinder ? build_silo_walls(h, fresh) : build_hopper_walls(h, fresh);
+  // The hopper's walls end with the bottom: they are fresh.size() walls ending at outlet_wall.
+  const int first = s.outlet_wall - bottom;
+  if (first < 0 || s.outlet_wall >= static_cast<int>(s.walls.size()))
+    throw std::invalid_argument("rebuild_hopper_walls: the scene's walls do not end with its hopper's");
+  std::copy(fresh.begin(), fresh.end(), s.walls.begin() + first);
+}
+
 bool refill_hopper(Scene& s, std::uint64_t seed, double& top_z) {
   if (!s.hopper) return false;
   std::vector<ExplicitGrain> grains;
@@ -126,8 +139,7 @@ bool refill_hopper(Scene& s, std::uint64_t seed, double& top_z) {
   return true;
 }
 
-bool rain_hopper_grains(const HopperSpec& h, std::uint64_t seed, std::vector<ExplicitGrain>& grains,
-                        double& top_z) {
+bool rain_hopper_grains(const HopperSpec& h, std::uint64_t seed, std::vector<ExplicitGrain>& grains, double& top_z) {
   const double dmax = h.sizes.largest();
   const double s = h.fill_spacing * dmax;
   const bool silo = h.shape == HopperSpec::Shape::Cylinder;
@@ -153,13 +165,14 @@ bool rain_hopper_grains(const HopperSpec& h, std::uint64_t seed, std::vector<Exp
     return sites;
   };
   const std::vector<std::pair<double, double>> even = layer_sites(0, 0);
-  const std::vector<std::pair<double, double>> odd =
-      staggered ? layer_sites(nx > 1 ? 0.5 * s : 0.0, ny > 1 ? 0.5 * s : 0.0) : even;
+  const std::vector<std::pair<double, double>> odd = staggered
+                                                         ? layer_sites(nx > 1 ? 0.5 * s : 0.0, ny > 1 ? 0.5 * s : 0.0)
+                                                         : even;
   if (even.empty() || odd.empty()) return top_z = h.height + s, false;
   const double dz = staggered ? s / std::sqrt(2.0) : s;
   const int pair = static_cast<int>(even.size() + odd.size());
-  const int layers = 2 * (h.grain_count / pair) + (h.grain_count % pair == 0 ? 0
-                                                   : (h.grain_count % pair <= static_cast<int>(even.size()) ? 1 : 2));
+  const int layers = 2 * (h.grain_count / pair) +
+                     (h.grain_count % pair == 0 ? 0 : (h.grain_count % pair <= static_cast<int>(even.size()) ? 1 : 2));
   // Jitter of up to ±(s − dmax)/2 keeps neighbours apart while breaking the lattice's symmetry.
   const double jitter = 0.5 * (s - dmax) * (staggered ? 0.5 : 1.0);
   // Highest grain top the jitter allows.
@@ -244,9 +257,8 @@ void read_hopper(TomlReader& top, Scene& s, const std::map<std::string, int>& ma
   double top_z = 0;
   if (!rain_hopper_grains(h, s.seed, s.grains, top_z)) {
     std::ostringstream m;
-    m << "grains.count = " << h.grain_count << " needs a rain column " << top_z
-      << " m high at fill_spacing " << h.fill_spacing << "; raise " << section << ".height, widen the "
-      << section << " or lower grains.count";
+    m << "grains.count = " << h.grain_count << " needs a rain column " << top_z << " m high at fill_spacing "
+      << h.fill_spacing << "; raise " << section << ".height, widen the " << section << " or lower grains.count";
     r.require(false, "height", m.str());
     return;
   }

@@ -22,13 +22,18 @@ int build_hopper_walls(const HopperSpec& h, std::vector<Wall<double>>& walls);
 // round outlet of diameter D0 (closed). Appends to walls; returns the bottom's index.
 int build_silo_walls(const HopperSpec& h, std::vector<Wall<double>>& walls);
 
+// Replace the walls of s's hopper or silo (those build_hopper_walls or build_silo_walls appended, the
+// bottom at s.outlet_wall) by the walls of s.hopper as it is now, e.g. after a change of its width or
+// outlet; the outlet is closed, as at load. The walls keep their indices. Throws std::invalid_argument
+// for a scene without a hopper.
+void rebuild_hopper_walls(Scene& s);
+
 // Draw one diameter from the distribution, m.
 double sample_diameter(const SizeDistribution& d, std::mt19937_64& rng);
 
 // Grains on a jittered lattice of spacing fill_spacing × largest diameter, filling the hopper from the
 // bottom up. Returns false (grains untouched) if they do not fit below the hopper height.
-bool rain_hopper_grains(const HopperSpec& h, std::uint64_t seed, std::vector<ExplicitGrain>& grains,
-                        double& top_z);
+bool rain_hopper_grains(const HopperSpec& h, std::uint64_t seed, std::vector<ExplicitGrain>& grains, double& top_z);
 
 // Fill s's hopper again with seed `seed` (the lattice jitter and the size draws), replacing s.grains and
 // setting s.seed, which also seeds the recycler's placement of discharged grains. Returns false (s

@@ -61,17 +61,22 @@ void RunOutput::write_final(const RunSummary& summary) {
   const FieldAccumulator* fields = sim_.fields(replica_);
   if (fields && fields->snapshots() > 0) {
     const Scene& sc = sim_.scene(replica_);
-    const double half = 0.5 * sc.hopper->outlet_width;
-    write_file_atomically(dir_ + "/fields.csv", fields_csv(*fields));
-    const double g = std::sqrt(glm::dot(sc.gravity, sc.gravity));
-    const auto arches = find_arches(*fields, sc.statistics, half, g);
-    // arch.csv also holds the free-fall arch for each sampled ε, after the three definitions.
-    std::vector<ArchResult> all = arches;
-    for (ArchResult& a : free_fall_arches_by_epsilon(*fields, sc.statistics, half)) all.push_back(std::move(a));
-    write_file_atomically(dir_ + "/arch.csv", arch_csv(all, half));
-    write_file_atomically(dir_ + "/centerline.csv", centerline_csv(*fields, sc.statistics, arches[0].height, g));
+    write_statistics_files(dir_, *fields, sc.statistics, sc.hopper->outlet_width);
   }
   write_file_atomically(dir_ + "/summary.json", summary_json(summary));
+}
+
+void write_statistics_files(const std::string& dir, const FieldAccumulator& fields, const StatisticsSpec& spec,
+                            double outlet_width) {
+  const double half = 0.5 * outlet_width;
+  write_file_atomically(dir + "/fields.csv", fields_csv(fields));
+  const double g = std::sqrt(glm::dot(fields.gravity(), fields.gravity()));
+  const auto arches = find_arches(fields, spec, half, g);
+  // arch.csv also holds the free-fall arch for each sampled ε, after the three definitions.
+  std::vector<ArchResult> all = arches;
+  for (ArchResult& a : free_fall_arches_by_epsilon(fields, spec, half)) all.push_back(std::move(a));
+  write_file_atomically(dir + "/arch.csv", arch_csv(all, half));
+  write_file_atomically(dir + "/centerline.csv", centerline_csv(fields, spec, arches[0].height, g));
 }
 
 }  // namespace sg

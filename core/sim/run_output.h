@@ -41,4 +41,9 @@ class RunOutput {
 
 std::string timeseries_csv(const std::vector<TimeSeriesRow>& rows);
 
+// fields.csv, arch.csv and centerline.csv of time-averaged fields into `dir` (a run's, or the ensemble
+// average of a study's seeds); `outlet_width` is D0, m.
+void write_statistics_files(const std::string& dir, const FieldAccumulator& fields, const StatisticsSpec& spec,
+                            double outlet_width);
+
 }  // namespace sg

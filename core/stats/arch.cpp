@@ -17,13 +17,13 @@ double value_of(const CellAverages& c, FieldKind kind, int eps) {
   }
   return 0.0;
 }
+}  // namespace
 
 int epsilon_index(const FieldAccumulator& f, double epsilon) {
   for (std::size_t e = 0; e < f.epsilons().size(); ++e)
     if (f.epsilons()[e] == epsilon) return static_cast<int>(e);
   return 0;
 }
-}  // namespace
 
 Grid2D field_grid(const FieldAccumulator& f, FieldKind kind, int eps, double min_samples) {
   const FieldGrid& g = f.grid();
@@ -97,10 +97,13 @@ std::vector<ArchResult> find_arches(const FieldAccumulator& f, const StatisticsS
                                     double gravity) {
   std::vector<ArchResult> out;
   const int eps = epsilon_index(f, spec.epsilon);
-  const struct { const char* name; FieldKind kind; double level; } defs[] = {
-      {"free_fall", FieldKind::FreeFall, spec.level},
-      {"contact_number", FieldKind::Contacts, spec.contact_level},
-      {"velocity", FieldKind::VerticalVelocity, spec.acceleration_level}};
+  const struct {
+    const char* name;
+    FieldKind kind;
+    double level;
+  } defs[] = {{"free_fall", FieldKind::FreeFall, spec.level},
+              {"contact_number", FieldKind::Contacts, spec.contact_level},
+              {"velocity", FieldKind::VerticalVelocity, spec.acceleration_level}};
   for (const auto& d : defs) {
     ArchResult r;
     r.definition = d.name;
@@ -131,6 +134,27 @@ std::vector<ArchResult> free_fall_arches_by_epsilon(const FieldAccumulator& f, c
   return out;
 }
 
+std::vector<ArchBandPoint> arch_band(const std::vector<Polyline>& arches, const std::vector<double>& xs) {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  std::vector<ArchBandPoint> out;
+  std::vector<double> z;
+  for (double x : xs) {
+    z.clear();
+    for (const Polyline& a : arches)
+      if (const double h = height_at_centre(a, x); std::isfinite(h)) z.push_back(h);
+    ArchBandPoint p;
+    p.x = x;
+    p.n = static_cast<int>(z.size());
+    double sum = 0, ss = 0;
+    for (double v : z) sum += v;
+    p.mean_z = p.n ? sum / p.n : kNaN;
+    for (double v : z) ss += (v - p.mean_z) * (v - p.mean_z);
+    p.std_z = p.n >= 2 ? std::sqrt(ss / (p.n - 1)) : kNaN;
+    out.push_back(p);
+  }
+  return out;
+}
+
 std::string arch_csv(const std::vector<ArchResult>& arches, double half) {
   std::string out = "definition,level,height_m,x_m,z_m\n";
   char line[160];
@@ -154,8 +178,7 @@ std::string arch_csv(const std::vector<ArchResult>& arches, double half) {
 
 std::string centerline_csv(const FieldAccumulator& f, const StatisticsSpec& spec, double h, double gravity) {
   const FieldGrid& g = f.grid();
-  // The centre column: the cell containing x = 0 (or the innermost ring, r–z).
-  const int i = g.axisymmetric ? 0 : std::min(g.nu - 1, std::max(0, static_cast<int>(std::floor(-g.u0 / g.cell))));
+  const int i = g.centre_column();
   const int eps = epsilon_index(f, spec.epsilon);
   // v_z at the arch, interpolated between the cells around z = h.
   double v_arch = std::numeric_limits<double>::quiet_NaN();

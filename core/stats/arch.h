@@ -24,16 +24,18 @@
 namespace sg {
 
 struct ArchResult {
-  std::string definition;     // "free_fall", "contact_number", "velocity"
-  double level = 0;           // iso-level used
+  std::string definition;        // "free_fall", "contact_number", "velocity"
+  double level = 0;              // iso-level used
   std::optional<Polyline> arch;  // the curve spanning the outlet, if one was found
-  double height = 0;          // h: height of the arch above the outlet centre, m (NaN if none)
+  double height = 0;             // h: height of the arch above the outlet centre, m (NaN if none)
 };
 
 // A field of the accumulator as a contour grid; cells with fewer than min_samples grain-samples are
 // masked. Axisymmetric (r–z) fields are mirrored to x = ±r so that the arch spans −D0/2 … D0/2.
 // HorizontalVelocity is v_x (quasi-2D) or, mirrored, ±v_r pointing away from the axis on each side.
 enum class FieldKind { FreeFall, Contacts, VerticalVelocity, HorizontalVelocity };
+// The index of `epsilon` in f.epsilons() (0 if it is not one of them: the loader requires it to be).
+int epsilon_index(const FieldAccumulator& f, double epsilon);
 Grid2D field_grid(const FieldAccumulator& f, FieldKind kind, int epsilon_index, double min_samples);
 
 // The mean flow's downward acceleration in units of |g|, A = −(v_x ∂v_z/∂x + v_z ∂v_z/∂z) / |g|, on the
@@ -52,6 +54,17 @@ std::vector<ArchResult> find_arches(const FieldAccumulator& f, const StatisticsS
 // "free_fall_eps_<ε>": how the contour moves with the free-fall threshold ε.
 std::vector<ArchResult> free_fall_arches_by_epsilon(const FieldAccumulator& f, const StatisticsSpec& spec,
                                                     double outlet_half_width);
+
+// The seed-to-seed scatter of an arch's contour: at each x, the mean and the standard deviation (n − 1)
+// of the heights z(x) of the arches that cross the vertical line x (height_at_centre(arch, x)); n counts
+// them. The band of a study's statistical arch.
+struct ArchBandPoint {
+  double x = 0;       // m
+  double mean_z = 0;  // m (NaN where no arch crosses x)
+  double std_z = 0;   // m (NaN where fewer than 2 cross)
+  int n = 0;
+};
+std::vector<ArchBandPoint> arch_band(const std::vector<Polyline>& arches, const std::vector<double>& xs);
 
 // arch.csv: definition, level, x, z for each arch's points, and the ideal semicircle.
 std::string arch_csv(const std::vector<ArchResult>& arches, double outlet_half_width);

@@ -4,112 +4,18 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <functional>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
+
+#include "core/stats/least_squares.h"
 
 namespace sg {
 
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-// A fit's model at parameters p: predicted rates f (kg/s) and their Jacobian df/dp. Returns false
-// where some outlet has D0 ≤ k d, so that the law is undefined there.
-using Model = std::function<bool(const Eigen::VectorXd& p, Eigen::VectorXd& f, Eigen::MatrixXd& jac)>;
-
-struct LmOutcome {
-  Eigen::VectorXd p;
-  Eigen::MatrixXd normal;      // Jᵀ Σ⁻¹ J at p; its inverse is the covariance for unit reduced χ²
-  double chi2 = 0;
-  int iterations = 0;
-  bool converged = false;
-  bool blocked = false;        // the last rejected step left the law's domain
-};
-
-// χ² reduction that a full Gauss–Newton step promises, gᵀ A⁻¹ g, computed with A scaled to a unit
-// diagonal so that parameters of very different size (C ~ 1, ln W ~ −5) do not spoil the solve.
-double gauss_newton_decrement(const Eigen::MatrixXd& a, const Eigen::VectorXd& g) {
-  const Eigen::VectorXd s = a.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
-  const Eigen::MatrixXd as = s.asDiagonal() * a * s.asDiagonal();
-  const Eigen::VectorXd gs = s.cwiseProduct(g);
-  const double d = gs.dot(as.ldlt().solve(gs));
-  return std::isfinite(d) ? d : std::numeric_limits<double>::infinity();
-}
-
-// Levenberg–Marquardt with Marquardt's diagonal damping (invariant to the parameters' units). p must
-// be inside the model's domain; trial steps that leave it are rejected like steps that raise χ².
-LmOutcome levenberg_marquardt(const Model& model, Eigen::VectorXd p, const Eigen::VectorXd& y,
-                              const Eigen::VectorXd& sigma) {
-  LmOutcome out;
-  Eigen::VectorXd f, f_trial;
-  Eigen::MatrixXd jac, jac_trial;
-  model(p, f, jac);
-  const Eigen::VectorXd w = sigma.cwiseInverse();
-  auto normal_equations = [&](const Eigen::VectorXd& ff, const Eigen::MatrixXd& jj, Eigen::MatrixXd& a,
-                              Eigen::VectorXd& g) {
-    const Eigen::MatrixXd jw = w.asDiagonal() * jj;
-    const Eigen::VectorXd r = (y - ff).cwiseProduct(w);
-    a = jw.transpose() * jw;
-    g = jw.transpose() * r;
-    return r.squaredNorm();
-  };
-  Eigen::MatrixXd a;
-  Eigen::VectorXd g;
-  double chi2 = normal_equations(f, jac, a, g);
-  double lambda = 1e-3;
-  constexpr int kMaxIterations = 200;
-  for (; out.iterations < kMaxIterations; ++out.iterations) {
-    // Stationary: the best possible step would change χ² by a rounding-level amount.
-    if (gauss_newton_decrement(a, g) <= 1e-12 * chi2 + 1e-24) {
-      out.converged = true;
-      break;
-    }
-    bool accepted = false;
-    while (!accepted && lambda < 1e16) {
-      Eigen::MatrixXd damped = a;
-      damped.diagonal() += lambda * a.diagonal();
-      const Eigen::VectorXd trial = p + damped.ldlt().solve(g);
-      const bool inside = trial.allFinite() && model(trial, f_trial, jac_trial);
-      Eigen::MatrixXd a_trial;
-      Eigen::VectorXd g_trial;
-      const double chi2_trial = inside ? normal_equations(f_trial, jac_trial, a_trial, g_trial) : kNaN;
-      if (inside && chi2_trial < chi2) {
-        p = trial;
-        f = f_trial;
-        chi2 = chi2_trial;
-        a = a_trial;
-        g = g_trial;
-        lambda = std::max(lambda / 10, 1e-12);
-        accepted = true;
-      } else {
-        out.blocked = !inside;
-        lambda *= 10;
-      }
-    }
-    if (!accepted) {
-      // No step lowers χ²: at the optimum up to rounding, unless the domain's edge is in the way.
-      out.converged = !out.blocked && gauss_newton_decrement(a, g) <= 1e-8 * (chi2 + 1);
-      break;
-    }
-  }
-  out.p = p;
-  out.normal = a;
-  out.chi2 = chi2;
-  return out;
-}
-
-// Covariance with the reduced-χ² scaling rule; false if the normal matrix is singular.
-bool covariance(const LmOutcome& lm, int dof, Eigen::MatrixXd& cov, double& scale) {
-  Eigen::FullPivLU<Eigen::MatrixXd> lu(lm.normal);
-  if (!lu.isInvertible()) return false;
-  cov = lu.inverse();
-  scale = (dof > 0 && lm.chi2 > dof) ? lm.chi2 / dof : 1.0;
-  cov *= scale;
-  return cov.allFinite();
-}
 
 std::string fmt(double v) {
   std::ostringstream os;
@@ -118,8 +24,26 @@ std::string fmt(double v) {
   return os.str();
 }
 
-// The free-exponent fit W = exp(α) u^b, u = D0/d − k, parameters (α, k, b); fills the *_free fields and
-// returns a note.
+// The slot form's second factor t − k (t = T/d, in grain diameters) and its derivative in k; 1 and 0 for
+// the other forms. false where t ≤ k: the law is undefined there.
+struct SlotFactor {
+  double t = 0;  // T/d, 0 when not a slot
+  bool slot = false;
+  bool at(double k, double& value, double& d_dk) const {
+    value = slot ? t - k : 1.0;
+    d_dk = slot ? -1.0 : 0.0;
+    return value > 0;
+  }
+};
+SlotFactor slot_factor(const BeverlooLaw& law) { return {law.slot ? law.thickness / law.diameter : 0.0, law.slot}; }
+
+// W per unit C at D0/d − k = 1 (and T/d − k = 1 for the slot), kg/s: W = C scale (t − k)^m u^n.
+double rate_scale(const BeverlooLaw& law) {
+  return law.prefactor() * std::pow(law.diameter, law.exponent() + (law.slot ? 1.0 : 0.0));
+}
+
+// The free-exponent fit W = exp(α) (t − k)^m u^b, u = D0/d − k (m = 1 for the slot form, else 0),
+// parameters (α, k, b); fills the *_free fields and returns a note.
 std::string fit_free_exponent(const std::vector<double>& u0, const Eigen::VectorXd& y, const Eigen::VectorXd& sigma,
                               const BeverlooLaw& law, BeverlooFit& fit) {
   fit.b_free = fit.b_free_err = fit.C_free = fit.k_free = kNaN;
@@ -129,27 +53,31 @@ std::string fit_free_exponent(const std::vector<double>& u0, const Eigen::Vector
   if (std::unique(widths.begin(), widths.end()) - widths.begin() < 3)
     return "free-exponent fit skipped: it needs at least 3 distinct outlet widths";
   const Eigen::Index n = y.size();
-  const Model model = [&](const Eigen::VectorXd& p, Eigen::VectorXd& f, Eigen::MatrixXd& jac) {
+  const SlotFactor slot = slot_factor(law);
+  const FitModel model = [&](const Eigen::VectorXd& p, Eigen::VectorXd& f, Eigen::MatrixXd& jac) {
     f.resize(n);
     jac.resize(n, 3);
+    double s = 1, ds = 0;
+    if (!slot.at(p(1), s, ds)) return false;
     for (Eigen::Index i = 0; i < n; ++i) {
       const double u = u0[i] - p(1);
       if (!(u > 0)) return false;
-      f(i) = std::exp(p(0) + p(2) * std::log(u));
+      f(i) = s * std::exp(p(0) + p(2) * std::log(u));
       jac(i, 0) = f(i);
-      jac(i, 1) = -p(2) * f(i) / u;
+      jac(i, 1) = -p(2) * f(i) / u + f(i) * ds / s;
       jac(i, 2) = f(i) * std::log(u);
     }
     return true;
   };
-  // Start at the fixed-exponent optimum, written in grain diameters: W = C P d^n u^n.
+  // Start at the fixed-exponent optimum, written in grain diameters: W = C scale (t − k)^m u^n.
   const double n_law = law.exponent();
   Eigen::VectorXd p0(3);
-  p0 << std::log(fit.C * law.prefactor() * std::pow(law.diameter, n_law)), fit.k, n_law;
+  p0 << std::log(fit.C * rate_scale(law)), fit.k, n_law;
   const LmOutcome lm = levenberg_marquardt(model, p0, y, sigma);
-  const double u_min = *std::min_element(u0.begin(), u0.end()) - lm.p(1);
-  if (u_min < 1e-6 || (!lm.converged && lm.blocked))
-    return "free-exponent fit failed: it pushes k d up to the smallest outlet width";
+  const double cap = std::min(*std::min_element(u0.begin(), u0.end()), slot.slot ? slot.t : HUGE_VAL);
+  if (cap - lm.p(1) < 1e-6 || (!lm.converged && lm.blocked))
+    return std::string("free-exponent fit failed: it pushes k d up to the smallest outlet width") +
+           (slot.slot ? " or the slot's length" : "");
   const int dof = static_cast<int>(n) - 3;
   Eigen::MatrixXd cov;
   double scale = 1;
@@ -157,8 +85,9 @@ std::string fit_free_exponent(const std::vector<double>& u0, const Eigen::Vector
   fit.b_free = lm.p(2);
   fit.b_free_err = std::sqrt(cov(2, 2));
   fit.k_free = lm.p(1);
-  // A = exp(α) / d^b in kg/s/m^b, so that W = A (D0 − k d)^b.
-  fit.C_free = std::exp(lm.p(0) - lm.p(2) * std::log(law.diameter)) / law.prefactor();
+  // A = exp(α) / d^(b+m) in kg/s/m^(b+m), so that W = A (T − k d)^m (D0 − k d)^b.
+  const double m = law.slot ? 1.0 : 0.0;
+  fit.C_free = std::exp(lm.p(0) - (lm.p(2) + m) * std::log(law.diameter)) / law.prefactor();
   std::string note = "free-exponent fit: b = " + fmt(fit.b_free) + " +- " + fmt(fit.b_free_err);
   if (!lm.converged) note += " (not converged after " + std::to_string(lm.iterations) + " iterations)";
   if (dof == 0) note += " (exactly determined: error from the stated uncertainties)";
@@ -168,8 +97,7 @@ std::string fit_free_exponent(const std::vector<double>& u0, const Eigen::Vector
 
 void check_outlets(const std::vector<OutletRate>& outlets, const BeverlooLaw& law) {
   std::vector<std::string> problems = law.validate();
-  if (outlets.size() < 3)
-    problems.push_back("need at least 3 outlets, got " + std::to_string(outlets.size()));
+  if (outlets.size() < 3) problems.push_back("need at least 3 outlets, got " + std::to_string(outlets.size()));
   for (std::size_t i = 0; i < outlets.size(); ++i) {
     const OutletRate& o = outlets[i];
     const std::string at = "outlet " + std::to_string(i) + ": ";
@@ -192,17 +120,21 @@ void check_outlets(const std::vector<OutletRate>& outlets, const BeverlooLaw& la
 double BeverlooLaw::exponent() const { return three_d ? 2.5 : 1.5; }
 
 double BeverlooLaw::prefactor() const {
-  return bulk_density * std::sqrt(gravity) * (three_d ? 1.0 : thickness);
+  return bulk_density * std::sqrt(gravity) * (three_d || slot ? 1.0 : thickness);
 }
 
 double BeverlooLaw::rate(double C, double k, double outlet_width) const {
-  const double gap = outlet_width - k * diameter;  // m
-  return gap > 0 ? C * prefactor() * std::pow(gap, exponent()) : kNaN;
+  const double gap = outlet_width - k * diameter;             // m
+  const double length = slot ? thickness - k * diameter : 1;  // the slot's length less the annulus, m
+  return gap > 0 && length > 0 ? C * prefactor() * length * std::pow(gap, exponent()) : kNaN;
 }
 
 std::string BeverlooLaw::equation() const {
+  if (slot) return "W = C rho_b sqrt(g) (T - k d) (D0 - k d)^(3/2)";
   return three_d ? "W = C rho_b sqrt(g) (D0 - k d)^(5/2)" : "W = C rho_b T sqrt(g) (D0 - k d)^(3/2)";
 }
+
+std::string BeverlooLaw::form() const { return slot ? "slot" : three_d ? "3d" : "2d"; }
 
 std::vector<std::string> BeverlooLaw::validate() const {
   std::vector<std::string> out;
@@ -213,6 +145,7 @@ std::vector<std::string> BeverlooLaw::validate() const {
   positive(diameter, "grain diameter (m)");
   positive(gravity, "gravity (m/s^2)");
   if (!three_d) positive(thickness, "hopper thickness (m) of the 2D law");
+  if (slot && three_d) out.push_back("the slot form is for quasi-2D hoppers, not the 3D law");
   return out;
 }
 
@@ -220,7 +153,8 @@ BeverlooFit fit_beverloo(const std::vector<OutletRate>& outlets, const BeverlooL
   check_outlets(outlets, law);
   const Eigen::Index n = static_cast<Eigen::Index>(outlets.size());
   const double n_law = law.exponent();
-  const double scale_w = law.prefactor() * std::pow(law.diameter, n_law);  // W per unit C at u = 1, kg/s
+  const double scale_w = rate_scale(law);
+  const SlotFactor slot = slot_factor(law);
   std::vector<double> u0(outlets.size());  // D0/d
   Eigen::VectorXd y(n), sigma(n);
   for (Eigen::Index i = 0; i < n; ++i) {
@@ -232,9 +166,11 @@ BeverlooFit fit_beverloo(const std::vector<OutletRate>& outlets, const BeverlooL
   const double u_max = *std::max_element(u0.begin(), u0.end());
   if (!(u_max > u_min))
     throw std::invalid_argument("fit_beverloo: need at least 2 distinct outlet widths to separate C from k");
+  // k must stay below the smallest outlet (and, for the slot, below T/d).
+  const double k_cap = slot.slot ? std::min(u_min, slot.t) : u_min;
 
   // Start: W^{1/n} = s (D0/d − k) with s = (C scale_w)^{1/n} is a straight line; weighted by the
-  // propagated σ(W^{1/n}) = W^{1/n} σ / (n W), it is exact for noiseless data.
+  // propagated σ(W^{1/n}) = W^{1/n} σ / (n W), it is exact for noiseless data of the 2D and 3D forms.
   Eigen::MatrixXd design(n, 2);
   Eigen::VectorXd rhs(n);
   for (Eigen::Index i = 0; i < n; ++i) {
@@ -245,43 +181,49 @@ BeverlooFit fit_beverloo(const std::vector<OutletRate>& outlets, const BeverlooL
     rhs(i) = w * root;
   }
   const Eigen::Vector2d line = design.colPivHouseholderQr().solve(rhs);
-  if (!(line(1) > 0))
-    throw std::invalid_argument("fit_beverloo: the rates do not grow with the outlet width");
+  if (!(line(1) > 0)) throw std::invalid_argument("fit_beverloo: the rates do not grow with the outlet width");
   double k0 = -line(0) / line(1);
   double c0 = std::pow(line(1), n_law) / scale_w;
-  if (!(u_min - k0 > 0)) {
-    // The straight line puts k d past the smallest outlet: start inside instead, with the best C there.
-    k0 = u_min - 0.25 * (u_max - u_min);
-    double num = 0, den = 0;
+  // The straight line puts k d past the smallest outlet (or the slot's length): start inside instead.
+  const bool clamped = !(k_cap - k0 > 0);
+  if (clamped) k0 = k_cap - 0.25 * (u_max - u_min);
+  if (clamped || slot.slot) {
+    // The best C at that k (the slot's factor (t − k) is not in the straight line).
+    double num = 0, den = 0, s = 1, ds = 0;
+    slot.at(k0, s, ds);
     for (Eigen::Index i = 0; i < n; ++i) {
-      const double base = scale_w * std::pow(u0[i] - k0, n_law) / sigma(i);
+      const double base = scale_w * s * std::pow(u0[i] - k0, n_law) / sigma(i);
       num += base * y(i) / sigma(i);
       den += base * base;
     }
     c0 = num / den;
   }
 
-  // W = C scale_w u^n with u = D0/d − k.
-  const Model model = [&](const Eigen::VectorXd& p, Eigen::VectorXd& f, Eigen::MatrixXd& jac) {
+  // W = C scale_w (t − k)^m u^n with u = D0/d − k.
+  const FitModel model = [&](const Eigen::VectorXd& p, Eigen::VectorXd& f, Eigen::MatrixXd& jac) {
     f.resize(n);
     jac.resize(n, 2);
+    double s = 1, ds = 0;
+    if (!slot.at(p(1), s, ds)) return false;
     for (Eigen::Index i = 0; i < n; ++i) {
       const double u = u0[i] - p(1);
       if (!(u > 0)) return false;
-      const double base = scale_w * std::pow(u, n_law);
+      const double base = scale_w * s * std::pow(u, n_law);
       f(i) = p(0) * base;
       jac(i, 0) = base;
-      jac(i, 1) = -n_law * f(i) / u;
+      jac(i, 1) = -n_law * f(i) / u + f(i) * ds / s;
     }
     return true;
   };
   const LmOutcome lm = levenberg_marquardt(model, Eigen::Vector2d(c0, k0), y, sigma);
-  if (u_min - lm.p(1) < 1e-6 || (!lm.converged && lm.blocked)) {
-    const double d0 = u_min * law.diameter;
-    throw std::domain_error("fit_beverloo: the fit pushes k d up to the smallest outlet width D0 = " +
-                            fmt(d0) + " m (k = " + fmt(lm.p(1)) + ", k d = " + fmt(lm.p(1) * law.diameter) +
-                            " m); the Beverloo law needs D0 > k d at every outlet: drop the smallest outlets"
-                            " or check their rates");
+  if (k_cap - lm.p(1) < 1e-6 || (!lm.converged && lm.blocked)) {
+    const bool by_slot = slot.slot && slot.t < u_min;
+    const double edge = (by_slot ? slot.t : u_min) * law.diameter;
+    throw std::domain_error("fit_beverloo: the fit pushes k d up to " +
+                            std::string(by_slot ? "the slot's length T = " : "the smallest outlet width D0 = ") +
+                            fmt(edge) + " m (k = " + fmt(lm.p(1)) + ", k d = " + fmt(lm.p(1) * law.diameter) +
+                            " m); the Beverloo law needs D0 > k d at every outlet" + (slot.slot ? " and T > k d" : "") +
+                            ": drop the smallest outlets or check their rates");
   }
 
   BeverlooFit fit;
@@ -306,8 +248,8 @@ BeverlooFit fit_beverloo(const std::vector<OutletRate>& outlets, const BeverlooL
   return fit;
 }
 
-BeverlooFit fit_beverloo(const std::vector<OutletRate>& outlets, double bulk_density, double thickness,
-                         double diameter, double gravity, bool three_d) {
+BeverlooFit fit_beverloo(const std::vector<OutletRate>& outlets, double bulk_density, double thickness, double diameter,
+                         double gravity, bool three_d) {
   BeverlooLaw law;
   law.bulk_density = bulk_density;
   law.thickness = thickness;
@@ -318,16 +260,15 @@ BeverlooFit fit_beverloo(const std::vector<OutletRate>& outlets, double bulk_den
 }
 
 std::string beverloo_csv(const std::vector<OutletRate>& outlets, const BeverlooFit& fit, const BeverlooLaw& law) {
-  std::string out =
-      "outlet_width_m,outlet_over_diameter,rate_kg_per_s,uncertainty_kg_per_s,fitted_rate_kg_per_s,"
-      "residual_kg_per_s,normalised_residual\n";
+  std::string out = "outlet_width_m,outlet_over_diameter,rate_kg_per_s,uncertainty_kg_per_s,fitted_rate_kg_per_s,"
+                    "residual_kg_per_s,normalised_residual\n";
   // 7 doubles of at most 24 characters each (sign, 17 digits, point, "e-308") plus separators.
   char row[256];
   for (const OutletRate& o : outlets) {
     const double fitted = law.rate(fit.C, fit.k, o.outlet_width);
     const double residual = o.rate - fitted;
-    const double values[] = {o.outlet_width, o.outlet_width / law.diameter, o.rate, o.uncertainty,
-                             fitted,         residual,                      residual / o.uncertainty};
+    const double values[] = {o.outlet_width, o.outlet_width / law.diameter, o.rate, o.uncertainty, fitted,
+                             residual,       residual / o.uncertainty};
     char* p = row;
     for (double v : values) {
       p = std::to_chars(p, row + sizeof row, v, std::chars_format::general, 17).ptr;
@@ -342,7 +283,7 @@ std::string beverloo_csv(const std::vector<OutletRate>& outlets, const BeverlooF
 std::string beverloo_json(const std::vector<OutletRate>& outlets, const BeverlooFit& fit, const BeverlooLaw& law) {
   nlohmann::ordered_json j;
   auto& l = j["law"];
-  l["form"] = law.three_d ? "3d" : "2d";
+  l["form"] = law.form();
   l["equation"] = law.equation();
   l["exponent"] = law.exponent();
   auto& in = j["inputs"];
@@ -367,8 +308,9 @@ std::string beverloo_json(const std::vector<OutletRate>& outlets, const Beverloo
   f["converged"] = fit.converged;
   f["note"] = fit.note;
   auto& b = j["free_exponent_fit"];
-  b["equation"] =
-      std::string("W = A (D0 - k d)^b, C = A / ") + (law.three_d ? "(rho_b sqrt(g))" : "(rho_b T sqrt(g))");
+  b["equation"] = law.slot ? std::string("W = A (T - k d) (D0 - k d)^b, C = A / (rho_b sqrt(g))")
+                           : std::string("W = A (D0 - k d)^b, C = A / ") +
+                                 (law.three_d ? "(rho_b sqrt(g))" : "(rho_b T sqrt(g))");
   b["b"] = fit.b_free;
   b["b_err"] = fit.b_free_err;
   b["C"] = fit.C_free;

@@ -4,6 +4,8 @@
 // annulus" of k grain diameters, to the power that dimensional analysis gives (W ~ ρ_b √g L^{d−1/2}):
 //   quasi-2D hopper (slot of width D0 between plates a gap T apart): W = C ρ_b T √g (D0 − k d)^{3/2}
 //   3D silo (circular outlet of diameter D0):                         W = C ρ_b   √g (D0 − k d)^{5/2}
+// and, for the quasi-2D hopper, the slot form that takes the empty annulus off the slot's length T too
+// (the rectangular-orifice law): W = C ρ_b √g (T − k d)(D0 − k d)^{3/2}; with T = a few d it matters.
 // C (dimensionless, typically 0.5–0.7) and k (dimensionless, typically 1–3) are fitted to rates measured
 // at several outlet widths, e.g. with estimate_flow_rate() (core/stats/flow_rate.h) over each run.
 #pragma once
@@ -27,16 +29,19 @@ struct BeverlooLaw {
   double diameter = 0;      // d, m: grain diameter
   double gravity = 9.81;    // g, m/s²
   bool three_d = false;     // false: the 2D form (exponent 3/2); true: the 3D form (exponent 5/2)
+  bool slot = false;        // quasi-2D only: the slot form, (T − k d)(D0 − k d)^{3/2}
 
-  double exponent() const;   // 3/2 (2D) or 5/2 (3D)
-  // ρ_b T √g (2D, kg/m^{3/2}/s) or ρ_b √g (3D, kg/m^{5/2}/s), so that W = C·prefactor·(D0 − k d)^n.
+  double exponent() const;  // 3/2 (2D, slot) or 5/2 (3D)
+  // ρ_b T √g (2D, kg/m^{3/2}/s) or ρ_b √g (3D and slot, kg/m^{5/2}/s), so that
+  // W = C·prefactor·(D0 − k d)^n, times (T − k d) for the slot.
   double prefactor() const;
-  // The law's flow rate, kg/s, for outlet width D0 (m); NaN where D0 ≤ k d (no flow predicted).
+  // The law's flow rate, kg/s, for outlet width D0 (m); NaN where D0 ≤ k d, or for the slot T ≤ k d.
   double rate(double C, double k, double outlet_width) const;
-  // "W = C rho_b T sqrt(g) (D0 - k d)^(3/2)" or its 3D counterpart (ASCII, for files).
+  // "W = C rho_b T sqrt(g) (D0 - k d)^(3/2)" or its 3D or slot counterpart (ASCII, for files).
   std::string equation() const;
+  std::string form() const;  // "2d", "3d" or "slot"
   // Problems a caller can act on (a density, diameter, gravity or 2D thickness that is not > 0 and
-  // finite); empty if fine.
+  // finite, a 3D slot); empty if fine.
   std::vector<std::string> validate() const;
 };
 
@@ -60,19 +65,20 @@ struct BeverlooFit {
 };
 
 // Weighted nonlinear least squares (Levenberg–Marquardt, weights 1/σ²) of the Beverloo law for C and k,
-// started from the exact solution of the linearised law W^{1/n} = (C·prefactor)^{1/n} (D0 − k d).
+// started from the exact solution of the linearised law W^{1/n} = (C·prefactor)^{1/n} (D0 − k d) (for the
+// slot form from its k, with the best C there).
 // C_err, k_err and cov_Ck come from the inverse of the weighted normal matrix; when the reduced
 // χ² = chi2/dof exceeds 1 (the scatter is larger than the stated σ) they are scaled by it, and the note
 // says so. Then the free-exponent fit starts from this result.
 // Throws std::invalid_argument for fewer than 3 outlets, a width, rate or uncertainty that is not > 0
 // and finite, fewer than 2 distinct widths, rates that do not grow with the width, or law.validate()
-// not empty; std::domain_error if the data push k d up to the smallest outlet width (the law needs
-// D0 > k d at every outlet, and the best fit sits on that boundary).
+// not empty; std::domain_error if the data push k d up to the smallest outlet width or, for the slot, to
+// T (the law needs D0 > k d at every outlet, and the best fit sits on that boundary).
 BeverlooFit fit_beverloo(const std::vector<OutletRate>& outlets, const BeverlooLaw& law);
 
 // The same, with the law spelled out (thickness, m, is ignored for three_d).
-BeverlooFit fit_beverloo(const std::vector<OutletRate>& outlets, double bulk_density, double thickness,
-                         double diameter, double gravity, bool three_d);
+BeverlooFit fit_beverloo(const std::vector<OutletRate>& outlets, double bulk_density, double thickness, double diameter,
+                         double gravity, bool three_d);
 
 // CSV with the header
 //   outlet_width_m,outlet_over_diameter,rate_kg_per_s,uncertainty_kg_per_s,fitted_rate_kg_per_s,

@@ -1,5 +1,6 @@
 #include "core/stats/fields.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -9,12 +10,15 @@
 
 namespace sg {
 
-namespace {}
-
 double FieldGrid::cell_volume(int i) const {
   if (!axisymmetric) return cell * cell * thickness;
   const double r_in = u0 + i * cell, r_out = r_in + cell;
   return kPi * (r_out * r_out - r_in * r_in) * cell;  // annulus of height `cell`
+}
+
+int FieldGrid::centre_column() const {
+  if (axisymmetric) return 0;
+  return std::min(nu - 1, std::max(0, static_cast<int>(std::floor(-u0 / cell))));
 }
 
 FieldAccumulator::FieldAccumulator(const FieldGrid& grid, Vec3<double> gravity, std::vector<double> epsilons)

@@ -26,6 +26,7 @@ struct FieldGrid {
   double u_centre(int i) const { return u0 + (i + 0.5) * cell; }
   double z_centre(int k) const { return z0 + (k + 0.5) * cell; }
   double cell_volume(int i) const;  // m³
+  int centre_column() const;        // the column holding x = 0 (r–z: the innermost ring)
   FieldGridParams params() const { return {axisymmetric ? 1 : 0, u0, z0, cell, nu, nz}; }
 };
 
@@ -55,6 +56,7 @@ class FieldAccumulator {
   const std::vector<double>& sums() const { return sums_; }  // (cells x sums_per_cell()), for comparisons
 
   const FieldGrid& grid() const { return grid_; }
+  const Vec3<double>& gravity() const { return gravity_; }  // m/s²
   const std::vector<double>& epsilons() const { return eps_; }
   CellAverages cell(int i, int k) const;
 

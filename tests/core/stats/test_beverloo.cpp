@@ -241,9 +241,8 @@ TEST(Beverloo, CsvHasOneRowPerOutletWithResiduals) {
   const BeverlooFit fit = fit_beverloo(data, law);
   const auto lines = split(beverloo_csv(data, fit, law), '\n');
   ASSERT_EQ(lines.size(), data.size() + 1);
-  EXPECT_EQ(lines[0],
-            "outlet_width_m,outlet_over_diameter,rate_kg_per_s,uncertainty_kg_per_s,fitted_rate_kg_per_s,"
-            "residual_kg_per_s,normalised_residual");
+  EXPECT_EQ(lines[0], "outlet_width_m,outlet_over_diameter,rate_kg_per_s,uncertainty_kg_per_s,fitted_rate_kg_per_s,"
+                      "residual_kg_per_s,normalised_residual");
   double chi2 = 0;
   for (std::size_t i = 0; i < data.size(); ++i) {
     const auto cells = split(lines[i + 1], ',');
@@ -300,6 +299,43 @@ TEST(Beverloo, JsonHoldsLawInputsAndFit) {
   const auto j2 = nlohmann::json::parse(beverloo_json(data2, fit_beverloo(data2, law2), law2));
   EXPECT_EQ(j2.at("law").at("form"), "2d");
   EXPECT_EQ(j2.at("inputs").at("thickness_m"), law2.thickness);
+}
+
+}  // namespace
+}  // namespace sg
+
+namespace sg {
+namespace {
+
+// The slot form W = C ρ_b √g (T − k d)(D0 − k d)^{3/2}: the empty annulus comes off the slot's length
+// T = 5 d too.
+TEST(BeverlooSlot, RecoversItsConstantsFromNoisyRates) {
+  BeverlooLaw law = law_2d();
+  law.slot = true;
+  EXPECT_EQ(law.form(), "slot");
+  EXPECT_EQ(law.equation(), "W = C rho_b sqrt(g) (T - k d) (D0 - k d)^(3/2)");
+  // The rate is the 2D form's with T replaced by T − k d.
+  BeverlooLaw flat = law_2d();
+  EXPECT_NEAR(law.rate(0.6, 1.4, 8e-3), flat.rate(0.6, 1.4, 8e-3) * (5e-3 - 1.4e-3) / 5e-3, 1e-15);
+  EXPECT_TRUE(std::isnan(law.rate(0.6, 5.0, 8e-3))) << "T ≤ k d: no flow";
+  const auto data = synthetic(law, 0.6, 1.4, 4, 16, 0.01, 0.01, 4242);
+  const BeverlooFit fit = fit_beverloo(data, law);
+  expect_within_3_sigma(fit, 0.6, 1.4, 1.5);
+  const auto j = nlohmann::json::parse(beverloo_json(data, fit, law));
+  EXPECT_EQ(j["law"]["form"], "slot");
+  // Noiseless rates: exact constants, and the free fit's C and exponent are the law's.
+  const BeverlooFit exact = fit_beverloo(synthetic(law, 0.6, 1.4, 3, 12, 0.0, 0.01, 1), law);
+  EXPECT_NEAR(exact.C, 0.6, 1e-8);
+  EXPECT_NEAR(exact.k, 1.4, 1e-8);
+  EXPECT_NEAR(exact.b_free, 1.5, 1e-8);
+  EXPECT_NEAR(exact.C_free, 0.6, 1e-8);
+}
+
+TEST(BeverlooSlot, IsRefusedForASilo) {
+  BeverlooLaw law = law_3d();
+  law.slot = true;
+  ASSERT_EQ(law.validate().size(), 1u);
+  EXPECT_NE(law.validate()[0].find("slot form is for quasi-2D"), std::string::npos);
 }
 
 }  // namespace

@@ -1,0 +1,24 @@
+// Small text helpers shared by the command line and the writers of reports: printf into a std::string,
+// comma lists, and numbers read from a flag or a file with nothing left over.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace sg {
+
+// printf's formatting into a string of whatever length it needs.
+std::string printf_string(const char* format, ...) __attribute__((format(printf, 1, 2)));
+
+// "a,b,,c" → {"a", "b", "", "c"}; a trailing separator adds nothing, "" gives none.
+std::vector<std::string> split_list(const std::string& list, char separator = ',');
+
+// A finite number and nothing else ("0.5", "1e-3"; not "", "1x", "nan", "inf", "1e999"); false leaves
+// `value` unspecified.
+bool finite_number(const std::string& text, double& value);
+
+// Decimal digits only, at most `max_digits` of them ("05" is 5, "0x10", "-1" and "1e3" are refused).
+bool whole_number(const std::string& text, std::size_t max_digits, std::uint64_t& value);
+
+}  // namespace sg
