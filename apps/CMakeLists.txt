@@ -25,6 +25,7 @@ add_executable(sandglass
   sandglass/validate_cases.cpp
   sandglass/bench_command.cpp
   sandglass/sweep_command.cpp
+  sandglass/study_command.cpp
   sandglass/accuracy_command.cpp
   sandglass/accuracy_options.cpp
   sandglass/render_args.cpp

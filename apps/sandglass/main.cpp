@@ -13,6 +13,7 @@
 #include "apps/sandglass/gui_command.h"
 #include "apps/sandglass/render_command.h"
 #include "apps/sandglass/subcommand.h"
+#include "apps/sandglass/study_command.h"
 #include "apps/sandglass/sweep_command.h"
 #include "apps/sandglass/validate.h"
 #include "core/scene/toml_reader.h"
@@ -41,6 +42,10 @@ std::vector<Subcommand> subcommands() {
                             bench_command),
       subcommand<SweepArgs>("sweep", "One run per outlet width, then the Beverloo fit", add_sweep_options,
                             sweep_command),
+      subcommand<StudyArgs>("study",
+                            "Every (outlet, seed) pair as replicas of one run: mean ± standard error over seeds of "
+                            "the flow rate and arch heights per outlet, profiles and fits",
+                            add_study_options, study_command),
       subcommand<GuiArgs>("gui", "Open the interactive window (needs a display; see README \"GUI\")", add_gui_options,
                           gui_command),
       subcommand<AccuracyArgs>(

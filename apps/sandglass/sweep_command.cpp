@@ -5,7 +5,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <sstream>
 #include <stdexcept>
 
 #include "apps/sandglass/cli_checks.h"
@@ -17,49 +16,18 @@
 #include "core/sim/run_summary.h"
 #include "core/stats/arch.h"
 #include "core/stats/beverloo.h"
+#include "core/stats/field_measures.h"
+#include "core/study/study_geometry.h"
 
 namespace sg::app {
 
 namespace {
 
-// "4d,6d,0.03" → widths in m ("d" = largest grain diameter).
+// "4d,6d,0.03" → widths in m ("d" = largest grain diameter); at least 3 for the fit.
 std::vector<double> parse_outlets(const std::string& list, double d) {
-  std::vector<double> out;
-  std::stringstream in(list);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    const bool in_d = !item.empty() && item.back() == 'd';
-    std::size_t used = 0;
-    double v = 0;
-    try {
-      v = std::stod(in_d ? item.substr(0, item.size() - 1) : item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != item.size() - (in_d ? 1 : 0) || !(v > 0))
-      throw std::runtime_error("--outlet: \"" + item +
-                               "\" is not a width; give e.g. 4d,6d (grain diameters) or 0.016 (m)");
-    out.push_back(in_d ? v * d : v);
-  }
+  std::vector<double> out = parse_outlet_widths(list, d, "--outlet");
   if (out.size() < 3) throw std::runtime_error("--outlet: give at least 3 widths for the Beverloo fit");
   return out;
-}
-
-// Bulk density: mean solid fraction × grain density over the well-sampled cells of the bed, leaving
-// out the two cell rows on the bottom plate (wall layering) and the column above the outlet (dilated
-// flow); cells below a solid fraction of 0.3 (the loose surface, the jet) are not bulk either.
-double bulk_density(const FieldAccumulator& f, const Scene& s) {
-  const FieldGrid& g = f.grid();
-  double sum = 0;
-  int n = 0;
-  for (int k = 0; k < g.nz; ++k)
-    for (int i = 0; i < g.nu; ++i) {
-      const CellAverages c = f.cell(i, k);
-      if (g.z_centre(k) > 2 * g.cell && std::abs(g.u_centre(i)) > s.hopper->outlet_width &&
-          c.samples >= s.statistics.min_samples * 5 && c.packing_fraction > 0.3)
-        sum += c.packing_fraction, ++n;
-    }
-  return n ? sum / n * s.materials[s.hopper->grain_material].density : 0.0;
 }
 
 }  // namespace
@@ -103,8 +71,7 @@ int sweep_command(const SweepArgs& a) {
     s.hopper->outlet_width = w;
     s.walls[s.outlet_wall].slot_half_width = 0.5 * w;
     if (a.time > 0) s.end_time = a.time;
-    char dir[64];
-    std::snprintf(dir, sizeof dir, "/outlet_%.3gd", w / d);
+    const std::string dir = "/" + outlet_label(w, d);
     std::fprintf(stderr, "sweep: D0 = %.4g m (%.3g d) ...\n", w, w / d);
     const auto t0 = std::chrono::steady_clock::now();
     Simulation sim(s, a.backend, opt);

@@ -24,8 +24,7 @@ std::size_t count_of(const std::string& text, const std::string& needle) {
 // [SECTION] Editing a scene text ---------------------------------------------------------------------
 
 std::string edited(const std::string& base, const std::string& from, const std::string& to) {
-  if (count_of(base, from) != 1)
-    throw std::logic_error("test scene edit: \"" + from + "\" must occur exactly once");
+  if (count_of(base, from) != 1) throw std::logic_error("test scene edit: \"" + from + "\" must occur exactly once");
   std::string out = base;
   out.replace(out.find(from), from.size(), to);
   return out;
@@ -48,9 +47,7 @@ Scene load(const std::string& text, const std::string& name) {
   }
 }
 
-std::vector<std::string> loads(const std::string& text) {
-  return load_scene_string(text, kFile).warnings;
-}
+std::vector<std::string> loads(const std::string& text) { return load_scene_string(text, kFile).warnings; }
 
 std::vector<std::string> load_errors(const std::string& text) {
   try {
@@ -59,6 +56,14 @@ std::vector<std::string> load_errors(const std::string& text) {
     return e.errors();
   }
   return {};
+}
+
+std::string study_hopper(int grains, const std::string& outlet) {
+  std::string t = edited(kNamedHopper, "height = 0.1", "height = 0.2");
+  t = edited(t, "outlet_width = 0.012", "outlet_width = " + outlet + "\nsettle_time = 0.25");
+  t = edited(t, "dt_fraction = 0.1", "dt_fraction = 0.2");
+  t = edited(t, "count = 60", "count = " + std::to_string(grains));
+  return t + "\n[flow]\nsteady_after = 0.1\n";
 }
 
 std::string listed(const std::vector<std::string>& messages) {

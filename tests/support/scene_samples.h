@@ -151,6 +151,11 @@ std::string edited(const std::string& base, const std::string& from, const std::
 // 1-based line of the one line containing `marker` (else std::logic_error).
 int line_of(const std::string& text, const std::string& marker);
 
+// The hopper of kNamedHopper made for the study tests: walls 0.2 m high (a bed 2.5 D0 deep at D0 = 4 d
+// needs 344 grains), settling for 0.25 s, the fields from 0.1 s after the opening, dt = 0.2 T_R; with
+// `grains` grains and hopper.outlet_width = `outlet` (as written in the file).
+std::string study_hopper(int grains = 60, const std::string& outlet = "0.012");
+
 // [SECTION] Loading ----------------------------------------------------------------------------------
 
 // The file name the error tests load their texts as; their messages start "bad.toml:<line>: ".
