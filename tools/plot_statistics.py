@@ -7,6 +7,9 @@
 #   tools/plot_statistics.py SWEEP_DIR   beverloo.png (rates with error bars, the fixed- and free-exponent
 #                                        fits, residuals) and arch_heights.png (h/D0 against D0), then
 #                                        the run plots of every outlet_*/ folder in it
+#   tools/plot_statistics.py STUDY_DIR   the study_*.png of tools/plot_study.py (W and h/D0 against D0
+#                                        with the fits, the arches, profiles, centre line, flux check),
+#                                        then the run plots of every outlet_*/ (its ensemble fields)
 #
 # Debian's own python3 (/usr/bin/python3) is named on purpose: python3-matplotlib and python3-numpy
 # are installed for it, not for a pyenv or venv interpreter that may come first on PATH.
@@ -14,105 +17,19 @@
 # an interrupted run never leaves a half-written plot. Exit codes: 0 success, 2 bad or missing input
 # (the message names the file and what is wrong).
 import argparse
-import csv
 import glob
-import json
 import math
 import os
 import sys
 
-import matplotlib
+sys.dont_write_bytecode = True  # no __pycache__ in tools/ for the two modules below
+from plot_common import ARCH_STYLE, InputError, read_arches, read_json, read_table, save_png, plt, np  # noqa: E402
+import plot_study  # noqa: E402
 
-matplotlib.use("Agg")  # no display: files only
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-DPI = 100
 FIELDS_SIZE_PX = (1800, 640)
 CENTERLINE_SIZE_PX = (1200, 600)
 BEVERLOO_SIZE_PX = (1200, 900)
 ARCH_HEIGHTS_SIZE_PX = (900, 600)
-ARCH_STYLE = {  # definition in arch.csv -> (label, colour, line style)
-    "free_fall": ("free-fall fraction arch", "white", "-"),
-    "contact_number": ("contact-number arch", "magenta", "--"),
-    "velocity": ("velocity (acceleration) arch", "cyan", "-."),
-    "ideal_semicircle": ("ideal semicircle D0/2", "black", ":"),
-}
-
-
-class InputError(Exception):
-    """A missing or malformed input file; the message says which and what is wrong."""
-
-
-# [SECTION] Reading
-
-
-def read_table(path, required):
-    """The CSV at `path` as {column: float array}; every column in `required` must be there."""
-    if not os.path.isfile(path):
-        raise InputError(f"{path}: missing (run `sandglass run` or `sandglass sweep` to write it)")
-    with open(path, newline="") as f:
-        rows = list(csv.reader(f))
-    if not rows or not rows[0]:
-        raise InputError(f"{path}: empty, expected a header with {', '.join(required)}")
-    header, body = rows[0], rows[1:]
-    missing = [c for c in required if c not in header]
-    if missing:
-        raise InputError(f"{path}: no column {', '.join(missing)} (header: {','.join(header)})")
-    if not body:
-        raise InputError(f"{path}: a header but no rows")
-    table = {}
-    for j, name in enumerate(header):
-        values = []
-        for line, row in enumerate(body, start=2):
-            if len(row) != len(header):
-                raise InputError(f"{path}:{line}: {len(row)} values for {len(header)} columns")
-            try:
-                values.append(float(row[j]))
-            except ValueError:
-                if name in required or name == "definition":
-                    values.append(row[j])
-                else:
-                    raise InputError(f"{path}:{line}: column {name}: {row[j]!r} is not a number")
-        table[name] = np.array(values, dtype=object if name == "definition" else float)
-    return table
-
-
-def read_json(path):
-    if not os.path.isfile(path):
-        raise InputError(f"{path}: missing")
-    try:
-        with open(path) as f:
-            return json.load(f)
-    except json.JSONDecodeError as e:
-        raise InputError(f"{path}: not valid JSON ({e})")
-
-
-def read_arches(path):
-    """{definition: (height_m, x array, z array)} from arch.csv, and D0 (from the ideal semicircle)."""
-    t = read_table(path, ["definition", "level", "height_m", "x_m", "z_m"])
-    arches = {}
-    for name in dict.fromkeys(t["definition"]):
-        sel = t["definition"] == name
-        arches[name] = (float(t["height_m"][sel][0]), t["x_m"][sel].astype(float), t["z_m"][sel].astype(float))
-    if "ideal_semicircle" not in arches:
-        raise InputError(f"{path}: no ideal_semicircle rows, so the outlet width is unknown")
-    return arches, 2.0 * arches["ideal_semicircle"][0]
-
-
-def save_png(fig, path, size_px):
-    """Write `fig` at exactly size_px pixels to `path` atomically (temporary name, then rename)."""
-    fig.set_size_inches(size_px[0] / DPI, size_px[1] / DPI)
-    tmp = os.path.join(os.path.dirname(path) or ".", f".{os.path.basename(path)}.tmp-{os.getpid()}.png")
-    try:
-        fig.savefig(tmp, dpi=DPI, format="png")
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
-        plt.close(fig)
-    print(f"wrote {path} ({size_px[0]}x{size_px[1]} px)")
-
 
 # [SECTION] One run
 
@@ -294,7 +211,8 @@ def plot_arch_heights(sweep_dir):
 
 def main(argv):
     p = argparse.ArgumentParser(description=__doc__ or "Plots of a Sandglass run or sweep folder.")
-    p.add_argument("folder", help="a run folder (with fields.csv) or a sweep folder (with sweep.csv)")
+    p.add_argument("folder", help="a run folder (with fields.csv), a sweep folder (with sweep.csv) or a study "
+                                  "folder (with study.json)")
     p.add_argument("--epsilon", type=float, default=0.1, help="ε of the free-fall fraction shown (default 0.1)")
     p.add_argument("--min-samples", type=float, default=20, help="mask cells with fewer samples (default 20)")
     p.add_argument("--full", action="store_true", help="show the whole grid, not just around the outlet")
@@ -302,7 +220,12 @@ def main(argv):
     try:
         if not os.path.isdir(a.folder):
             raise InputError(f"{a.folder}: not a folder")
-        if os.path.isfile(os.path.join(a.folder, "sweep.csv")):
+        if os.path.isfile(os.path.join(a.folder, "study.json")):
+            plot_study.plot_study(a.folder)
+            for run in sorted(glob.glob(os.path.join(a.folder, "outlet_*"))):
+                if os.path.isfile(os.path.join(run, "fields.csv")):  # no fields: no seed became steady
+                    plot_run(run, a.epsilon, a.min_samples, a.full)
+        elif os.path.isfile(os.path.join(a.folder, "sweep.csv")):
             plot_beverloo(a.folder)
             plot_arch_heights(a.folder)
             runs = sorted(glob.glob(os.path.join(a.folder, "outlet_*")))
@@ -311,7 +234,8 @@ def main(argv):
         elif os.path.isfile(os.path.join(a.folder, "fields.csv")):
             plot_run(a.folder, a.epsilon, a.min_samples, a.full)
         else:
-            raise InputError(f"{a.folder}: neither sweep.csv (a sweep) nor fields.csv (a run) is there")
+            raise InputError(f"{a.folder}: neither study.json (a study), sweep.csv (a sweep) nor fields.csv (a run) "
+                             "is there")
     except InputError as e:
         print(f"plot_statistics: error: {e}", file=sys.stderr)
         return 2

@@ -7,12 +7,9 @@
 #include <fstream>
 #include <string>
 
-#ifdef SANDGLASS_HAVE_STB
-#include <stb_image.h>
-#endif
-
 #include "support/cli.h"
 #include "support/paths.h"
+#include "support/plot_check.h"
 
 namespace sg {
 namespace {
@@ -26,9 +23,9 @@ class PlotStatistics : public ::testing::Test {
   // One sweep for the whole suite (it is the slow part): 3 outlets × 0.6 s of 500 grains.
   static void SetUpTestSuite() {
     sweep_ = new std::string(test::fresh_temp_dir("plot_sweep"));
-    const test::CliResult r =
-        test::run_sandglass("sweep " + test::source_dir() + "/tests/data/scenes/small_hopper.toml --outlet 4d,5d,6d " +
-                            "--time 0.6 --backend cpu --threads 2 --out " + *sweep_);
+    const test::CliResult r = test::run_sandglass("sweep " + test::source_dir() +
+                                                  "/tests/data/scenes/small_hopper.toml --outlet 4d,5d,6d " +
+                                                  "--time 0.6 --backend cpu --threads 2 --out " + *sweep_);
     sweep_ok_ = r.code == 0;
     if (!sweep_ok_) std::fprintf(stderr, "sweep failed:\n%s\n", r.output.c_str());
   }
@@ -37,11 +34,7 @@ class PlotStatistics : public ::testing::Test {
     sweep_ = nullptr;
   }
   void SetUp() override {
-#ifndef SANDGLASS_HAVE_STB
-    GTEST_SKIP() << "built without libstb-dev: cannot decode PNGs (tools/bootstrap.sh installs it)";
-#endif
-    if (test::run_shell("/usr/bin/python3 -c 'import matplotlib, numpy'").code != 0)
-      GTEST_SKIP() << "/usr/bin/python3 cannot import matplotlib and numpy (Debian python3-matplotlib, python3-numpy)";
+    if (const std::string why = test::cannot_plot(); !why.empty()) GTEST_SKIP() << why;
     ASSERT_TRUE(sweep_ok_) << "the sweep that provides the inputs failed";
   }
   static std::string* sweep_;
@@ -50,33 +43,22 @@ class PlotStatistics : public ::testing::Test {
 std::string* PlotStatistics::sweep_ = nullptr;
 bool PlotStatistics::sweep_ok_ = false;
 
-// Width and height of a decoded PNG, or {0, 0} if it does not decode.
-std::pair<int, int> decoded_size(const std::string& path) {
-#ifdef SANDGLASS_HAVE_STB
-  int w = 0, h = 0, channels = 0;
-  unsigned char* pixels = stbi_load(path.c_str(), &w, &h, &channels, 0);
-  if (!pixels) return {0, 0};
-  stbi_image_free(pixels);
-  return {w, h};
-#else
-  (void)path;
-  return {0, 0};
-#endif
-}
-
 TEST_F(PlotStatistics, SweepAndRunPlotsDecodeToTheirStatedSize) {
   const test::CliResult r = test::run_shell(script() + " " + *sweep_);
   ASSERT_EQ(r.code, 0) << r.output;
-  const struct { std::string file; int w, h; } expected[] = {
-      {"beverloo.png", 1200, 900}, {"arch_heights.png", 900, 600},
-      {"outlet_4d/fields.png", 1800, 640}, {"outlet_4d/centerline.png", 1200, 600},
-      {"outlet_6d/fields.png", 1800, 640}, {"outlet_6d/centerline.png", 1200, 600}};
+  const struct {
+    std::string file;
+    int w, h;
+  } expected[] = {{"beverloo.png", 1200, 900},         {"arch_heights.png", 900, 600},
+                  {"outlet_4d/fields.png", 1800, 640}, {"outlet_4d/centerline.png", 1200, 600},
+                  {"outlet_6d/fields.png", 1800, 640}, {"outlet_6d/centerline.png", 1200, 600}};
   for (const auto& e : expected) {
     const std::string path = *sweep_ + "/" + e.file;
-    EXPECT_EQ(decoded_size(path), std::make_pair(e.w, e.h)) << path;
+    EXPECT_EQ(test::png_size(path), std::make_pair(e.w, e.h)) << path;
     // The script states the size it wrote.
     EXPECT_NE(r.output.find("wrote " + path + " (" + std::to_string(e.w) + "x" + std::to_string(e.h) + " px)"),
-              std::string::npos) << r.output;
+              std::string::npos)
+        << r.output;
   }
   for (const auto& entry : fs::recursive_directory_iterator(*sweep_))
     EXPECT_EQ(entry.path().filename().string().find(".tmp-"), std::string::npos) << "left behind: " << entry.path();
@@ -115,7 +97,9 @@ TEST_F(PlotStatistics, MissingOrBrokenInputsAreNamed) {
   fs::create_directories(run + "/empty");
   r = test::run_shell(script() + " " + run + "/empty");
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.output.find("neither sweep.csv (a sweep) nor fields.csv (a run)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("neither study.json (a study), sweep.csv (a sweep) nor fields.csv (a run)"),
+            std::string::npos)
+      << r.output;
 }
 
 }  // namespace
