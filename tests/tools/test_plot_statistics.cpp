@@ -7,6 +7,8 @@
 #include <fstream>
 #include <string>
 
+#include <unistd.h>
+
 #include "support/cli.h"
 #include "support/paths.h"
 #include "support/plot_check.h"
@@ -22,7 +24,8 @@ class PlotStatistics : public ::testing::Test {
  protected:
   // One sweep for the whole suite (it is the slow part): 3 outlets × 0.6 s of 500 grains.
   static void SetUpTestSuite() {
-    sweep_ = new std::string(test::fresh_temp_dir("plot_sweep"));
+    // A folder of this process's own: ctest runs each test of the suite as a process, in parallel.
+    sweep_ = new std::string(test::fresh_temp_dir("plot_sweep_" + std::to_string(getpid())));
     const test::CliResult r = test::run_sandglass("sweep " + test::source_dir() +
                                                   "/tests/data/scenes/small_hopper.toml --outlet 4d,5d,6d " +
                                                   "--time 0.6 --backend cpu --threads 2 --out " + *sweep_);
