@@ -5,10 +5,11 @@
 #   device run, carrying build/release/bin, .gpulibs and .gl (the GL loader packages, see the device README;
 #   without .gl, .gpulibs/egl's copy of the loader lets everything but the GPU rendering run; the 64 MiB
 #   carry limit may leave no room for .gl, the tests binary and the font all at once):
-#     bash tools/gpu_check.sh [PARTS]     PARTS: any of tests racecheck ensemble bench dram render movie long accuracy switches paper (default: tests bench render movie long)
+#     bash tools/gpu_check.sh [PARTS]     PARTS: any of tests racecheck ensemble bench replicas dram render movie long accuracy switches paper (default: tests bench render movie long)
 # Everything it writes goes to $OUT (or gpu-check-output/). Environment switches (all optional):
 #   tests:     GPU_TEST_FILTER, MEMCHECK_FILTER, MEMCHECK_S (time limit, s), SKIP_ALL_TESTS, SKIP_SANITIZER, SKIP_RACECHECK, SKIP_VALIDATE
 #   racecheck: RACECHECK_FILTER, RACECHECK_S (time limit, s)
+#   replicas:  REPLICAS (1,16,64,256): bench --replicas in float (and its R = 64 phases), then `run --replicas 4`
 #   ensemble:  ENS_SEEDS (8), ENS_JOBS (1 run at a time: 4 at once on one H200 took 104 s each, 26 s per run), ENS_PRECISION ("float double"); long: LONG_TIME (6.5 s)
 #   bench:     ONLY_SPECIALISATIONS;  dram: (none; needs Nsight Compute's ncu on the machine)  accuracy: ACC_PRECISION, ACC_CASES, ACC_DT, ACC_SKIN, ACC_REBUILD, ACC_REF_SEEDS, ACC_REF_FROM (a reference.json)
 set -uo pipefail
@@ -140,6 +141,11 @@ if has ensemble; then
     # keep each seed's summary.json (the rows' source); the fields and states are large
     find "$out/ensemble-$p" -mindepth 2 -type f ! -name summary.json -delete
   done
+fi
+if has replicas; then
+  run bench-replicas $B/sandglass bench --backend cuda --replicas "${REPLICAS:-1,16,64,256}" --json "$out/bench_replicas.json"
+  SANDGLASS_PROFILE=1 run bench-replicas-phases $B/sandglass bench --backend cuda --replicas 64
+  run run-replicas $B/sandglass run --replicas 4 --backend cuda --time 0.8 --no-snapshots --out /tmp/gpu-check-replicas
 fi
 if has long; then
   # The same run as the CPU reference in docs/benchmarks.md (run --time 6.5: W over [0.9, 6.5] s).
