@@ -190,7 +190,8 @@ void Simulation::handle_discharge() {
     std::vector<TopLayer> tops(lanes_.size());
     for (std::size_t k = 0; k < top.index.size(); ++k) {
       const int r = replica_of(top.index[k]);
-      if (mine[r].size() == 0 || !(top.centre[k].z + top.radius[k] >= recycling_obstacle_level(*lanes_[r].scene.hopper)))
+      if (mine[r].size() == 0 ||
+          !(top.centre[k].z + top.radius[k] >= recycling_obstacle_level(*lanes_[r].scene.hopper)))
         continue;
       TopLayer& t = tops[r];
       t.index.push_back(top.index[k]), t.centre.push_back(top.centre[k]), t.radius.push_back(top.radius[k]);
