@@ -26,6 +26,7 @@ add_executable(sandglass
   sandglass/bench_command.cpp
   sandglass/sweep_command.cpp
   sandglass/study_command.cpp
+  sandglass/study_ranks.cpp
   sandglass/accuracy_command.cpp
   sandglass/accuracy_options.cpp
   sandglass/render_args.cpp
@@ -38,6 +39,22 @@ target_include_directories(sandglass PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(sandglass PRIVATE sandglass_core sandglass_render sandglass_gui_logic CLI11::CLI11 tomlplusplus::tomlplusplus
   nlohmann_json::nlohmann_json)
 target_compile_options(sandglass PRIVATE -Wall -Wextra -Wpedantic)
+
+# `mpirun -n K sandglass study ...` splits a study's replicas over MPI ranks (Debian's libopenmpi-dev,
+# which tools/bootstrap.sh installs). Without MPI, or with -DSANDGLASS_MPI=OFF (a binary to carry to a
+# machine without OpenMPI's libraries), a study runs as one process and refuses to run under mpirun.
+option(SANDGLASS_MPI "Link MPI for sandglass study over several ranks" ON)
+if(SANDGLASS_MPI)
+  set(MPI_CXX_SKIP_MPICXX ON)  # the C API only: no deprecated C++ bindings
+  find_package(MPI COMPONENTS CXX)
+endif()
+if(SANDGLASS_MPI AND MPI_CXX_FOUND)
+  message(STATUS "Sandglass: MPI for sandglass study (${MPI_CXX_LIBRARIES})")
+  target_link_libraries(sandglass PRIVATE MPI::MPI_CXX)
+  set_source_files_properties(sandglass/study_ranks.cpp PROPERTIES COMPILE_DEFINITIONS SANDGLASS_WITH_MPI)
+else()
+  message(STATUS "Sandglass: no MPI; sandglass study runs as one process")
+endif()
 if(SANDGLASS_HAVE_MOVIE)  # --movie (render/movie, FFmpeg)
   target_link_libraries(sandglass PRIVATE sandglass_movie)
   target_compile_definitions(sandglass PRIVATE SANDGLASS_WITH_MOVIE)

@@ -19,7 +19,8 @@ packages=(cmake ninja-build g++ pkg-config
           libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri libosmesa6-dev libimgui-dev libstb-dev fonts-dejavu-core
           python3-matplotlib python3-numpy  # plots: tools/plot_statistics.py, tools/plot_accuracy.py
           clang-format git  # tools/check_format.sh, run by the test job (Debian 12's clang-format is version 14)
-          libglfw3-dev xvfb xauth)  # sandglass gui; its test runs in Xvfb
+          libglfw3-dev xvfb xauth  # sandglass gui; its test runs in Xvfb
+          libopenmpi-dev openmpi-bin)  # mpirun -n K sandglass study
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -5,11 +5,15 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <functional>
 #include <memory>
+#include <thread>
 #include <stdexcept>
 
 #include "apps/sandglass/cli_checks.h"
 #include "apps/sandglass/progress.h"
+#include "apps/sandglass/study_ranks.h"
 #include "core/io/atomic_file.h"
 #include "core/io/text.h"
 #include "core/scene/embedded_scene.h"
@@ -17,6 +21,7 @@
 #include "core/sim/instability_output.h"
 #include "core/sim/replica_output.h"
 #include "core/sim/run_output.h"
+#include "core/study/replica_result.h"
 #include "core/study/study_output.h"
 
 namespace sg::app {
@@ -81,126 +86,46 @@ LoadedScene study_scene(const StudyArgs& a) {
   return ls;
 }
 
-}  // namespace
-
-void add_study_options(CLI::App& cmd, StudyArgs& a) {
-  cmd.add_option("scene", a.scene, "Hopper or silo scene (TOML); omit for the embedded default")
-      ->check(CLI::ExistingFile);
-  cmd.add_option("--outlet", a.outlets, "Outlet widths: 4d,6d,8d (grain diameters) or metres")->required();
-  cmd.add_option("--seeds", a.seeds, "Seeds (fills) per outlet (default 8)")->check(CLI::Range(1, kMaxReplicas));
-  cmd.add_option("--first-seed", a.first_seed, "The first seed; outlets run seeds S, S + 1, ... (default 1)");
-  cmd.add_option("--time", a.time, "Simulated time of the run, s (default: the scene's)")->check(kPositive);
-  cmd.add_option("--profile-heights", a.profile_heights,
-                 "Heights of the horizontal profiles above the outlet, units of D0 (default 0,0.25,0.5,1)");
-  cmd.add_option("--backend", a.backend, "cpu, cuda or auto")->check(CLI::IsMember({"cpu", "cuda", "auto"}));
-  cmd.add_option("--precision", a.precision, "CUDA backend: float (default) or double")
-      ->check(CLI::IsMember({"float", "double"}));
-  cmd.add_option("--threads", a.threads, "CPU threads (default: all cores)")->check(CLI::Range(1, 4096));
-  cmd.add_option("--out", a.out, "Output folder (default sandglass-output/<scene>-study)");
-}
-
-int study_command(const StudyArgs& a) {
-  const auto start = std::chrono::steady_clock::now();
-  LoadedScene ls = study_scene(a);
-  const Scene& base = ls.scene;
-  const HopperSpec& h = *base.hopper;
-  const double d = h.sizes.largest();
-  const std::vector<double> widths = parse_outlet_widths(a.outlets, d, "--outlet");
-  const std::vector<double> heights = parse_heights(a.profile_heights);
-  const std::uint64_t first = parse_seed(a.first_seed);
-  if (widths.size() * static_cast<std::size_t>(a.seeds) > kMaxReplicas)
-    throw std::runtime_error("--outlet and --seeds: " + std::to_string(widths.size()) + " outlets × " +
-                             std::to_string(a.seeds) + " seeds exceed the " + std::to_string(kMaxReplicas) +
-                             " replicas of one run; give fewer");
-  const std::string out = a.out.empty() ? "sandglass-output/" + base.name + "-study" : a.out;
-
-  // Every (outlet, seed) pair is one replica, outlet after outlet.
-  StudyReport report;
-  for (int k = 0; k < a.seeds; ++k) report.seeds.push_back(first + static_cast<std::uint64_t>(k));
-  std::vector<OutletGeometry> plan;
-  std::vector<Scene> scenes;
-  for (double w : widths) {
-    plan.push_back(plan_outlet_geometry(base, w));
-    const OutletGeometry& g = plan.back();
-    std::printf("outlet       %s: D0 = %.4g m, hopper %.4g m wide%s, %d grains%s (bed ~%.3g m deep, %.3g D0)\n",
-                outlet_label(w, d).c_str(), w, g.width, g.widened ? " (widened)" : "", g.grains,
-                g.grains_added ? " (added)" : "", g.bed_depth, g.bed_depth / w);
-    if (g.widened)
-      report.notes.push_back(outlet_label(w, d) + ": the hopper widened from " + text(h.width) + " m to " +
-                             text(g.width) + " m (" + text(kStudySizeFactor) + " D0)");
-    if (g.grains_added)
-      report.notes.push_back(outlet_label(w, d) + ": " + std::to_string(g.grains) + " grains (the scene has " +
-                             std::to_string(h.grain_count) + ") for a bed " + text(kStudySizeFactor) + " D0 deep");
-    for (std::uint64_t seed : report.seeds) scenes.push_back(outlet_scene(base, g, seed));
-  }
-  for (const std::string& w : ls.warnings) {
-    std::fprintf(stderr, "warning: %s\n", w.c_str());
-    report.notes.push_back("warning: " + w);
-  }
-
-  BackendOptions opt;
-  opt.threads = a.threads > 0 ? a.threads : omp_get_max_threads();
-  opt.precision = a.precision;
-  Simulation sim(scenes, a.backend, opt);
-  std::size_t grains = 0;
-  for (const Scene& s : scenes) grains += s.grains.size();
-  std::printf("study        %zu outlets × %d seeds = %d replicas, %zu grains, %.4g s each; backend %s, %d threads\n",
-              widths.size(), a.seeds, sim.replica_count(), grains, base.end_time, sim.backend().name().c_str(),
-              opt.threads);
-  std::printf("output       %s/\n", out.c_str());
-  std::fflush(stdout);
-  ensure_directory(out);
+// The replicas of this rank's share (all of them for one process): run, their files written, their
+// results kept. `first` is the share's first replica of the whole study; `wall` the rank's run time.
+std::vector<ReplicaResult> run_share(const StudyArgs& a, const std::vector<Scene>& share, std::size_t first,
+                                     std::size_t total, const BackendOptions& opt, const std::string& out,
+                                     double diameter, const std::vector<std::string>& warnings, bool talk,
+                                     const std::function<void(const std::string&)>& announce, std::string& backend_name,
+                                     double& work) {
+  Simulation sim(share, a.backend, opt);
+  sim.stop_replicas_alone();
+  backend_name = sim.backend().name();
+  announce(backend_name);
   std::vector<std::unique_ptr<RunOutput>> outputs;
   for (int r = 0; r < sim.replica_count(); ++r) {
-    const std::string dir = out + "/" + outlet_label(sim.scene(r).hopper->outlet_width, d) + "/" +
+    const std::string dir = out + "/" + outlet_label(sim.scene(r).hopper->outlet_width, diameter) + "/" +
                             seed_dir_name(sim.scene(r).seed);
     outputs.push_back(std::make_unique<RunOutput>(dir, sim, false, r));
   }
+  const auto start = std::chrono::steady_clock::now();
   ProgressPrinter printer(stderr_is_terminal());
-  sim.run(base.end_time, [&printer](const Progress& p) { printer(p); });
-  printer.finish();
-
+  sim.run(sim.scene().end_time, [&printer, talk](const Progress& p) {
+    if (talk) printer(p);  // rank 0 only
+  });
+  if (talk) printer.finish();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::vector<RunSummary> summaries;
+  work = sim.particle_steps();
+  std::vector<ReplicaResult> results(share.size());
   for (int r = 0; r < sim.replica_count(); ++r) {
-    summaries.push_back(summarize_run(sim, wall, opt.threads, ls.warnings, r));
-    outputs[r]->write_final(summaries.back());
+    RunSummary& s = results[r].summary;
+    s = summarize_run(sim, wall, opt.threads, warnings, r);
+    s.replica = static_cast<int>(first) + r, s.replicas = static_cast<int>(total);  // the study's numbering
+    outputs[r]->write_final(s);
+    if (const FieldAccumulator* f = sim.fields(r)) results[r].fields = std::make_unique<FieldAccumulator>(*f);
+    results[r].grains_in_hopper = sim.timeseries(r).empty() ? 0 : sim.timeseries(r).back().grains_in_hopper;
   }
-  write_file_atomically(out + "/replicas.csv", replicas_csv(summaries));
+  return results;
+}
 
-  // Per outlet: its seeds' replicas are consecutive.
-  for (std::size_t o = 0; o < widths.size(); ++o) {
-    std::vector<SeedRun> runs;
-    const int r0 = static_cast<int>(o) * a.seeds;
-    for (int r = r0; r < r0 + a.seeds; ++r)
-      runs.push_back({&summaries[r], sim.fields(r),
-                      sim.timeseries(r).empty() ? 0 : sim.timeseries(r).back().grains_in_hopper});
-    report.outlets.push_back(summarize_outlet(plan[o], sim.scene(r0), runs, heights));
-  }
-  for (const OutletStudy& o : report.outlets)
-    if (o.bed_depth.n && o.bed_depth.mean < kStudySizeFactor * o.geometry.outlet_width)
-      report.notes.push_back(outlet_label(o.geometry.outlet_width, d) + ": the settled bed measured " +
-                             text(o.bed_depth.mean) + " m deep, less than " + text(kStudySizeFactor) +
-                             " D0 = " + text(kStudySizeFactor * o.geometry.outlet_width) +
-                             " m (the estimate assumes a solid fraction of " + text(kNominalPacking) + ")");
-  report.fits = fit_study(report.outlets, base.silo, h.thickness);
-  report.scene = base.name;
-  report.scene_file = base.source_path;
-  report.backend = sim.backend().name();
-  report.threads = opt.threads;
-  report.three_d = base.silo;
-  report.diameter = d;
-  report.thickness = h.thickness;
-  report.end_time = base.end_time;
-  report.settle_time = h.settle_time;
-  report.steady_after = base.steady_after;
-  report.profile_heights = heights;
-  report.wall_seconds = wall;
-  report.steps = sim.steps();
-  report.particle_steps_per_second = summaries[0].particle_steps_per_second;
-  report.grains = static_cast<std::int64_t>(grains);
-  write_study_files(out, report);
-
+// The closing lines: per outlet W and h/D0, the replicas left out (stderr), the fits. Returns how many
+// replicas were stopped as unstable.
+int print_study(const StudyReport& report, double d, const std::string& out) {
   // "0.1002 ± 0.0012" (mean ± standard error over seeds), the mean alone for one seed, "none" for none.
   auto pm = [](const EnsembleMean& m, double scale, const char* f) {
     if (m.n == 0) return std::string("none");
@@ -224,11 +149,199 @@ int study_command(const StudyArgs& a) {
                   b.law.form().c_str(), b.fit.C, b.fit.C_err, b.fit.k, b.fit.k_err, b.fit.b_free, b.fit.b_free_err);
     else std::printf("Beverloo     %s: %s\n", b.law.form().c_str(), b.note.c_str());
   std::printf("done         %llu steps in %.1f s wall (%.3g particle-steps/s over all replicas)\n",
-              static_cast<unsigned long long>(sim.steps()), wall, report.particle_steps_per_second);
+              static_cast<unsigned long long>(report.steps), report.wall_seconds, report.particle_steps_per_second);
   std::printf("wrote        %s/{study.md, study.csv, study.json, profiles.csv, centerline.csv, replicas.csv, "
               "outlet_*/}\n",
               out.c_str());
-  return unstable ? kExitUnstable : 0;
+  return unstable;
+}
+
+}  // namespace
+
+void add_study_options(CLI::App& cmd, StudyArgs& a) {
+  cmd.add_option("scene", a.scene, "Hopper or silo scene (TOML); omit for the embedded default")
+      ->check(CLI::ExistingFile);
+  cmd.add_option("--outlet", a.outlets, "Outlet widths: 4d,6d,8d (grain diameters) or metres")->required();
+  cmd.add_option("--seeds", a.seeds, "Seeds (fills) per outlet (default 8)")->check(CLI::Range(1, kMaxReplicas));
+  cmd.add_option("--first-seed", a.first_seed, "The first seed; outlets run seeds S, S + 1, ... (default 1)");
+  cmd.add_option("--time", a.time, "Simulated time of the run, s (default: the scene's)")->check(kPositive);
+  cmd.add_option("--profile-heights", a.profile_heights,
+                 "Heights of the horizontal profiles above the outlet, units of D0 (default 0,0.25,0.5,1)");
+  cmd.add_option("--backend", a.backend, "cpu, cuda or auto")->check(CLI::IsMember({"cpu", "cuda", "auto"}));
+  cmd.add_option("--precision", a.precision, "CUDA backend: float (default) or double")
+      ->check(CLI::IsMember({"float", "double"}));
+  cmd.add_option("--threads", a.threads, "CPU threads (default: all cores)")->check(CLI::Range(1, 4096));
+  cmd.add_option("--out", a.out, "Output folder (default sandglass-output/<scene>-study)");
+}
+
+int study_command(const StudyArgs& a) {
+  const auto start = std::chrono::steady_clock::now();
+  const StudyRanks ranks;  // one process, or the ranks of `mpirun -n K`
+  const bool root = ranks.rank() == 0;
+  // Everything up to the run is the same on every rank, so a bad flag or scene fails on all of them
+  // alike: rank 0 reports it, the others leave quietly with the same exit code (main.cpp).
+  struct Plan {
+    LoadedScene ls;
+    std::vector<double> widths, heights;
+    std::vector<OutletGeometry> geometry;
+    std::vector<Scene> scenes;  // every (outlet, seed) pair, outlet after outlet
+    StudyReport report;
+    std::string out;
+  };
+  auto make_plan = [&a, root]() {
+    Plan p{study_scene(a), {}, {}, {}, {}, {}, {}};
+    const Scene& base = p.ls.scene;
+    const double d = base.hopper->sizes.largest();
+    p.widths = parse_outlet_widths(a.outlets, d, "--outlet");
+    p.heights = parse_heights(a.profile_heights);
+    const std::uint64_t first = parse_seed(a.first_seed);
+    if (p.widths.size() * static_cast<std::size_t>(a.seeds) > kMaxReplicas)
+      throw std::runtime_error("--outlet and --seeds: " + std::to_string(p.widths.size()) + " outlets × " +
+                               std::to_string(a.seeds) + " seeds exceed the " + std::to_string(kMaxReplicas) +
+                               " replicas of one run; give fewer");
+    p.out = a.out.empty() ? "sandglass-output/" + base.name + "-study" : a.out;
+    StudyReport& report = p.report;
+    for (int k = 0; k < a.seeds; ++k) report.seeds.push_back(first + static_cast<std::uint64_t>(k));
+    for (double w : p.widths) {
+      p.geometry.push_back(plan_outlet_geometry(base, w));
+      const OutletGeometry& g = p.geometry.back();
+      if (root)
+        std::printf("outlet       %s: D0 = %.4g m, hopper %.4g m wide%s, %d grains%s (bed ~%.3g m deep, %.3g D0)\n",
+                    outlet_label(w, d).c_str(), w, g.width, g.widened ? " (widened)" : "", g.grains,
+                    g.grains_added ? " (added)" : "", g.bed_depth, g.bed_depth / w);
+      if (g.widened)
+        report.notes.push_back(outlet_label(w, d) + ": the hopper widened from " + text(base.hopper->width) + " m to " +
+                               text(g.width) + " m (" + text(kStudySizeFactor) + " D0)");
+      if (g.grains_added)
+        report.notes.push_back(outlet_label(w, d) + ": " + std::to_string(g.grains) + " grains (the scene has " +
+                               std::to_string(base.hopper->grain_count) + ") for a bed " + text(kStudySizeFactor) +
+                               " D0 deep");
+      for (std::uint64_t seed : report.seeds) p.scenes.push_back(outlet_scene(base, g, seed));
+    }
+    for (const std::string& w : p.ls.warnings) {
+      if (root) std::fprintf(stderr, "warning: %s\n", w.c_str());
+      report.notes.push_back("warning: " + w);
+    }
+    ensure_directory(p.out);
+    return p;
+  };
+  Plan plan;
+  try {
+    plan = make_plan();
+  } catch (...) {
+    if (!root) std::freopen("/dev/null", "w", stderr);  // rank 0 says it
+    throw;
+  }
+  const Scene& base = plan.ls.scene;
+  const double d = base.hopper->sizes.largest();
+  StudyReport& report = plan.report;
+
+  // This rank's share: contiguous replicas, balanced by grain count (every replica runs the same steps).
+  std::vector<std::int64_t> weights;
+  std::size_t grains = 0;
+  for (const Scene& s : plan.scenes) weights.push_back(static_cast<std::int64_t>(s.grains.size()));
+  for (std::int64_t w : weights) grains += static_cast<std::size_t>(w);
+  const std::vector<std::size_t> split = split_by_weight(weights, ranks.size());
+  BackendOptions opt;
+  // Threads: the cores this rank may use (OpenMP counts the ones mpirun bound it to), shared with the
+  // other ranks on its host.
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  opt.threads = a.threads > 0 ? a.threads : std::max(1, std::min(omp_get_max_threads(), cores / ranks.local_size()));
+  opt.precision = a.precision;
+  if (ranks.size() > 1) opt.cuda_device = ranks.local_rank();  // one GPU per rank, round robin on the host
+  auto announce = [&](const std::string& backend) {
+    if (!root) return;
+    std::printf("study        %zu outlets × %d seeds = %zu replicas, %zu grains, %.4g s each; backend %s, %d threads",
+                plan.widths.size(), a.seeds, plan.scenes.size(), grains, base.end_time, backend.c_str(), opt.threads);
+    if (ranks.size() > 1) std::printf(" per rank, %d MPI ranks", ranks.size());
+    std::printf("\noutput       %s/\n", plan.out.c_str());
+    std::fflush(stdout);
+  };
+
+  std::vector<ReplicaResult> results;
+  std::string backend_name;
+  double work = 0;  // particle-steps, over every rank's replicas
+  // Rank 0: the study from every replica's results.
+  auto finish = [&]() -> int {
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::vector<RunSummary> summaries;
+    for (const ReplicaResult& r : results) summaries.push_back(r.summary);
+    write_file_atomically(plan.out + "/replicas.csv", replicas_csv(summaries));
+
+    // Per outlet: its seeds' replicas are consecutive.
+    for (std::size_t o = 0; o < plan.widths.size(); ++o) {
+      std::vector<SeedRun> runs;
+      const std::size_t r0 = o * static_cast<std::size_t>(a.seeds);
+      for (std::size_t r = r0; r < r0 + static_cast<std::size_t>(a.seeds); ++r)
+        runs.push_back({&results[r].summary, results[r].fields.get(), results[r].grains_in_hopper});
+      report.outlets.push_back(summarize_outlet(plan.geometry[o], plan.scenes[r0], runs, plan.heights));
+    }
+    for (const OutletStudy& o : report.outlets)
+      if (o.bed_depth.n && o.bed_depth.mean < kStudySizeFactor * o.geometry.outlet_width)
+        report.notes.push_back(outlet_label(o.geometry.outlet_width, d) + ": the settled bed measured " +
+                               text(o.bed_depth.mean) + " m deep, less than " + text(kStudySizeFactor) +
+                               " D0 = " + text(kStudySizeFactor * o.geometry.outlet_width) +
+                               " m (the estimate assumes a solid fraction of " + text(kNominalPacking) + ")");
+    const HopperSpec& h = *base.hopper;
+    report.fits = fit_study(report.outlets, base.silo, h.thickness);
+    report.scene = base.name;
+    report.scene_file = base.source_path;
+    report.backend = backend_name.empty() ? summaries.front().backend : backend_name;
+    report.threads = opt.threads;
+    report.ranks = ranks.size();
+    report.three_d = base.silo;
+    report.diameter = d;
+    report.thickness = h.thickness;
+    report.end_time = base.end_time;
+    report.settle_time = h.settle_time;
+    report.steady_after = base.steady_after;
+    report.profile_heights = plan.heights;
+    report.wall_seconds = wall;
+    report.steps = summaries.front().steps;
+    report.particle_steps_per_second = work / wall;
+    report.grains = static_cast<std::int64_t>(grains);
+    write_study_files(plan.out, report);
+    return print_study(report, d, plan.out) ? kExitUnstable : 0;
+  };
+
+  // From here on a failure is this rank's alone: end the job (the others would wait for its results).
+  try {
+    const std::vector<Scene> share(plan.scenes.begin() + split[ranks.rank()],
+                                   plan.scenes.begin() + split[ranks.rank() + 1]);
+    std::vector<ReplicaResult> mine;
+    if (share.empty()) announce(a.backend);
+    else
+      mine = run_share(a, share, split[ranks.rank()], plan.scenes.size(), opt, plan.out, d, plan.ls.warnings, root,
+                       announce, backend_name, work);
+    if (ranks.size() == 1) results = std::move(mine);
+    // Each rank's results and its particle-steps, to rank 0.
+    const std::vector<std::string> packed =
+        ranks.size() == 1
+            ? std::vector<std::string>{}
+            : ranks.gather(pack_replica_results(mine) + std::string(reinterpret_cast<const char*>(&work), sizeof work));
+    for (int k = 0; root && ranks.size() > 1 && k < ranks.size(); ++k) {
+      const std::string& bytes = packed[k];
+      if (bytes.size() < sizeof work) throw std::runtime_error("study: rank " + std::to_string(k) + " sent nothing");
+      double rank_work = 0;
+      std::memcpy(&rank_work, bytes.data() + bytes.size() - sizeof work, sizeof work);
+      if (k > 0) work += rank_work;
+      const std::vector<Scene> theirs(plan.scenes.begin() + split[k], plan.scenes.begin() + split[k + 1]);
+      for (ReplicaResult& r : unpack_replica_results(bytes.substr(0, bytes.size() - sizeof work), theirs))
+        results.push_back(std::move(r));
+    }
+  } catch (const std::exception& e) {
+    if (ranks.size() > 1) ranks.abort(e.what(), 1);
+    throw;
+  }
+  if (!root) return ranks.broadcast(0);
+  int code = 0;
+  try {
+    code = finish();
+  } catch (const std::exception& e) {
+    if (ranks.size() > 1) ranks.abort(e.what(), 1);
+    throw;
+  }
+  return ranks.broadcast(code);
 }
 
 }  // namespace sg::app

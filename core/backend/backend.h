@@ -32,6 +32,9 @@ struct BackendOptions {
   // exactly the count that overflowed, with no headroom, so that later rebuilds overflow again and
   // exercise the recovery inside the graph.
   bool tight_list = false;
+  // CUDA: the device to run on, modulo the device count (a study's MPI ranks pass their rank on the
+  // host, so that K ranks share the host's GPUs round robin); -1: the CUDA runtime's current device.
+  int cuda_device = -1;
 };
 
 // Counters since the backend was made.

@@ -10,7 +10,7 @@ void Simulation::check_health() {
   if (!lanes_[0].health.enabled()) return;
   const double now = static_cast<double>(step_) * base().dt;
   const auto t0 = std::chrono::steady_clock::now();
-  if (lanes_.size() == 1) {
+  if (lanes_.size() == 1 && !stop_alone_) {
     // One replica: a failure throws InstabilityError; the backend keeps the checkpoint.
     lanes_[0].health.check(*backend_, step_, now);
     health_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -97,6 +97,9 @@ class Simulation {
   // Set when replica r was stopped by a failed check (null while it runs).
   const ReplicaFailure* failure(int r) const { return lanes_.at(r).failure.get(); }
   bool all_stopped() const;
+  // From now on a failed check stops the failing replica alone even when it is the only one (failure(0),
+  // no InstabilityError): a study's MPI rank may hold one replica of many.
+  void stop_replicas_alone() { stop_alone_ = true; }
 
   // Commands of the interactive front end, applied between steps. Opening or closing the outlet by
   // hand overrides the scene's settle_time (the outlet then stays as set); the flow-rate window starts
@@ -155,6 +158,7 @@ class Simulation {
   double particle_steps_ = 0;
   double step_seconds_ = 0;
   double health_seconds_ = 0;
+  bool stop_alone_ = false;
   std::uint64_t fields_every_ = 0;  // steps between field snapshots (0: none)
   std::uint64_t health_every_ = 0;  // steps between stability checks (0: none)
 };

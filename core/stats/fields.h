@@ -53,6 +53,7 @@ class FieldAccumulator {
   void add_sums(const std::vector<double>& cell_sums, double snapshots);
   int sums_per_cell() const { return kFieldSumsFixed + static_cast<int>(eps_.size()); }
   std::size_t snapshots() const { return static_cast<std::size_t>(snapshots_); }
+  double snapshot_weight() const { return snapshots_; }      // as add_sums() takes it
   const std::vector<double>& sums() const { return sums_; }  // (cells x sums_per_cell()), for comparisons
 
   const FieldGrid& grid() const { return grid_; }

@@ -164,6 +164,7 @@ std::string study_json(const StudyReport& r) {
   j["kind"] = r.three_d ? "silo" : "quasi-2D hopper";
   j["backend"] = r.backend;
   j["threads"] = r.threads;
+  j["mpi_ranks"] = r.ranks;
   j["grain_diameter_m"] = r.diameter;
   j["thickness_m"] = r.three_d ? Json(nullptr) : Json(r.thickness);
   j["end_time_s"] = r.end_time;

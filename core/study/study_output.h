@@ -20,7 +20,8 @@ namespace sg {
 
 struct StudyReport {
   std::string scene, scene_file, backend;
-  int threads = 0;
+  int threads = 0;          // per rank
+  int ranks = 1;            // MPI ranks the replicas were split over
   bool three_d = false;     // a silo's study (r–z fields, the 3D law)
   double diameter = 0;      // d, the largest grain diameter, m
   double thickness = 0;     // T of a quasi-2D hopper, m

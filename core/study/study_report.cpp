@@ -112,11 +112,12 @@ std::string notes_section(const StudyReport& r) {
 std::string study_markdown(const StudyReport& r) {
   std::string s = "# Study: " + r.scene + "\n\n";
   s += printf_string(
-      "Scene `%s`, backend %s (%d thread%s): %zu outlets × %zu seeds = %zu replicas in one run, %lld grains, "
+      "Scene `%s`, backend %s (%d thread%s%s): %zu outlets × %zu seeds = %zu replicas %s, %lld grains, "
       "%.4g s simulated (the outlet opens at %.4g s; the fields and the flux check from %.4g s), %.1f s wall.\n\n",
-      r.scene_file.c_str(), r.backend.c_str(), r.threads, r.threads == 1 ? "" : "s", r.outlets.size(), r.seeds.size(),
-      r.outlets.size() * r.seeds.size(), static_cast<long long>(r.grains), r.end_time, r.settle_time,
-      r.settle_time + r.steady_after, r.wall_seconds);
+      r.scene_file.c_str(), r.backend.c_str(), r.threads, r.threads == 1 ? "" : "s", r.ranks > 1 ? " per rank" : "",
+      r.outlets.size(), r.seeds.size(), r.outlets.size() * r.seeds.size(),
+      r.ranks > 1 ? printf_string("split over %d MPI ranks", r.ranks).c_str() : "in one run",
+      static_cast<long long>(r.grains), r.end_time, r.settle_time, r.settle_time + r.steady_after, r.wall_seconds);
   s += "## Results\n\n" + results_table(r) + "\n";
   s += "Mean ± standard error of the mean over the seeds whose discharge became steady (W over the detected steady "
        "window; ρ_b of the bed beside the outlet; h of each seed's arch above the outlet centre). The statistical "

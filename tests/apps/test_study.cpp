@@ -1,5 +1,6 @@
 // `sandglass study`: refused flags and scenes, a small study (2 outlets × 2 seeds of the test hopper) and
-// its files, a replica against the same (outlet, seed) run alone, and runs flagged as never steady.
+// its files, a replica against the same (outlet, seed) run alone, runs flagged as never steady or
+// stopped as unstable, and a study split over 2 MPI ranks against the same study in one process.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -10,6 +11,7 @@
 #include <string>
 
 #include "support/cli.h"
+#include "support/paths.h"
 #include "support/scene_samples.h"
 
 namespace sg {
@@ -129,6 +131,74 @@ TEST(Study, FlagsRunsWithoutASteadyStateAndLeavesThemOut) {
   EXPECT_NE(md.find("- outlet_3d, seed 1: no_steady_state, left out of the means: no steady state"), std::string::npos)
       << md;
   EXPECT_NE(md.find("| 0/1 |"), std::string::npos) << md;
+}
+
+TEST(Study, AnUnstableReplicaIsLeftOutAndTheStudyStillWritesItsFiles) {
+  const std::string dir = test::fresh_temp_dir("study_unstable");
+  // dt = 4 T_R cannot resolve a contact: the one replica blows up while the fill settles.
+  const std::string scene = write_scene(dir, "hopper.toml",
+                                        test::edited(test::study_hopper(), "dt_fraction = 0.2",
+                                                     "dt_fraction = 4.0\nallow_unsafe_dt = true"));
+  const std::string out = dir + "/out";
+  const test::CliResult r = test::run_sandglass("study " + scene + " --outlet 3d --seeds 1 --time 0.6 " +
+                                                "--backend cpu --threads 2 --out " + out);
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_NE(r.output.find("outlet_3d seed 1 left out (unstable)"), std::string::npos) << r.output;
+  const nlohmann::json study = nlohmann::json::parse(test::read_text(out + "/study.json"));
+  EXPECT_EQ(study["outlets"][0]["replicas"][0]["status"], "unstable");
+  EXPECT_EQ(study["outlets"][0]["steady_seeds"].get<int>(), 0);
+  EXPECT_EQ(lines(test::read_text(out + "/study.csv")), 2u);
+  EXPECT_FALSE(test::read_text(out + "/outlet_3d/seed_1/instability.json").empty());
+}
+
+// mpirun as CI runs it: as root, on a machine whose cores may be fewer than the ranks, without the
+// shared-memory transport's kernel-assisted copies (refused inside containers).
+std::string mpirun(int ranks) {
+  return "OMPI_MCA_btl_vader_single_copy_mechanism=none OMPI_MCA_rmaps_base_oversubscribe=1 mpirun "
+         "--allow-run-as-root -n " +
+         std::to_string(ranks) + " ";
+}
+
+TEST(Study, TwoMpiRanksWriteTheFilesOfOneProcess) {
+  if (test::run_shell("command -v mpirun").code != 0)
+    GTEST_SKIP() << "mpirun not found (Debian: openmpi-bin and libopenmpi-dev; tools/bootstrap.sh installs them)";
+  const std::string dir = test::fresh_temp_dir("study_mpi");
+  const std::string scene = write_scene(dir, "hopper.toml", test::study_hopper());
+  const std::string args = "study " + scene + " --outlet 3d,4d --seeds 2 --time 0.85 --backend cpu ";
+  const test::CliResult one = test::run_sandglass(args + "--threads 2 --out " + dir + "/one");
+  ASSERT_EQ(one.code, 0) << one.output;
+  // The 4 replicas split by grains: 2 ranks of 1 thread each.
+  const test::CliResult two = test::run_shell(mpirun(2) + test::cli_path() + " " + args + "--threads 1 --out " + dir +
+                                              "/two");
+  ASSERT_EQ(two.code, 0) << two.output;
+  EXPECT_NE(two.output.find("1 threads per rank, 2 MPI ranks"), std::string::npos) << two.output;
+  // Rank 0 alone speaks.
+  EXPECT_EQ(two.output.find("outlet       outlet_3d"), two.output.rfind("outlet       outlet_3d")) << two.output;
+  for (const char* f :
+       {"study.csv", "profiles.csv", "centerline.csv", "outlet_3d/fields.csv", "outlet_4d/arch.csv",
+        "outlet_4d/arch_band.csv", "outlet_3d/seed_2/timeseries.csv", "outlet_4d/seed_1/particles_final.csv"}) {
+    const std::string a = test::read_text(dir + "/one/" + f);
+    EXPECT_FALSE(a.empty()) << f;
+    EXPECT_EQ(a, test::read_text(dir + "/two/" + f)) << f;
+  }
+  const nlohmann::json s1 = nlohmann::json::parse(test::read_text(dir + "/one/study.json"));
+  const nlohmann::json s2 = nlohmann::json::parse(test::read_text(dir + "/two/study.json"));
+  EXPECT_EQ(s1["mpi_ranks"].get<int>(), 1);
+  EXPECT_EQ(s2["mpi_ranks"].get<int>(), 2);
+  EXPECT_EQ(s1["outlets"], s2["outlets"]);
+  EXPECT_EQ(s1["fits"], s2["fits"]);
+  // Every replica's own summary numbers it within the whole study, whichever rank ran it.
+  const nlohmann::json last = nlohmann::json::parse(test::read_text(dir + "/two/outlet_4d/seed_2/summary.json"));
+  EXPECT_EQ(last["replica"].get<int>(), 3) << last.dump(2);
+  EXPECT_EQ(last["replicas"].get<int>(), 4) << last.dump(2);
+
+  // A bad flag fails on every rank alike and is reported once.
+  const test::CliResult bad = test::run_shell(mpirun(2) + test::cli_path() + " " + args + "--first-seed x --out " +
+                                              dir + "/bad");
+  EXPECT_NE(bad.code, 0) << bad.output;
+  const std::string says = "--first-seed x: give a whole number";
+  EXPECT_NE(bad.output.find(says), std::string::npos) << bad.output;
+  EXPECT_EQ(bad.output.find(says), bad.output.rfind(says)) << bad.output;
 }
 
 }  // namespace

@@ -380,6 +380,11 @@ std::unique_ptr<Backend> make_cuda_backend(const std::vector<Scene>& replicas, c
   if (replicas.empty()) throw std::invalid_argument("make_cuda_backend: no scene");
   std::string why;
   if (!cuda_device_usable(&why)) throw std::runtime_error("--backend cuda: not available: " + why);
+  if (opt.cuda_device >= 0) {
+    int count = 1;
+    SG_CUDA(cudaGetDeviceCount(&count));
+    SG_CUDA(cudaSetDevice(opt.cuda_device % count));
+  }
   if (opt.precision == "double") return std::make_unique<CudaBackend<double>>(replicas, opt);
   if (opt.precision == "float" || opt.precision.empty()) return std::make_unique<CudaBackend<float>>(replicas, opt);
   throw std::runtime_error("--precision: \"" + opt.precision + "\" is not one of float, double");
