@@ -9,6 +9,7 @@ std::string field_title(FieldKind kind) {
     case FieldKind::FreeFall: return "free-fall fraction (0 … 1, turbo)";
     case FieldKind::Contacts: return "contacts per grain (turbo)";
     case FieldKind::VerticalVelocity: return "vertical velocity (turbo)";
+    case FieldKind::HorizontalVelocity: return "horizontal velocity (turbo)";
   }
   return "?";
 }
@@ -16,6 +17,7 @@ std::string field_title(FieldKind kind) {
 render::FrameInfo frame_info_of(const Simulation& sim, const FrameOverlays& o) {
   render::FrameInfo f;
   f.time = double(sim.steps()) * sim.scene().dt;
+  f.outlet_open = sim.outlet_open();
   const auto& series = sim.timeseries();
   if (!series.empty()) {
     f.grains_in_hopper = series.back().grains_in_hopper;
@@ -23,7 +25,8 @@ render::FrameInfo frame_info_of(const Simulation& sim, const FrameOverlays& o) {
     std::size_t i = series.size() - 1;
     while (i > 0 && series[i].time > series.back().time - o.flow_window) --i;
     const double dt = series.back().time - series[i].time;
-    if (dt > 0 && sim.outlet_open_time() >= 0) f.flow_rate = (series.back().discharged_mass - series[i].discharged_mass) / dt;
+    if (dt > 0 && sim.outlet_open_time() >= 0)
+      f.flow_rate = (series.back().discharged_mass - series[i].discharged_mass) / dt;
   }
   const FieldAccumulator* fields = sim.fields();
   const Scene& scene = sim.scene();

@@ -19,8 +19,11 @@ SceneGeometry scene_geometry(const Scene& scene, const GrainInstance* grains, st
   g.name = scene.name;
   g.walls = scene.walls;
   g.free_fall_epsilon = scene.statistics.epsilon;
+  const double gravity = glm::length(glm::dvec3(scene.gravity.x, scene.gravity.y, scene.gravity.z));
   if (scene.hopper) {
     const HopperSpec& h = *scene.hopper;
+    g.outlet_wall = scene.outlet_wall;
+    g.speed_scale = std::sqrt(2 * gravity * h.outlet_width);
     const double below = std::min(h.removal_depth, 0.25 * h.height);
     if (h.shape == HopperSpec::Shape::Cylinder) {
       g.bounds = {{-0.5 * h.width, -0.5 * h.width, -below}, {0.5 * h.width, 0.5 * h.width, h.height}};
@@ -44,10 +47,12 @@ SceneGeometry scene_geometry(const Scene& scene, const GrainInstance* grains, st
         lo = glm::min(lo, p), hi = glm::max(hi, p);
       }
   }
-  if (lo.x > hi.x) lo = glm::dvec3(-0.5), hi = glm::dvec3(0.5);  // nothing to frame: a unit box
+  const bool framed = lo.x <= hi.x;
+  if (!framed) lo = glm::dvec3(-0.5), hi = glm::dvec3(0.5);  // nothing to frame: a unit box
   g.bounds = {lo, hi};
   const glm::dvec3 s = g.bounds.size();
   g.three_dimensional = s.y > 0.25 * std::max(s.x, s.z);
+  if (framed) g.speed_scale = std::max(std::sqrt(2 * gravity * s.z), max_speed(grains, count));
   return g;
 }
 
@@ -88,12 +93,21 @@ namespace {
 const Rgba8 kText{235, 235, 240, 255};
 const Rgba8 kArch{255, 255, 255, 255};
 
-void add_colour_bar(const ViewOptions& o, const GrainStyle& style, RenderScene& rs) {
+// `over`: some grains are faster than the range (or may be: not known), drawn in its top colour; a
+// triangle on top of the bar says so, as matplotlib's "extend" does.
+void add_colour_bar(const ViewOptions& o, const GrainStyle& style, bool over, RenderScene& rs) {
   const PixelRect bar = colour_bar_rect(o);
   const float font = float(std::max(12.0, o.height / 40.0));
   append_colour_bar(bar, style.colour_map, 64, rs.overlay_triangles);
-  rs.labels.push_back({TextLabel::Anchor::Left, float(bar.x), float(bar.y - 2.6 * font), font, kText, "speed"});
-  rs.labels.push_back({TextLabel::Anchor::Left, float(bar.x), float(bar.y - 1.4 * font), font, kText, "m/s"});
+  const double cap = over ? 0.9 * font : 0.0;  // px
+  if (over) {
+    const Rgba8 top = to_rgba8(sample_colour_map(style.colour_map, 1.0f));
+    rs.overlay_triangles.push_back({float(bar.x), float(bar.y), top});
+    rs.overlay_triangles.push_back({float(bar.x + bar.width), float(bar.y), top});
+    rs.overlay_triangles.push_back({float(bar.x + 0.5 * bar.width), float(bar.y - cap), top});
+  }
+  rs.labels.push_back({TextLabel::Anchor::Left, float(bar.x), float(bar.y - cap - 2.6 * font), font, kText, "speed"});
+  rs.labels.push_back({TextLabel::Anchor::Left, float(bar.x), float(bar.y - cap - 1.4 * font), font, kText, "m/s"});
   const ColourRange r = style.speed_range;
   const std::vector<double> ticks = colour_bar_ticks(r, 5);
   const double step = ticks.size() > 1 ? ticks[1] - ticks[0] : 1.0;
@@ -109,8 +123,10 @@ void add_colour_bar(const ViewOptions& o, const GrainStyle& style, RenderScene& 
     append_rect({bar.x, y, bar.width, font}, to_rgba8(style.highlight), rs.overlay_triangles);
     char text[64];
     std::snprintf(text, sizeof text, "ε = %g", style.free_fall_epsilon);
-    rs.labels.push_back({TextLabel::Anchor::Left, float(bar.x + bar.width + 0.5 * tick_len), float(y), font, kText, "free fall"});
-    rs.labels.push_back({TextLabel::Anchor::Left, float(bar.x + bar.width + 0.5 * tick_len), float(y + 1.2 * font), font, kText, text});
+    rs.labels.push_back({TextLabel::Anchor::Left, float(bar.x + bar.width + 0.5 * tick_len), float(y), font, kText,
+                         "free fall"});
+    rs.labels.push_back({TextLabel::Anchor::Left, float(bar.x + bar.width + 0.5 * tick_len), float(y + 1.2 * font),
+                         font, kText, text});
   }
 }
 
@@ -173,14 +189,19 @@ RenderScene build_render_scene(const SceneGeometry& g, const ViewOptions& o, con
   }
 
   rs.grains.colour_map = o.colour_map;
-  rs.grains.speed_range = o.speed_range ? *o.speed_range : auto_range(max_speed_m_s);
+  rs.grains.speed_range = o.speed_range ? *o.speed_range
+                                        : auto_range(g.speed_scale > 0 ? g.speed_scale : max_speed_m_s);
   rs.grains.highlight_free_fall = o.highlight_free_fall;
   rs.grains.free_fall_epsilon = float(g.free_fall_epsilon);
 
   // Walls: the direction towards the camera is the inverse view's z axis.
   const glm::dmat4 inv = glm::inverse(rs.camera.view);
   const glm::dvec3 to_camera = glm::normalize(glm::dvec3(inv[2]));
-  for (const auto& w : g.walls) append_wall_mesh(w, g.bounds, to_camera, WallStyle{}, rs.wall_triangles);
+  for (std::size_t k = 0; k < g.walls.size(); ++k) {
+    Wall<double> w = g.walls[k];
+    if (static_cast<int>(k) == g.outlet_wall) w.slot_open = f.outlet_open;
+    append_wall_mesh(w, g.bounds, to_camera, WallStyle{}, rs.wall_triangles);
+  }
 
   if (f.heat_map) rs.heat_map = heat_map_layer(*f.heat_map, g.bounds, ColourMap::Turbo);
 
@@ -195,7 +216,8 @@ RenderScene build_render_scene(const SceneGeometry& g, const ViewOptions& o, con
     const double width = o.contour_width_px > 0 ? o.contour_width_px : std::max(2.0, o.height / 240.0);
     append_thick_polyline(px, width, f.arch->closed, kArch, rs.overlay_triangles);
   }
-  if (o.colour_bar) add_colour_bar(o, rs.grains, rs);
+  if (o.colour_bar)
+    add_colour_bar(o, rs.grains, !(max_speed_m_s >= 0) || max_speed_m_s > rs.grains.speed_range.max, rs);
   if (o.hud) add_hud(g, o, f, rs);
   if (f.heat_map && !f.heat_map_title.empty()) {
     const float font = float(std::max(12.0, o.height / 40.0));

@@ -21,26 +21,33 @@ struct SceneGeometry {
   Bounds3 bounds;                  // what the camera frames, m
   bool three_dimensional = false;  // a silo, or an explicit scene that is not thin in y
   double free_fall_epsilon = 0.1;  // the statistics' ε
+  int outlet_wall = -1;            // index in `walls` of the wall with the outlet (-1: none)
+  // The top of the automatic speed range, m/s, the same for every frame of a run so that a colour means
+  // one speed throughout a movie: √(2 |g| D0) for a hopper or silo (the free fall from an arch one
+  // outlet width high, about the speed of the grains leaving the outlet, so the flowing region spans
+  // the colour map and the jet below saturates), else √(2 |g| H) over the framed height H or the
+  // fastest grain given, whichever is larger; 0: unknown (the frame's fastest grain then).
+  double speed_scale = 0;
 };
 
-// Walls, bounds and ε of `scene`. Hoppers and silos are framed from the outlet's removal plane to the
+// Walls, bounds, ε and speed scale of `scene`. Hoppers and silos are framed from the outlet's removal plane to the
 // top of the walls; explicit scenes by their grains (`grains`, may be null) and finite walls.
 SceneGeometry scene_geometry(const Scene& scene, const GrainInstance* grains = nullptr, std::size_t count = 0);
 
 // How to draw; every field says its default.
 struct ViewOptions {
-  int width = 1280, height = 720;     // px, 16 … 16384
-  int samples = 4;                    // multisampling, 1 (none) … 16
+  int width = 1280, height = 720;  // px, 16 … 16384
+  int samples = 4;                 // multisampling, 1 (none) … 16
   ColourMap colour_map = ColourMap::Viridis;
-  std::optional<ColourRange> speed_range;  // fixed m/s range; none = auto (0 … a nice bound ≥ max speed)
+  std::optional<ColourRange> speed_range;  // fixed m/s range; none = auto (0 … a nice bound ≥ speed_scale)
   bool highlight_free_fall = true;
   enum class CameraKind { Auto, Front, Orbit } camera = CameraKind::Auto;  // Auto: front for quasi-2D, orbit for 3D
-  double azimuth_deg = 30, elevation_deg = 20, fov_deg = 30;  // orbit camera
+  double azimuth_deg = 30, elevation_deg = 20, fov_deg = 30;               // orbit camera
   // Zoom about the image centre (1: the scene framed as above; 0.05 … 100) and pan, px (x right,
   // y down), applied after the framing: the interactive view's camera (gui/).
   double zoom = 1.0, pan_x_px = 0, pan_y_px = 0;
   bool colour_bar = true, hud = true;
-  double contour_width_px = 0;        // 0: height / 240, at least 2 px
+  double contour_width_px = 0;  // 0: height / 240, at least 2 px
 
   // Problems a user can act on, each naming the option; empty if fine.
   std::vector<std::string> validate() const;
@@ -48,18 +55,20 @@ struct ViewOptions {
 
 // What changes from frame to frame.
 struct FrameInfo {
-  double time = 0;                    // s
+  double time = 0;           // s
+  bool outlet_open = false;  // the run's outlet: its gate is drawn only while closed
   std::optional<long long> grains_in_hopper;
-  std::optional<double> flow_rate;    // kg/s
-  std::optional<Polyline> arch;       // statistical free-fall arch, x–z, m
-  std::optional<Grid2D> heat_map;     // a field to draw behind the grains (e.g. free-fall fraction, 0 … 1)
-  std::string heat_map_title;         // its legend text
+  std::optional<double> flow_rate;  // kg/s
+  std::optional<Polyline> arch;     // statistical free-fall arch, x–z, m
+  std::optional<Grid2D> heat_map;   // a field to draw behind the grains (e.g. free-fall fraction, 0 … 1)
+  std::string heat_map_title;       // its legend text
 };
 
 // Largest |v| of the instances, m/s (0 for none): the auto speed range.
 double max_speed(const GrainInstance* grains, std::size_t count);
 
-// The frame's description. `max_speed_m_s` is used for the auto range (ignored with a fixed one).
+// The frame's description. `max_speed_m_s`, the frame's fastest grain (< 0: not known), sets the auto
+// range only where the geometry has no speed scale, and marks speeds above the range on the colour bar.
 RenderScene build_render_scene(const SceneGeometry& geometry, const ViewOptions& options, const FrameInfo& frame,
                                double max_speed_m_s);
 

@@ -32,8 +32,9 @@ void add_render_options(CLI::App* cmd, RenderArgs& a, bool heat_map) {
 }
 
 void add_readback_option(CLI::App* cmd, RenderArgs& a) {
-  cmd->add_option("--readback-buffers", a.readback_buffers,
-                  "Pixel-pack buffers for the asynchronous frame readback, 1 … 8; 0: synchronous glReadPixels (default 3)")
+  cmd->add_option(
+         "--readback-buffers", a.readback_buffers,
+         "Pixel-pack buffers for the asynchronous frame readback, 1 … 8; 0: synchronous glReadPixels (default 3)")
       ->check(CLI::Range(0, 8));
 }
 
@@ -118,8 +119,10 @@ FrameRecorder::FrameRecorder(const RenderArgs& a, double every, Simulation& sim,
 FrameRecorder::~FrameRecorder() = default;
 
 std::string FrameRecorder::description() const {
-  return session_.context->description() + (interop_ ? ", grains through CUDA–GL interop" : ", grains uploaded from the host") +
-         (readback_ ? ", readback through " + std::to_string(readback_->buffers()) + " pixel buffers" : ", synchronous readback");
+  return session_.context->description() +
+         (interop_ ? ", grains through CUDA–GL interop" : ", grains uploaded from the host") +
+         (readback_ ? ", readback through " + std::to_string(readback_->buffers()) + " pixel buffers"
+                    : ", synchronous readback");
 }
 
 void FrameRecorder::deliver(const std::uint8_t* rgba, std::size_t stride_bytes, double time_s) {
@@ -154,12 +157,10 @@ void FrameRecorder::capture_due() {
   double top_speed = 0;
 #ifdef SANDGLASS_RENDER_CUDA_INTEROP
   if (interop_) {
-    interop_->buffer.fill(n, [&](GrainInstance* d) { backend.pack_instances(d, MemorySpace::Device, sim_.scene().gravity); });
-    // The grains' speeds stay on the device: the auto range is the free-fall speed over the framed height.
-    if (!view_.speed_range) {
-      const glm::dvec3 g(sim_.scene().gravity.x, sim_.scene().gravity.y, sim_.scene().gravity.z);
-      view_.speed_range = render::auto_range(std::sqrt(2 * glm::length(g) * geometry_.bounds.size().z));
-    }
+    interop_->buffer.fill(n, [&](GrainInstance* d) {
+      backend.pack_instances(d, MemorySpace::Device, sim_.scene().gravity);
+    });
+    top_speed = -1;  // the grains' speeds stay on the device: not known here
   }
 #endif
   if (!interop_) {

@@ -45,6 +45,8 @@ int render_command(const RenderCommandArgs& a) {
   RenderSession session = open_render_session(a.view);
   render::FrameInfo info;
   info.time = time;
+  // A snapshot does not record the outlet: the scene's schedule says whether it was open then.
+  info.outlet_open = scene.hopper && time >= scene.hopper->settle_time;
   session.renderer->upload_instances(grains.data(), grains.size());
   session.renderer->draw(render::build_render_scene(geometry, view, info,
                                                     render::max_speed(grains.data(), grains.size())),

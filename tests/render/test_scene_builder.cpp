@@ -112,7 +112,8 @@ TEST(SceneBuilder, ArchIsProjectedOntoTheFrameAndTheColourBarUsesTheRange) {
   const RenderScene with = build_render_scene(g, o, f, 0.8);
   EXPECT_EQ(with.overlay_triangles.size() - without.overlay_triangles.size(), 2 * 2 * 3u);
   EXPECT_TRUE(with.camera.orthographic);
-  EXPECT_DOUBLE_EQ(with.grains.speed_range.max, 1.0);  // auto: nice bound above 0.8 m/s
+  // Auto: a round number above √(2 g D0) = 0.69 m/s, whatever the frame's fastest grain.
+  EXPECT_DOUBLE_EQ(with.grains.speed_range.max, auto_range(std::sqrt(2 * 9.81 * 0.024)).max);
   bool has_time = false, has_units = false;
   for (const auto& l : with.labels) has_time |= l.text == "t = 1.500 s", has_units |= l.text == "m/s";
   EXPECT_TRUE(has_time);
@@ -120,6 +121,53 @@ TEST(SceneBuilder, ArchIsProjectedOntoTheFrameAndTheColourBarUsesTheRange) {
   ViewOptions fixed = o;
   fixed.speed_range = ColourRange{0, 3};
   EXPECT_DOUBLE_EQ(build_render_scene(g, fixed, f, 0.8).grains.speed_range.max, 3.0);
+}
+
+int gate_vertices(const RenderScene& rs) {
+  const Rgba8 gate = WallStyle{}.gate;
+  int n = 0;
+  for (const MeshVertex& v : rs.wall_triangles)
+    n += v.colour.r == gate.r && v.colour.g == gate.g && v.colour.b == gate.b;
+  return n;
+}
+
+TEST(SceneBuilder, TheGateIsDrawnOnlyWhileTheOutletIsClosed) {
+  const SceneGeometry g = scene_geometry(small_hopper());
+  EXPECT_EQ(g.outlet_wall, small_hopper().outlet_wall);
+  ViewOptions o;
+  FrameInfo f;
+  f.outlet_open = false;
+  EXPECT_EQ(gate_vertices(build_render_scene(g, o, f, 0.5)), 36);  // one slab
+  f.outlet_open = true;
+  const RenderScene open = build_render_scene(g, o, f, 0.5);
+  EXPECT_EQ(gate_vertices(open), 0);
+  // Nothing of the bottom across the slot, |x| < D0/2, near z = 0.
+  for (const MeshVertex& v : open.wall_triangles)
+    EXPECT_FALSE(std::fabs(v.x) < 0.012 - 1e-6 && std::fabs(v.z) < 0.005) << v.x << " " << v.z;
+}
+
+TEST(SceneBuilder, TheAutoSpeedRangeIsTheSameInEveryFrameAndFasterGrainsAreMarked) {
+  const SceneGeometry g = scene_geometry(small_hopper());
+  EXPECT_NEAR(g.speed_scale, std::sqrt(2 * 9.81 * 0.024), 1e-12);
+  ViewOptions o;
+  const RenderScene slow = build_render_scene(g, o, FrameInfo{}, 0.05);   // the settled bed
+  const RenderScene fast = build_render_scene(g, o, FrameInfo{}, 2.5);    // a recycled grain falling
+  const RenderScene unknown = build_render_scene(g, o, FrameInfo{}, -1);  // speeds on the GPU
+  EXPECT_EQ(slow.grains.speed_range.max, fast.grains.speed_range.max);
+  EXPECT_EQ(slow.grains.speed_range.max, unknown.grains.speed_range.max);
+  EXPECT_GT(slow.grains.speed_range.max, 0.05);
+  EXPECT_LT(slow.grains.speed_range.max, 2.5);
+  // The "faster" triangle on top of the bar: one triangle more.
+  EXPECT_EQ(fast.overlay_triangles.size(), slow.overlay_triangles.size() + 3);
+  EXPECT_EQ(unknown.overlay_triangles.size(), fast.overlay_triangles.size());
+  // A scene of grains alone: the free fall over the framed height, or the fastest grain if faster.
+  Scene particles;
+  std::vector<GrainInstance> grains(2);
+  grains[0].radius = grains[1].radius = 0.01;
+  grains[1].z = 0.49, grains[1].vx = 4.0f;
+  EXPECT_NEAR(scene_geometry(particles, grains.data(), 2).speed_scale, 4.0, 1e-6);
+  grains[1].vx = 0.5f;
+  EXPECT_NEAR(scene_geometry(particles, grains.data(), 2).speed_scale, std::sqrt(2 * 9.81 * 0.51), 1e-6);
 }
 
 TEST(SceneBuilder, ZoomScalesAboutTheImageCentreAndPanShiftsInPixels) {
