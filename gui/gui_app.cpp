@@ -16,8 +16,8 @@
 namespace sg::gui {
 
 namespace {
-const render::Rgba8 kPickedRing{255, 255, 255, 255};   // white
-const render::Rgba8 kPartnerRing{255, 200, 40, 255};   // amber: in neither viridis' nor turbo's low end
+const render::Rgba8 kPickedRing{255, 255, 255, 255};  // white
+const render::Rgba8 kPartnerRing{255, 200, 40, 255};  // amber: in neither viridis' nor turbo's low end
 
 BackendOptions backend_options(const GuiOptions& o) {
   BackendOptions b;
@@ -27,8 +27,11 @@ BackendOptions backend_options(const GuiOptions& o) {
 }  // namespace
 
 GuiApp::GuiApp(const GuiOptions& options, GlfwWindowContext& window, SceneSource source, const Scene& scene)
-    : options_(options), window_(window), runner_(scene, options.backend, backend_options(options)),
-      source_(std::move(source)), edits_(current_edits(source_, scene)) {
+    : options_(options),
+      window_(window),
+      runner_(scene, options.backend, backend_options(options)),
+      source_(std::move(source)),
+      edits_(current_edits(source_, scene)) {
   script_ = parse_script(options.script);
   view_.free_fall_epsilon = scene.statistics.epsilon;
   renderer_ = std::make_unique<render::GlRenderer>(window_);  // its text pass has its own ImGui context
@@ -61,7 +64,8 @@ int GuiApp::run() {
     view_x_ = width - view_width;
 
     if (frames_ > 0 && wait_frames_ == 0 && runner_.owed_steps() == 0)
-      while (script_next_ < script_.size() && !quit_ && run_script_command()) {}
+      while (script_next_ < script_.size() && !quit_ && run_script_command()) {
+      }
     if (wait_frames_ > 0) --wait_frames_;
     runner_.advance_frame();
     if (runner_.generation() != geometry_generation_) {
@@ -112,21 +116,21 @@ void GuiApp::draw_view(int view_x, int view_width, int view_height) {
   render::ViewOptions options;
   try {
     options = view_.view_options(view_width, view_height, geometry_.three_dimensional);
-  } catch (const std::exception& e) {
+  } catch (const std::exception& e) {  // a view the settings cannot give (a window too small, say)
     status_ = e.what();
-    view_.auto_speed_range = true;
-    options = view_.view_options(view_width, view_height, geometry_.three_dimensional);
+    return;
   }
   options.samples = options_.samples;
   geometry_.free_fall_epsilon = view_.free_fall_epsilon;
-  render::RenderScene scene =
-      render::build_render_scene(geometry_, options, frame_info_of(sim, view_.overlays), render::max_speed(grains_.data(), n));
+  render::RenderScene scene = render::build_render_scene(geometry_, options, frame_info_of(sim, view_.overlays),
+                                                         render::max_speed(grains_.data(), n));
   camera_ = scene.camera;
   if (picked_id_) {
     const double ring = std::max(2.0, view_height / 300.0);
     ParticleView v = backend.host_view();
     for (std::size_t j : report_.partner_index)
-      if (j < v.count) append_grain_ring(camera_, {v.x[j], v.y[j], v.z[j]}, v.radius[j], ring, kPartnerRing, scene.overlay_triangles);
+      if (j < v.count)
+        append_grain_ring(camera_, {v.x[j], v.y[j], v.z[j]}, v.radius[j], ring, kPartnerRing, scene.overlay_triangles);
     append_grain_ring(camera_, report_.position, report_.radius, ring, kPickedRing, scene.overlay_triangles);
   }
   renderer_->draw(scene, n);
@@ -155,10 +159,12 @@ void GuiApp::handle_mouse(int view_x, int view_width, int view_height) {
   const bool orbiting = view_.orbit || geometry_.three_dimensional;
   if (inside && io.MouseWheel != 0) view_.scroll(io.MouseWheel, m.x - view_x, m.y, view_width, view_height);
   if (ImGui::IsMouseDragging(ImGuiMouseButton_Left) || ImGui::IsMouseDragging(ImGuiMouseButton_Right))
-    view_.drag(io.MouseDelta.x * io.DisplayFramebufferScale.x, io.MouseDelta.y * io.DisplayFramebufferScale.y, orbiting);
+    view_.drag(io.MouseDelta.x * io.DisplayFramebufferScale.x, io.MouseDelta.y * io.DisplayFramebufferScale.y,
+               orbiting);
   // A click is a press and release that never moved past the drag threshold (a drag pans instead).
   const double threshold = io.MouseDragThreshold;
-  if (inside && ImGui::IsMouseReleased(ImGuiMouseButton_Left) && io.MouseDragMaxDistanceSqr[ImGuiMouseButton_Left] < threshold * threshold)
+  if (inside && ImGui::IsMouseReleased(ImGuiMouseButton_Left) &&
+      io.MouseDragMaxDistanceSqr[ImGuiMouseButton_Left] < threshold * threshold)
     click(m.x, m.y);
 }
 
@@ -247,8 +253,8 @@ void GuiApp::restart_with_edits() {
 }
 
 void GuiApp::set_overlay(const std::string& name, std::optional<bool> on) {
-  bool* flag = name == "free-fall" ? &view_.free_fall
-               : name == "arch"    ? &view_.overlays.arch
+  bool* flag = name == "free-fall"  ? &view_.free_fall
+               : name == "arch"     ? &view_.overlays.arch
                : name == "heat-map" ? &view_.overlays.heat_map
                                     : &view_.colour_bar;
   *flag = on ? *on : !*flag;

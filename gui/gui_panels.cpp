@@ -5,11 +5,21 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <string>
 
 #include "gui/gui_app.h"
 #include "gui/live_plots.h"
 
 namespace sg::gui {
+
+namespace {
+// A message in red, wrapped at the panel's edge so that none of it is cut off.
+void error_text(const std::string& text) {
+  ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1, 0.4f, 0.4f, 1));
+  ImGui::TextWrapped("%s", text.c_str());
+  ImGui::PopStyleColor();
+}
+}  // namespace
 
 void GuiApp::draw_panels(int height) {
   ImGui::SetNextWindowPos(ImVec2(0, 0));
@@ -28,13 +38,15 @@ void GuiApp::draw_panels(int height) {
 
 void GuiApp::run_panel() {
   const Simulation& sim = runner_.simulation();
-  if (ImGui::Button(runner_.playing() ? "Pause" : "Play")) runner_.push(runner_.playing() ? SimCommand{Pause{}} : SimCommand{Play{}});
+  if (ImGui::Button(runner_.playing() ? "Pause" : "Play"))
+    runner_.push(runner_.playing() ? SimCommand{Pause{}} : SimCommand{Play{}});
   ImGui::SameLine();
   if (ImGui::Button("Step")) runner_.push(RunSteps{1});
   ImGui::SameLine();
   if (ImGui::Button("Reset")) runner_.push(Reset{});
   int steps = runner_.steps_per_frame();
-  if (ImGui::SliderInt("steps per frame", &steps, 1, 500, "%d", ImGuiSliderFlags_Logarithmic)) runner_.push(SetStepsPerFrame{steps});
+  if (ImGui::SliderInt("steps per frame", &steps, 1, 500, "%d", ImGuiSliderFlags_Logarithmic))
+    runner_.push(SetStepsPerFrame{steps});
   if (sim.scene().outlet_wall >= 0) {
     bool open = sim.outlet_open();
     if (ImGui::Checkbox("outlet open", &open)) runner_.push(SetOutletOpen{open});
@@ -45,19 +57,23 @@ void GuiApp::run_panel() {
     if (ImGui::Checkbox("recycling", &recycle)) runner_.push(SetRecycling{recycle});
   }
   const auto& series = sim.timeseries();
-  ImGui::Text("t = %.4f s   step %llu   dt = %.3g s", runner_.time(), static_cast<unsigned long long>(sim.steps()), sim.scene().dt);
+  ImGui::Text("t = %.4f s   step %llu   dt = %.3g s", runner_.time(), static_cast<unsigned long long>(sim.steps()),
+              sim.scene().dt);
   ImGui::Text("grains %zu   in hopper %lld", runner_.simulation().backend().grain_count(),
               series.empty() ? 0LL : static_cast<long long>(series.back().grains_in_hopper));
-  if (!runner_.last_error().empty()) ImGui::TextColored(ImVec4(1, 0.4f, 0.4f, 1), "%s", runner_.last_error().c_str());
+  if (!runner_.last_error().empty()) error_text(runner_.last_error());
 }
 
 void GuiApp::view_panel() {
   int map = view_.colour_map == render::ColourMap::Turbo ? 1 : 0;
-  if (ImGui::Combo("colour map", &map, "viridis\0turbo\0")) view_.colour_map = map ? render::ColourMap::Turbo : render::ColourMap::Viridis;
+  if (ImGui::Combo("colour map", &map, "viridis\0turbo\0"))
+    view_.colour_map = map ? render::ColourMap::Turbo : render::ColourMap::Viridis;
   ImGui::Checkbox("auto speed range", &view_.auto_speed_range);
   if (!view_.auto_speed_range) {
     ImGui::InputDouble("min speed, m/s", &view_.speed_min, 0.05, 0.5, "%.3f");
     ImGui::InputDouble("max speed, m/s", &view_.speed_max, 0.05, 0.5, "%.3f");
+    const std::string problem = view_.speed_range_problem();
+    if (!problem.empty()) error_text(problem);
   }
   ImGui::Checkbox("free-fall highlight", &view_.free_fall);
   ImGui::SameLine();
@@ -68,17 +84,20 @@ void GuiApp::view_panel() {
   ImGui::SameLine();
   int definition = view_.overlays.arch_contact_number ? 1 : 0;
   ImGui::SetNextItemWidth(140);
-  if (ImGui::Combo("##definition", &definition, "free fall\0contact number\0")) view_.overlays.arch_contact_number = definition == 1;
+  if (ImGui::Combo("##definition", &definition, "free fall\0contact number\0"))
+    view_.overlays.arch_contact_number = definition == 1;
   const Scene& scene = runner_.simulation().scene();
-  double level = view_.overlays.arch_level >= 0 ? view_.overlays.arch_level
+  double level = view_.overlays.arch_level >= 0       ? view_.overlays.arch_level
                  : view_.overlays.arch_contact_number ? scene.statistics.contact_level
                                                       : scene.statistics.level;
-  if (ImGui::InputDouble("lambda (level)", &level, 0.05, 0.25, "%.3f")) view_.overlays.arch_level = std::max(0.0, level);
+  if (ImGui::InputDouble("lambda (level)", &level, 0.05, 0.25, "%.3f"))
+    view_.overlays.arch_level = std::max(0.0, level);
   ImGui::Checkbox("heat map", &view_.overlays.heat_map);
   ImGui::SameLine();
   int field = int(view_.overlays.heat_field);
   ImGui::SetNextItemWidth(150);
-  if (ImGui::Combo("##field", &field, "free-fall fraction\0contacts\0vertical velocity\0")) view_.overlays.heat_field = FieldKind(field);
+  if (ImGui::Combo("##field", &field, "free-fall fraction\0contacts\0vertical velocity\0"))
+    view_.overlays.heat_field = FieldKind(field);
   ImGui::Checkbox("colour bar", &view_.colour_bar);
   if (!geometry_.three_dimensional) {
     ImGui::SameLine();
@@ -126,7 +145,8 @@ void GuiApp::plots_panel() {
 }
 
 void GuiApp::scene_panel() {
-  ImGui::InputDouble(runner_.scene().silo ? "outlet diameter, m" : "outlet width, m", &edits_.outlet_width, 0.001, 0.005, "%.4f");
+  ImGui::InputDouble(runner_.scene().silo ? "outlet diameter, m" : "outlet width, m", &edits_.outlet_width, 0.001,
+                     0.005, "%.4f");
   ImGui::InputDouble("grain friction", &edits_.friction, 0.05, 0.1, "%.3f");
   ImGui::InputDouble("grain restitution", &edits_.restitution, 0.05, 0.1, "%.3f");
   ImGui::InputDouble("dt fraction of T_R", &edits_.dt_fraction, 0.01, 0.05, "%.3f");
@@ -135,7 +155,7 @@ void GuiApp::scene_panel() {
   if (ImGui::Button("Restart with these")) restart_with_edits();
   ImGui::SameLine();
   if (ImGui::Button("Revert")) edits_ = current_edits(source_, runner_.scene()), edit_errors_.clear();
-  for (const auto& e : edit_errors_) ImGui::TextColored(ImVec4(1, 0.4f, 0.4f, 1), "%s", e.c_str());
+  for (const auto& e : edit_errors_) error_text(e);
   ImGui::TextDisabled("friction and restitution: grain-grain (the grains' material)");
 }
 

@@ -31,17 +31,20 @@ void ViewSettings::scroll(double clicks, double x, double y, int width, int heig
   zoom = next;
 }
 
+std::string ViewSettings::speed_range_problem() const {
+  if (auto_speed_range || speed_max > speed_min) return "";
+  return "max speed must be above min speed: the automatic range is drawn until it is";
+}
+
 render::ViewOptions ViewSettings::view_options(int width, int height, bool three_dimensional) const {
   render::ViewOptions v;
   v.width = width, v.height = height;
   v.colour_map = colour_map;
-  if (!auto_speed_range) {
-    if (!(speed_max > speed_min)) throw std::invalid_argument("speed range: the upper bound must be above the lower one");
-    v.speed_range = render::ColourRange{speed_min, speed_max};
-  }
+  if (!auto_speed_range && speed_range_problem().empty()) v.speed_range = render::ColourRange{speed_min, speed_max};
   v.highlight_free_fall = free_fall;
   v.colour_bar = colour_bar;
-  v.camera = (orbit || three_dimensional) ? render::ViewOptions::CameraKind::Orbit : render::ViewOptions::CameraKind::Front;
+  v.camera = (orbit || three_dimensional) ? render::ViewOptions::CameraKind::Orbit
+                                          : render::ViewOptions::CameraKind::Front;
   v.azimuth_deg = azimuth, v.elevation_deg = elevation;
   v.zoom = zoom, v.pan_x_px = pan_x, v.pan_y_px = pan_y;
   const auto problems = v.validate();

@@ -2,6 +2,8 @@
 // turned into the renderer's ViewOptions. No OpenGL here.
 #pragma once
 
+#include <string>
+
 #include "gui/frame_overlays.h"
 #include "render/scene_builder.h"
 
@@ -13,12 +15,12 @@ struct ViewSettings {
   bool auto_speed_range = true;
   double speed_min = 0, speed_max = 1;  // m/s, with auto_speed_range off
   bool free_fall = true;
-  double free_fall_epsilon = 0.1;       // |a − g| < ε|g|; the GUI starts from the scene's statistics.epsilon
+  double free_fall_epsilon = 0.1;  // |a − g| < ε|g|; the GUI starts from the scene's statistics.epsilon
   bool colour_bar = true;
-  FrameOverlays overlays;               // arch (definition, λ), heat map (field)
+  FrameOverlays overlays;  // arch (definition, λ), heat map (field)
 
   // Camera: zoom and pan (px) of the framed view; orbit angles (3D scenes, or `orbit` on), degrees.
-  bool orbit = false;                   // false: front view for quasi-2D scenes (auto)
+  bool orbit = false;  // false: front view for quasi-2D scenes (auto)
   double zoom = 1, pan_x = 0, pan_y = 0;
   double azimuth = 30, elevation = 20;
 
@@ -29,7 +31,10 @@ struct ViewSettings {
   // point (it stays under the cursor), within 0.05 … 100.
   void scroll(double clicks, double x, double y, int width, int height);
 
-  // The renderer's options for a width × height view; std::invalid_argument with the first problem.
+  // Empty, or what is wrong with the typed speed range (the panel shows it under the fields).
+  std::string speed_range_problem() const;
+  // The renderer's options for a width × height view. A typed speed range that is not a range (see
+  // speed_range_problem()) draws the automatic one meanwhile; auto_speed_range stays as the user set it.
   render::ViewOptions view_options(int width, int height, bool three_dimensional) const;
 };
 

@@ -22,12 +22,15 @@ void add_render_options(CLI::App* cmd, RenderArgs& a, bool heat_map) {
   cmd->add_option("--size", a.size, "Frame size WxH in pixels (default 1280x720)");
   cmd->add_option("--colour-map", a.colour_map, "Speed colour map: viridis (default) or turbo")
       ->check(CLI::IsMember({"viridis", "turbo"}));
-  cmd->add_option("--speed-range", a.speed_range, "Fixed colour range LO:HI in m/s (default: auto, 0 … max speed)");
+  cmd->add_option("--speed-range", a.speed_range,
+                  "Fixed colour range LO:HI in m/s (default: 0 … a round number above sqrt(2 g D0) for a hopper)");
   cmd->add_option("--gl", a.gl, "OpenGL platform: auto, egl-device, egl-surfaceless, osmesa (or SANDGLASS_GL)")
       ->check(CLI::IsMember({"auto", "egl-device", "egl-surfaceless", "osmesa"}));
   cmd->add_option("--camera", a.camera, "auto (front for quasi-2D, orbit for 3D), front or orbit")
       ->check(CLI::IsMember({"auto", "front", "orbit"}));
   cmd->add_option("--samples", a.samples, "Multisampling, 1 (none) … 16 (default 4)")->check(CLI::Range(1, 16));
+  cmd->add_flag("!--no-hud", a.hud, "No panel of scene, time, grains and flow rate");
+  cmd->add_flag("!--no-colour-bar", a.colour_bar, "No colour bar (the scene then takes the whole width)");
   if (heat_map) cmd->add_flag("--heat-map", a.heat_map, "Draw the free-fall fraction field behind the grains");
 }
 
@@ -56,6 +59,7 @@ render::ViewOptions view_options(const RenderArgs& a) {
   render::ViewOptions v;
   parse_size(a.size, v.width, v.height);
   v.samples = a.samples;
+  v.hud = a.hud, v.colour_bar = a.colour_bar;
   v.colour_map = render::parse_colour_map(a.colour_map, "--colour-map");
   if (!a.speed_range.empty()) {
     const std::size_t colon = a.speed_range.find(':');

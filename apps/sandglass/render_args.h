@@ -18,17 +18,19 @@
 namespace sg::app {
 
 struct RenderArgs {
-  std::string size = "1280x720";     // --size WxH, px
+  std::string size = "1280x720";  // --size WxH, px
   std::string colour_map = "viridis";
-  std::string speed_range;           // --speed-range LO:HI in m/s; empty = auto
-  std::string gl = "auto";           // --gl
-  std::string camera = "auto";       // --camera auto|front|orbit
+  std::string speed_range;      // --speed-range LO:HI in m/s; empty = auto
+  std::string gl = "auto";      // --gl
+  std::string camera = "auto";  // --camera auto|front|orbit
   int samples = 4;
-  bool heat_map = false;             // --heat-map: the free-fall fraction behind the grains
-  int readback_buffers = 3;          // --readback-buffers: pixel-pack buffers in flight; 0 = synchronous
+  bool heat_map = false;               // --heat-map: the free-fall fraction behind the grains
+  bool hud = true, colour_bar = true;  // --no-hud, --no-colour-bar
+  int readback_buffers = 3;            // --readback-buffers: pixel-pack buffers in flight; 0 = synchronous
 };
 
-// Adds --size, --colour-map, --speed-range, --gl, --camera, --samples (and --heat-map if `heat_map`).
+// Adds --size, --colour-map, --speed-range, --gl, --camera, --samples, --no-hud, --no-colour-bar (and
+// --heat-map if `heat_map`).
 void add_render_options(CLI::App* cmd, RenderArgs& args, bool heat_map);
 // Adds --readback-buffers (commands that draw frame after frame).
 void add_readback_option(CLI::App* cmd, RenderArgs& args);

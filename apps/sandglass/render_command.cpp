@@ -1,8 +1,10 @@
 #include "apps/sandglass/render_command.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <cstring>
 #include <functional>
 #include <memory>
@@ -27,7 +29,7 @@ void add_render_command_options(CLI::App& cmd, RenderCommandArgs& a) {
 }
 
 int render_command(const RenderCommandArgs& a) {
-  const render::ViewOptions view = view_options(a.view);
+  render::ViewOptions view = view_options(a.view);
   double time = 0;
   const ParticleState state = read_vtu(a.snapshot, &time);
   std::vector<GrainInstance> grains(state.size());
@@ -37,9 +39,12 @@ int render_command(const RenderCommandArgs& a) {
     for (const auto& w : ls.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     scene = std::move(ls.scene);
   } else {
-    scene.name = a.snapshot;
+    scene.name = std::filesystem::path(a.snapshot).stem().string();  // the HUD's title
   }
   pack_grain_instances(make_host_view(state), scene.gravity, grains.data());
+  // A snapshot carries no forces: no grain can be marked as free-falling, so no legend says so.
+  view.highlight_free_fall = std::any_of(grains.begin(), grains.end(),
+                                         [](const GrainInstance& q) { return std::isfinite(q.free_fall_deviation); });
   const render::SceneGeometry geometry = render::scene_geometry(scene, grains.data(), grains.size());
 
   RenderSession session = open_render_session(a.view);

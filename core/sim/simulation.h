@@ -103,8 +103,10 @@ class Simulation {
 
   // Commands of the interactive front end, applied between steps. Opening or closing the outlet by
   // hand overrides the scene's settle_time (the outlet then stays as set); the flow-rate window starts
-  // at the first opening. Recycling off deletes discharged grains instead (hoppers and silos only);
-  // the scene's hopper.discharge is only where the run starts from.
+  // at the first opening. Closing it during a discharge cuts the stream like a knife gate: the grains
+  // that overlap the gate leave as discharged grains (recycled when recycling is on) rather than be
+  // pushed out of it. Recycling off deletes discharged grains instead (hoppers and silos only); the
+  // scene's hopper.discharge is only where the run starts from.
   void set_outlet_open(bool open);
   bool outlet_open() const { return switches_.outlet_open; }
   void set_recycling(bool recycle);
@@ -129,6 +131,10 @@ class Simulation {
 
   std::uint64_t steps_for(double t) const;
   void handle_discharge();
+  // Counts the grains of `gone` for which leaves(replica, centre, radius) holds as discharged by their
+  // replicas and recycles them to the top of its fill, or removes them.
+  void discharge(const GrainSelection& gone, const std::function<bool(int, const Vec3d&, double)>& leaves);
+  void close_through_the_stream();  // set_outlet_open(false) during a discharge
   void sample();
   void sample_fields();   // one field snapshot, on the backend's side when it can
   void collect_fields();  // move the backend's field sums into the fields

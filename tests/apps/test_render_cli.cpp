@@ -21,8 +21,9 @@ TEST(RenderCli, RunWritesFramesAtTheCadenceAndRenderDrawsASnapshot) {
   std::string why;
   if (!gl_works(&why)) GTEST_SKIP() << "no OpenGL platform: " << why;
   const std::string dir = test::fresh_temp_dir("render_cli_frames");
-  const test::CliResult r = test::run_sandglass("run " + test::source_dir() + "/tests/data/scenes/small_hopper.toml --time 0.02 --out " +
-                                                dir + "/out --frames " + dir + "/frames --every 0.01 --size 160x120 --threads 1");
+  const test::CliResult r =
+      test::run_sandglass("run " + test::source_dir() + "/tests/data/scenes/small_hopper.toml --time 0.02 --out " +
+                          dir + "/out --frames " + dir + "/frames --every 0.01 --size 160x120 --threads 1");
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("frames       3 written"), std::string::npos) << r.output;  // t = 0, 0.01, 0.02 s
   const render::RgbaImage last = render::read_png(dir + "/frames/frame_000002.png");
@@ -32,10 +33,32 @@ TEST(RenderCli, RunWritesFramesAtTheCadenceAndRenderDrawsASnapshot) {
 
   const std::string snapshot = dir + "/out/snapshots/snapshot_000000.vtu";
   ASSERT_TRUE(std::filesystem::exists(snapshot)) << r.output;
-  const test::CliResult s = test::run_sandglass("render " + snapshot + " -o " + dir + "/snap.png --size 200x100 --scene " +
-                                                test::source_dir() + "/tests/data/scenes/small_hopper.toml");
+  const test::CliResult s = test::run_sandglass("render " + snapshot + " -o " + dir +
+                                                "/snap.png --size 200x100 --scene " + test::source_dir() +
+                                                "/tests/data/scenes/small_hopper.toml");
   ASSERT_EQ(s.code, 0) << s.output;
   EXPECT_EQ(render::read_png(dir + "/snap.png").width, 200);
+
+  // --no-hud and --no-colour-bar: no text (near-white pixels) in the HUD's corner or the bar's strip.
+  const auto white_pixels = [](const render::RgbaImage& im, int x0, int x1, int y1) {
+    int n = 0;
+    for (int y = 0; y < y1; ++y)
+      for (int x = x0; x < x1; ++x) {
+        const std::uint8_t* p = &im.pixels[(std::size_t(y) * im.width + x) * 4];
+        n += p[0] > 200 && p[1] > 200 && p[2] > 200;
+      }
+    return n;
+  };
+  const std::string plain = "render " + snapshot + " --size 320x240 --scene " + test::source_dir() +
+                            "/tests/data/scenes/small_hopper.toml -o " + dir;
+  ASSERT_EQ(test::run_sandglass(plain + "/with.png").code, 0);
+  const test::CliResult bare = test::run_sandglass(plain + "/bare.png --no-hud --no-colour-bar");
+  ASSERT_EQ(bare.code, 0) << bare.output;
+  const render::RgbaImage with = render::read_png(dir + "/with.png"), without = render::read_png(dir + "/bare.png");
+  EXPECT_GT(white_pixels(with, 0, 100, 60), 20) << "the HUD's text";
+  EXPECT_EQ(white_pixels(without, 0, 100, 60), 0);
+  EXPECT_GT(white_pixels(with, 230, 320, 240), 10) << "the colour bar's labels";
+  EXPECT_EQ(white_pixels(without, 230, 320, 240), 0);
 }
 
 TEST(RenderCli, BadFlagsNameTheFlagAndWhatIsAllowed) {

@@ -44,8 +44,15 @@ TEST(ViewSettings, ViewOptionsCarryTheSettings) {
   EXPECT_EQ(o.camera, render::ViewOptions::CameraKind::Front);
   EXPECT_EQ(v.view_options(640, 480, true).camera, render::ViewOptions::CameraKind::Orbit);
   EXPECT_EQ(o.zoom, 2);
+  // A typed max below the min: the automatic range meanwhile, the box stays unticked, the panel says why.
+  EXPECT_TRUE(v.speed_range_problem().empty());
   v.speed_max = 0.1;
-  EXPECT_THROW(v.view_options(640, 480, false), std::invalid_argument);
+  EXPECT_FALSE(v.view_options(640, 480, false).speed_range.has_value());
+  EXPECT_FALSE(v.auto_speed_range);
+  EXPECT_NE(v.speed_range_problem().find("max speed must be above min speed"), std::string::npos);
+  v.speed_max = 0.5;
+  ASSERT_TRUE(v.view_options(640, 480, false).speed_range.has_value());
+  EXPECT_EQ(v.view_options(640, 480, false).speed_range->max, 0.5);
 }
 
 TEST(LivePlots, FlowRateIsTheSlopeOfTheDischargedMass) {
