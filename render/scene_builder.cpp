@@ -77,15 +77,22 @@ double max_speed(const GrainInstance* grains, std::size_t count) {
   return std::sqrt(m2);
 }
 
+double overlay_font(const ViewOptions& o) { return std::max(11.0, std::min(o.width, o.height) / 38.0); }
+
 PixelRect scene_area(const ViewOptions& o) {
-  const double bar_strip = o.colour_bar ? std::max(0.16 * o.width, 90.0) : 0.0;
+  // The strip holds the bar and its labels ("free fall", "0.25"): about 7 font heights.
+  const double bar_strip = o.colour_bar ? std::max(0.16 * o.width, 7.0 * overlay_font(o)) : 0.0;
   return {0, 0, std::max(o.width - bar_strip, 1.0), double(o.height)};
 }
 
 PixelRect colour_bar_rect(const ViewOptions& o) {
   const PixelRect area = scene_area(o);
   const double strip = o.width - area.width;
-  return {area.width + 0.12 * strip, 0.22 * o.height, std::max(0.14 * strip, 8.0), 0.56 * o.height};
+  // Room above for the title and the "faster" cap (3.6 fonts), below for the free-fall legend (4).
+  const double font = overlay_font(o);
+  const double top = std::max(0.22 * o.height, 3.6 * font);
+  return {area.width + 0.08 * strip, top, std::max(0.14 * strip, 8.0),
+          std::max(std::min(0.56 * o.height, o.height - top - 4.0 * font), 8.0)};
 }
 
 namespace {
@@ -97,7 +104,7 @@ const Rgba8 kArch{255, 255, 255, 255};
 // triangle on top of the bar says so, as matplotlib's "extend" does.
 void add_colour_bar(const ViewOptions& o, const GrainStyle& style, bool over, RenderScene& rs) {
   const PixelRect bar = colour_bar_rect(o);
-  const float font = float(std::max(12.0, o.height / 40.0));
+  const float font = float(overlay_font(o));
   append_colour_bar(bar, style.colour_map, 64, rs.overlay_triangles);
   const double cap = over ? 0.9 * font : 0.0;  // px
   if (over) {
@@ -130,8 +137,7 @@ void add_colour_bar(const ViewOptions& o, const GrainStyle& style, bool over, Re
   }
 }
 
-void add_hud(const SceneGeometry& g, const ViewOptions& o, const FrameInfo& f, RenderScene& rs) {
-  const float font = float(std::max(12.0, o.height / 36.0));
+std::vector<std::string> hud_lines(const SceneGeometry& g, const FrameInfo& f) {
   std::vector<std::string> lines{g.name};
   char buf[96];
   std::snprintf(buf, sizeof buf, "t = %.3f s", f.time);
@@ -144,10 +150,37 @@ void add_hud(const SceneGeometry& g, const ViewOptions& o, const FrameInfo& f, R
     std::snprintf(buf, sizeof buf, "flow rate %.4f kg/s", *f.flow_rate);
     lines.push_back(buf);
   }
+  return lines;
+}
+
+// The HUD's panel in the top-left corner, px.
+PixelRect hud_rect(const ViewOptions& o, std::size_t lines) {
+  const double font = 1.05 * overlay_font(o), pad = 0.5 * font, line = 1.25 * font;
+  return {pad, pad, 12.5 * font, 2 * pad + line * double(lines)};
+}
+
+void add_hud(const ViewOptions& o, const std::vector<std::string>& lines, RenderScene& rs) {
+  const float font = float(1.05 * overlay_font(o));
   const double pad = 0.5 * font, line = 1.25 * font;
-  append_rect({pad, pad, 12.5 * font, 2 * pad + line * lines.size()}, {0, 0, 0, 150}, rs.overlay_triangles);
+  append_rect(hud_rect(o, lines.size()), {0, 0, 0, 150}, rs.overlay_triangles);
   for (std::size_t i = 0; i < lines.size(); ++i)
     rs.labels.push_back({TextLabel::Anchor::Left, float(2 * pad), float(2 * pad + line * i), font, kText, lines[i]});
+}
+
+// The pixel rectangle that the corners of `b` project to.
+PixelRect projected(const Camera& c, const Bounds3& b) {
+  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+  for (double x : {b.lo.x, b.hi.x})
+    for (double y : {b.lo.y, b.hi.y})
+      for (double z : {b.lo.z, b.hi.z}) {
+        const glm::dvec3 p = c.to_pixel({x, y, z});
+        x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
+      }
+  return {x0, y0, x1 - x0, y1 - y0};
+}
+
+bool overlap(const PixelRect& a, const PixelRect& b) {
+  return a.x < b.x + b.width && b.x < a.x + a.width && a.y < b.y + b.height && b.y < a.y + a.height;
 }
 
 // The field's texels through the colour map over 0 … 1 (free-fall fraction), masked cells transparent.
@@ -174,11 +207,22 @@ HeatMapLayer heat_map_layer(const Grid2D& grid, const Bounds3& bounds, ColourMap
 RenderScene build_render_scene(const SceneGeometry& g, const ViewOptions& o, const FrameInfo& f, double max_speed_m_s) {
   RenderScene rs;
   rs.width = o.width, rs.height = o.height, rs.samples = o.samples;
-  const PixelRect area = scene_area(o);
+  PixelRect area = scene_area(o);
   const bool orbit = o.camera == ViewOptions::CameraKind::Orbit ||
                      (o.camera == ViewOptions::CameraKind::Auto && g.three_dimensional);
-  rs.camera = orbit ? orbit_camera(g.bounds, o.width, o.height, area, o.azimuth_deg, o.elevation_deg, o.fov_deg)
-                    : front_view_camera(g.bounds, o.width, o.height, area);
+  const auto frame = [&] {
+    return orbit ? orbit_camera(g.bounds, o.width, o.height, area, o.azimuth_deg, o.elevation_deg, o.fov_deg)
+                 : front_view_camera(g.bounds, o.width, o.height, area);
+  };
+  rs.camera = frame();
+  // Where the HUD would cover the scene (a portrait or small frame, a wide hopper), the scene is framed
+  // below it instead.
+  const std::vector<std::string> lines = hud_lines(g, f);
+  const PixelRect hud = hud_rect(o, lines.size());
+  if (o.hud && overlap(hud, projected(rs.camera, g.bounds)) && area.height > 2 * (hud.y + hud.height)) {
+    area.y = hud.y + hud.height, area.height -= area.y;
+    rs.camera = frame();
+  }
   if (o.zoom != 1.0 || o.pan_x_px != 0 || o.pan_y_px != 0) {
     // In NDC: scale about the centre, then shift (pixel y runs down, NDC y up).
     glm::dmat4 m(1.0);
@@ -218,9 +262,9 @@ RenderScene build_render_scene(const SceneGeometry& g, const ViewOptions& o, con
   }
   if (o.colour_bar)
     add_colour_bar(o, rs.grains, !(max_speed_m_s >= 0) || max_speed_m_s > rs.grains.speed_range.max, rs);
-  if (o.hud) add_hud(g, o, f, rs);
+  if (o.hud) add_hud(o, lines, rs);
   if (f.heat_map && !f.heat_map_title.empty()) {
-    const float font = float(std::max(12.0, o.height / 40.0));
+    const float font = float(overlay_font(o));
     rs.labels.push_back({TextLabel::Anchor::Right, float(area.width - 0.5 * font), float(o.height - 1.6 * font), font,
                          kText, f.heat_map_title});
   }

@@ -72,7 +72,11 @@ double max_speed(const GrainInstance* grains, std::size_t count);
 RenderScene build_render_scene(const SceneGeometry& geometry, const ViewOptions& options, const FrameInfo& frame,
                                double max_speed_m_s);
 
-// The rectangle the scene is framed in (the colour bar takes a strip on the right).
+// Font height of the overlays' text, px: from the frame's shorter side, so that a portrait frame does
+// not get the font of its height.
+double overlay_font(const ViewOptions& options);
+// The rectangle the scene is framed in (the colour bar takes a strip on the right; the scene is framed
+// below the HUD where the HUD would cover it).
 PixelRect scene_area(const ViewOptions& options);
 // The colour bar's gradient rectangle.
 PixelRect colour_bar_rect(const ViewOptions& options);

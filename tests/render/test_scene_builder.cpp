@@ -170,6 +170,37 @@ TEST(SceneBuilder, TheAutoSpeedRangeIsTheSameInEveryFrameAndFasterGrainsAreMarke
   EXPECT_NEAR(scene_geometry(particles, grains.data(), 2).speed_scale, std::sqrt(2 * 9.81 * 0.51), 1e-6);
 }
 
+TEST(SceneBuilder, HudAndColourBarNeitherCoverTheHopperNorLeaveTheFrame) {
+  const SceneGeometry g = scene_geometry(small_hopper());
+  FrameInfo f;
+  f.grains_in_hopper = 3000, f.flow_rate = 0.1;
+  for (const auto& [w, h] : {std::pair{320, 180}, {600, 1000}, {1280, 720}, {1920, 1080}, {400, 400}}) {
+    ViewOptions o;
+    o.width = w, o.height = h;
+    const RenderScene rs = build_render_scene(g, o, f, 2.0);
+    // The hopper's corners in pixels against the HUD's labels (their text runs about 0.55 em a character).
+    double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
+    for (double x : {g.bounds.lo.x, g.bounds.hi.x})
+      for (double z : {g.bounds.lo.z, g.bounds.hi.z}) {
+        const glm::dvec3 p = rs.camera.to_pixel({x, g.bounds.centre().y, z});
+        x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
+      }
+    EXPECT_GE(x0, 0) << w << "x" << h;
+    EXPECT_LE(x1, w) << w << "x" << h;
+    EXPECT_GE(y0, 0) << w << "x" << h;
+    EXPECT_LE(y1, h) << w << "x" << h;
+    for (const TextLabel& l : rs.labels) {
+      const double right = l.anchor == TextLabel::Anchor::Left ? l.x + 0.55 * l.size * l.text.size() : l.x;
+      EXPECT_LE(right, w + 1e-9) << "\"" << l.text << "\" leaves a " << w << "x" << h << " frame";
+      EXPECT_GE(l.y, 0) << l.text;
+      EXPECT_LE(l.y + l.size, h) << l.text;
+      if (l.x < x0 - 1) continue;  // beside the hopper
+      const bool hud_line = l.x < 0.5 * w && l.y < 0.5 * h;
+      if (hud_line) EXPECT_LE(l.y + l.size, y0 + 1) << "\"" << l.text << "\" over the hopper at " << w << "x" << h;
+    }
+  }
+}
+
 TEST(SceneBuilder, ZoomScalesAboutTheImageCentreAndPanShiftsInPixels) {
   const SceneGeometry g = scene_geometry(small_hopper());
   ViewOptions o;
