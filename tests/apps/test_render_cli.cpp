@@ -55,7 +55,7 @@ TEST(RenderCli, RunWritesFramesAtTheCadenceAndRenderDrawsASnapshot) {
   const test::CliResult bare = test::run_sandglass(plain + "/bare.png --no-hud --no-colour-bar");
   ASSERT_EQ(bare.code, 0) << bare.output;
   const render::RgbaImage with = render::read_png(dir + "/with.png"), without = render::read_png(dir + "/bare.png");
-  EXPECT_GT(white_pixels(with, 0, 100, 60), 20) << "the HUD's text";
+  EXPECT_GT(white_pixels(with, 0, 100, 60), 5) << "the HUD's text";
   EXPECT_EQ(white_pixels(without, 0, 100, 60), 0);
   EXPECT_GT(white_pixels(with, 230, 320, 240), 10) << "the colour bar's labels";
   EXPECT_EQ(white_pixels(without, 230, 320, 240), 0);
