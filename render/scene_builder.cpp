@@ -23,6 +23,7 @@ SceneGeometry scene_geometry(const Scene& scene, const GrainInstance* grains, st
   if (scene.hopper) {
     const HopperSpec& h = *scene.hopper;
     g.outlet_wall = scene.outlet_wall;
+    g.outlet_width = h.outlet_width;
     g.speed_scale = std::sqrt(2 * gravity * h.outlet_width);
     const double below = std::min(h.removal_depth, 0.25 * h.height);
     if (h.shape == HopperSpec::Shape::Cylinder) {
@@ -259,6 +260,23 @@ RenderScene build_render_scene(const SceneGeometry& g, const ViewOptions& o, con
     }
     const double width = o.contour_width_px > 0 ? o.contour_width_px : std::max(2.0, o.height / 240.0);
     append_thick_polyline(px, width, f.arch->closed, kArch, rs.overlay_triangles);
+    // Its label above the apex: the name and h/D0 (the apex's height above the outlet).
+    std::size_t apex = 0;
+    for (std::size_t k = 1; k < f.arch->points.size(); ++k)
+      if (f.arch->points[k].z > f.arch->points[apex].z) apex = k;
+    std::string label = f.arch_name;
+    if (g.outlet_width > 0) label += " h = " + tick_label(f.arch->points[apex].z / g.outlet_width, 0.01) + " D0";
+    const float font = float(overlay_font(o));
+    const double lx = px[apex].x, ly = px[apex].y - 1.6 * font;
+    const double w = 0.55 * font * double(label.size()) * 0.9;  // the text's width, about (the label is ASCII)
+    append_rect({lx - 0.5 * w - 0.3 * font, ly - 0.15 * font, w + 0.6 * font, 1.3 * font}, {0, 0, 0, 140},
+                rs.overlay_triangles);  // a backing, so that it reads over the grains
+    rs.labels.push_back({TextLabel::Anchor::Centre, float(lx), float(ly), font, kArch, label});
+  } else if (!f.arch_note.empty()) {
+    // Where the arch would be: just above the outlet.
+    const float font = float(overlay_font(o));
+    const glm::dvec3 q = rs.camera.to_pixel({0, orbit ? 0.0 : g.bounds.centre().y, 0});
+    rs.labels.push_back({TextLabel::Anchor::Centre, float(q.x), float(q.y - 2.5 * font), font, kText, f.arch_note});
   }
   if (o.colour_bar)
     add_colour_bar(o, rs.grains, !(max_speed_m_s >= 0) || max_speed_m_s > rs.grains.speed_range.max, rs);

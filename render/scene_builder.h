@@ -22,6 +22,7 @@ struct SceneGeometry {
   bool three_dimensional = false;  // a silo, or an explicit scene that is not thin in y
   double free_fall_epsilon = 0.1;  // the statistics' ε
   int outlet_wall = -1;            // index in `walls` of the wall with the outlet (-1: none)
+  double outlet_width = 0;         // D0, m (0: none): the arch's label gives its height in D0
   // The top of the automatic speed range, m/s, the same for every frame of a run so that a colour means
   // one speed throughout a movie: √(2 |g| D0) for a hopper or silo (the free fall from an arch one
   // outlet width high, about the speed of the grains leaving the outlet, so the flowing region spans
@@ -58,10 +59,12 @@ struct FrameInfo {
   double time = 0;           // s
   bool outlet_open = false;  // the run's outlet: its gate is drawn only while closed
   std::optional<long long> grains_in_hopper;
-  std::optional<double> flow_rate;  // kg/s
-  std::optional<Polyline> arch;     // statistical free-fall arch, x–z, m
-  std::optional<Grid2D> heat_map;   // a field to draw behind the grains (e.g. free-fall fraction, 0 … 1)
-  std::string heat_map_title;       // its legend text
+  std::optional<double> flow_rate;           // kg/s
+  std::optional<Polyline> arch;              // statistical free-fall arch, x–z, m
+  std::string arch_name = "free-fall arch";  // its label, with its height h/D0
+  std::string arch_note;                     // drawn instead where there is no arch, e.g. why there is none yet
+  std::optional<Grid2D> heat_map;            // a field to draw behind the grains (e.g. free-fall fraction, 0 … 1)
+  std::string heat_map_title;                // its legend text
 };
 
 // Largest |v| of the instances, m/s (0 for none): the auto speed range.

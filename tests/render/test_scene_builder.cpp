@@ -110,7 +110,8 @@ TEST(SceneBuilder, ArchIsProjectedOntoTheFrameAndTheColourBarUsesTheRange) {
   f.arch = arch;
   const RenderScene without = build_render_scene(g, o, FrameInfo{}, 0.8);
   const RenderScene with = build_render_scene(g, o, f, 0.8);
-  EXPECT_EQ(with.overlay_triangles.size() - without.overlay_triangles.size(), 2 * 2 * 3u);
+  // The polyline (2 segments, 2 triangles each) and the backing of its label (2 triangles).
+  EXPECT_EQ(with.overlay_triangles.size() - without.overlay_triangles.size(), 2 * 2 * 3u + 6u);
   EXPECT_TRUE(with.camera.orthographic);
   // Auto: a round number above √(2 g D0) = 0.69 m/s, whatever the frame's fastest grain.
   EXPECT_DOUBLE_EQ(with.grains.speed_range.max, auto_range(std::sqrt(2 * 9.81 * 0.024)).max);
@@ -118,6 +119,16 @@ TEST(SceneBuilder, ArchIsProjectedOntoTheFrameAndTheColourBarUsesTheRange) {
   for (const auto& l : with.labels) has_time |= l.text == "t = 1.500 s", has_units |= l.text == "m/s";
   EXPECT_TRUE(has_time);
   EXPECT_TRUE(has_units);
+  // The arch is labelled with its height in outlet widths (apex 12 mm over D0 = 24 mm); where there is
+  // none, the frame says why.
+  bool labelled = false;
+  for (const auto& l : with.labels) labelled |= l.text == "free-fall arch h = 0.50 D0";
+  EXPECT_TRUE(labelled);
+  FrameInfo none;
+  none.arch_note = "no free-fall arch yet";
+  bool noted = false;
+  for (const auto& l : build_render_scene(g, o, none, 0.8).labels) noted |= l.text == none.arch_note;
+  EXPECT_TRUE(noted);
   ViewOptions fixed = o;
   fixed.speed_range = ColourRange{0, 3};
   EXPECT_DOUBLE_EQ(build_render_scene(g, fixed, f, 0.8).grains.speed_range.max, 3.0);
