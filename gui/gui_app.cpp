@@ -56,11 +56,20 @@ int GuiApp::run() {
   std::printf("gui: %s\n", window_.description().c_str());
   std::fflush(stdout);
   while (!quit_ && !window_.should_close()) {
-    glfwPollEvents();
+    // Nothing to step, script or record: wait for input (or 50 ms, for the panel's clocks) rather than
+    // redraw the same frame as fast as the driver allows.
+    const bool idle = frames_ > 0 && !runner_.busy() && script_next_ >= script_.size() && wait_frames_ == 0 &&
+                      !movie_ && pending_screenshot_.empty();
+    if (idle) glfwWaitEventsTimeout(0.05);
+    else glfwPollEvents();
     int width = 0, height = 0;
     window_.framebuffer_size(width, height);
     // The view: right of the panels, even sizes (the movie encoder halves the chroma).
-    const int view_width = std::max(16, (width - kPanelWidth) & ~1), view_height = std::max(16, height & ~1);
+    ui_scale_ = ui_scale(height);
+    panel_width_ = static_cast<int>(kPanelWidth * ui_scale_);
+    ImGui::SetCurrentContext(imgui_);
+    ImGui::GetIO().FontGlobalScale = static_cast<float>(ui_scale_);
+    const int view_width = std::max(16, (width - panel_width_) & ~1), view_height = std::max(16, height & ~1);
     view_x_ = width - view_width;
 
     if (frames_ > 0 && wait_frames_ == 0 && runner_.owed_steps() == 0)
@@ -100,6 +109,7 @@ int GuiApp::run() {
     }
     window_.swap_buffers();
     ++frames_;
+    rate_.tick(glfwGetTime(), runner_.simulation().steps());
   }
   stop_movie();
   return exit_code_;
@@ -216,7 +226,7 @@ void GuiApp::start_movie(const std::string& path) {
   window_.framebuffer_size(width, height);
   render::MovieSettings s;
   s.path = path;
-  s.width = std::max(16, (width - kPanelWidth) & ~1), s.height = std::max(16, height & ~1);
+  s.width = std::max(16, (width - panel_width_) & ~1), s.height = std::max(16, height & ~1);
   s.fps = kMovieFps;
   movie_ = std::make_unique<render::MovieEncoder>(s);
   movie_frames_ = 0;

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "gui/frame_rate.h"
 #include "gui/glfw_window_context.h"
 #include "gui/grain_picking.h"
 #include "gui/gui.h"
@@ -24,8 +25,9 @@ struct ImGuiContext;
 
 namespace sg::gui {
 
-constexpr int kPanelWidth = 390;  // px, the panel column
-constexpr int kMovieFps = 30;     // movie frames per second: one per drawn frame
+constexpr int kPanelWidth = 390;  // px, the panel column at a UI scale of 1
+
+constexpr int kMovieFps = 30;  // movie frames per second: one per drawn frame
 
 class GuiApp {
  public:
@@ -43,7 +45,7 @@ class GuiApp {
   void take_screenshot(const std::string& path, int width, int height);
   void start_movie(const std::string& path);
   void stop_movie();
-  void restart_with_edits();                     // the scene panel's restart
+  void restart_with_edits();  // the scene panel's restart
   void set_overlay(const std::string& name, std::optional<bool> on);
 
   // [SECTION] panels (gui_panels.cpp)
@@ -66,8 +68,8 @@ class GuiApp {
   ViewSettings view_;
   render::SceneGeometry geometry_;
   int geometry_generation_ = -1;
-  render::Camera camera_;                 // of the last drawn view
-  int view_x_ = 0;                        // left edge of the view in the window, px
+  render::Camera camera_;  // of the last drawn view
+  int view_x_ = 0;         // left edge of the view in the window, px
   std::vector<GrainInstance> grains_;
   std::optional<int> picked_id_;
   GrainReport report_;
@@ -76,12 +78,15 @@ class GuiApp {
   std::size_t script_next_ = 0;
   int wait_frames_ = 0;
   std::string screenshot_path_ = "sandglass_gui.png", movie_path_ = "sandglass_gui.mp4";
-  std::string pending_screenshot_;        // taken at the end of this frame
-  bool screenshot_from_script_ = false;   // a failed one then ends the run with exit code 1
-  std::string status_;                    // the last output message
+  std::string pending_screenshot_;       // taken at the end of this frame
+  bool screenshot_from_script_ = false;  // a failed one then ends the run with exit code 1
+  std::string status_;                   // the last output message
   std::unique_ptr<render::FrameSink> movie_;
   long long movie_frames_ = 0;
   long long frames_ = 0;
+  FrameRate rate_;                 // the run panel's frames/s and steps/s
+  double ui_scale_ = 1;            // ui_scale() of the window, this frame
+  int panel_width_ = kPanelWidth;  // px, kPanelWidth × ui_scale_
   bool quit_ = false;
   int exit_code_ = 0;
 };

@@ -23,9 +23,9 @@ void error_text(const std::string& text) {
 
 void GuiApp::draw_panels(int height) {
   ImGui::SetNextWindowPos(ImVec2(0, 0));
-  ImGui::SetNextWindowSize(ImVec2(float(kPanelWidth), float(height)));
+  ImGui::SetNextWindowSize(ImVec2(float(panel_width_), float(height)));
   ImGui::Begin("Sandglass", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
-  ImGui::PushItemWidth(150);
+  ImGui::PushItemWidth(150 * float(ui_scale_));
   if (ImGui::CollapsingHeader("Run", ImGuiTreeNodeFlags_DefaultOpen)) run_panel();
   if (ImGui::CollapsingHeader("View", ImGuiTreeNodeFlags_DefaultOpen)) view_panel();
   if (ImGui::CollapsingHeader("Grain", ImGuiTreeNodeFlags_DefaultOpen)) grain_panel();
@@ -59,6 +59,7 @@ void GuiApp::run_panel() {
   const auto& series = sim.timeseries();
   ImGui::Text("t = %.4f s   step %llu   dt = %.3g s", runner_.time(), static_cast<unsigned long long>(sim.steps()),
               sim.scene().dt);
+  ImGui::Text("%.0f frames/s   %.3g steps/s", rate_.frames_per_second(), rate_.steps_per_second());
   ImGui::Text("grains %zu   in hopper %lld", runner_.simulation().backend().grain_count(),
               series.empty() ? 0LL : static_cast<long long>(series.back().grains_in_hopper));
   if (!runner_.last_error().empty()) error_text(runner_.last_error());
@@ -77,13 +78,13 @@ void GuiApp::view_panel() {
   }
   ImGui::Checkbox("free-fall highlight", &view_.free_fall);
   ImGui::SameLine();
-  ImGui::SetNextItemWidth(90);
+  ImGui::SetNextItemWidth(90 * float(ui_scale_));
   ImGui::InputDouble("eps", &view_.free_fall_epsilon, 0.01, 0.05, "%.3f");
   view_.free_fall_epsilon = std::clamp(view_.free_fall_epsilon, 0.0, 10.0);
   ImGui::Checkbox("arch", &view_.overlays.arch);
   ImGui::SameLine();
   int definition = view_.overlays.arch_contact_number ? 1 : 0;
-  ImGui::SetNextItemWidth(140);
+  ImGui::SetNextItemWidth(140 * float(ui_scale_));
   if (ImGui::Combo("##definition", &definition, "free fall\0contact number\0"))
     view_.overlays.arch_contact_number = definition == 1;
   const Scene& scene = runner_.simulation().scene();
@@ -95,8 +96,8 @@ void GuiApp::view_panel() {
   ImGui::Checkbox("heat map", &view_.overlays.heat_map);
   ImGui::SameLine();
   int field = int(view_.overlays.heat_field);
-  ImGui::SetNextItemWidth(150);
-  if (ImGui::Combo("##field", &field, "free-fall fraction\0contacts\0vertical velocity\0"))
+  ImGui::SetNextItemWidth(150 * float(ui_scale_));
+  if (ImGui::Combo("##field", &field, "free-fall fraction\0contacts\0vertical velocity\0horizontal velocity\0"))
     view_.overlays.heat_field = FieldKind(field);
   ImGui::Checkbox("colour bar", &view_.colour_bar);
   if (!geometry_.three_dimensional) {
@@ -106,8 +107,10 @@ void GuiApp::view_panel() {
   if (ImGui::Button("Reset camera")) view_.reset_camera();
   ImGui::SameLine();
   ImGui::TextDisabled("drag: %s, wheel: zoom", view_.orbit || geometry_.three_dimensional ? "orbit" : "pan");
-  if (!runner_.simulation().fields() || runner_.simulation().fields()->snapshots() == 0)
-    ImGui::TextDisabled("arch and heat map: after the flow is steady");
+  // Always one line, so that the panels below do not jump when the fields start.
+  const FieldAccumulator* fields = runner_.simulation().fields();
+  if (!fields || fields->snapshots() == 0) ImGui::TextDisabled("arch and heat map: after the flow is steady");
+  else ImGui::TextDisabled("arch and heat map: %zu samples of the fields", fields->snapshots());
 }
 
 void GuiApp::grain_panel() {
@@ -131,17 +134,22 @@ void GuiApp::grain_panel() {
 void GuiApp::plots_panel() {
   const LivePlots p = live_plots(runner_.simulation().timeseries(), 400);
   if (p.time.empty()) return;
-  const ImVec2 size(float(kPanelWidth - 30), 48);
+  const ImVec2 size(float(panel_width_) - 30 * float(ui_scale_), 48 * float(ui_scale_));
+  // Each plot with its scale: the vertical axis runs from the smallest to the largest value shown, the
+  // horizontal one over the time below.
   const auto plot = [&size](const char* title, const std::vector<float>& y, const char* unit) {
     char overlay[96];
     std::snprintf(overlay, sizeof overlay, "%s: %.4g %s", title, double(y.back()), unit);
-    ImGui::PlotLines(("##" + std::string(title)).c_str(), y.data(), int(y.size()), 0, overlay, FLT_MAX, FLT_MAX, size);
+    const auto [lo, hi] = std::minmax_element(y.begin(), y.end());
+    const float top = *hi > *lo ? *hi : *lo + 1.0f;
+    ImGui::PlotLines(("##" + std::string(title)).c_str(), y.data(), int(y.size()), 0, overlay, *lo, top, size);
+    ImGui::TextDisabled("  axis %.4g … %.4g %s", double(*lo), double(top), unit);
   };
   plot("in hopper", p.grains_in_hopper, "grains");
   plot("discharged", p.discharged_mass, "kg");
   plot("flow rate", p.flow_rate, "kg/s");
   plot("kinetic energy", p.kinetic_energy, "J");
-  ImGui::TextDisabled("last %.3g s of the time series", double(p.time.back() - p.time.front()));
+  ImGui::TextDisabled("time axis: t = %.4g … %.4g s", double(p.time.front()), double(p.time.back()));
 }
 
 void GuiApp::scene_panel() {

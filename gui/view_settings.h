@@ -9,6 +9,10 @@
 
 namespace sg::gui {
 
+// The panels' scale (font and widths) for a window `height` px high: 1 up to 1000 px, then with the
+// height (a 4K window gets twice the font and panel), at most 3.
+inline double ui_scale(int height) { return height <= 1000 ? 1.0 : (height > 3000 ? 3.0 : height / 1000.0); }
+
 struct ViewSettings {
   // Colouring (defaults: viridis over an automatic range, free-fall grains highlighted at the scene's ε).
   render::ColourMap colour_map = render::ColourMap::Viridis;
