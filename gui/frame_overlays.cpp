@@ -1,6 +1,7 @@
 #include "gui/frame_overlays.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "core/io/text.h"
 
@@ -8,12 +9,26 @@ namespace sg::gui {
 
 std::string field_title(FieldKind kind) {
   switch (kind) {
-    case FieldKind::FreeFall: return "free-fall fraction (0 … 1, turbo)";
-    case FieldKind::Contacts: return "contacts per grain (turbo)";
-    case FieldKind::VerticalVelocity: return "vertical velocity (turbo)";
-    case FieldKind::HorizontalVelocity: return "horizontal velocity (turbo)";
+    case FieldKind::FreeFall: return "free-fall fraction";
+    case FieldKind::Contacts: return "contacts per grain";
+    case FieldKind::VerticalVelocity: return "v_z, m/s";
+    case FieldKind::HorizontalVelocity: return "v_x, m/s";
   }
   return "?";
+}
+
+render::ColourRange field_range(FieldKind kind, const Scene& scene) {
+  // Speeds on the scale of the grains' colours: √(2 |g| D0), rounded up.
+  const double v =
+      render::auto_range(std::sqrt(2 * glm::length(scene.gravity) * (scene.hopper ? scene.hopper->outlet_width : 0.01)))
+          .max;
+  switch (kind) {
+    case FieldKind::FreeFall: return {0, 1};
+    case FieldKind::Contacts: return {0, 6};
+    case FieldKind::VerticalVelocity: return {-v, 0};
+    case FieldKind::HorizontalVelocity: return {-0.5 * v, 0.5 * v};
+  }
+  return {0, 1};
 }
 
 render::FrameInfo frame_info_of(const Simulation& sim, const FrameOverlays& o) {
@@ -51,6 +66,7 @@ render::FrameInfo frame_info_of(const Simulation& sim, const FrameOverlays& o) {
       if (spec.epsilons[k] == spec.epsilon) eps = int(k);
     f.heat_map = field_grid(*fields, o.heat_field, eps, spec.min_samples);
     f.heat_map_title = field_title(o.heat_field);
+    f.heat_map_range = field_range(o.heat_field, scene);
   }
   return f;
 }

@@ -13,16 +13,19 @@
 namespace sg::gui {
 
 struct FrameOverlays {
-  double flow_window = 0.1;           // s: the flow rate is the discharged mass over the last window
-  bool arch = true;                   // the arch spanning the outlet, once fields were sampled
-  bool arch_contact_number = false;   // false: the free-fall arch; true: the contact-number arch
-  double arch_level = -1;             // λ (free-fall fraction) or contacts per grain; < 0: the scene's
-  bool heat_map = false;              // a field behind the grains
+  double flow_window = 0.1;          // s: the flow rate is the discharged mass over the last window
+  bool arch = true;                  // the arch spanning the outlet, once fields were sampled
+  bool arch_contact_number = false;  // false: the free-fall arch; true: the contact-number arch
+  double arch_level = -1;            // λ (free-fall fraction) or contacts per grain; < 0: the scene's
+  bool heat_map = false;             // a field behind the grains
   FieldKind heat_field = FieldKind::FreeFall;
 };
 
-// The field's name in the legend ("free-fall fraction", "contacts per grain", "vertical velocity").
+// The heat map bar's title: the field's name, and its unit where it has one ("v_z, m/s").
 std::string field_title(FieldKind kind);
+// The heat map's colour range of a field: fixed for a scene, so that a colour means one value
+// throughout a run (0 … 1, 0 … 6 contacts, speeds on the grains' scale √(2 |g| D0)).
+render::ColourRange field_range(FieldKind kind, const Scene& scene);
 
 // The frame description of `sim` now. Fields exist only for hoppers and silos with statistics, from
 // the steady window on (Simulation::fields()); before that the frame has no arch and no heat map.

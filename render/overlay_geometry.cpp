@@ -30,6 +30,17 @@ void append_colour_bar(const PixelRect& r, ColourMap map, int segments, std::vec
   }
 }
 
+void append_horizontal_colour_bar(const PixelRect& r, ColourMap map, int segments, std::vector<OverlayVertex>& out) {
+  for (int i = 0; i < segments; ++i) {
+    const double t0 = double(i) / segments, t1 = double(i + 1) / segments;
+    const double x0 = r.x + r.width * t0, x1 = r.x + r.width * t1;
+    const Rgba8 c0 = to_rgba8(sample_colour_map(map, t0)), c1 = to_rgba8(sample_colour_map(map, t1));
+    const PixelPoint a{x0, r.y}, b{x1, r.y}, c{x1, r.y + r.height}, d{x0, r.y + r.height};
+    append_tri(a, b, c, c0, c1, c1, out);
+    append_tri(a, c, d, c0, c1, c0, out);
+  }
+}
+
 void append_thick_polyline(const std::vector<PixelPoint>& pts, double width, bool closed, Rgba8 colour,
                            std::vector<OverlayVertex>& out) {
   const std::size_t n = pts.size();
@@ -59,8 +70,10 @@ void append_thick_polyline(const std::vector<PixelPoint>& pts, double width, boo
   }
   for (std::size_t s = 0; s < segments; ++s) {
     const std::size_t i = s, j = (s + 1) % n;
-    const PixelPoint a{pts[i].x + offset[i].x, pts[i].y + offset[i].y}, b{pts[i].x - offset[i].x, pts[i].y - offset[i].y};
-    const PixelPoint c{pts[j].x - offset[j].x, pts[j].y - offset[j].y}, d{pts[j].x + offset[j].x, pts[j].y + offset[j].y};
+    const PixelPoint a{pts[i].x + offset[i].x, pts[i].y + offset[i].y},
+        b{pts[i].x - offset[i].x, pts[i].y - offset[i].y};
+    const PixelPoint c{pts[j].x - offset[j].x, pts[j].y - offset[j].y},
+        d{pts[j].x + offset[j].x, pts[j].y + offset[j].y};
     append_tri(a, b, c, colour, colour, colour, out);
     append_tri(a, c, d, colour, colour, colour, out);
   }

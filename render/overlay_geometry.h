@@ -20,6 +20,8 @@ void append_rect(const PixelRect& r, Rgba8 colour, std::vector<OverlayVertex>& o
 // A vertical gradient of `map` over `r`, t = 0 at the bottom edge and 1 at the top, in `segments`
 // bands whose vertex colours are the map at the band edges.
 void append_colour_bar(const PixelRect& r, ColourMap map, int segments, std::vector<OverlayVertex>& out);
+// The same, horizontal: t = 0 at the left edge and 1 at the right.
+void append_horizontal_colour_bar(const PixelRect& r, ColourMap map, int segments, std::vector<OverlayVertex>& out);
 
 // A polyline `width` px wide centred on the points, with mitred joins (miters longer than 2 × width
 // are cut to that length) and butt ends; `closed` joins the last point to the first.

@@ -34,17 +34,17 @@ struct OverlayVertex {
 
 struct TextLabel {
   enum class Anchor { Left, Right, Centre } anchor = Anchor::Left;  // which side of the text x is
-  float x = 0, y = 0;    // anchor point: the top of the text, px
-  float size = 16;       // font height, px
+  float x = 0, y = 0;                                               // anchor point: the top of the text, px
+  float size = 16;                                                  // font height, px
   Rgba8 colour{255, 255, 255, 255};
-  std::string text;      // UTF-8
+  std::string text;  // UTF-8
 };
 
 // How grains are coloured: speed |v| through a colour map over `speed_range`, or the highlight colour
 // for free-falling grains (GrainInstance::free_fall_deviation < free_fall_epsilon, as in the statistics).
 struct GrainStyle {
   ColourMap colour_map = ColourMap::Viridis;
-  ColourRange speed_range{0, 1};     // m/s
+  ColourRange speed_range{0, 1};  // m/s
   bool highlight_free_fall = true;
   float free_fall_epsilon = 0.1f;    // ε of the free-fall test
   Rgb highlight{1.0f, 0.1f, 0.75f};  // magenta: in neither viridis nor turbo
@@ -52,8 +52,10 @@ struct GrainStyle {
   float ambient = 0.35f, diffuse = 0.65f, specular = 0.2f, shininess = 24.0f;
 };
 
-// A field drawn as a textured rectangle behind the grains, one texel per grid cell (RGBA8, rows from
-// the bottom of the rectangle up; masked cells are transparent).
+// A field drawn as a textured rectangle over the grains (blended, no depth test), one texel per grid
+// cell (RGBA8, rows from the bottom of the rectangle up). Alpha 0: nothing drawn (outside the field);
+// alpha kHatchAlpha: a cell with too few samples, drawn hatched.
+constexpr std::uint8_t kHatchAlpha = 1;
 struct HeatMapLayer {
   glm::vec3 origin{0.0f};  // lower-left corner of cell (0, 0), m
   glm::vec3 edge_u{0.0f};  // the whole grid's extent along x, m

@@ -184,23 +184,50 @@ bool overlap(const PixelRect& a, const PixelRect& b) {
   return a.x < b.x + b.width && b.x < a.x + a.width && a.y < b.y + b.height && b.y < a.y + a.height;
 }
 
-// The field's texels through the colour map over 0 … 1 (free-fall fraction), masked cells transparent.
-HeatMapLayer heat_map_layer(const Grid2D& grid, const Bounds3& bounds, ColourMap map) {
+// The field's texels through the colour map over `range`, translucent so that the grains show through;
+// masked cells (too few samples) marked for hatching.
+HeatMapLayer heat_map_layer(const Grid2D& grid, const Bounds3& bounds, ColourMap map, const ColourRange& range) {
   HeatMapLayer h;
-  const float y = float(bounds.hi.y - 1e-3 * bounds.size().y);  // just in front of the back wall
+  const float y = float(bounds.lo.y + 1e-3 * bounds.size().y);  // the front of the box
   h.origin = {float(grid.x0), y, float(grid.z0)};
   h.edge_u = {float(grid.nx * grid.cell), 0, 0};
   h.edge_v = {0, 0, float(grid.nz * grid.cell)};
   h.nx = grid.nx, h.nz = grid.nz;
   h.texels.resize(std::size_t(grid.nx) * grid.nz * 4);
+  const double span = range.max > range.min ? range.max - range.min : 1.0;
   for (int k = 0; k < grid.nz; ++k)
     for (int i = 0; i < grid.nx; ++i) {
       const bool ok = grid.is_valid(i, k);
-      const Rgba8 c = to_rgba8(sample_colour_map(map, ok ? grid.at(i, k) : 0), ok ? 0.85f : 0.0f);
+      Rgba8 c = to_rgba8(sample_colour_map(map, ok ? std::clamp((grid.at(i, k) - range.min) / span, 0.0, 1.0) : 0),
+                         0.62f);
+      if (!ok) c.a = kHatchAlpha;
       std::uint8_t* t = &h.texels[(std::size_t(k) * grid.nx + i) * 4];
       t[0] = c.r, t[1] = c.g, t[2] = c.b, t[3] = c.a;
     }
   return h;
+}
+
+// The heat map's horizontal bar below the scene: its title above it, three ticks under it.
+PixelRect heat_bar_rect(const ViewOptions& o, const PixelRect& area) {
+  const double font = overlay_font(o);
+  return {area.x + 0.15 * area.width, o.height - 2.0 * font, 0.7 * area.width, 0.6 * font};
+}
+
+void add_heat_bar(const ViewOptions& o, const PixelRect& area, const FrameInfo& f, RenderScene& rs) {
+  const PixelRect bar = heat_bar_rect(o, area);
+  const float font = float(overlay_font(o)), small = 0.85f * font;
+  append_horizontal_colour_bar(bar, ColourMap::Turbo, 64, rs.overlay_triangles);
+  rs.labels.push_back({TextLabel::Anchor::Left, float(bar.x), float(bar.y - 1.15 * font), font, kText,
+                       f.heat_map_title});
+  const ColourRange r = f.heat_map_range;
+  const double step = 0.5 * (r.max - r.min);
+  for (int k = 0; k < 3; ++k) {
+    const double v = r.min + k * step;
+    const double x = bar.x + bar.width * k / 2.0;
+    append_rect({x - 1, bar.y + bar.height, 2, 0.25 * font}, kText, rs.overlay_triangles);
+    rs.labels.push_back({TextLabel::Anchor::Centre, float(x), float(bar.y + bar.height + 0.3 * font), small, kText,
+                         tick_label(v, std::abs(step) > 0 ? std::abs(step) / 5 : 0.1)});
+  }
 }
 
 }  // namespace
@@ -215,6 +242,7 @@ RenderScene build_render_scene(const SceneGeometry& g, const ViewOptions& o, con
     return orbit ? orbit_camera(g.bounds, o.width, o.height, area, o.azimuth_deg, o.elevation_deg, o.fov_deg)
                  : front_view_camera(g.bounds, o.width, o.height, area);
   };
+  if (f.heat_map) area.height -= 3.4 * overlay_font(o);  // the heat map's bar below the scene
   rs.camera = frame();
   // Where the HUD would cover the scene (a portrait or small frame, a wide hopper), the scene is framed
   // below it instead.
@@ -248,7 +276,7 @@ RenderScene build_render_scene(const SceneGeometry& g, const ViewOptions& o, con
     append_wall_mesh(w, g.bounds, to_camera, WallStyle{}, rs.wall_triangles);
   }
 
-  if (f.heat_map) rs.heat_map = heat_map_layer(*f.heat_map, g.bounds, ColourMap::Turbo);
+  if (f.heat_map) rs.heat_map = heat_map_layer(*f.heat_map, g.bounds, ColourMap::Turbo, f.heat_map_range);
 
   // The arch in the x–z plane through the centre of the bounds (the axis of a silo).
   if (f.arch && f.arch->points.size() > 1) {
@@ -281,11 +309,7 @@ RenderScene build_render_scene(const SceneGeometry& g, const ViewOptions& o, con
   if (o.colour_bar)
     add_colour_bar(o, rs.grains, !(max_speed_m_s >= 0) || max_speed_m_s > rs.grains.speed_range.max, rs);
   if (o.hud) add_hud(o, lines, rs);
-  if (f.heat_map && !f.heat_map_title.empty()) {
-    const float font = float(overlay_font(o));
-    rs.labels.push_back({TextLabel::Anchor::Right, float(area.width - 0.5 * font), float(o.height - 1.6 * font), font,
-                         kText, f.heat_map_title});
-  }
+  if (f.heat_map) add_heat_bar(o, area, f, rs);
   return rs;
 }
 

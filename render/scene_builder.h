@@ -63,8 +63,11 @@ struct FrameInfo {
   std::optional<Polyline> arch;              // statistical free-fall arch, x–z, m
   std::string arch_name = "free-fall arch";  // its label, with its height h/D0
   std::string arch_note;                     // drawn instead where there is no arch, e.g. why there is none yet
-  std::optional<Grid2D> heat_map;            // a field to draw behind the grains (e.g. free-fall fraction, 0 … 1)
-  std::string heat_map_title;                // its legend text
+  // A field drawn semi-transparent over the grains through the turbo map over heat_map_range, cells
+  // with too few samples hatched, with a colour bar of its own titled heat_map_title (name and unit).
+  std::optional<Grid2D> heat_map;
+  std::string heat_map_title;
+  ColourRange heat_map_range{0, 1};
 };
 
 // Largest |v| of the instances, m/s (0 for none): the auto speed range.

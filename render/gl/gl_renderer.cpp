@@ -21,7 +21,8 @@ GLint uniform(const GlApi& gl, GLuint program, const char* name) { return gl.Get
 // Whether `now` holds the same vertices as `before` (the buffer need not be uploaded again).
 template <class Vertex>
 bool same_vertices(const std::vector<Vertex>& before, const std::vector<Vertex>& now) {
-  return before.size() == now.size() && (now.empty() || std::memcmp(before.data(), now.data(), now.size() * sizeof(Vertex)) == 0);
+  return before.size() == now.size() &&
+         (now.empty() || std::memcmp(before.data(), now.data(), now.size() * sizeof(Vertex)) == 0);
 }
 
 }  // namespace
@@ -48,7 +49,8 @@ GlRenderer::GlRenderer(GlContext& context) : context_(context), gl_(context.gl()
   gl_.EnableVertexAttribArray(1);
   gl_.VertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, mesh_stride, reinterpret_cast<void*>(offsetof(MeshVertex, nx)));
   gl_.EnableVertexAttribArray(2);
-  gl_.VertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, mesh_stride, reinterpret_cast<void*>(offsetof(MeshVertex, colour)));
+  gl_.VertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, mesh_stride,
+                          reinterpret_cast<void*>(offsetof(MeshVertex, colour)));
 
   // Overlay: pixel position and RGBA8 colour (no texture coordinates: u_textured is off).
   gl_.GenVertexArrays(1, &overlay_vao_);
@@ -57,7 +59,8 @@ GlRenderer::GlRenderer(GlContext& context) : context_(context), gl_(context.gl()
   gl_.BindBuffer(GL_ARRAY_BUFFER, overlay_vbo_);
   const auto overlay_stride = GLsizei(sizeof(OverlayVertex));
   gl_.EnableVertexAttribArray(0);
-  gl_.VertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, overlay_stride, reinterpret_cast<void*>(offsetof(OverlayVertex, x)));
+  gl_.VertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, overlay_stride,
+                          reinterpret_cast<void*>(offsetof(OverlayVertex, x)));
   gl_.EnableVertexAttribArray(2);
   gl_.VertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, overlay_stride,
                           reinterpret_cast<void*>(offsetof(OverlayVertex, colour)));
@@ -140,8 +143,8 @@ void GlRenderer::ensure_framebuffers(int width, int height, int samples) {
   attach(draw_fbo_, draw_colour_, GL_RGBA8, GL_COLOR_ATTACHMENT0, s);
   attach(draw_fbo_, draw_depth_, GL_DEPTH_COMPONENT24, GL_DEPTH_ATTACHMENT, s);
   if (gl_.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-    throw std::runtime_error("the driver cannot make a " + std::to_string(width) + "x" + std::to_string(height) + " framebuffer with " +
-                             std::to_string(samples) + " samples");
+    throw std::runtime_error("the driver cannot make a " + std::to_string(width) + "x" + std::to_string(height) +
+                             " framebuffer with " + std::to_string(samples) + " samples");
   attach(resolve_fbo_, resolve_colour_, GL_RGBA8, GL_COLOR_ATTACHMENT0, 0);
   if (gl_.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
     throw std::runtime_error("the driver cannot make the resolve framebuffer");
@@ -164,10 +167,10 @@ void GlRenderer::draw(const RenderScene& s, std::size_t count) {
   gl_.DepthMask(GL_TRUE);
   gl_.Disable(GL_BLEND);
   draw_walls(s);
-  draw_heat_map(s);
   mark_gpu_time(GpuPhase::Scene);
   draw_grains(s, count);
   mark_gpu_time(GpuPhase::Grains);
+  draw_heat_map(s);  // over the grains: the packed bed is where the fields tell most
   draw_overlay(s);
   mark_gpu_time(GpuPhase::Overlay);
   check_gl_error(gl_, "drawing a frame");
@@ -209,14 +212,17 @@ void GlRenderer::draw_heat_map(const RenderScene& s) {
   gl_.Uniform1i(uniform(gl_, heat_program_, "u_field"), 0);
   gl_.Enable(GL_BLEND);
   gl_.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  gl_.Disable(GL_DEPTH_TEST);
   gl_.BindVertexArray(empty_vao_);
   gl_.DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+  gl_.Enable(GL_DEPTH_TEST);
   gl_.Disable(GL_BLEND);
 }
 
 void GlRenderer::draw_grains(const RenderScene& s, std::size_t count) {
   if (count == 0) return;
-  if (count > instance_capacity_) throw std::logic_error("GlRenderer::draw: more grains than the instance buffer holds");
+  if (count > instance_capacity_)
+    throw std::logic_error("GlRenderer::draw: more grains than the instance buffer holds");
   const GrainStyle& g = s.grains;
   if (colour_map_loaded_ != int(g.colour_map)) {
     const std::vector<unsigned char> lut = colour_map_rgba8(g.colour_map, 256);
@@ -286,7 +292,8 @@ GLuint GlRenderer::readback_framebuffer() {
     // Resolve and mirror in one blit: desktop GL asks only that the rectangles have the same size. A
     // driver that refuses (GL_INVALID_OPERATION) gets the resolve and the mirror as two blits from then on.
     mirror_into_readback(draw_fbo_);
-    if (mirrored_resolve_ == Support::Unknown) mirrored_resolve_ = gl_.GetError() == GL_NO_ERROR ? Support::Yes : Support::No;
+    if (mirrored_resolve_ == Support::Unknown)
+      mirrored_resolve_ = gl_.GetError() == GL_NO_ERROR ? Support::Yes : Support::No;
     done = mirrored_resolve_ == Support::Yes;
   }
   if (!done) {
@@ -318,7 +325,8 @@ void GlRenderer::present(GLuint target_fbo, int x, int y) {
   resolve();
   gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, resolve_fbo_);
   gl_.BindFramebuffer(GL_DRAW_FRAMEBUFFER, target_fbo);
-  gl_.BlitFramebuffer(0, 0, fb_width_, fb_height_, x, y, x + fb_width_, y + fb_height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  gl_.BlitFramebuffer(0, 0, fb_width_, fb_height_, x, y, x + fb_width_, y + fb_height_, GL_COLOR_BUFFER_BIT,
+                      GL_NEAREST);
   gl_.BindFramebuffer(GL_FRAMEBUFFER, target_fbo);
   check_gl_error(gl_, "copying the frame to the window");
 }

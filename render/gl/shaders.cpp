@@ -108,7 +108,11 @@ uniform sampler2D u_field;
 out vec4 frag_colour;
 void main() {
   frag_colour = texture(u_field, v_uv);
-  if (frag_colour.a == 0.0) discard;   // masked cell: keep the wall behind it
+  if (frag_colour.a == 0.0) discard;   // outside the field
+  if (frag_colour.a < 1.5 / 255.0) {   // too few samples: grey hatching, 45 degrees, 8 px apart
+    if (mod(gl_FragCoord.x + gl_FragCoord.y, 8.0) >= 2.0) discard;
+    frag_colour = vec4(0.75, 0.75, 0.78, 0.8);
+  }
 }
 )";
 

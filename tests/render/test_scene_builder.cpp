@@ -212,6 +212,34 @@ TEST(SceneBuilder, HudAndColourBarNeitherCoverTheHopperNorLeaveTheFrame) {
   }
 }
 
+TEST(SceneBuilder, TheHeatMapIsTranslucentOverTheGrainsWithItsOwnBarAndHatchedSparseCells) {
+  const SceneGeometry g = scene_geometry(small_hopper());
+  ViewOptions o;
+  FrameInfo f;
+  Grid2D grid;
+  grid.x0 = -0.02, grid.z0 = 0, grid.cell = 0.01, grid.nx = 4, grid.nz = 1;
+  grid.value = {0, 3, 6, 9};  // contacts per grain; the last above the range
+  grid.valid = {1, 1, 1, 0};  // too few samples in the last cell
+  f.heat_map = grid;
+  f.heat_map_title = "contacts per grain";
+  f.heat_map_range = {0, 6};
+  const RenderScene rs = build_render_scene(g, o, f, 0.5);
+  ASSERT_TRUE(rs.heat_map.has_value());
+  const std::vector<std::uint8_t>& t = rs.heat_map->texels;
+  const Rgba8 top = to_rgba8(sample_colour_map(ColourMap::Turbo, 1.0), 0.62f);
+  EXPECT_EQ(t[2 * 4 + 0], top.r);  // 6 of 0 … 6: the top colour
+  EXPECT_EQ(t[2 * 4 + 3], top.a);  // translucent, so the grains show through
+  EXPECT_LT(top.a, 200);
+  EXPECT_EQ(t[3 * 4 + 3], kHatchAlpha);
+  bool title = false, mid = false;
+  for (const auto& l : rs.labels) title |= l.text == "contacts per grain", mid |= l.text == "3.0" || l.text == "3";
+  EXPECT_TRUE(title);
+  EXPECT_TRUE(mid);
+  // The bar has room below the scene: the hopper's bottom is framed above it.
+  const glm::dvec3 bottom = rs.camera.to_pixel({0, g.bounds.centre().y, g.bounds.lo.z});
+  EXPECT_LT(bottom.y, o.height - 3.0 * overlay_font(o));
+}
+
 TEST(SceneBuilder, ZoomScalesAboutTheImageCentreAndPanShiftsInPixels) {
   const SceneGeometry g = scene_geometry(small_hopper());
   ViewOptions o;
