@@ -4,8 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <cstring>
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -13,6 +13,8 @@
 
 #include "core/io/vtu_writer.h"
 #include "core/scene/scene_loader.h"
+#include "core/stats/fields_file.h"
+#include "gui/frame_overlays.h"
 #include "render/synthetic_grains.h"
 #ifdef SANDGLASS_RENDER_CUDA_INTEROP
 #include "render/gl/cuda_instance_buffer.h"
@@ -25,7 +27,11 @@ void add_render_command_options(CLI::App& cmd, RenderCommandArgs& a) {
   cmd.add_option("-o,--output", a.output, "PNG to write")->required();
   cmd.add_option("--scene", a.scene, "Scene file for the walls and framing (default: none, frame the grains)")
       ->check(CLI::ExistingFile);
-  add_render_options(&cmd, a.view, false);
+  add_render_options(&cmd, a.view, true);
+  cmd.add_option("--fields", a.fields,
+                 "The run's fields.csv for --heat-map (default: RUN/fields.csv for a snapshot in RUN/snapshots/)");
+  cmd.add_option("--heat-field", a.heat_field, "The heat map's field: free-fall (default), contacts, vz or vx")
+      ->check(CLI::IsMember({"free-fall", "contacts", "vz", "vx"}));
 }
 
 int render_command(const RenderCommandArgs& a) {
@@ -50,6 +56,22 @@ int render_command(const RenderCommandArgs& a) {
   RenderSession session = open_render_session(a.view);
   render::FrameInfo info;
   info.time = time;
+  if (a.view.heat_map) {
+    // The run's time average (its fields.csv) over the snapshot's grains.
+    const std::string fields =
+        !a.fields.empty() ? a.fields
+                          : (std::filesystem::path(a.snapshot).parent_path().parent_path() / "fields.csv").string();
+    if (!std::filesystem::exists(fields))
+      throw std::runtime_error("--heat-map: no " + fields + " (a run with statistics writes fields.csv beside " +
+                               "snapshots/); give the run's fields file with --fields");
+    const FieldKind kind = a.heat_field == "contacts" ? FieldKind::Contacts
+                           : a.heat_field == "vz"     ? FieldKind::VerticalVelocity
+                           : a.heat_field == "vx"     ? FieldKind::HorizontalVelocity
+                                                      : FieldKind::FreeFall;
+    info.heat_map = read_field_grid(fields, kind, scene.statistics.epsilon, scene.statistics.min_samples);
+    info.heat_map_title = gui::field_title(kind);
+    info.heat_map_range = gui::field_range(kind, scene);
+  }
   // A snapshot does not record the outlet: the scene's schedule says whether it was open then.
   info.outlet_open = scene.hopper && time >= scene.hopper->settle_time;
   session.renderer->upload_instances(grains.data(), grains.size());

@@ -12,10 +12,12 @@
 namespace sg::app {
 
 struct RenderCommandArgs {
-  std::string snapshot;  // .vtu written by `sandglass run`
-  std::string output;    // PNG
-  std::string scene;     // optional scene file for the walls and framing
-  RenderArgs view;
+  std::string snapshot;                  // .vtu written by `sandglass run`
+  std::string output;                    // PNG
+  std::string scene;                     // optional scene file for the walls and framing
+  std::string fields;                    // --fields: the run's fields.csv for --heat-map (default: beside snapshots/)
+  std::string heat_field = "free-fall";  // --heat-field: free-fall, contacts, vz or vx
+  RenderArgs view;                       // view.heat_map: --heat-map
 };
 void add_render_command_options(CLI::App& cmd, RenderCommandArgs& args);
 int render_command(const RenderCommandArgs& args);

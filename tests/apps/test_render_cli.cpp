@@ -1,7 +1,9 @@
 // `sandglass run --frames`, `sandglass render` and the renderer's flags, run as a user runs them.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <fstream>
 
 #include "render/image.h"
 #include "support/cli.h"
@@ -59,6 +61,30 @@ TEST(RenderCli, RunWritesFramesAtTheCadenceAndRenderDrawsASnapshot) {
   EXPECT_EQ(white_pixels(without, 0, 100, 60), 0);
   EXPECT_GT(white_pixels(with, 230, 320, 240), 10) << "the colour bar's labels";
   EXPECT_EQ(white_pixels(without, 230, 320, 240), 0);
+
+  // --heat-map over the snapshot: the run's fields.csv (this short run wrote none: named in the error),
+  // or the one --fields gives, here 4 × 3 cells of contacts per grain above the outlet.
+  const test::CliResult missing = test::run_sandglass(plain + "/heat.png --heat-map");
+  EXPECT_EQ(missing.code, 1);
+  EXPECT_NE(missing.output.find("--heat-map: no " + dir + "/out/fields.csv"), std::string::npos) << missing.output;
+  std::string csv = "x_m,z_m,samples,mean_vx_m_s,mean_vz_m_s,mean_speed_m_s,packing_fraction,contacts_per_grain,"
+                    "free_fall_fraction_eps_0.1,no_contact_fraction\n";
+  for (int k = 0; k < 3; ++k)
+    for (int i = 0; i < 4; ++i)
+      csv += std::to_string(-0.015 + 0.01 * i) + "," + std::to_string(0.005 + 0.01 * k) + ",50,0,0,0,0.5," +
+             std::to_string(1.5 * i) + ",0,0\n";
+  std::ofstream(dir + "/fields.csv") << csv;
+  const test::CliResult heat = test::run_sandglass(plain + "/heat.png --heat-map --heat-field contacts --fields " +
+                                                   dir + "/fields.csv");
+  ASSERT_EQ(heat.code, 0) << heat.output;
+  const render::RgbaImage h = render::read_png(dir + "/heat.png");
+  int coloured = 0;  // turbo's saturated colours, which the plain frame has nowhere
+  for (int y = 0; y < h.height; ++y)
+    for (int x = 0; x < h.width; ++x) {
+      const std::uint8_t* p = h.at(x, y);
+      coloured += std::max({p[0], p[1], p[2]}) - std::min({p[0], p[1], p[2]}) > 120;
+    }
+  EXPECT_GT(coloured, 200) << "the heat map and its bar";
 }
 
 TEST(RenderCli, BadFlagsNameTheFlagAndWhatIsAllowed) {
