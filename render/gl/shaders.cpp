@@ -19,6 +19,7 @@ out vec3 v_centre;                            // eye space
 out vec3 v_position;                          // eye space point of the billboard
 flat out float v_radius;
 flat out vec3 v_colour;
+flat out float v_rim;                         // 1: free-falling, drawn with a rim of the highlight colour
 const vec2 kCorner[4] = vec2[](vec2(-1, -1), vec2(1, -1), vec2(-1, 1), vec2(1, 1));
 void main() {
   v_centre = (u_view * vec4(centre_radius.xyz, 1.0)).xyz;
@@ -28,8 +29,8 @@ void main() {
   v_position = v_centre + vec3(kCorner[gl_VertexID] * v_radius * grow, 0.0);
   gl_Position = u_projection * vec4(v_position, 1.0);
   float t = clamp((length(velocity_dev.xyz) - u_speed_range.x) / (u_speed_range.y - u_speed_range.x), 0.0, 1.0);
-  v_colour = (u_highlight && velocity_dev.w < u_epsilon) ? u_highlight_colour
-           : texture(u_colour_map, vec2((t * 255.0 + 0.5) / 256.0, 0.5)).rgb;
+  v_colour = texture(u_colour_map, vec2((t * 255.0 + 0.5) / 256.0, 0.5)).rgb;  // the speed, always
+  v_rim = (u_highlight && velocity_dev.w < u_epsilon) ? 1.0 : 0.0;
 }
 )";
 
@@ -38,6 +39,8 @@ in vec3 v_centre;
 in vec3 v_position;
 flat in float v_radius;
 flat in vec3 v_colour;
+flat in float v_rim;
+uniform vec3 u_highlight_colour;
 uniform mat4 u_projection;
 uniform bool u_orthographic;
 uniform vec4 u_light;   // ambient, diffuse, specular, shininess
@@ -54,6 +57,9 @@ void main() {
   vec3 n = (hit - v_centre) / v_radius;
   float nl = max(dot(n, -dir), 0.0);   // headlight: the light comes from the eye, so l = h = −dir
   vec3 c = v_colour * (u_light.x + u_light.y * nl) + vec3(u_light.z * pow(nl, u_light.w));
+  // A free-falling grain keeps its speed colour inside a rim of the highlight colour (the outer 35 % of
+  // its radius as seen), so that the free-fall region and the speed field read together.
+  if (v_rim > 0.5 && length((hit - v_centre).xy) > 0.65 * v_radius) c = u_highlight_colour * (0.8 + 0.2 * nl);
   vec4 clip = u_projection * vec4(hit, 1.0);
   gl_FragDepth = 0.5 * clip.z / clip.w + 0.5;
   frag_colour = vec4(c, 1.0);

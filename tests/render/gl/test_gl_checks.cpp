@@ -41,7 +41,7 @@ TEST(GlChecks, ColourBarPixelsFollowTheColourMap) {
   }
 }
 
-TEST(GlChecks, FreeFallingGrainHasTheHighlightColour) {
+TEST(GlChecks, FreeFallingGrainKeepsItsSpeedColourInsideAHighlightRim) {
   SG_REQUIRE_RENDERER(renderer);
   TestFrame f = hopper_test_frame();
   f.info.arch.reset();
@@ -60,9 +60,16 @@ TEST(GlChecks, FreeFallingGrainHasTheHighlightColour) {
   };
   const glm::dvec3 free_px = scene.camera.to_pixel({-0.03, 0.006, 0.06});
   const glm::dvec3 contact_px = scene.camera.to_pixel({0.03, 0.006, 0.06});
-  EXPECT_LE(channel_distance(img.at(int(free_px.x), int(free_px.y)), lit(s.highlight)), 8);
   const render::Rgb speed_colour = render::sample_colour_map(s.colour_map, 0.5);
+  // The free-falling grain keeps its speed colour at the centre, inside a rim of the highlight colour.
+  EXPECT_LE(channel_distance(img.at(int(free_px.x), int(free_px.y)), lit(speed_colour)), 8);
+  const glm::dvec3 rim_px = scene.camera.to_pixel({-0.03 + 0.85 * r, 0.006, 0.06});
+  const std::uint8_t* rim = img.at(int(rim_px.x), int(rim_px.y));
+  const render::Rgba8 highlight = render::to_rgba8(s.highlight);
+  EXPECT_LE(channel_distance(rim, highlight), 60) << int(rim[0]) << " " << int(rim[1]) << " " << int(rim[2]);
   EXPECT_LE(channel_distance(img.at(int(contact_px.x), int(contact_px.y)), lit(speed_colour)), 8);
+  const glm::dvec3 contact_rim = scene.camera.to_pixel({0.03 + 0.85 * r, 0.006, 0.06});
+  EXPECT_GT(channel_distance(img.at(int(contact_rim.x), int(contact_rim.y)), highlight), 100);
 }
 
 TEST(GlChecks, ArchContourLiesWhereItWasPut) {
