@@ -24,6 +24,7 @@ SceneGeometry scene_geometry(const Scene& scene, const GrainInstance* grains, st
     const HopperSpec& h = *scene.hopper;
     g.outlet_wall = scene.outlet_wall;
     g.outlet_width = h.outlet_width;
+    if (scene.outlet_wall >= 0) g.outlet_z = scene.walls[scene.outlet_wall].origin.z;
     g.speed_scale = std::sqrt(2 * gravity * h.outlet_width);
     const double below = std::min(h.removal_depth, 0.25 * h.height);
     if (h.shape == HopperSpec::Shape::Cylinder) {
@@ -266,6 +267,7 @@ RenderScene build_render_scene(const SceneGeometry& g, const ViewOptions& o, con
                                         : auto_range(g.speed_scale > 0 ? g.speed_scale : max_speed_m_s);
   rs.grains.highlight_free_fall = o.highlight_free_fall;
   rs.grains.free_fall_epsilon = float(g.free_fall_epsilon);
+  if (o.dim_discharged && g.outlet_z > -1e300) rs.grains.dim_below_z = float(g.outlet_z);
 
   // Walls: the direction towards the camera is the inverse view's z axis.
   const glm::dmat4 inv = glm::inverse(rs.camera.view);

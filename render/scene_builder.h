@@ -23,6 +23,7 @@ struct SceneGeometry {
   double free_fall_epsilon = 0.1;  // the statistics' ε
   int outlet_wall = -1;            // index in `walls` of the wall with the outlet (-1: none)
   double outlet_width = 0;         // D0, m (0: none): the arch's label gives its height in D0
+  double outlet_z = -1e300;        // height of the outlet's plane, m (hoppers and silos)
   // The top of the automatic speed range, m/s, the same for every frame of a run so that a colour means
   // one speed throughout a movie: √(2 |g| D0) for a hopper or silo (the free fall from an arch one
   // outlet width high, about the speed of the grains leaving the outlet, so the flowing region spans
@@ -48,6 +49,7 @@ struct ViewOptions {
   // y down), applied after the framing: the interactive view's camera (gui/).
   double zoom = 1.0, pan_x_px = 0, pan_y_px = 0;
   bool colour_bar = true, hud = true;
+  bool dim_discharged = false;  // grains below the outlet (leaving, to be recycled) drawn dimmed
   double contour_width_px = 0;  // 0: height / 240, at least 2 px
 
   // Problems a user can act on, each naming the option; empty if fine.

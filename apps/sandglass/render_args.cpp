@@ -31,6 +31,8 @@ void add_render_options(CLI::App* cmd, RenderArgs& a, bool heat_map) {
   cmd->add_option("--samples", a.samples, "Multisampling, 1 (none) … 16 (default 4)")->check(CLI::Range(1, 16));
   cmd->add_flag("!--no-hud", a.hud, "No panel of scene, time, grains and flow rate");
   cmd->add_flag("!--no-colour-bar", a.colour_bar, "No colour bar (the scene then takes the whole width)");
+  cmd->add_flag("--dim-discharged", a.dim_discharged,
+                "Draw the grains below the outlet (discharged, to be recycled) at 30 % brightness");
   if (heat_map) cmd->add_flag("--heat-map", a.heat_map, "Draw the free-fall fraction field behind the grains");
 }
 
@@ -59,7 +61,7 @@ render::ViewOptions view_options(const RenderArgs& a) {
   render::ViewOptions v;
   parse_size(a.size, v.width, v.height);
   v.samples = a.samples;
-  v.hud = a.hud, v.colour_bar = a.colour_bar;
+  v.hud = a.hud, v.colour_bar = a.colour_bar, v.dim_discharged = a.dim_discharged;
   v.colour_map = render::parse_colour_map(a.colour_map, "--colour-map");
   if (!a.speed_range.empty()) {
     const std::size_t colon = a.speed_range.find(':');

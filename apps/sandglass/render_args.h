@@ -26,6 +26,7 @@ struct RenderArgs {
   int samples = 4;
   bool heat_map = false;               // --heat-map: the free-fall fraction behind the grains
   bool hud = true, colour_bar = true;  // --no-hud, --no-colour-bar
+  bool dim_discharged = false;         // --dim-discharged
   int readback_buffers = 3;            // --readback-buffers: pixel-pack buffers in flight; 0 = synchronous
 };
 
