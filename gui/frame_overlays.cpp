@@ -49,8 +49,7 @@ render::FrameInfo frame_info_of(const Simulation& sim, const FrameOverlays& o) {
   const Scene& scene = sim.scene();
   f.arch_name = o.arch_contact_number ? "contact-number arch" : "free-fall arch";
   if (o.arch && scene.hopper && scene.statistics.enabled && (!fields || fields->snapshots() == 0))
-    f.arch_note = printf_string("no %s yet: the fields average from %.3g s after the outlet opens", f.arch_name.c_str(),
-                                scene.steady_after);
+    f.arch_note = printf_string("arch: from %.3g s after opening", scene.steady_after);
   if (!fields || fields->snapshots() == 0 || !scene.hopper) return f;
   StatisticsSpec spec = scene.statistics;
   if (o.arch_level >= 0) (o.arch_contact_number ? spec.contact_level : spec.level) = o.arch_level;
@@ -58,7 +57,7 @@ render::FrameInfo frame_info_of(const Simulation& sim, const FrameOverlays& o) {
     const std::string wanted = o.arch_contact_number ? "contact_number" : "free_fall";
     for (const ArchResult& a : find_arches(*fields, spec, 0.5 * scene.hopper->outlet_width, glm::length(scene.gravity)))
       if (a.definition == wanted && a.arch) f.arch = a.arch;
-    if (!f.arch) f.arch_note = printf_string("no %s found yet (%zu samples)", f.arch_name.c_str(), fields->snapshots());
+    if (!f.arch) f.arch_note = printf_string("arch: none yet (%zu samples)", fields->snapshots());
   }
   if (o.heat_map) {
     int eps = 0;

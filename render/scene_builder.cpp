@@ -152,6 +152,7 @@ std::vector<std::string> hud_lines(const SceneGeometry& g, const FrameInfo& f) {
     std::snprintf(buf, sizeof buf, "flow rate %.4f kg/s", *f.flow_rate);
     lines.push_back(buf);
   }
+  if (!f.arch && !f.arch_note.empty()) lines.push_back(f.arch_note);  // why there is no arch
   return lines;
 }
 
@@ -302,11 +303,6 @@ RenderScene build_render_scene(const SceneGeometry& g, const ViewOptions& o, con
     append_rect({lx - 0.5 * w - 0.3 * font, ly - 0.15 * font, w + 0.6 * font, 1.3 * font}, {0, 0, 0, 140},
                 rs.overlay_triangles);  // a backing, so that it reads over the grains
     rs.labels.push_back({TextLabel::Anchor::Centre, float(lx), float(ly), font, kArch, label});
-  } else if (!f.arch_note.empty()) {
-    // Where the arch would be: just above the outlet.
-    const float font = float(overlay_font(o));
-    const glm::dvec3 q = rs.camera.to_pixel({0, orbit ? 0.0 : g.bounds.centre().y, 0});
-    rs.labels.push_back({TextLabel::Anchor::Centre, float(q.x), float(q.y - 2.5 * font), font, kText, f.arch_note});
   }
   if (o.colour_bar)
     add_colour_bar(o, rs.grains, !(max_speed_m_s >= 0) || max_speed_m_s > rs.grains.speed_range.max, rs);

@@ -64,7 +64,7 @@ struct FrameInfo {
   std::optional<double> flow_rate;           // kg/s
   std::optional<Polyline> arch;              // statistical free-fall arch, x–z, m
   std::string arch_name = "free-fall arch";  // its label, with its height h/D0
-  std::string arch_note;                     // drawn instead where there is no arch, e.g. why there is none yet
+  std::string arch_note;                     // a HUD line where there is no arch: why there is none yet
   // A field drawn semi-transparent over the grains through the turbo map over heat_map_range, cells
   // with too few samples hatched, with a colour bar of its own titled heat_map_title (name and unit).
   std::optional<Grid2D> heat_map;

@@ -2,10 +2,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
 #include "render/image.h"
+#include "render/scene_builder.h"
 #include "support/cli.h"
 #include "support/paths.h"
 
@@ -85,6 +87,27 @@ TEST(RenderCli, RunWritesFramesAtTheCadenceAndRenderDrawsASnapshot) {
       coloured += std::max({p[0], p[1], p[2]}) - std::min({p[0], p[1], p[2]}) > 120;
     }
   EXPECT_GT(coloured, 200) << "the heat map and its bar";
+}
+
+TEST(RenderCli, TheColourRangeIsTheSameInEveryFrameOfARun) {
+  std::string why;
+  if (!gl_works(&why)) GTEST_SKIP() << "no OpenGL platform: " << why;
+  const std::string dir = test::fresh_temp_dir("render_cli_range");
+  // From rest (t = 0) into the discharge (the outlet opens at 0.15 s): the fastest grain changes by far.
+  const test::CliResult r = test::run_sandglass("run " + test::source_dir() + "/tests/data/scenes/small_hopper.toml " +
+                                                "--time 0.3 --no-snapshots --out " + dir + "/out --frames " + dir +
+                                                "/frames --every 0.3 --size 320x240 --threads 2");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const render::RgbaImage first = render::read_png(dir + "/frames/frame_000000.png");
+  const render::RgbaImage last = render::read_png(dir + "/frames/frame_000001.png");
+  render::ViewOptions o;
+  o.width = 320, o.height = 240;
+  const render::PixelRect bar = render::colour_bar_rect(o);
+  // The bar and its tick labels (below the "faster" cap, which may come and go) are the same pixels.
+  int differ = 0;
+  for (int y = int(bar.y); y < 240; ++y)
+    for (int x = int(bar.x) - 1; x < 320; ++x) differ += std::memcmp(first.at(x, y), last.at(x, y), 3) != 0;
+  EXPECT_EQ(differ, 0) << "the colour bar changed between t = 0 and t = 0.3 s";
 }
 
 TEST(RenderCli, BadFlagsNameTheFlagAndWhatIsAllowed) {

@@ -125,7 +125,7 @@ TEST(SceneBuilder, ArchIsProjectedOntoTheFrameAndTheColourBarUsesTheRange) {
   for (const auto& l : with.labels) labelled |= l.text == "free-fall arch h = 0.50 D0";
   EXPECT_TRUE(labelled);
   FrameInfo none;
-  none.arch_note = "no free-fall arch yet";
+  none.arch_note = "arch: none yet (3 samples)";
   bool noted = false;
   for (const auto& l : build_render_scene(g, o, none, 0.8).labels) noted |= l.text == none.arch_note;
   EXPECT_TRUE(noted);
