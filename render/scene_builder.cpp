@@ -67,6 +67,8 @@ std::vector<std::string> ViewOptions::validate() const {
     e.push_back("--speed-range: the upper bound must be above the lower one");
   if (!(fov_deg >= 5 && fov_deg <= 120)) e.push_back("--fov: must be 5 … 120 degrees");
   if (!(zoom >= 0.05 && zoom <= 100)) e.push_back("zoom " + std::to_string(zoom) + ": must be 0.05 … 100");
+  if (region && !(region->x1 > region->x0 && region->z1 > region->z0))
+    e.push_back("--region: give X0:X1,Z0:Z1 in m with X0 < X1 and Z0 < Z1");
   return e;
 }
 
@@ -240,9 +242,12 @@ RenderScene build_render_scene(const SceneGeometry& g, const ViewOptions& o, con
   PixelRect area = scene_area(o);
   const bool orbit = o.camera == ViewOptions::CameraKind::Orbit ||
                      (o.camera == ViewOptions::CameraKind::Auto && g.three_dimensional);
+  Bounds3 framed = g.bounds;
+  if (o.region)
+    framed.lo.x = o.region->x0, framed.hi.x = o.region->x1, framed.lo.z = o.region->z0, framed.hi.z = o.region->z1;
   const auto frame = [&] {
-    return orbit ? orbit_camera(g.bounds, o.width, o.height, area, o.azimuth_deg, o.elevation_deg, o.fov_deg)
-                 : front_view_camera(g.bounds, o.width, o.height, area);
+    return orbit ? orbit_camera(framed, o.width, o.height, area, o.azimuth_deg, o.elevation_deg, o.fov_deg)
+                 : front_view_camera(framed, o.width, o.height, area);
   };
   if (f.heat_map) area.height -= 3.4 * overlay_font(o);  // the heat map's bar below the scene
   rs.camera = frame();
@@ -250,7 +255,7 @@ RenderScene build_render_scene(const SceneGeometry& g, const ViewOptions& o, con
   // below it instead.
   const std::vector<std::string> lines = hud_lines(g, f);
   const PixelRect hud = hud_rect(o, lines.size());
-  if (o.hud && overlap(hud, projected(rs.camera, g.bounds)) && area.height > 2 * (hud.y + hud.height)) {
+  if (o.hud && overlap(hud, projected(rs.camera, framed)) && area.height > 2 * (hud.y + hud.height)) {
     area.y = hud.y + hud.height, area.height -= area.y;
     rs.camera = frame();
   }

@@ -50,6 +50,12 @@ struct ViewOptions {
   double zoom = 1.0, pan_x_px = 0, pan_y_px = 0;
   bool colour_bar = true, hud = true;
   bool dim_discharged = false;  // grains below the outlet (leaving, to be recycled) drawn dimmed
+  // The part of the scene to frame, x0 < x1 and z0 < z1 in m (e.g. the outlet region), instead of the
+  // whole scene; the zoom and pan apply after it.
+  struct Region {
+    double x0, x1, z0, z1;
+  };
+  std::optional<Region> region;
   double contour_width_px = 0;  // 0: height / 240, at least 2 px
 
   // Problems a user can act on, each naming the option; empty if fine.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "gui/frame_overlays.h"
@@ -31,6 +32,8 @@ void add_render_options(CLI::App* cmd, RenderArgs& a, bool heat_map) {
   cmd->add_option("--samples", a.samples, "Multisampling, 1 (none) … 16 (default 4)")->check(CLI::Range(1, 16));
   cmd->add_flag("!--no-hud", a.hud, "No panel of scene, time, grains and flow rate");
   cmd->add_flag("!--no-colour-bar", a.colour_bar, "No colour bar (the scene then takes the whole width)");
+  cmd->add_option("--region", a.region,
+                  "Frame only X0:X1,Z0:Z1 (m), e.g. -0.06:0.06,-0.01:0.05 for the outlet region (default: all)");
   cmd->add_flag("--dim-discharged", a.dim_discharged,
                 "Draw the grains below the outlet (discharged, to be recycled) at 30 % brightness");
   if (heat_map) cmd->add_flag("--heat-map", a.heat_map, "Draw the free-fall fraction field behind the grains");
@@ -76,6 +79,14 @@ render::ViewOptions view_options(const RenderArgs& a) {
     }
     if (!ok) throw std::invalid_argument("--speed-range \"" + a.speed_range + "\": expected LO:HI in m/s, e.g. 0:1.5");
     v.speed_range = r;
+  }
+  if (!a.region.empty()) {
+    double r[4];
+    char tail = 0;
+    if (std::sscanf(a.region.c_str(), "%lf:%lf,%lf:%lf%c", &r[0], &r[1], &r[2], &r[3], &tail) != 4)
+      throw std::invalid_argument("--region \"" + a.region +
+                                  "\": expected X0:X1,Z0:Z1 in m, e.g. -0.06:0.06,-0.01:0.05");
+    v.region = render::ViewOptions::Region{r[0], r[1], r[2], r[3]};
   }
   v.camera = a.camera == "front"   ? render::ViewOptions::CameraKind::Front
              : a.camera == "orbit" ? render::ViewOptions::CameraKind::Orbit

@@ -117,6 +117,9 @@ TEST(RenderCli, BadFlagsNameTheFlagAndWhatIsAllowed) {
   const test::CliResult range = test::run_sandglass("bench-render --grains 10 --size 64x64 --speed-range 2");
   EXPECT_NE(range.code, 0);
   EXPECT_NE(range.output.find("--speed-range \"2\": expected LO:HI"), std::string::npos) << range.output;
+  const test::CliResult region = test::run_sandglass("bench-render --grains 10 --size 64x64 --region 0:1");
+  EXPECT_NE(region.code, 0);
+  EXPECT_NE(region.output.find("--region \"0:1\": expected X0:X1,Z0:Z1"), std::string::npos) << region.output;
   const test::CliResult gl = test::run_sandglass("bench-render --gl vulkan");
   EXPECT_NE(gl.code, 0);
   EXPECT_NE(gl.output.find("--gl"), std::string::npos) << gl.output;

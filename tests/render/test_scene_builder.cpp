@@ -240,6 +240,22 @@ TEST(SceneBuilder, TheHeatMapIsTranslucentOverTheGrainsWithItsOwnBarAndHatchedSp
   EXPECT_LT(bottom.y, o.height - 3.0 * overlay_font(o));
 }
 
+TEST(SceneBuilder, ARegionIsFramedInsteadOfTheWholeScene) {
+  const SceneGeometry g = scene_geometry(small_hopper());
+  ViewOptions o;
+  o.width = 800, o.height = 400, o.hud = false, o.colour_bar = false;
+  o.region = ViewOptions::Region{-0.06, 0.06, -0.01, 0.05};  // 5 D0 × 2.5 D0 around the outlet
+  const Camera c = build_render_scene(g, o, FrameInfo{}, 0.5).camera;
+  // 0.12 m × 0.06 m fills the 2:1 frame but for the margin; its centre is the frame's.
+  const glm::dvec3 lo = c.to_pixel({-0.06, 0.006, -0.01}), hi = c.to_pixel({0.06, 0.006, 0.05});
+  EXPECT_NEAR(0.5 * (lo.x + hi.x), 400, 1e-6);
+  EXPECT_NEAR(0.5 * (lo.y + hi.y), 200, 1e-6);
+  EXPECT_GT(hi.x - lo.x, 0.9 * 800);
+  EXPECT_LE(hi.x - lo.x, 800);
+  o.region = ViewOptions::Region{0.1, 0.0, 0, 1};
+  EXPECT_NE(o.validate().at(0).find("--region"), std::string::npos);
+}
+
 TEST(SceneBuilder, ZoomScalesAboutTheImageCentreAndPanShiftsInPixels) {
   const SceneGeometry g = scene_geometry(small_hopper());
   ViewOptions o;
