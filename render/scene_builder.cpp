@@ -89,6 +89,23 @@ PixelRect scene_area(const ViewOptions& o) {
   return {0, 0, std::max(o.width - bar_strip, 1.0), double(o.height)};
 }
 
+int fitted_width(const SceneGeometry& g, const ViewOptions& o) {
+  Bounds3 b = g.bounds;
+  if (o.region) b.lo.x = o.region->x0, b.hi.x = o.region->x1, b.lo.z = o.region->z0, b.hi.z = o.region->z1;
+  const glm::dvec3 s = b.size();
+  const bool orbit = o.camera == ViewOptions::CameraKind::Orbit ||
+                     (o.camera == ViewOptions::CameraKind::Auto && g.three_dimensional);
+  const double scene = o.height * (orbit ? 1.0 : s.x / std::max(s.z, 1e-12));  // px
+  double total = scene;
+  for (int k = 0; k < 8 && o.colour_bar; ++k) {  // the strip depends on the width: a few fixed-point steps
+    ViewOptions t = o;
+    t.width = static_cast<int>(std::ceil(total));
+    total = scene + (t.width - scene_area(t).width);
+  }
+  const int w = 2 * static_cast<int>(std::ceil(0.5 * total));
+  return std::clamp(w, 16, 16384);
+}
+
 PixelRect colour_bar_rect(const ViewOptions& o) {
   const PixelRect area = scene_area(o);
   const double strip = o.width - area.width;

@@ -78,6 +78,11 @@ struct FrameInfo {
   ColourRange heat_map_range{0, 1};
 };
 
+// The frame width, px, at which a front view of the framed part of `geometry` (the region, or all of
+// it) fills `options.height` with the colour bar's strip beside it: the "fit the scene" frame of
+// `--size auto`, rounded up to an even number (movies need one), 16 … 16384.
+int fitted_width(const SceneGeometry& geometry, const ViewOptions& options);
+
 // Largest |v| of the instances, m/s (0 for none): the auto speed range.
 double max_speed(const GrainInstance* grains, std::size_t count);
 

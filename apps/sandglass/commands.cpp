@@ -90,8 +90,8 @@ int report_instability(const std::string& out, Simulation& sim, const RunOutput&
 // The run in slices ending at each frame time, a frame drawn after each; progress is reported against
 // the whole run.
 void run_with_frames(const RunArgs& a, Simulation& sim, ProgressPrinter& printer) {
-  int width = 0, height = 0;
-  parse_size(a.view.size, width, height);
+  const render::ViewOptions fitted = view_options(a.view, render::scene_geometry(sim.scene()));
+  const int width = fitted.width, height = fitted.height;
   // A movie without --every shows simulated time in real time: one frame every 1/fps s.
   const double every = a.every > 0 ? a.every : 1.0 / a.fps;
   std::vector<render::FrameSink*> sinks;

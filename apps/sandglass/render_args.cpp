@@ -20,7 +20,9 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
 }  // namespace
 
 void add_render_options(CLI::App* cmd, RenderArgs& a, bool heat_map) {
-  cmd->add_option("--size", a.size, "Frame size WxH in pixels (default 1280x720)");
+  cmd->add_option(
+      "--size", a.size,
+      "Frame size WxH in pixels (default 1280x720), or auto[:H]: H px high (720), as wide as the scene needs");
   cmd->add_option("--colour-map", a.colour_map, "Speed colour map: viridis (default) or turbo")
       ->check(CLI::IsMember({"viridis", "turbo"}));
   cmd->add_option("--speed-range", a.speed_range,
@@ -60,9 +62,34 @@ void parse_size(const std::string& text, int& width, int& height) {
     throw std::invalid_argument("--size \"" + text + "\": expected WIDTHxHEIGHT in pixels, e.g. 1920x1080");
 }
 
+namespace {
+// "auto" or "auto:H": the height, 16 … 16384 px; 0 for a fixed WxH size.
+int auto_height(const std::string& size) {
+  if (size == "auto") return 720;
+  if (size.rfind("auto:", 0) != 0) return 0;
+  std::size_t used = 0;
+  int h = 0;
+  try {
+    h = std::stoi(size.substr(5), &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != size.size() - 5 || h < 16 || h > 16384)
+    throw std::invalid_argument("--size \"" + size + "\": expected auto, auto:HEIGHT (16 … 16384 px) or WIDTHxHEIGHT");
+  return h;
+}
+}  // namespace
+
+render::ViewOptions view_options(const RenderArgs& a, const render::SceneGeometry& geometry) {
+  render::ViewOptions v = view_options(a);
+  if (auto_height(a.size) > 0) v.width = render::fitted_width(geometry, v);
+  return v;
+}
+
 render::ViewOptions view_options(const RenderArgs& a) {
   render::ViewOptions v;
-  parse_size(a.size, v.width, v.height);
+  if (const int h = auto_height(a.size); h > 0) v.width = h, v.height = h;  // the width comes with the scene
+  else parse_size(a.size, v.width, v.height);
   v.samples = a.samples;
   v.hud = a.hud, v.colour_bar = a.colour_bar, v.dim_discharged = a.dim_discharged;
   v.colour_map = render::parse_colour_map(a.colour_map, "--colour-map");
@@ -120,6 +147,7 @@ FrameRecorder::FrameRecorder(const RenderArgs& a, double every, Simulation& sim,
   const auto start = std::chrono::steady_clock::now();
   session_ = open_render_session(a);
   geometry_ = render::scene_geometry(sim.scene());
+  view_ = view_options(a, geometry_);
 #ifdef SANDGLASS_RENDER_CUDA_INTEROP
   if (sim.backend().name().rfind("cuda", 0) == 0) interop_ = std::make_unique<Interop>(*session_.renderer);
 #endif

@@ -37,7 +37,10 @@ void add_render_options(CLI::App* cmd, RenderArgs& args, bool heat_map);
 // Adds --readback-buffers (commands that draw frame after frame).
 void add_readback_option(CLI::App* cmd, RenderArgs& args);
 // The view described by the flags; throws std::invalid_argument naming the flag and what is allowed.
+// `--size auto` or `auto:H` (H px high, default 720) leaves the width to view_options(args, geometry).
 render::ViewOptions view_options(const RenderArgs& args);
+// The same, with an automatic width fitted to the scene (render::fitted_width).
+render::ViewOptions view_options(const RenderArgs& args, const render::SceneGeometry& geometry);
 // "1920x1080" → width, height; throws std::invalid_argument naming --size.
 void parse_size(const std::string& text, int& width, int& height);
 

@@ -52,6 +52,7 @@ int render_command(const RenderCommandArgs& a) {
   view.highlight_free_fall = std::any_of(grains.begin(), grains.end(),
                                          [](const GrainInstance& q) { return std::isfinite(q.free_fall_deviation); });
   const render::SceneGeometry geometry = render::scene_geometry(scene, grains.data(), grains.size());
+  if (a.view.size.rfind("auto", 0) == 0) view.width = view_options(a.view, geometry).width;
 
   RenderSession session = open_render_session(a.view);
   render::FrameInfo info;

@@ -43,6 +43,16 @@ TEST(RenderCli, RunWritesFramesAtTheCadenceAndRenderDrawsASnapshot) {
   ASSERT_EQ(s.code, 0) << s.output;
   EXPECT_EQ(render::read_png(dir + "/snap.png").width, 200);
 
+  // --size auto:H: as wide as the tall hopper needs, an even number of pixels.
+  ASSERT_EQ(test::run_sandglass("render " + snapshot + " -o " + dir + "/fit.png --size auto:240 --scene " +
+                                test::source_dir() + "/tests/data/scenes/small_hopper.toml")
+                .code,
+            0);
+  const render::RgbaImage fit = render::read_png(dir + "/fit.png");
+  EXPECT_EQ(fit.height, 240);
+  EXPECT_LT(fit.width, 240);
+  EXPECT_EQ(fit.width % 2, 0);
+
   // --no-hud and --no-colour-bar: no text (near-white pixels) in the HUD's corner or the bar's strip.
   const auto white_pixels = [](const render::RgbaImage& im, int x0, int x1, int y1) {
     int n = 0;
@@ -120,6 +130,10 @@ TEST(RenderCli, BadFlagsNameTheFlagAndWhatIsAllowed) {
   const test::CliResult region = test::run_sandglass("bench-render --grains 10 --size 64x64 --region 0:1");
   EXPECT_NE(region.code, 0);
   EXPECT_NE(region.output.find("--region \"0:1\": expected X0:X1,Z0:Z1"), std::string::npos) << region.output;
+  const test::CliResult size_auto = test::run_sandglass("bench-render --grains 10 --size auto:9");
+  EXPECT_NE(size_auto.code, 0);
+  EXPECT_NE(size_auto.output.find("--size \"auto:9\": expected auto, auto:HEIGHT"), std::string::npos)
+      << size_auto.output;
   const test::CliResult gl = test::run_sandglass("bench-render --gl vulkan");
   EXPECT_NE(gl.code, 0);
   EXPECT_NE(gl.output.find("--gl"), std::string::npos) << gl.output;

@@ -256,6 +256,21 @@ TEST(SceneBuilder, ARegionIsFramedInsteadOfTheWholeScene) {
   EXPECT_NE(o.validate().at(0).find("--region"), std::string::npos);
 }
 
+TEST(SceneBuilder, AFittedFrameIsAsWideAsTheTallHopperNeeds) {
+  const SceneGeometry g = scene_geometry(small_hopper());  // 0.16 m × 0.312 m framed: a tall scene
+  ViewOptions o;
+  o.height = 720, o.hud = false;
+  o.width = fitted_width(g, o);
+  EXPECT_EQ(o.width % 2, 0);
+  EXPECT_LT(o.width, 720);  // portrait, not a half-empty 16:9 frame
+  const Camera c = build_render_scene(g, o, FrameInfo{}, 0.5).camera;
+  const glm::dvec3 lo = c.to_pixel({g.bounds.lo.x, 0.006, g.bounds.lo.z}),
+                   hi = c.to_pixel({g.bounds.hi.x, 0.006, g.bounds.hi.z});
+  // The hopper fills the scene area's height and, within 2 px, its width (the margins aside).
+  EXPECT_NEAR((hi.x - lo.x) / (lo.y - hi.y), 0.16 / 0.312, 1e-6);
+  EXPECT_GT(hi.x - lo.x, 0.9 * scene_area(o).width);
+}
+
 TEST(SceneBuilder, ZoomScalesAboutTheImageCentreAndPanShiftsInPixels) {
   const SceneGeometry g = scene_geometry(small_hopper());
   ViewOptions o;
