@@ -48,7 +48,8 @@ struct GrainStyle {
   bool highlight_free_fall = true;
   float free_fall_epsilon = 0.1f;    // ε of the free-fall test
   Rgb highlight{1.0f, 0.1f, 0.75f};  // magenta: in neither viridis nor turbo
-  float dim_below_z = -3.0e38f;      // m: grains with a lower centre (discharged ones) drawn at 30 %
+  float dim_below_z = -3.0e38f;      // m: grains with a lower centre (discharged ones) drawn at 30 %,
+  float dim_free_above_z = 3.0e38f;  // and free-falling grains with a higher one (recycled, in flight)
   // Headlight shading: colour × (ambient + diffuse n·l) + specular (n·l)^shininess, white.
   float ambient = 0.35f, diffuse = 0.65f, specular = 0.2f, shininess = 24.0f;
 };

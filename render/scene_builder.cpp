@@ -290,7 +290,10 @@ RenderScene build_render_scene(const SceneGeometry& g, const ViewOptions& o, con
                                         : auto_range(g.speed_scale > 0 ? g.speed_scale : max_speed_m_s);
   rs.grains.highlight_free_fall = o.highlight_free_fall;
   rs.grains.free_fall_epsilon = float(g.free_fall_epsilon);
-  if (o.dim_discharged && g.outlet_z > -1e300) rs.grains.dim_below_z = float(g.outlet_z);
+  if (o.dim_recycled && g.outlet_z > -1e300) {
+    rs.grains.dim_below_z = float(g.outlet_z);
+    rs.grains.dim_free_above_z = float(g.outlet_z + 2 * g.outlet_width);
+  }
 
   // Walls: the direction towards the camera is the inverse view's z axis.
   const glm::dmat4 inv = glm::inverse(rs.camera.view);

@@ -49,7 +49,9 @@ struct ViewOptions {
   // y down), applied after the framing: the interactive view's camera (gui/).
   double zoom = 1.0, pan_x_px = 0, pan_y_px = 0;
   bool colour_bar = true, hud = true;
-  bool dim_discharged = false;  // grains below the outlet (leaving, to be recycled) drawn dimmed
+  // Grains that are not part of the flow drawn dimmed: below the outlet (leaving, to be recycled) and
+  // free-falling more than 2 D0 above it (recycled grains raining onto the fill).
+  bool dim_recycled = false;
   // The part of the scene to frame, x0 < x1 and z0 < z1 in m (e.g. the outlet region), instead of the
   // whole scene; the zoom and pan apply after it.
   struct Region {

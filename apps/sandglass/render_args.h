@@ -26,7 +26,7 @@ struct RenderArgs {
   int samples = 4;
   bool heat_map = false;               // --heat-map: the free-fall fraction behind the grains
   bool hud = true, colour_bar = true;  // --no-hud, --no-colour-bar
-  bool dim_discharged = false;         // --dim-discharged
+  bool dim_recycled = false;           // --dim-recycled
   std::string region;                  // --region X0:X1,Z0:Z1 (m); empty: the whole scene
   int readback_buffers = 3;            // --readback-buffers: pixel-pack buffers in flight; 0 = synchronous
 };

@@ -244,6 +244,7 @@ void GlRenderer::draw_grains(const RenderScene& s, std::size_t count) {
   gl_.Uniform1f(uniform(gl_, grain_program_, "u_epsilon"), g.free_fall_epsilon);
   gl_.Uniform3f(uniform(gl_, grain_program_, "u_highlight_colour"), g.highlight.r, g.highlight.g, g.highlight.b);
   gl_.Uniform1f(uniform(gl_, grain_program_, "u_dim_below"), g.dim_below_z);
+  gl_.Uniform1f(uniform(gl_, grain_program_, "u_dim_free_above"), g.dim_free_above_z);
   gl_.Uniform4f(uniform(gl_, grain_program_, "u_light"), g.ambient, g.diffuse, g.specular, g.shininess);
   gl_.Uniform1i(uniform(gl_, grain_program_, "u_colour_map"), 0);
   gl_.ActiveTexture(GL_TEXTURE0);

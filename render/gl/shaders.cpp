@@ -14,7 +14,8 @@ uniform vec2 u_speed_range;                   // m/s
 uniform bool u_highlight;
 uniform float u_epsilon;
 uniform vec3 u_highlight_colour;
-uniform float u_dim_below;                    // m: grains whose centre is lower are drawn dimmed
+uniform float u_dim_below;                    // m: grains whose centre is lower are drawn dimmed,
+uniform float u_dim_free_above;               // and free-falling ones whose centre is higher (recycled)
 uniform sampler2D u_colour_map;               // 256 × 1
 out vec3 v_centre;                            // eye space
 out vec3 v_position;                          // eye space point of the billboard
@@ -31,7 +32,8 @@ void main() {
   gl_Position = u_projection * vec4(v_position, 1.0);
   float t = clamp((length(velocity_dev.xyz) - u_speed_range.x) / (u_speed_range.y - u_speed_range.x), 0.0, 1.0);
   v_colour = texture(u_colour_map, vec2((t * 255.0 + 0.5) / 256.0, 0.5)).rgb;  // the speed, always
-  if (centre_radius.z < u_dim_below) v_colour *= 0.3;
+  if (centre_radius.z < u_dim_below || (velocity_dev.w < u_epsilon && centre_radius.z > u_dim_free_above))
+    v_colour *= 0.3;
   v_rim = (u_highlight && velocity_dev.w < u_epsilon) ? 1.0 : 0.0;
 }
 )";

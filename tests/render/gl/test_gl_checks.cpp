@@ -72,19 +72,23 @@ TEST(GlChecks, FreeFallingGrainKeepsItsSpeedColourInsideAHighlightRim) {
   EXPECT_GT(channel_distance(img.at(int(contact_rim.x), int(contact_rim.y)), highlight), 100);
 }
 
-TEST(GlChecks, DischargedGrainsAreDimmedOnRequest) {
+TEST(GlChecks, DischargedAndRecycledGrainsAreDimmedOnRequest) {
   SG_REQUIRE_RENDERER(renderer);
   TestFrame f = hopper_test_frame();
   f.info.arch.reset();
   f.info.heat_map.reset();
   const float r = 0.004f;
   // One grain below the outlet's plane (z = 0), one in the hopper, both at mid-range speed, no free fall.
-  f.grains = {{0.0f, 0.006f, -0.006f, r, 0, 0, -1.0f, 1.0f}, {0.04f, 0.006f, 0.06f, r, 0, 0, -1.0f, 1.0f}};
+  // And a recycled one raining onto the fill: free-falling (deviation 0) far above the outlet.
+  f.grains = {{0.0f, 0.006f, -0.006f, r, 0, 0, -1.0f, 1.0f},
+              {0.04f, 0.006f, 0.06f, r, 0, 0, -1.0f, 1.0f},
+              {-0.04f, 0.006f, 0.1f, r, 0, 0, -1.0f, 0.0f}};
   f.options.speed_range = render::ColourRange{0, 2};
-  f.options.dim_discharged = true;
+  f.options.dim_recycled = true;
   const render::RgbaImage img = render_frame(*renderer, f);
   const render::RenderScene scene = render::build_render_scene(f.geometry, f.options, f.info, 0);
   EXPECT_EQ(scene.grains.dim_below_z, 0.0f);
+  EXPECT_NEAR(scene.grains.dim_free_above_z, 2 * f.geometry.outlet_width, 1e-7);
   const render::GrainStyle& s = scene.grains;
   const render::Rgb c = render::sample_colour_map(s.colour_map, 0.5);
   const float k = s.ambient + s.diffuse;
@@ -94,6 +98,8 @@ TEST(GlChecks, DischargedGrainsAreDimmedOnRequest) {
   const glm::dvec3 low = scene.camera.to_pixel({0.0, 0.006, -0.006}), high = scene.camera.to_pixel({0.04, 0.006, 0.06});
   EXPECT_LE(channel_distance(img.at(int(low.x), int(low.y)), lit(0.3f)), 8);
   EXPECT_LE(channel_distance(img.at(int(high.x), int(high.y)), lit(1.0f)), 8);
+  const glm::dvec3 rain = scene.camera.to_pixel({-0.04, 0.006, 0.1});
+  EXPECT_LE(channel_distance(img.at(int(rain.x), int(rain.y)), lit(0.3f)), 8);
 }
 
 TEST(GlChecks, ArchContourLiesWhereItWasPut) {
