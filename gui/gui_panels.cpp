@@ -143,13 +143,13 @@ void GuiApp::plots_panel() {
     const auto [lo, hi] = std::minmax_element(y.begin(), y.end());
     const float top = *hi > *lo ? *hi : *lo + 1.0f;
     ImGui::PlotLines(("##" + std::string(title)).c_str(), y.data(), int(y.size()), 0, overlay, *lo, top, size);
-    ImGui::TextDisabled("  axis %.4g … %.4g %s", double(*lo), double(top), unit);
+    ImGui::TextDisabled("  axis %.4g to %.4g %s", double(*lo), double(top), unit);
   };
   plot("in hopper", p.grains_in_hopper, "grains");
   plot("discharged", p.discharged_mass, "kg");
   plot("flow rate", p.flow_rate, "kg/s");
   plot("kinetic energy", p.kinetic_energy, "J");
-  ImGui::TextDisabled("time axis: t = %.4g … %.4g s", double(p.time.front()), double(p.time.back()));
+  ImGui::TextDisabled("time axis: t = %.4g to %.4g s", double(p.time.front()), double(p.time.back()));
 }
 
 void GuiApp::scene_panel() {

@@ -119,9 +119,9 @@ out vec4 frag_colour;
 void main() {
   frag_colour = texture(u_field, v_uv);
   if (frag_colour.a == 0.0) discard;   // outside the field
-  if (frag_colour.a < 1.5 / 255.0) {   // too few samples: grey hatching, 45 degrees, 8 px apart
-    if (mod(gl_FragCoord.x + gl_FragCoord.y, 8.0) >= 2.0) discard;
-    frag_colour = vec4(0.75, 0.75, 0.78, 0.8);
+  if (frag_colour.a < 1.5 / 255.0) {   // too few samples: faint grey hatching, 45 degrees, 10 px apart
+    if (mod(gl_FragCoord.x + gl_FragCoord.y, 10.0) >= 1.5) discard;
+    frag_colour = vec4(0.75, 0.75, 0.78, 0.45);
   }
 }
 )";
