@@ -55,8 +55,15 @@ render::FrameInfo frame_info_of(const Simulation& sim, const FrameOverlays& o) {
   if (o.arch_level >= 0) (o.arch_contact_number ? spec.contact_level : spec.level) = o.arch_level;
   if (o.arch) {
     const std::string wanted = o.arch_contact_number ? "contact_number" : "free_fall";
-    for (const ArchResult& a : find_arches(*fields, spec, 0.5 * scene.hopper->outlet_width, glm::length(scene.gravity)))
+    for (const ArchResult& a :
+         find_arches(*fields, spec, 0.5 * scene.hopper->outlet_width, glm::length(scene.gravity))) {
       if (a.definition == wanted && a.arch) f.arch = a.arch;
+      if (a.arch)
+        f.arches.push_back({a.definition == "free_fall"        ? "free-fall"
+                            : a.definition == "contact_number" ? "contact-number"
+                                                               : a.definition,
+                            *a.arch});
+    }
     if (!f.arch) f.arch_note = printf_string("arch: none yet (%zu samples)", fields->snapshots());
   }
   if (o.heat_map) {

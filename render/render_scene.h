@@ -76,6 +76,13 @@ struct RenderScene {
   std::optional<HeatMapLayer> heat_map;
   std::vector<OverlayVertex> overlay_triangles;  // 3 per triangle, drawn over everything in order
   std::vector<TextLabel> labels;                 // drawn last
+  // Magnified views drawn over the main one before the overlays: the walls, grains and heat map again
+  // through their own camera, which frames their part of the scene into `rect`.
+  struct Inset {
+    Camera camera;
+    PixelRect rect;  // px
+  };
+  std::vector<Inset> insets;
 };
 
 }  // namespace sg::render

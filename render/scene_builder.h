@@ -58,6 +58,10 @@ struct ViewOptions {
     double x0, x1, z0, z1;
   };
   std::optional<Region> region;
+  // A magnified inset of the outlet region (6 D0 × 3 D0, from D0/2 below the outlet) in the top-right
+  // corner of the scene, with the arches of FrameInfo::arches and the ideal semicircle, each labelled
+  // with its h/D0 (hoppers and silos).
+  bool inset = false;
   double contour_width_px = 0;  // 0: height / 240, at least 2 px
 
   // Problems a user can act on, each naming the option; empty if fine.
@@ -72,7 +76,9 @@ struct FrameInfo {
   std::optional<double> flow_rate;           // kg/s
   std::optional<Polyline> arch;              // statistical free-fall arch, x–z, m
   std::string arch_name = "free-fall arch";  // its label, with its height h/D0
-  std::string arch_note;                     // a HUD line where there is no arch: why there is none yet
+  // Every arch definition found (name, contour), for the inset.
+  std::vector<std::pair<std::string, Polyline>> arches;
+  std::string arch_note;  // a HUD line where there is no arch: why there is none yet
   // A field drawn semi-transparent over the grains through the turbo map over heat_map_range, cells
   // with too few samples hatched, with a colour bar of its own titled heat_map_title (name and unit).
   std::optional<Grid2D> heat_map;

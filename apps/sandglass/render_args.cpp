@@ -36,6 +36,8 @@ void add_render_options(CLI::App* cmd, RenderArgs& a, bool heat_map) {
   cmd->add_flag("!--no-colour-bar", a.colour_bar, "No colour bar (the scene then takes the whole width)");
   cmd->add_option("--region", a.region,
                   "Frame only X0:X1,Z0:Z1 (m), e.g. -0.06:0.06,-0.01:0.05 for the outlet region (default: all)");
+  cmd->add_flag("--inset", a.inset,
+                "A magnified inset of the outlet region with every arch and the ideal semicircle, h/D0 of each");
   cmd->add_flag("--dim-recycled", a.dim_recycled,
                 "Draw the grains below the outlet and the recycled ones falling onto the fill at 30 % brightness");
   if (heat_map) cmd->add_flag("--heat-map", a.heat_map, "Draw the free-fall fraction field behind the grains");
@@ -92,6 +94,7 @@ render::ViewOptions view_options(const RenderArgs& a) {
   else parse_size(a.size, v.width, v.height);
   v.samples = a.samples;
   v.hud = a.hud, v.colour_bar = a.colour_bar, v.dim_recycled = a.dim_recycled;
+  v.inset = a.inset;
   v.colour_map = render::parse_colour_map(a.colour_map, "--colour-map");
   if (!a.speed_range.empty()) {
     const std::size_t colon = a.speed_range.find(':');

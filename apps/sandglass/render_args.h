@@ -28,6 +28,7 @@ struct RenderArgs {
   bool hud = true, colour_bar = true;  // --no-hud, --no-colour-bar
   bool dim_recycled = false;           // --dim-recycled
   std::string region;                  // --region X0:X1,Z0:Z1 (m); empty: the whole scene
+  bool inset = false;                  // --inset
   int readback_buffers = 3;            // --readback-buffers: pixel-pack buffers in flight; 0 = synchronous
 };
 

@@ -166,22 +166,33 @@ void GlRenderer::draw(const RenderScene& s, std::size_t count) {
   gl_.DepthFunc(GL_LESS);
   gl_.DepthMask(GL_TRUE);
   gl_.Disable(GL_BLEND);
-  draw_walls(s);
+  draw_walls(s, s.camera);
   mark_gpu_time(GpuPhase::Scene);
-  draw_grains(s, count);
+  draw_grains(s, count, s.camera);
   mark_gpu_time(GpuPhase::Grains);
-  draw_heat_map(s);  // over the grains: the packed bed is where the fields tell most
+  draw_heat_map(s, s.camera);  // over the grains: the packed bed is where the fields tell most
+  // Each inset: the same grains through its own camera, inside its rectangle (pixel y runs down, GL's up).
+  for (const RenderScene::Inset& in : s.insets) {
+    gl_.Enable(GL_SCISSOR_TEST);
+    gl_.Scissor(GLint(in.rect.x), GLint(s.height - in.rect.y - in.rect.height), GLsizei(in.rect.width),
+                GLsizei(in.rect.height));
+    gl_.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    draw_walls(s, in.camera);
+    draw_grains(s, count, in.camera);
+    draw_heat_map(s, in.camera);
+    gl_.Disable(GL_SCISSOR_TEST);
+  }
   draw_overlay(s);
   mark_gpu_time(GpuPhase::Overlay);
   check_gl_error(gl_, "drawing a frame");
 }
 
-void GlRenderer::draw_walls(const RenderScene& s) {
+void GlRenderer::draw_walls(const RenderScene& s, const Camera& camera) {
   if (s.wall_triangles.empty()) return;
   gl_.UseProgram(mesh_program_);
-  set_matrix(gl_, mesh_program_, "u_view", s.camera.view);
-  set_matrix(gl_, mesh_program_, "u_projection", s.camera.projection);
-  gl_.Uniform1i(uniform(gl_, mesh_program_, "u_orthographic"), s.camera.orthographic);
+  set_matrix(gl_, mesh_program_, "u_view", camera.view);
+  set_matrix(gl_, mesh_program_, "u_projection", camera.projection);
+  gl_.Uniform1i(uniform(gl_, mesh_program_, "u_orthographic"), camera.orthographic);
   gl_.BindVertexArray(mesh_vao_);
   if (!same_vertices(walls_uploaded_, s.wall_triangles)) {  // the walls change only with the view or the gate
     gl_.BindBuffer(GL_ARRAY_BUFFER, mesh_vbo_);
@@ -192,7 +203,7 @@ void GlRenderer::draw_walls(const RenderScene& s) {
   gl_.DrawArrays(GL_TRIANGLES, 0, GLsizei(s.wall_triangles.size()));
 }
 
-void GlRenderer::draw_heat_map(const RenderScene& s) {
+void GlRenderer::draw_heat_map(const RenderScene& s, const Camera& camera) {
   if (!s.heat_map || s.heat_map->nx <= 0 || s.heat_map->nz <= 0) return;
   const HeatMapLayer& h = *s.heat_map;
   gl_.ActiveTexture(GL_TEXTURE0);
@@ -204,8 +215,8 @@ void GlRenderer::draw_heat_map(const RenderScene& s) {
   gl_.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
   gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, h.nx, h.nz, 0, GL_RGBA, GL_UNSIGNED_BYTE, h.texels.data());
   gl_.UseProgram(heat_program_);
-  set_matrix(gl_, heat_program_, "u_view", s.camera.view);
-  set_matrix(gl_, heat_program_, "u_projection", s.camera.projection);
+  set_matrix(gl_, heat_program_, "u_view", camera.view);
+  set_matrix(gl_, heat_program_, "u_projection", camera.projection);
   gl_.Uniform3f(uniform(gl_, heat_program_, "u_origin"), h.origin.x, h.origin.y, h.origin.z);
   gl_.Uniform3f(uniform(gl_, heat_program_, "u_edge_u"), h.edge_u.x, h.edge_u.y, h.edge_u.z);
   gl_.Uniform3f(uniform(gl_, heat_program_, "u_edge_v"), h.edge_v.x, h.edge_v.y, h.edge_v.z);
@@ -219,7 +230,7 @@ void GlRenderer::draw_heat_map(const RenderScene& s) {
   gl_.Disable(GL_BLEND);
 }
 
-void GlRenderer::draw_grains(const RenderScene& s, std::size_t count) {
+void GlRenderer::draw_grains(const RenderScene& s, std::size_t count, const Camera& camera) {
   if (count == 0) return;
   if (count > instance_capacity_)
     throw std::logic_error("GlRenderer::draw: more grains than the instance buffer holds");
@@ -236,9 +247,9 @@ void GlRenderer::draw_grains(const RenderScene& s, std::size_t count) {
     colour_map_loaded_ = int(g.colour_map);
   }
   gl_.UseProgram(grain_program_);
-  set_matrix(gl_, grain_program_, "u_view", s.camera.view);
-  set_matrix(gl_, grain_program_, "u_projection", s.camera.projection);
-  gl_.Uniform1i(uniform(gl_, grain_program_, "u_orthographic"), s.camera.orthographic);
+  set_matrix(gl_, grain_program_, "u_view", camera.view);
+  set_matrix(gl_, grain_program_, "u_projection", camera.projection);
+  gl_.Uniform1i(uniform(gl_, grain_program_, "u_orthographic"), camera.orthographic);
   gl_.Uniform2f(uniform(gl_, grain_program_, "u_speed_range"), float(g.speed_range.min), float(g.speed_range.max));
   gl_.Uniform1i(uniform(gl_, grain_program_, "u_highlight"), g.highlight_free_fall);
   gl_.Uniform1f(uniform(gl_, grain_program_, "u_epsilon"), g.free_fall_epsilon);

@@ -60,9 +60,9 @@ class GlRenderer {
   void resolve();  // multisampled → single-sampled framebuffer
   void ensure_framebuffers(int width, int height, int samples);
   void delete_framebuffers();  // the draw, resolve and readback framebuffers and their renderbuffers
-  void draw_walls(const RenderScene& s);
-  void draw_heat_map(const RenderScene& s);
-  void draw_grains(const RenderScene& s, std::size_t count);
+  void draw_walls(const RenderScene& s, const Camera& camera);
+  void draw_heat_map(const RenderScene& s, const Camera& camera);
+  void draw_grains(const RenderScene& s, std::size_t count, const Camera& camera);
   void draw_overlay(const RenderScene& s);
 
   GlContext& context_;

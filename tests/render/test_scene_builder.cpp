@@ -271,6 +271,37 @@ TEST(SceneBuilder, AFittedFrameIsAsWideAsTheTallHopperNeeds) {
   EXPECT_GT(hi.x - lo.x, 0.9 * scene_area(o).width);
 }
 
+TEST(SceneBuilder, TheInsetMagnifiesTheOutletRegionBesideTheHopperWithEveryArchLabelled) {
+  const SceneGeometry g = scene_geometry(small_hopper());
+  ViewOptions o;
+  o.height = 720, o.inset = true;
+  o.width = fitted_width(g, o);  // room for the hopper and the inset beside it
+  FrameInfo f;
+  Polyline arch;
+  arch.points = {{-0.012, 0}, {0, 0.0132}, {0.012, 0}};
+  f.arches = {{"free-fall", arch}};
+  const RenderScene rs = build_render_scene(g, o, f, 0.5);
+  ASSERT_EQ(rs.insets.size(), 1u);
+  const PixelRect in = rs.insets[0].rect;
+  EXPECT_NEAR(in.width, 2 * in.height, 1e-6);  // 6 D0 × 3 D0
+  // Beside the hopper, not over it, and inside the frame.
+  const glm::dvec3 right = rs.camera.to_pixel({g.bounds.hi.x, 0.006, 0});
+  EXPECT_GT(in.x, right.x);
+  EXPECT_LE(in.x + in.width, o.width);
+  // The inset's camera: 6 D0 across its width, magnified against the main view.
+  const Camera& c = rs.insets[0].camera;
+  EXPECT_NEAR(c.to_pixel({0.072, 0.006, 0.012}).x - c.to_pixel({-0.072, 0.006, 0.012}).x, in.width, 1.0);
+  bool semicircle = false, free_fall = false, magnified = false;
+  for (const auto& l : rs.labels) {
+    semicircle |= l.text == "semicircle  h = 0.50 D0";
+    free_fall |= l.text == "free-fall  h = 0.55 D0";
+    magnified |= l.text.rfind("outlet region, x", 0) == 0;
+  }
+  EXPECT_TRUE(semicircle);
+  EXPECT_TRUE(free_fall);
+  EXPECT_TRUE(magnified);
+}
+
 TEST(SceneBuilder, ZoomScalesAboutTheImageCentreAndPanShiftsInPixels) {
   const SceneGeometry g = scene_geometry(small_hopper());
   ViewOptions o;

@@ -25,6 +25,26 @@ TEST(GlGolden, SiloOrbitView) {
   EXPECT_TRUE(problem.empty()) << problem;
 }
 
+TEST(GlGolden, HopperWithTheOutletInset) {
+  SG_REQUIRE_RENDERER(renderer);
+  TestFrame f = hopper_test_frame();
+  f.options.width = 480, f.options.height = 240, f.options.inset = true;
+  f.info.heat_map.reset();
+  // Three arches of made-up heights over the outlet, as the statistics give them.
+  const double d0 = f.geometry.outlet_width;
+  for (const auto& [name, h] : {std::pair{"free-fall", 0.55}, {"contact-number", 0.5}, {"velocity", 0.45}}) {
+    Polyline arch;
+    for (int k = 0; k <= 8; ++k) {
+      const double a = 3.14159265358979 * k / 8;
+      arch.points.push_back({0.5 * d0 * std::cos(a), h * d0 * std::sin(a)});
+    }
+    f.info.arches.push_back({name, arch});
+  }
+  const render::RgbaImage img = render_frame(*renderer, f);
+  const std::string problem = check_against_golden("hopper_inset", img, ImageTolerance{}, failure_dir());
+  EXPECT_TRUE(problem.empty()) << problem;
+}
+
 TEST(GlGolden, NoMultisamplingAndOtherSizesRender) {
   SG_REQUIRE_RENDERER(renderer);
   TestFrame f = hopper_test_frame();
