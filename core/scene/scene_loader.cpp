@@ -1,8 +1,10 @@
 // Scene file → Scene. Each section has its own reader function; every key read here is listed with
 // its default and unit in docs/scenes.md.
 #include "core/scene/scene_loader.h"
+
 #include "core/scene/degrees_of_freedom.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -45,7 +47,18 @@ void read_scene_section(TomlReader& top, Scene& s) {
     return;
   }
   TomlReader r(*t, "scene", top.diagnostics());
-  s.name = r.string("name", s.name);
+  if (r.has("name")) {
+    s.name = r.string("name", s.name);
+    // The name is the default output folder, sandglass-output/<name>: one path component, so that a run
+    // never writes outside sandglass-output/.
+    const bool control = std::any_of(s.name.begin(), s.name.end(), [](char c) { return c >= 0 && c < 32; });
+    r.require(!s.name.empty() && s.name != "." && s.name != ".." && s.name.find_first_of("/\\") == std::string::npos &&
+                  !control,
+              "name",
+              "\"" + s.name +
+                  "\" cannot name the output folder sandglass-output/<name>: give a name without "
+                  "'/', '\\' or control characters, other than \".\" and \"..\" (e.g. \"hopper_6d\")");
+  }
   if (!r.has("type")) r.require(false, "type", "missing; one of \"hopper\", \"silo\", \"particles\"");
   const std::string type = r.choice("type", "particles", {"hopper", "silo", "particles"});
   s.type = type == "particles" ? Scene::Type::Particles : Scene::Type::Hopper;

@@ -83,8 +83,7 @@ TEST(SceneErrors, MisspelledKeyInASectionSuggestsTheRightOne) {
 }
 
 TEST(SceneErrors, MissingSceneTable) {
-  const std::string text =
-      edited(kNamedHopper, "[scene]\nname = \"tiny_hopper\"\ntype = \"hopper\"\nseed = 7\n", "");
+  const std::string text = edited(kNamedHopper, "[scene]\nname = \"tiny_hopper\"\ntype = \"hopper\"\nseed = 7\n", "");
   // Nothing to point at: the message is placed at the top of the document.
   EXPECT_TRUE(rejected(text, 1, "scene", {"missing [scene] table", "type = \"hopper\" or \"particles\""}));
 }
@@ -109,8 +108,7 @@ TEST(SceneErrors, MissingTimeTable) {
 TEST(SceneErrors, SectionThatIsNotATable) {
   // A bare key before the first header belongs to the top level.
   const std::string text = "flow = 0.3\n" + kParticles;
-  EXPECT_TRUE(rejected(text, line_of(text, "flow = 0.3"), "flow",
-                       {"expected a table [flow]", "got a number"}));
+  EXPECT_TRUE(rejected(text, line_of(text, "flow = 0.3"), "flow", {"expected a table [flow]", "got a number"}));
 }
 
 // [SECTION] Types and values -------------------------------------------------------------------------
@@ -123,13 +121,22 @@ TEST(SceneErrors, StringWhereANumberGoes) {
 
 TEST(SceneErrors, FloatWhereAnIntegerGoes) {
   const std::string text = edited(kNamedHopper, "count = 60", "count = 60.0");
-  EXPECT_TRUE(rejected(text, line_of(text, "count = 60.0"), "grains.count",
-                       {"expected an integer", "got a number"}));
+  EXPECT_TRUE(rejected(text, line_of(text, "count = 60.0"), "grains.count", {"expected an integer", "got a number"}));
 }
 
 TEST(SceneErrors, FloatSeed) {
   const std::string text = edited(kNamedHopper, "seed = 7", "seed = 7.5");
   EXPECT_TRUE(rejected(text, line_of(text, "seed = 7.5"), "scene.seed", {"expected an integer"}));
+}
+
+TEST(SceneErrors, ANameThatWouldLeaveTheOutputFolder) {
+  for (const std::string bad : {"../../x", "..", ".", "a/b", "", "dir\\name"}) {
+    const std::string text = edited(kNamedHopper, "name = \"tiny_hopper\"", "name = \"" + bad + "\"");
+    EXPECT_TRUE(rejected(text, line_of(text, "name = \"" + bad + "\""), "scene.name",
+                         {"cannot name the output folder sandglass-output/<name>"}))
+        << bad;
+  }
+  EXPECT_NO_THROW(load(edited(kNamedHopper, "name = \"tiny_hopper\"", "name = \"hopper.6d-v2\"")));
 }
 
 TEST(SceneErrors, NegativeSeed) {
@@ -168,8 +175,7 @@ TEST(SceneErrors, VectorWithTwoElements) {
 }
 
 TEST(SceneErrors, VectorWithAString) {
-  const std::string text =
-      edited(kParticles, "position = [0.0, 0.0, 0.01]", "position = [0.0, \"0\", 0.01]");
+  const std::string text = edited(kParticles, "position = [0.0, 0.0, 0.01]", "position = [0.0, \"0\", 0.01]");
   EXPECT_TRUE(rejected(text, line_of(text, "\"0\""), "particles[0].position",
                        {"expected an array of 3 finite numbers"}));
 }
@@ -185,8 +191,7 @@ TEST(SceneErrors, InfiniteNumber) {
 }
 
 TEST(SceneErrors, InfiniteVectorElement) {
-  const std::string text =
-      edited(kParticles, "position = [0.02, 0.0, 0.01]", "position = [0.02, 0.0, -inf]");
+  const std::string text = edited(kParticles, "position = [0.02, 0.0, 0.01]", "position = [0.02, 0.0, -inf]");
   EXPECT_TRUE(rejected(text, line_of(text, "-inf"), "particles[1].position",
                        {"expected an array of 3 finite numbers"}));
 }
@@ -201,8 +206,7 @@ TEST(SceneErrors, BadNormalForceChoice) {
 TEST(SceneErrors, NeighborSkinOutOfRange) {
   const std::string text = edited(kParticles, "gravity = [0.0, 0.0, -9.81]",
                                   "gravity = [0.0, 0.0, -9.81]\nneighbor_skin = 0");
-  EXPECT_TRUE(rejected(text, line_of(text, "neighbor_skin"), "physics.neighbor_skin",
-                       {"must be in (0, 2] diameters"}));
+  EXPECT_TRUE(rejected(text, line_of(text, "neighbor_skin"), "physics.neighbor_skin", {"must be in (0, 2] diameters"}));
 }
 
 TEST(SceneErrors, RebuildTriggerOutOfRange) {
