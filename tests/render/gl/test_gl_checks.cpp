@@ -41,15 +41,21 @@ TEST(GlChecks, ColourBarPixelsFollowTheColourMap) {
   }
 }
 
-TEST(GlChecks, FreeFallingGrainKeepsItsSpeedColourInsideAHighlightRim) {
-  SG_REQUIRE_RENDERER(renderer);
+// The test hopper without its arch and heat map, speeds coloured over 0 … 2 m/s: for grains placed by hand.
+TestFrame grains_only_frame() {
   TestFrame f = hopper_test_frame();
   f.info.arch.reset();
   f.info.heat_map.reset();
+  f.options.speed_range = render::ColourRange{0, 2};
+  return f;
+}
+
+TEST(GlChecks, FreeFallingGrainKeepsItsSpeedColourInsideAHighlightRim) {
+  SG_REQUIRE_RENDERER(renderer);
+  TestFrame f = grains_only_frame();
   // One big free-falling grain in the middle of the hopper and one in contact beside it.
   const float r = 0.006f;
   f.grains = {{-0.03f, 0.006f, 0.06f, r, 0, 0, -1.0f, 0.0f}, {0.03f, 0.006f, 0.06f, r, 0, 0, -1.0f, 0.5f}};
-  f.options.speed_range = render::ColourRange{0, 2};
   const render::RgbaImage img = render_frame(*renderer, f);
   const render::RenderScene scene = render::build_render_scene(f.geometry, f.options, f.info, 0);
   const render::GrainStyle& s = scene.grains;
@@ -74,16 +80,13 @@ TEST(GlChecks, FreeFallingGrainKeepsItsSpeedColourInsideAHighlightRim) {
 
 TEST(GlChecks, DischargedAndRecycledGrainsAreDimmedOnRequest) {
   SG_REQUIRE_RENDERER(renderer);
-  TestFrame f = hopper_test_frame();
-  f.info.arch.reset();
-  f.info.heat_map.reset();
+  TestFrame f = grains_only_frame();
   const float r = 0.004f;
   // One grain below the outlet's plane (z = 0), one in the hopper, both at mid-range speed, no free fall.
   // And a recycled one raining onto the fill: free-falling (deviation 0) far above the outlet.
   f.grains = {{0.0f, 0.006f, -0.006f, r, 0, 0, -1.0f, 1.0f},
               {0.04f, 0.006f, 0.06f, r, 0, 0, -1.0f, 1.0f},
               {-0.04f, 0.006f, 0.1f, r, 0, 0, -1.0f, 0.0f}};
-  f.options.speed_range = render::ColourRange{0, 2};
   f.options.dim_recycled = true;
   const render::RgbaImage img = render_frame(*renderer, f);
   const render::RenderScene scene = render::build_render_scene(f.geometry, f.options, f.info, 0);
