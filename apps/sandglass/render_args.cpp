@@ -146,7 +146,7 @@ struct FrameRecorder::Interop {};
 #endif
 
 FrameRecorder::FrameRecorder(const RenderArgs& a, double every, Simulation& sim, std::vector<render::FrameSink*> sinks)
-    : view_(view_options(a)), every_(every), sim_(sim), sinks_(std::move(sinks)), heat_map_(a.heat_map) {
+    : every_(every), sim_(sim), sinks_(std::move(sinks)), heat_map_(a.heat_map) {
   const auto start = std::chrono::steady_clock::now();
   session_ = open_render_session(a);
   geometry_ = render::scene_geometry(sim.scene());

@@ -35,7 +35,7 @@ void add_render_command_options(CLI::App& cmd, RenderCommandArgs& a) {
 }
 
 int render_command(const RenderCommandArgs& a) {
-  render::ViewOptions view = view_options(a.view);
+  view_options(a.view);  // the flags' mistakes before the snapshot is read
   double time = 0;
   const ParticleState state = read_vtu(a.snapshot, &time);
   std::vector<GrainInstance> grains(state.size());
@@ -48,11 +48,11 @@ int render_command(const RenderCommandArgs& a) {
     scene.name = std::filesystem::path(a.snapshot).stem().string();  // the HUD's title
   }
   pack_grain_instances(make_host_view(state), scene.gravity, grains.data());
+  const render::SceneGeometry geometry = render::scene_geometry(scene, grains.data(), grains.size());
+  render::ViewOptions view = view_options(a.view, geometry);
   // A snapshot carries no forces: no grain can be marked as free-falling, so no legend says so.
   view.highlight_free_fall = std::any_of(grains.begin(), grains.end(),
                                          [](const GrainInstance& q) { return std::isfinite(q.free_fall_deviation); });
-  const render::SceneGeometry geometry = render::scene_geometry(scene, grains.data(), grains.size());
-  if (a.view.size.rfind("auto", 0) == 0) view.width = view_options(a.view, geometry).width;
 
   RenderSession session = open_render_session(a.view);
   render::FrameInfo info;
