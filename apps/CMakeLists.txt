@@ -21,6 +21,8 @@ add_executable(sandglass
   sandglass/progress.cpp
   sandglass/commands.cpp
   sandglass/replica_run.cpp
+  sandglass/run_checkpoints.cpp
+  sandglass/interrupts.cpp
   sandglass/validate.cpp
   sandglass/validate_cases.cpp
   sandglass/bench_command.cpp

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <functional>
 #include <cstdio>
 #include <iostream>
 #include <stdexcept>
@@ -11,12 +12,15 @@
 #include <vector>
 
 #include "apps/sandglass/cli_checks.h"
+#include "apps/sandglass/interrupts.h"
 #include "apps/sandglass/progress.h"
 #include "apps/sandglass/replica_run.h"
+#include "apps/sandglass/run_checkpoints.h"
 #ifdef SANDGLASS_WITH_MOVIE
 #include "apps/sandglass/movie_flags.h"
 #include "render/movie/movie_encoder.h"
 #endif
+#include "core/io/folder_lock.h"
 #include "core/scene/embedded_scene.h"
 #include "core/scene/hopper_builder.h"
 #include "core/scene/replicas.h"
@@ -38,38 +42,6 @@ LoadedScene load(const std::string& path) {
   return s;
 }
 
-bool same_fill(const std::vector<ExplicitGrain>& a, const std::vector<ExplicitGrain>& b) {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i)
-    if (a[i].position != b[i].position || a[i].radius != b[i].radius) return false;
-  return true;
-}
-
-// --seed: fill the hopper again with the given seed. Where the seed would change nothing (a particles
-// scene lists its grains; a fill without jitter, fill_spacing = 1, of one size, deleting what
-// discharges) say so rather than ignore the flag.
-void reseed(Scene& scene, const std::string& seed_text) {
-  const std::string flag = "--seed " + seed_text;
-  if (seed_text.empty() || seed_text.size() > 19 || seed_text.find_first_not_of("0123456789") != std::string::npos)
-    throw std::runtime_error(flag + ": give a whole number from 0 to 9999999999999999999");
-  const std::uint64_t seed = std::stoull(seed_text);
-  if (!scene.hopper)
-    throw std::runtime_error(flag + ": " + scene.source_path +
-                             " is a particles scene (its grains are listed); --seed applies to hopper and silo scenes");
-  double top_z = 0;
-  if (!refill_hopper(scene, seed, top_z))
-    throw std::runtime_error(flag + ": the fill of " + scene.source_path + " needs a rain column " +
-                             std::to_string(top_z) + " m high, above the hopper");
-  Scene other = scene;
-  refill_hopper(other, seed + 1, top_z);
-  if (!same_fill(scene.grains, other.grains)) return;
-  const std::string why = ": the fill of " + scene.source_path +
-                          " is the same for every seed (no jitter at fill_spacing = 1, and one grain size)";
-  if (scene.hopper->discharge == HopperSpec::Discharge::Delete)
-    throw std::runtime_error(flag + why + ", and discharged grains are deleted: every seed gives the same run");
-  std::fprintf(stderr, "warning: %s%s; only where recycled grains go in changes\n", flag.c_str(), why.c_str());
-}
-
 // Rough memory of the CPU backend: state, reference positions, wall springs and a dense packing's
 // ~14 neighbours per grain (partner, id, spring).
 double memory_estimate_bytes(const Scene& s) {
@@ -89,7 +61,7 @@ int report_instability(const std::string& out, Simulation& sim, const RunOutput&
 
 // The run in slices ending at each frame time, a frame drawn after each; progress is reported against
 // the whole run.
-void run_with_frames(const RunArgs& a, Simulation& sim, ProgressPrinter& printer) {
+void run_with_frames(const RunArgs& a, Simulation& sim, const std::function<void(const Progress&)>& progress) {
   const render::ViewOptions fitted = view_options(a.view, render::scene_geometry(sim.scene()));
   const int width = fitted.width, height = fitted.height;
   // A movie without --every shows simulated time in real time: one frame every 1/fps s.
@@ -125,14 +97,14 @@ void run_with_frames(const RunArgs& a, Simulation& sim, ProgressPrinter& printer
     whole.end_time = end;
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     whole.eta_seconds = p.time > 0 ? elapsed * (end - p.time) / p.time : 0.0;
-    printer(whole);
+    progress(whole);
   };
   recorder.capture_due();  // t = 0
-  while (recorder.next_time() <= end + 0.5 * sim.scene().dt) {
+  while (recorder.next_time() <= end + 0.5 * sim.scene().dt && !sim.stop_requested()) {
     sim.run(recorder.next_time(), report);
-    recorder.capture_due();
+    if (!sim.stop_requested()) recorder.capture_due();
   }
-  if (double(sim.steps()) * sim.scene().dt < end - 0.5 * sim.scene().dt) sim.run(end, report);
+  if (double(sim.steps()) * sim.scene().dt < end - 0.5 * sim.scene().dt && !sim.stop_requested()) sim.run(end, report);
   recorder.finish();  // the frames still in the pixel buffers
   for (render::FrameSink* sink : sinks) sink->finish();
   if (png) std::printf("frames       %d written to %s\n", recorder.frames(), a.frames.c_str());
@@ -151,6 +123,29 @@ void run_with_frames(const RunArgs& a, Simulation& sim, ProgressPrinter& printer
         static_cast<long long>(st.frames_pushed), a.movie.c_str(), st.blocked_s, st.copy_s);
   }
 #endif
+}
+
+// SIGINT/SIGTERM: the checkpoint of the state now, then every output up to now (summary.json says
+// "interrupted"); exits 128 + the signal.
+int finish_interrupted(const RunStart& rs, Simulation& sim, RunOutput& output, RunCheckpoints& checkpoints, int signal,
+                       const BackendOptions& opt) {
+  checkpoints.write(true);
+  const double now = static_cast<double>(sim.steps()) * sim.scene().dt;
+  try {
+    sim.finish();
+  } catch (const InstabilityError& e) {
+    return report_instability(rs.out, sim, output, e);
+  }
+  RunSummary summary = summarize_run(sim, checkpoints.wall_seconds(), opt.threads, rs.loaded.warnings);
+  summary.interrupted = true;
+  if (rs.resume) summary.resumed_from = rs.checkpoint->recipe.time;
+  output.write_final(summary);
+  std::fprintf(stderr,
+               "interrupted  at t = %.6g s of %.6g (step %llu): checkpoint %s; the outputs up to then are in %s\n"
+               "             continue with: sandglass run --resume %s\n",
+               now, sim.scene().end_time, static_cast<unsigned long long>(sim.steps()), checkpoints.path().c_str(),
+               rs.out.c_str(), rs.out.c_str());
+  return exit_code_for_signal(signal);
 }
 
 }  // namespace
@@ -221,6 +216,16 @@ void add_run_options(CLI::App& cmd, RunArgs& run) {
                  "[replicas] lists may set seeds, outlet widths and grain counts); outputs in DIR/replica_NNN/")
       ->check(CLI::Range(1, 65536));
   cmd.add_option("--threads", run.threads, "CPU threads (default: all cores)")->check(CLI::Range(1, 4096));
+  cmd.add_option("--resume", run.resume,
+                 "Continue the run in this output folder from its last checkpoint (checkpoint.sgc), to its end "
+                 "time; its outputs equal those of the run uninterrupted");
+  cmd.add_option("--from", run.from,
+                 "Start a new run from the state of a checkpoint (a file, or a run's folder), e.g. a settled "
+                 "fill; change it with --outlet, --seed (the recycling's draws), --time");
+  cmd.add_option("--outlet", run.outlet, "With --from: the outlet width, in grain diameters (6d) or metres");
+  cmd.add_option("--checkpoint-every", run.checkpoint_every,
+                 "Override output.checkpoint_every: simulated seconds (0.5), a wall-clock time (\"5 min\", "
+                 "\"90 s\") or off");
   cmd.add_flag("!--no-snapshots", run.snapshots, "Do not write VTK snapshots");
   cmd.add_option("--precision", run.precision, "CUDA backend: float (default) or double; the CPU is double")
       ->check(CLI::IsMember({"float", "double"}));
@@ -240,37 +245,50 @@ void add_run_options(CLI::App& cmd, RunArgs& run) {
   add_readback_option(&cmd, run.view);
 }
 
-int run_command(const RunArgs& a) {
-  const auto start = std::chrono::steady_clock::now();
-  LoadedScene ls = load(a.scene);
-  Scene& scene = ls.scene;
-  if (a.time) scene.end_time = *a.time;
-  if (a.seed) reseed(scene, *a.seed);
-  if (a.replicas) set_replica_count(scene, *a.replicas);
-  const std::string out = a.out.empty() ? "sandglass-output/" + scene.name : a.out;
+int run_command(const RunArgs& given) {
+  RunStart rs = prepare_run(given);
+  const RunArgs& a = rs.args;
+  Scene& scene = rs.loaded.scene;
+  const std::string& out = rs.out;
+  const FolderLock lock(out);  // also the check that the folder can be written, before any step
+  if (const int n = remove_stale_temporaries(out))
+    std::fprintf(stderr, "note: removed %d temporary file%s a killed run left in %s\n", n, n == 1 ? "" : "s",
+                 out.c_str());
 
   BackendOptions opt;
   opt.threads = a.threads > 0 ? a.threads : omp_get_max_threads();
   opt.precision = a.precision;
-  if (scene.replicas.count > 0) return run_replicas(a, ls, out, opt, start);
+  if (scene.replicas.count > 0) return run_replicas(rs, opt);
   Simulation sim(scene, a.backend, opt);
   print_scene_header(sim.scene(), sim.time_step());
   std::printf("backend      %s, %d threads\noutput       %s\n", sim.backend().name().c_str(), opt.threads, out.c_str());
-  std::fflush(stdout);
 
-  RunOutput output(out, sim, a.snapshots);
+  if (!rs.resume) start_from_checkpoint(rs, sim, {});  // --from: before the first snapshot
+  RunOutput output(out, sim, a.snapshots, 0, rs.resume);
+  if (rs.resume) start_from_checkpoint(rs, sim, {&output});
+  RunCheckpoints checkpoints(rs, sim, {&output});
+  print_start(rs, sim, checkpoints);
+  std::fflush(stdout);
+  const InterruptGuard interrupts;
+  sim.watch_stop_flag(interrupts.flag());
   ProgressPrinter printer(stderr_is_terminal());
+  const auto report = [&printer, &checkpoints](const Progress& p) {
+    printer(p);
+    checkpoints.poll();
+  };
   try {
-    if (a.frames.empty() && a.movie.empty()) sim.run(scene.end_time, [&printer](const Progress& p) { printer(p); });
-    else run_with_frames(a, sim, printer);
+    if (a.frames.empty() && a.movie.empty()) sim.run(scene.end_time, report);
+    else run_with_frames(a, sim, report);
   } catch (const InstabilityError& e) {
     printer.finish();
     return report_instability(out, sim, output, e);
   }
   printer.finish();
+  if (interrupts.signal()) return finish_interrupted(rs, sim, output, checkpoints, interrupts.signal(), opt);
+  checkpoints.write(false);
 
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const RunSummary summary = summarize_run(sim, wall, opt.threads, ls.warnings);
+  RunSummary summary = summarize_run(sim, checkpoints.wall_seconds(), opt.threads, rs.loaded.warnings);
+  if (rs.resume) summary.resumed_from = rs.checkpoint->recipe.time;
   output.write_final(summary);
   std::printf("done         %llu steps in %.2f s wall (%.3g particle-steps/s), %llu neighbour rebuilds\n",
               static_cast<unsigned long long>(summary.steps), summary.wall_seconds, summary.particle_steps_per_second,

@@ -25,6 +25,11 @@ struct RunArgs {
   std::string movie;      // --movie FILE.mp4 ("" = none)
   int fps = 30;           // --fps: movie frames per second
   RenderArgs view;        // --size, --colour-map, --gl, …
+  // Checkpoints (apps/sandglass/run_checkpoints.h).
+  std::string resume;                           // --resume DIR: continue DIR's run from its checkpoint
+  std::string from;                             // --from FILE: a new run from a checkpoint's state
+  std::optional<std::string> outlet;            // --outlet W (with --from): "6d" or metres
+  std::optional<std::string> checkpoint_every;  // override of output.checkpoint_every
 };
 
 struct CheckArgs {

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "apps/sandglass/interrupts.h"
 #include "apps/sandglass/progress.h"
 #include "core/scene/replicas.h"
 #include "core/sim/instability_output.h"
@@ -29,8 +30,10 @@ std::string fmt(const char* f, double v) {
 }
 }  // namespace
 
-int run_replicas(const RunArgs& a, const LoadedScene& ls, const std::string& out, const BackendOptions& opt,
-                 std::chrono::steady_clock::time_point start) {
+int run_replicas(const RunStart& rs, const BackendOptions& opt) {
+  const RunArgs& a = rs.args;
+  const LoadedScene& ls = rs.loaded;
+  const std::string& out = rs.out;
   if (!a.frames.empty() || !a.movie.empty())
     throw std::runtime_error(std::string(a.frames.empty() ? "--movie" : "--frames") +
                              ": frames and movies draw one hopper; run a replica alone (without --replicas and "
@@ -54,15 +57,31 @@ int run_replicas(const RunArgs& a, const LoadedScene& ls, const std::string& out
               sim.backend().name().c_str(), opt.threads, out.c_str());
   std::fflush(stdout);
 
-  ReplicaRunOutput output(out, sim, a.snapshots);
+  if (!rs.resume) start_from_checkpoint(rs, sim, {});  // --from: before the first snapshots
+  ReplicaRunOutput output(out, sim, a.snapshots, rs.resume);
+  if (rs.resume) start_from_checkpoint(rs, sim, output.outputs());
+  const std::vector<RunOutput*> each = output.outputs();
+  RunCheckpoints checkpoints(rs, sim, std::vector<const RunOutput*>(each.begin(), each.end()));
+  print_start(rs, sim, checkpoints);
+  std::fflush(stdout);
+  const InterruptGuard interrupts;
+  sim.watch_stop_flag(interrupts.flag());
   ProgressPrinter printer(stderr_is_terminal());
-  sim.run(sim.scene().end_time, [&printer](const Progress& p) { printer(p); });
+  sim.run(sim.scene().end_time, [&printer, &checkpoints](const Progress& p) {
+    printer(p);
+    checkpoints.poll();
+  });
   printer.finish();
+  if (interrupts.signal()) checkpoints.write(true), sim.finish();
+  else checkpoints.write(false);
 
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double wall = checkpoints.wall_seconds();
   std::vector<RunSummary> summaries;
-  for (int r = 0; r < sim.replica_count(); ++r)
+  for (int r = 0; r < sim.replica_count(); ++r) {
     summaries.push_back(summarize_run(sim, wall, opt.threads, ls.warnings, r));
+    summaries.back().interrupted = interrupts.signal() != 0;
+    if (rs.resume) summaries.back().resumed_from = rs.checkpoint->recipe.time;
+  }
   output.write_final(summaries);
   const RunSummary& run = summaries[0];
   std::printf("done         %llu steps in %.2f s wall (%.3g particle-steps/s over all replicas), %llu neighbour "
@@ -91,6 +110,13 @@ int run_replicas(const RunArgs& a, const LoadedScene& ls, const std::string& out
                 static_cast<unsigned long long>(sim.health(0).checks()), unstable, sim.replica_count(),
                 sim.health_seconds(), 100.0 * sim.health_seconds() / std::max(1e-12, sim.step_seconds()));
   std::printf("wrote        %s/{summary.json, replicas.csv, replica_NNN/}\n", out.c_str());
+  if (interrupts.signal()) {
+    std::fprintf(stderr,
+                 "interrupted  at t = %.6g s of %.6g: checkpoint %s; the outputs up to then are in %s\n"
+                 "             continue with: sandglass run --resume %s\n",
+                 run.simulated_time, sim.scene().end_time, checkpoints.path().c_str(), out.c_str(), out.c_str());
+    return exit_code_for_signal(interrupts.signal());
+  }
   return unstable ? kExitUnstable : 0;
 }
 

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "apps/sandglass/commands.h"
+#include "apps/sandglass/run_checkpoints.h"
 #include "core/backend/backend.h"
 #include "core/scene/scene_loader.h"
 #include "core/scene/time_step.h"
@@ -19,7 +20,7 @@ void print_flow(const RunSummary& r);
 
 // Exit 0, or kExitUnstable when a replica was stopped by a failed stability check (the others' outputs
 // are complete; replicas.csv and stderr name it).
-int run_replicas(const RunArgs& a, const LoadedScene& ls, const std::string& out, const BackendOptions& opt,
-                 std::chrono::steady_clock::time_point start);
+// Checkpoints, --resume and --from as for one replica (run_checkpoints.h): one checkpoint holds them all.
+int run_replicas(const RunStart& rs, const BackendOptions& opt);
 
 }  // namespace sg::app

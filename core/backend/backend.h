@@ -17,6 +17,9 @@
 
 namespace sg {
 
+class ByteWriter;
+class ByteReader;
+
 struct BackendOptions {
   int threads = 0;        // CPU threads (0: OpenMP's default)
   std::string precision;  // CUDA backend: "float" (default) or "double"; the CPU backend is always double
@@ -148,6 +151,18 @@ class Backend {
   virtual void keep_checkpoint();
   // The state kept by the last keep_checkpoint(), in host memory (count 0 if none was kept).
   virtual ParticleView checkpoint_view();
+
+  // Checkpoints of a run (core/sim/checkpoint.h). save_state() writes all that the next steps depend on:
+  // grains, tangential springs (with grains and walls), neighbour lists with their reference positions
+  // and rebuild flags, open slots, the clock, the counters and the stability check's last good state,
+  // so that a backend made again from the same scenes and options continues bit for bit after
+  // restore_state(). With `grains_only` the walls and the last good state stay this backend's own (a
+  // new run continues a saved fill with other walls: a wider outlet). restore_state() throws
+  // std::runtime_error when the bytes do not fit (another backend, replica count or wall count). The
+  // default of both throws: the backend writes no checkpoints.
+  virtual bool writes_checkpoints() const { return false; }
+  virtual void save_state(ByteWriter& out);
+  virtual void restore_state(ByteReader& in, bool grains_only);
 
   // Seconds of device time spent in advance() so far, measured with CUDA events (−1: not a GPU).
   virtual double device_seconds() const { return -1.0; }

@@ -2,6 +2,7 @@
 #include <omp.h>
 
 #include <stdexcept>
+#include <string>
 
 #include "core/backend/backend.h"
 
@@ -41,5 +42,13 @@ std::vector<HealthReport> Backend::check_replica_health(const std::vector<Health
 void Backend::keep_checkpoint() { checkpoint_ = copy_of(host_view()); }
 
 ParticleView Backend::checkpoint_view() { return make_host_view(checkpoint_); }
+
+void Backend::save_state(ByteWriter&) {
+  throw std::runtime_error("the " + name() + " backend does not write checkpoints");
+}
+
+void Backend::restore_state(ByteReader&, bool) {
+  throw std::runtime_error("the " + name() + " backend cannot continue from a checkpoint");
+}
 
 }  // namespace sg

@@ -41,6 +41,8 @@ class PvdCollection {
   void write(const std::string& path) const;
 
   std::size_t size() const { return entries_.size(); }
+  double time(std::size_t i) const { return entries_.at(i).time; }              // s
+  const std::string& file(std::size_t i) const { return entries_.at(i).file; }  // relative to the .pvd
 
  private:
   struct Entry {

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "core/scene/checkpoint_cadence.h"
 #include "core/physics/material.h"
 #include "core/physics/wall.h"
 
@@ -111,8 +112,9 @@ struct Scene {
   double expected_impact_speed = 0;  // m/s, for the Hertz contact time; 0 = derived (see docs)
 
   // [output]
-  double snapshot_every = 0;    // s between VTK snapshots (0: none)
-  double timeseries_every = 0;  // s between time-series rows
+  double snapshot_every = 0;           // s between VTK snapshots (0: none)
+  double timeseries_every = 0;         // s between time-series rows
+  CheckpointCadence checkpoint_every;  // output.checkpoint_every (default every 5 min of wall time)
 
   // [physics]
   Vec3d gravity{0, 0, -9.81};                                       // m/s²

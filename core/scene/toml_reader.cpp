@@ -60,6 +60,10 @@ TomlReader::TomlReader(const toml::table& table, std::string prefix, Diagnostics
     : table_(table), prefix_(std::move(prefix)), diag_(diag) {}
 
 bool TomlReader::has(const std::string& key) const { return table_.contains(key); }
+bool TomlReader::is_string(const std::string& key) const {
+  const toml::node* n = table_.get(key);
+  return n && n->is_string();
+}
 int TomlReader::table_line() const { return line_of_node(table_); }
 int TomlReader::line_of(const std::string& key) const {
   const toml::node* n = table_.get(key);

@@ -41,7 +41,8 @@ class TomlReader {
   TomlReader(const toml::table& table, std::string prefix, Diagnostics& diag);
 
   bool has(const std::string& key) const;
-  int line_of(const std::string& key) const;  // line of the key's value (the table's if absent)
+  bool is_string(const std::string& key) const;  // present and a string (nothing is reported or consumed)
+  int line_of(const std::string& key) const;     // line of the key's value (the table's if absent)
   int table_line() const;
   std::string path(const std::string& key) const;  // "prefix.key"
 

@@ -1,5 +1,7 @@
 #include "core/sim/health_monitor.h"
 
+#include "core/io/byte_stream.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -119,6 +121,23 @@ void HealthMonitor::check(Backend& backend, std::uint64_t step, double time) {
   if (!rep.ok()) throw InstabilityError(rep, last_good_step, last_good_time);
   backend.keep_checkpoint();
   seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void HealthMonitor::save(ByteWriter& out) const {
+  out.put(limits_.domain_lo), out.put(limits_.domain_hi), out.put(limits_.max_speed);
+  out.put<std::uint64_t>(limits_.walls.size());
+  for (const Wall<double>& w : limits_.walls) out.put(w.slot_open);
+  out.put(budget_), out.put(last_energy_), out.put(checks_), out.put(seconds_), out.put(good_step_),
+      out.put(good_time_);
+}
+
+void HealthMonitor::restore(ByteReader& in) {
+  in.get(limits_.domain_lo), in.get(limits_.domain_hi), in.get(limits_.max_speed);
+  std::uint64_t walls = 0;
+  in.get(walls);
+  in.expect(walls, limits_.walls.size(), "walls of the stability check");
+  for (Wall<double>& w : limits_.walls) in.get(w.slot_open);
+  in.get(budget_), in.get(last_energy_), in.get(checks_), in.get(seconds_), in.get(good_step_), in.get(good_time_);
 }
 
 }  // namespace sg

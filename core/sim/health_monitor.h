@@ -18,6 +18,9 @@
 
 namespace sg {
 
+class ByteWriter;
+class ByteReader;
+
 // The limits of `scene`: the domain box (hopper/silo walls, or the reach of the explicit grains over
 // end_time) with its margin, the speed of the fastest fall through it × speed_factor, the overlap
 // limit, the walls and gravity.
@@ -64,6 +67,10 @@ class HealthMonitor {
   double energy_budget() const { return budget_; }
   std::uint64_t checks() const { return checks_; }
   double seconds() const { return seconds_; }  // wall time spent in checks and checkpoints, s
+
+  // What the checks so far changed (the grown domain, open slots, budget, counts), for checkpoints.
+  void save(ByteWriter& out) const;
+  void restore(ByteReader& in);
 
  private:
   bool enabled_ = false;

@@ -133,10 +133,16 @@ std::string ensemble_json(const RunSummary& run, const std::vector<RunSummary>& 
   return j.dump(2) + "\n";
 }
 
-ReplicaRunOutput::ReplicaRunOutput(const std::string& dir, Simulation& sim, bool snapshots) : dir_(dir) {
+ReplicaRunOutput::ReplicaRunOutput(const std::string& dir, Simulation& sim, bool snapshots, bool resuming) : dir_(dir) {
   ensure_directory(dir_);
   for (int r = 0; r < sim.replica_count(); ++r)
-    outputs_.push_back(std::make_unique<RunOutput>(dir_ + "/" + replica_dir_name(r), sim, snapshots, r));
+    outputs_.push_back(std::make_unique<RunOutput>(dir_ + "/" + replica_dir_name(r), sim, snapshots, r, resuming));
+}
+
+std::vector<RunOutput*> ReplicaRunOutput::outputs() {
+  std::vector<RunOutput*> out;
+  for (auto& o : outputs_) out.push_back(o.get());
+  return out;
 }
 
 void ReplicaRunOutput::write_final(const std::vector<RunSummary>& replicas) {

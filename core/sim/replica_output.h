@@ -33,8 +33,11 @@ std::string ensemble_json(const RunSummary& run, const std::vector<RunSummary>& 
 
 class ReplicaRunOutput {
  public:
-  // Creates DIR and every DIR/replica_NNN with its RunOutput (snapshots hooked into `sim`).
-  ReplicaRunOutput(const std::string& dir, Simulation& sim, bool snapshots);
+  // Creates DIR and every DIR/replica_NNN with its RunOutput (snapshots hooked into `sim`; `resuming`
+  // as for RunOutput).
+  ReplicaRunOutput(const std::string& dir, Simulation& sim, bool snapshots, bool resuming = false);
+  // Each replica's RunOutput, in order (for checkpoints).
+  std::vector<RunOutput*> outputs();
   // Every replica's files, replicas.csv and the ensemble summary.json.
   void write_final(const std::vector<RunSummary>& replicas);
   const std::string& dir() const { return dir_; }

@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "core/io/atomic_file.h"
+#include "core/io/byte_stream.h"
 #include "core/io/particles_csv.h"
 #include "core/sim/instability_output.h"
 #include "core/stats/arch.h"
@@ -24,7 +25,7 @@ std::string timeseries_csv(const std::vector<TimeSeriesRow>& rows) {
   return out;
 }
 
-RunOutput::RunOutput(const std::string& dir, Simulation& sim, bool snapshots, int replica)
+RunOutput::RunOutput(const std::string& dir, Simulation& sim, bool snapshots, int replica, bool resuming)
     : dir_(dir), sim_(sim), replica_(replica) {
   ensure_directory(dir_);
   if (!snapshots || sim.scene(replica).snapshot_every <= 0) return;
@@ -33,7 +34,29 @@ RunOutput::RunOutput(const std::string& dir, Simulation& sim, bool snapshots, in
   sim.add_snapshot_hook([this](double t, const ParticleView& all) {
     if (!sim_.failure(replica_)) write_snapshot(t, sim_.replica_slice(all, replica_));
   });
-  write_snapshot(0.0, sim.replica_view(replica));
+  if (!resuming) write_snapshot(static_cast<double>(sim.steps()) * sim.scene().dt, sim.replica_view(replica));
+}
+
+void RunOutput::save_state(ByteWriter& out) const {
+  out.put(snapshots_), out.put(snapshot_index_), out.put(last_snapshot_time_);
+  out.put<std::uint64_t>(pvd_.size());
+  for (std::size_t i = 0; i < pvd_.size(); ++i) out.put(pvd_.time(i)), out.put(pvd_.file(i));
+}
+
+void RunOutput::restore_state(ByteReader& in) {
+  bool snapshots = false;
+  in.get(snapshots);
+  if (snapshots != snapshots_) in.fail("the saved run wrote snapshots where this one does not, or the other way");
+  in.get(snapshot_index_), in.get(last_snapshot_time_);
+  std::uint64_t n = 0;
+  in.get(n);
+  pvd_ = PvdCollection();
+  for (std::uint64_t i = 0; i < n; ++i) {
+    double time = 0;
+    std::string file;
+    in.get(time), in.get(file);
+    pvd_.add(time, file);
+  }
 }
 
 void RunOutput::write_snapshot(double time, const ParticleView& v) {

@@ -15,9 +15,14 @@ namespace sg {
 
 class RunOutput {
  public:
-  // Creates the folder, hooks snapshot writing into `sim` and writes the t = 0 snapshot, of replica
-  // `replica`.
-  RunOutput(const std::string& dir, Simulation& sim, bool snapshots, int replica = 0);
+  // Creates the folder, hooks snapshot writing into `sim` and, unless `resuming`, writes the snapshot
+  // of replica `replica` as it is now (t = 0, or the time a run from a checkpoint starts at). A
+  // resuming output gets its snapshot list from restore_state() instead.
+  RunOutput(const std::string& dir, Simulation& sim, bool snapshots, int replica = 0, bool resuming = false);
+
+  // The snapshot list and count, for checkpoints: a resumed run appends to the same snapshots.pvd.
+  void save_state(ByteWriter& out) const;
+  void restore_state(ByteReader& in);
 
   // Rewritten whole at every snapshot and at the end, so it is always complete.
   void write_timeseries() const;

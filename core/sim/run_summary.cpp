@@ -115,6 +115,8 @@ std::string summary_json(const RunSummary& s) {
     j["status"] = s.unstable ? "unstable" : "completed";
     if (s.unstable) j["instability"] = s.instability;
   }
+  if (s.interrupted) j["status"] = "interrupted";
+  if (s.resumed_from >= 0) j["resumed_from_s"] = s.resumed_from;
   j["threads"] = s.threads;
   j["grains"] = s.grains;
   j["grains_final"] = s.grains_final;

@@ -36,6 +36,10 @@ struct RunSummary {
   double outlet_width = 0;  // m (0: no outlet)
   bool unstable = false;    // stopped by a failed stability check (its records end there)
   std::string instability;  // the failed check, described
+  // Checkpoints: stopped early by SIGINT/SIGTERM (its records end at simulated_time), and the time of
+  // the checkpoint this process continued from (−1: it ran from the start).
+  bool interrupted = false;
+  double resumed_from = -1;  // s
 };
 
 // The steady window: from steady_after past the outlet opening to the end of the run, or, when grains

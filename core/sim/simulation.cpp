@@ -165,7 +165,7 @@ void Simulation::set_recycling(bool recycle) {
 
 void Simulation::run_until(double t) {
   const std::uint64_t end = steps_for(t);
-  while (step_ < end && !all_stopped()) {
+  while (step_ < end && !all_stopped() && !stop_requested()) {
     // Next step at which something is due.
     auto next_multiple = [this](std::uint64_t every) { return every ? (step_ / every + 1) * every : UINT64_MAX; };
     std::uint64_t next = std::min({end, next_multiple(sample_every_), next_multiple(snapshot_every_),
@@ -209,6 +209,7 @@ void Simulation::run(double end, const std::function<void(const Progress&)>& pro
   // Advance in slices of simulated time small enough to report about every report_seconds.
   double slice = std::max(dt, std::min(end / 100.0, 200.0 * dt));
   while (static_cast<double>(step_) * dt < end - 0.5 * dt && !all_stopped()) {
+    if (stop_requested()) return;
     const double target = std::min(end, static_cast<double>(step_) * dt + slice);
     run_until(target);
     const double since = seconds_since(last);

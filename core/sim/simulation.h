@@ -9,6 +9,7 @@
 // leave the backend, its last good state is kept here) while the others go on.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -23,6 +24,9 @@
 #include "core/stats/fields.h"
 
 namespace sg {
+
+class ByteWriter;
+class ByteReader;
 
 struct TimeSeriesRow {
   double time = 0;                     // s
@@ -101,6 +105,24 @@ class Simulation {
   // no InstabilityError): a study's MPI rank may hold one replica of many.
   void stop_replicas_alone() { stop_alone_ = true; }
 
+  // From now on run_until() and run() return at the next event (whole steps only) once `*flag` is set,
+  // without run()'s finish(): a signal handler sets it (apps/sandglass/interrupts.h). Null: never.
+  void watch_stop_flag(const std::atomic<bool>* flag) { stop_flag_ = flag; }
+  bool stop_requested() const { return stop_flag_ && stop_flag_->load(std::memory_order_relaxed); }
+
+  // Checkpoints (simulation_state.cpp). save_state() writes the whole run: the backend's state, the
+  // clock, the outlet and recycling switches, and each replica's random draws, discharge counts, time
+  // series, field sums, stability budget and failure. A Simulation made again from the same scenes and
+  // options continues bit for bit after restore_state(), which throws std::runtime_error naming what
+  // does not fit.
+  void save_state(ByteWriter& out);
+  void restore_state(ByteReader& in);
+  // A new run from saved state ("fill once, discharge many"): the grains of `in` with their springs,
+  // at its time, in this Simulation's walls (another outlet width); its records, discharge counts,
+  // stability budget and random draws start afresh from there, and an outlet due open by now opens.
+  // Needs as many replicas as the saved run.
+  void continue_from(ByteReader& in);
+
   // Commands of the interactive front end, applied between steps. Opening or closing the outlet by
   // hand overrides the scene's settle_time (the outlet then stays as set); the flow-rate window starts
   // at the first opening. Closing it during a discharge cuts the stream like a knife gate: the grains
@@ -165,6 +187,7 @@ class Simulation {
   double step_seconds_ = 0;
   double health_seconds_ = 0;
   bool stop_alone_ = false;
+  const std::atomic<bool>* stop_flag_ = nullptr;
   std::uint64_t fields_every_ = 0;  // steps between field snapshots (0: none)
   std::uint64_t health_every_ = 0;  // steps between stability checks (0: none)
 };

@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/io/byte_stream.h"
+
 namespace sg {
 
 namespace {
@@ -23,6 +25,15 @@ void compact_array(std::vector<T>& a, const std::vector<char>& keep) {
   a.resize(out);
 }
 }  // namespace
+
+void put_state(ByteWriter& out, const ParticleState& s) {
+  for_each_array(const_cast<ParticleState&>(s), [&out](const auto& a) { out.put(a); });
+}
+
+void get_state(ByteReader& in, ParticleState& s) {
+  for_each_array(s, [&in](auto& a) { in.get(a); });
+  for_each_array(s, [&in, n = s.x.size()](auto& a) { in.expect(a.size(), n, "values in an array of the grains"); });
+}
 
 void ParticleState::resize(std::size_t n) {
   for_each_array(*this, [n](auto& a) { a.resize(n, {}); });

@@ -7,6 +7,9 @@
 
 namespace sg {
 
+class ByteWriter;
+class ByteReader;
+
 // Where a view's arrays live. Host arrays can be read directly; device arrays (CUDA backend) are
 // read by kernels or mapped into OpenGL, never dereferenced on the host.
 enum class MemorySpace { Host, Device };
@@ -30,6 +33,11 @@ struct ParticleState {
   // Keep only the grains whose `keep` flag is set, preserving their order.
   void compact(const std::vector<char>& keep);
 };
+
+// Every array of `s`, as bytes (checkpoints); get_state throws std::runtime_error when the bytes are cut
+// short or the arrays differ in length.
+void put_state(ByteWriter& out, const ParticleState& s);
+void get_state(ByteReader& in, ParticleState& s);
 
 // Read-only view of the particle state. Pointers are valid until the backend next steps or changes
 // the number of grains.

@@ -53,6 +53,14 @@ void FieldAccumulator::add_sums(const std::vector<double>& cell_sums, double sna
   snapshots_ += snapshots;
 }
 
+void FieldAccumulator::restore(std::vector<double> sums, double snapshots) {
+  if (sums.size() != sums_.size())
+    throw std::invalid_argument("FieldAccumulator::restore: " + std::to_string(sums.size()) + " values for a grid of " +
+                                std::to_string(sums_.size()));
+  sums_ = std::move(sums);
+  snapshots_ = snapshots;
+}
+
 CellAverages FieldAccumulator::cell(int i, int k) const {
   const double* s = sums_.data() + (static_cast<std::size_t>(k) * grid_.nu + i) * sums_per_cell();
   const double n = s[kSumGrains];

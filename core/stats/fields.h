@@ -55,6 +55,9 @@ class FieldAccumulator {
   std::size_t snapshots() const { return static_cast<std::size_t>(snapshots_); }
   double snapshot_weight() const { return snapshots_; }      // as add_sums() takes it
   const std::vector<double>& sums() const { return sums_; }  // (cells x sums_per_cell()), for comparisons
+  // Replace the sums and the snapshot weight with saved ones (checkpoints), bit for bit; throws
+  // std::invalid_argument when `sums` does not fit the grid.
+  void restore(std::vector<double> sums, double snapshots);
 
   const FieldGrid& grid() const { return grid_; }
   const Vec3<double>& gravity() const { return gravity_; }  // m/s²

@@ -1,71 +1,31 @@
 #include "core/study/replica_result.h"
 
-#include <cstring>
 #include <numeric>
 #include <stdexcept>
-#include <type_traits>
 
+#include "core/io/byte_stream.h"
 #include "core/sim/simulation.h"
 
 namespace sg {
 
 namespace {
 
-// Little helpers that append or read values as their bytes (the ranks run the same build on one
-// kind of machine, so byte order and layout are the same at both ends).
-class Writer {
- public:
-  template <class T>
-  void put(const T& v) {
-    static_assert(std::is_trivially_copyable_v<T>);
-    bytes_.append(reinterpret_cast<const char*>(&v), sizeof(T));
-  }
-  void put(const std::string& s) {
-    put<std::uint64_t>(s.size());
-    bytes_ += s;
-  }
-  void put(const FlowRateEstimate& e) {
-    put(e.valid), put(e.rate), put(e.uncertainty), put(e.window_start), put(e.window_end), put(e.samples);
-    put(e.blocks), put(e.note);
-  }
-  std::string& bytes() { return bytes_; }
-
- private:
-  std::string bytes_;
-};
-
-class Reader {
- public:
-  explicit Reader(const std::string& b) : bytes_(b) {}
-  template <class T>
-  void get(T& v) {
-    static_assert(std::is_trivially_copyable_v<T>);
-    need(sizeof(T));
-    std::memcpy(&v, bytes_.data() + at_, sizeof(T));
-    at_ += sizeof(T);
-  }
-  void get(std::string& s) {
-    std::uint64_t n = 0;
-    get(n);
-    need(n);
-    s.assign(bytes_, at_, n);
-    at_ += n;
-  }
-  void get(FlowRateEstimate& e) {
-    get(e.valid), get(e.rate), get(e.uncertainty), get(e.window_start), get(e.window_end), get(e.samples);
-    get(e.blocks), get(e.note);
-  }
-  bool done() const { return at_ == bytes_.size(); }
-
- private:
-  void need(std::uint64_t n) const {
-    if (n > bytes_.size() - at_)
-      throw std::runtime_error("study: a rank's replica results are cut short (" + std::to_string(bytes_.size()) +
-                               " bytes)");
-  }
-  const std::string& bytes_;
-  std::size_t at_ = 0;
-};
+void put(ByteWriter& w, const FlowRateEstimate& e) {
+  w.put(e.valid), w.put(e.rate), w.put(e.uncertainty), w.put(e.window_start), w.put(e.window_end), w.put(e.samples);
+  w.put(e.blocks), w.put(e.note);
+}
+template <class T>
+void put(ByteWriter& w, const T& v) {
+  w.put(v);
+}
+void get(ByteReader& r, FlowRateEstimate& e) {
+  r.get(e.valid), r.get(e.rate), r.get(e.uncertainty), r.get(e.window_start), r.get(e.window_end), r.get(e.samples);
+  r.get(e.blocks), r.get(e.note);
+}
+template <class T>
+void get(ByteReader& r, T& v) {
+  r.get(v);
+}
 
 // One field list for both directions, so that the two cannot disagree.
 template <class IO>
@@ -82,11 +42,11 @@ void summary_fields(IO&& io, RunSummary& s) {
 }  // namespace
 
 std::string pack_replica_results(const std::vector<ReplicaResult>& results) {
-  Writer w;
+  ByteWriter w;
   w.put<std::uint64_t>(results.size());
   for (const ReplicaResult& r : results) {
     RunSummary s = r.summary;  // summary_fields takes it by reference for both directions
-    summary_fields([&w](const auto& v) { w.put(v); }, s);
+    summary_fields([&w](const auto& v) { put(w, v); }, s);
     w.put<std::uint64_t>(s.arch_heights.size());
     for (const auto& [name, h] : s.arch_heights) w.put(name), w.put(h);
     w.put<std::uint64_t>(s.warnings.size());
@@ -102,7 +62,7 @@ std::string pack_replica_results(const std::vector<ReplicaResult>& results) {
 }
 
 std::vector<ReplicaResult> unpack_replica_results(const std::string& bytes, const std::vector<Scene>& scenes) {
-  Reader in(bytes);
+  ByteReader in(bytes, "study: a rank's replica results");
   std::uint64_t n = 0;
   in.get(n);
   if (n != scenes.size())
@@ -111,7 +71,7 @@ std::vector<ReplicaResult> unpack_replica_results(const std::string& bytes, cons
   std::vector<ReplicaResult> out(n);
   for (std::size_t i = 0; i < n; ++i) {
     ReplicaResult& r = out[i];
-    summary_fields([&in](auto& v) { in.get(v); }, r.summary);
+    summary_fields([&in](auto& v) { get(in, v); }, r.summary);
     std::uint64_t count = 0;
     in.get(count);
     r.summary.arch_heights.resize(std::min<std::uint64_t>(count, bytes.size()));

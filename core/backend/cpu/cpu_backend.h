@@ -45,6 +45,12 @@ class CpuBackend final : public Backend {
   int replica_count() const override { return static_cast<int>(replicas_.size()); }
   std::size_t replica_first(int r) const override;
 
+  // Checkpoints (cpu_backend_state.cpp): the arrays, lists and springs as they are, so a restored
+  // backend steps on bit for bit.
+  bool writes_checkpoints() const override { return true; }
+  void save_state(ByteWriter& out) override;
+  void restore_state(ByteReader& in, bool grains_only) override;
+
  private:
   // One replica's own part of the run: its slice of the arrays, walls, list and rebuild state.
   struct Replica {

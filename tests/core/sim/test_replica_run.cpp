@@ -11,6 +11,7 @@
 #include "core/sim/simulation.h"
 #include "support/blow_up.h"
 #include "support/scene_samples.h"
+#include "support/state_compare.h"
 
 namespace sg {
 namespace {
@@ -23,29 +24,6 @@ Scene replicated_hopper(const std::string& discharge) {
   text += "\n[flow]\nsteady_after = 0.02\n\n[statistics]\nsample_every = 0.002\n";
   text += "\n[replicas]\nseeds = [7, 8, 9]\noutlet_width = [0.012, 0.010, 0.016]\ngrain_count = [60, 50, 70]\n";
   return test::load(text);
-}
-
-void expect_same_view(const ParticleView& a, const ParticleView& b, int replica) {
-  ASSERT_EQ(a.count, b.count) << "replica " << replica;
-  const double* const pa[] = {a.x, a.y, a.z, a.vx, a.vy, a.vz, a.wx, a.wy, a.wz, a.fx, a.fy, a.fz, a.radius, a.mass};
-  const double* const pb[] = {b.x, b.y, b.z, b.vx, b.vy, b.vz, b.wx, b.wy, b.wz, b.fx, b.fy, b.fz, b.radius, b.mass};
-  for (int f = 0; f < 14; ++f)
-    EXPECT_EQ(std::memcmp(pa[f], pb[f], a.count * sizeof(double)), 0) << "replica " << replica << " field " << f;
-  EXPECT_EQ(std::memcmp(a.id, b.id, a.count * sizeof(std::int32_t)), 0) << "replica " << replica;
-  EXPECT_EQ(std::memcmp(a.contacts, b.contacts, a.count * sizeof(std::int32_t)), 0) << "replica " << replica;
-}
-
-void expect_same_series(const std::vector<TimeSeriesRow>& a, const std::vector<TimeSeriesRow>& b, int replica) {
-  ASSERT_EQ(a.size(), b.size()) << "replica " << replica;
-  for (std::size_t k = 0; k < a.size(); ++k) {
-    EXPECT_EQ(a[k].time, b[k].time);
-    EXPECT_EQ(a[k].grains_in_hopper, b[k].grains_in_hopper) << "replica " << replica << " row " << k;
-    EXPECT_EQ(a[k].discharged_grains, b[k].discharged_grains) << "replica " << replica << " row " << k;
-    EXPECT_EQ(a[k].discharged_mass, b[k].discharged_mass) << "replica " << replica << " row " << k;
-    EXPECT_EQ(a[k].kinetic_translational, b[k].kinetic_translational) << "replica " << replica << " row " << k;
-    EXPECT_EQ(a[k].kinetic_rotational, b[k].kinetic_rotational) << "replica " << replica << " row " << k;
-    EXPECT_EQ(a[k].mean_contacts, b[k].mean_contacts) << "replica " << replica << " row " << k;
-  }
 }
 
 void expect_replicas_equal_their_scenes_alone(const std::string& discharge) {
@@ -63,8 +41,8 @@ void expect_replicas_equal_their_scenes_alone(const std::string& discharge) {
     SCOPED_TRACE("replica " + std::to_string(r) + ", " + discharge);
     EXPECT_EQ(batch.failure(r), nullptr);
     EXPECT_GT(alone.timeseries().back().discharged_grains, 0) << "the outlet let grains through";
-    expect_same_series(batch.timeseries(r), alone.timeseries(), r);
-    expect_same_view(batch.replica_view(r), alone.backend().host_view(), r);
+    test::expect_same_series(batch.timeseries(r), alone.timeseries(), r);
+    test::expect_same_bits(batch.replica_view(r), alone.backend().host_view(), r);
     ASSERT_NE(batch.fields(r), nullptr);
     ASSERT_GT(alone.fields()->snapshots(), 0u);
     EXPECT_EQ(batch.fields(r)->snapshots(), alone.fields()->snapshots());
@@ -116,8 +94,8 @@ TEST(ReplicaRun, AnUnstableReplicaStopsAloneAndTheOthersGoOnUnchanged) {
     EXPECT_EQ(batch.failure(r), nullptr);
     Simulation alone(scenes[r], "cpu", BackendOptions{});
     alone.run(scenes[r].end_time, nullptr);
-    expect_same_view(batch.replica_view(r), alone.backend().host_view(), r);
-    expect_same_series(batch.timeseries(r), alone.timeseries(), r);
+    test::expect_same_bits(batch.replica_view(r), alone.backend().host_view(), r);
+    test::expect_same_series(batch.timeseries(r), alone.timeseries(), r);
   }
   // Alone, replica 1 stops the run with the same report.
   Simulation bad(scenes[1], "cpu", BackendOptions{});

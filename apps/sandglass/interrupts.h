@@ -1,0 +1,26 @@
+// SIGINT (Ctrl-C) and SIGTERM during `sandglass run`: the first asks the run to stop after its step;
+// the run then writes its checkpoint and every output up to that time and exits with
+// exit_code_for_signal() (128 + the signal: 130 for Ctrl-C, 143 for SIGTERM). A second signal ends the
+// process at once with that code, leaving at most a `.tmp.<pid>` file, which the next run in that
+// folder removes.
+#pragma once
+
+#include <atomic>
+
+namespace sg::app {
+
+class InterruptGuard {
+ public:
+  InterruptGuard();   // installs the handlers
+  ~InterruptGuard();  // restores the ones before
+  InterruptGuard(const InterruptGuard&) = delete;
+  InterruptGuard& operator=(const InterruptGuard&) = delete;
+
+  // Set by the first signal (Simulation::watch_stop_flag polls it).
+  const std::atomic<bool>* flag() const;
+  int signal() const;  // the first signal received, 0 if none
+};
+
+inline int exit_code_for_signal(int signal) { return 128 + signal; }
+
+}  // namespace sg::app

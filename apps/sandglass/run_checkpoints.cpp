@@ -1,0 +1,320 @@
+#include "apps/sandglass/run_checkpoints.h"
+
+#include <sys/types.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+#include <stdexcept>
+
+#include "core/io/atomic_file.h"
+#include "core/io/byte_stream.h"
+#include "core/scene/embedded_scene.h"
+#include "core/scene/hopper_builder.h"
+#include "core/scene/replicas.h"
+#include "core/study/study_geometry.h"
+#include "core/version.h"
+
+namespace sg::app {
+
+namespace {
+
+constexpr char kEmbeddedSource[] = "<embedded hopper_default.toml>";
+
+bool same_fill(const std::vector<ExplicitGrain>& a, const std::vector<ExplicitGrain>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (a[i].position != b[i].position || a[i].radius != b[i].radius) return false;
+  return true;
+}
+
+std::uint64_t parse_seed(const std::string& seed_text) {
+  if (seed_text.empty() || seed_text.size() > 19 || seed_text.find_first_not_of("0123456789") != std::string::npos)
+    throw std::runtime_error("--seed " + seed_text + ": give a whole number from 0 to 9999999999999999999");
+  return std::stoull(seed_text);
+}
+
+// --seed: fill the hopper again with the given seed. Where the seed would change nothing (a particles
+// scene lists its grains; a fill without jitter, fill_spacing = 1, of one size, deleting what
+// discharges) say so rather than ignore the flag.
+void reseed(Scene& scene, const std::string& seed_text) {
+  const std::string flag = "--seed " + seed_text;
+  const std::uint64_t seed = parse_seed(seed_text);
+  if (!scene.hopper)
+    throw std::runtime_error(flag + ": " + scene.source_path +
+                             " is a particles scene (its grains are listed); --seed applies to hopper and silo scenes");
+  double top_z = 0;
+  if (!refill_hopper(scene, seed, top_z))
+    throw std::runtime_error(flag + ": the fill of " + scene.source_path + " needs a rain column " +
+                             std::to_string(top_z) + " m high, above the hopper");
+  Scene other = scene;
+  refill_hopper(other, seed + 1, top_z);
+  if (!same_fill(scene.grains, other.grains)) return;
+  const std::string why = ": the fill of " + scene.source_path +
+                          " is the same for every seed (no jitter at fill_spacing = 1, and one grain size)";
+  if (scene.hopper->discharge == HopperSpec::Discharge::Delete)
+    throw std::runtime_error(flag + why + ", and discharged grains are deleted: every seed gives the same run");
+  std::fprintf(stderr, "warning: %s%s; only where recycled grains go in changes\n", flag.c_str(), why.c_str());
+}
+
+void set_outlet(Scene& scene, const std::string& text) {
+  if (!scene.hopper || scene.outlet_wall < 0)
+    throw std::runtime_error("--outlet " + text + ": " + scene.source_path + " has no outlet");
+  const std::vector<double> w = parse_outlet_widths(text, scene.hopper->sizes.largest(), "--outlet");
+  if (w.size() != 1) throw std::runtime_error("--outlet " + text + ": give one width");
+  const double span = scene.hopper->width;
+  if (!(w[0] < span))
+    throw std::runtime_error("--outlet " + text + ": the outlet must be narrower than the hopper (" +
+                             std::to_string(span) + " m)");
+  scene.hopper->outlet_width = w[0];
+  scene.walls[scene.outlet_wall].slot_half_width = 0.5 * w[0];
+}
+
+// The flags a checkpoint records, one "key=value" per line; `refill` says whether --seed filled the
+// hopper again (a plain run) or only seeds the recycling (a run --from a saved fill).
+std::string flags_text(const RunArgs& a, bool refill) {
+  std::ostringstream s;
+  char t[40];
+  s << "backend=" << a.backend << "\nprecision=" << a.precision << "\nthreads=" << a.threads
+    << "\nsnapshots=" << (a.snapshots ? 1 : 0) << "\nrefill=" << (refill ? 1 : 0) << "\n";
+  if (a.time) std::snprintf(t, sizeof t, "%.17g", *a.time), s << "time=" << t << "\n";
+  if (a.seed) s << "seed=" << *a.seed << "\n";
+  if (a.replicas) s << "replicas=" << *a.replicas << "\n";
+  if (a.outlet) s << "outlet=" << *a.outlet << "\n";
+  if (a.checkpoint_every) s << "checkpoint_every=" << *a.checkpoint_every << "\n";
+  return s.str();
+}
+
+RunArgs parse_flags(const std::string& text, const std::string& path, bool& refill) {
+  RunArgs a;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    const std::size_t eq = line.find('=');
+    const std::string key = line.substr(0, eq), value = eq == std::string::npos ? "" : line.substr(eq + 1);
+    try {
+      if (key == "backend") a.backend = value;
+      else if (key == "precision") a.precision = value;
+      else if (key == "threads") a.threads = std::stoi(value);
+      else if (key == "snapshots") a.snapshots = value == "1";
+      else if (key == "refill") refill = value == "1";
+      else if (key == "time") a.time = std::stod(value);
+      else if (key == "seed") a.seed = value;
+      else if (key == "replicas") a.replicas = std::stoi(value);
+      else if (key == "outlet") a.outlet = value;
+      else if (key == "checkpoint_every") a.checkpoint_every = value;
+      else throw std::invalid_argument("unknown");
+    } catch (const std::exception&) {
+      throw std::runtime_error(path + ": the checkpoint's run flags hold \"" + line +
+                               "\", which this build does not read");
+    }
+  }
+  return a;
+}
+
+// The checkpoint of --resume DIR or --from PATH (a run's folder or the file itself).
+Checkpoint read_given(const std::string& flag, const std::string& where) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const bool dir = fs::is_directory(where, ec);
+  if (flag == "--resume" && !dir)
+    throw std::runtime_error("--resume " + where + ": not a folder; give the run's output folder (it holds " +
+                             checkpoint_file_name() + ")");
+  const std::string path = dir ? where + "/" + checkpoint_file_name() : where;
+  if (!fs::exists(path, ec))
+    throw std::runtime_error(flag + " " + where + ": no checkpoint (" + path +
+                             " is missing: the run wrote none, or was killed before its first)");
+  return read_checkpoint(path);
+}
+
+void refuse(bool given, const std::string& flag, const std::string& why) {
+  if (given) throw std::runtime_error(flag + ": " + why);
+}
+
+// Applies the overrides of `a` to the scene, as the run and every later --resume of it do.
+void apply_overrides(Scene& scene, const RunArgs& a, bool refill) {
+  if (a.time) scene.end_time = *a.time;
+  if (a.seed) {
+    if (refill) reseed(scene, *a.seed);
+    else scene.seed = parse_seed(*a.seed);
+  }
+  if (a.outlet) set_outlet(scene, *a.outlet);
+  if (a.replicas) set_replica_count(scene, *a.replicas);
+  if (a.checkpoint_every) {
+    std::string why;
+    const auto c = parse_checkpoint_cadence(*a.checkpoint_every, why);
+    if (!c) throw std::runtime_error("--checkpoint-every " + *a.checkpoint_every + ": " + why);
+    scene.checkpoint_every = *c;
+  }
+}
+
+}  // namespace
+
+RunStart prepare_run(const RunArgs& given) {
+  RunStart s;
+  s.started = std::chrono::steady_clock::now();
+  s.args = given;
+  bool refill = true;
+  refuse(!given.resume.empty() && !given.from.empty(), "--resume", "give --resume or --from, not both");
+  if (!given.resume.empty()) {
+    const std::string why = "--resume continues the run as it was started; only --threads and --checkpoint-every "
+                            "may be given (start a changed run from the checkpoint with --from)";
+    refuse(!given.scene.empty(), "--resume " + given.scene, why);
+    refuse(given.backend != "auto", "--backend", why);
+    refuse(given.time.has_value(), "--time", why);
+    refuse(given.seed.has_value(), "--seed", why);
+    refuse(given.replicas.has_value(), "--replicas", why);
+    refuse(!given.precision.empty(), "--precision", why);
+    refuse(!given.out.empty(), "--out", why + "; the outputs stay in the run's folder");
+    refuse(given.outlet.has_value(), "--outlet", why);
+    refuse(!given.frames.empty() || !given.movie.empty(), "--frames/--movie", why);
+    refuse(!given.snapshots, "--no-snapshots", why);
+    s.checkpoint = read_given("--resume", given.resume);
+    s.args = parse_flags(s.checkpoint->recipe.run_flags, s.checkpoint->path, refill);
+    s.args.resume = given.resume;
+    if (given.threads > 0) s.args.threads = given.threads;
+    if (given.checkpoint_every) s.args.checkpoint_every = given.checkpoint_every;
+    s.resume = true;
+    s.out = given.resume;
+  } else if (!given.from.empty()) {
+    refuse(!given.scene.empty(), "--from " + given.from,
+           "the run takes the checkpoint's scene; change it with --outlet, --seed and --time");
+    refuse(given.replicas.has_value(), "--replicas", "a run --from a checkpoint has the checkpoint's replicas");
+    s.checkpoint = read_given("--from", given.from);
+    bool saved_refill = true;
+    const RunArgs saved = parse_flags(s.checkpoint->recipe.run_flags, s.checkpoint->path, saved_refill);
+    s.args.replicas = saved.replicas;
+    if (!given.outlet) s.args.outlet = saved.outlet;
+    if (!given.seed) s.args.seed = saved.seed;
+    refill = false;  // the grains are the checkpoint's
+  }
+  refuse(given.outlet.has_value() && given.from.empty(), "--outlet", "needs --from (the scene sets a run's outlet)");
+  if (s.checkpoint) {
+    s.scene_text = s.checkpoint->recipe.scene_text, s.scene_source = s.checkpoint->recipe.scene_source;
+  } else if (given.scene.empty()) {
+    s.scene_text = embedded_default_scene(), s.scene_source = kEmbeddedSource;
+  } else {
+    s.scene_source = given.scene;
+    if (!read_whole_file(given.scene, s.scene_text))
+      throw SceneError({given.scene + ": cannot open the scene file (" + std::string(std::strerror(errno)) + ")"});
+  }
+  s.loaded = load_scene_string(s.scene_text, s.scene_source);
+  for (const auto& w : s.loaded.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  apply_overrides(s.loaded.scene, s.args, refill);
+  s.args.scene = s.checkpoint ? "" : given.scene;
+  s.refill = refill;
+  if (!given.from.empty() && !(s.loaded.scene.end_time > s.checkpoint->recipe.time))
+    throw std::runtime_error("--from " + given.from + ": the run would end at " +
+                             std::to_string(s.loaded.scene.end_time) + " s, not after the checkpoint's t = " +
+                             std::to_string(s.checkpoint->recipe.time) + " s; give a later --time");
+  if (s.out.empty()) s.out = given.out.empty() ? "sandglass-output/" + s.loaded.scene.name : given.out;
+  s.args.out = s.out;
+  return s;
+}
+
+void start_from_checkpoint(const RunStart& start, Simulation& sim, const std::vector<RunOutput*>& outputs) {
+  if (!start.checkpoint) return;
+  if (start.resume) {
+    restore_checkpoint(*start.checkpoint, sim, outputs);
+    return;
+  }
+  ByteReader in(start.checkpoint->simulation_state, "checkpoint " + start.checkpoint->path);
+  sim.continue_from(in);
+}
+
+// The lines of a run's start that --resume and --from add, and where its checkpoints go.
+void print_start(const RunStart& rs, Simulation& sim, const RunCheckpoints& checkpoints) {
+  const double now = static_cast<double>(sim.steps()) * sim.scene().dt;
+  if (rs.resume)
+    std::printf("resumed      from %s at t = %.6g s (step %llu)\n", rs.checkpoint->path.c_str(), now,
+                static_cast<unsigned long long>(sim.steps()));
+  else if (rs.checkpoint)
+    std::printf("started      from the state of %s at t = %.6g s (its grains and springs; this run's walls)\n",
+                rs.checkpoint->path.c_str(), now);
+  std::printf("checkpoint   %s, %s\n", checkpoints.path().c_str(), checkpoints.cadence().c_str());
+}
+
+int remove_stale_temporaries(const std::string& dir) {
+  namespace fs = std::filesystem;
+  int removed = 0;
+  auto sweep = [&removed](const fs::path& folder) {
+    std::error_code ec;
+    for (const fs::directory_entry& e : fs::directory_iterator(folder, ec)) {
+      const std::string name = e.path().filename().string();
+      const std::size_t at = name.rfind(".tmp.");
+      if (at == std::string::npos || !e.is_regular_file(ec)) continue;
+      const std::string pid = name.substr(at + 5);
+      if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) continue;
+      const long p = std::stol(pid);
+      if (p != ::getpid() && ::kill(static_cast<pid_t>(p), 0) == 0) continue;  // a live writer's
+      if (fs::remove(e.path(), ec)) ++removed;
+    }
+  };
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return 0;
+  sweep(dir);
+  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (!e.is_directory(ec) || (name != "snapshots" && name.rfind("replica_", 0) != 0)) continue;
+    sweep(e.path());
+    if (fs::is_directory(e.path() / "snapshots", ec)) sweep(e.path() / "snapshots");
+  }
+  return removed;
+}
+
+RunCheckpoints::RunCheckpoints(const RunStart& start, Simulation& sim, std::vector<const RunOutput*> outputs)
+    : cadence_(sim.backend().writes_checkpoints() ? start.loaded.scene.checkpoint_every : CheckpointCadence{0, 0}),
+      supported_(sim.backend().writes_checkpoints()),
+      sim_(sim),
+      outputs_(std::move(outputs)),
+      path_(start.out + "/" + checkpoint_file_name()),
+      last_wall_(std::chrono::steady_clock::now()),
+      started_(start.started),
+      wall_before_(start.resume ? start.checkpoint->recipe.wall_seconds : 0.0) {
+  RunArgs recorded = start.args;
+  recorded.backend = sim.backend().name();  // "auto" would pick again, perhaps another
+  recipe_.build = sandglass_version();
+  recipe_.scene_source = start.scene_source, recipe_.scene_text = start.scene_text;
+  recipe_.run_flags = flags_text(recorded, start.refill);
+  const double now = static_cast<double>(sim.steps()) * sim.scene().dt;
+  if (cadence_.simulated > 0) next_simulated_ = (std::floor(now / cadence_.simulated + 1e-9) + 1) * cadence_.simulated;
+}
+
+void RunCheckpoints::poll() {
+  const double now = static_cast<double>(sim_.steps()) * sim_.scene().dt;
+  const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - last_wall_).count();
+  if (cadence_.simulated > 0 && now >= next_simulated_ - 0.5 * sim_.scene().dt) {
+    write(false);
+    next_simulated_ = (std::floor(now / cadence_.simulated + 1e-9) + 1) * cadence_.simulated;
+  } else if (cadence_.wall > 0 && waited >= cadence_.wall) {
+    write(false);
+  }
+}
+
+void RunCheckpoints::write(bool always) {
+  if (!supported_ || (cadence_.never() && !always)) return;
+  try {
+    recipe_.wall_seconds = wall_seconds();
+    write_checkpoint(path_, recipe_, sim_, outputs_);
+  } catch (const std::runtime_error& e) {
+    // A full disk must not end a long run: it goes on, and the next checkpoint tries again.
+    std::fprintf(stderr, "warning: checkpoint not written: %s\n", e.what());
+  }
+  last_wall_ = std::chrono::steady_clock::now();
+}
+
+double RunCheckpoints::wall_seconds() const {
+  return wall_before_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+}
+
+std::string RunCheckpoints::cadence() const {
+  if (!supported_) return "none: the " + sim_.backend().name() + " backend does not write checkpoints";
+  return describe(cadence_);
+}
+
+}  // namespace sg::app

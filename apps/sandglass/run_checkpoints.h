@@ -1,0 +1,71 @@
+// `sandglass run`'s checkpoints (core/sim/checkpoint.h): what a run records to be made again, when it
+// writes DIR/checkpoint.sgc, and the two ways to start from one:
+//   --resume DIR   the same run, continued from its last checkpoint, bit for bit (same backend,
+//                  precision and build; any thread count on the CPU);
+//   --from FILE    a new run from a saved state (a settled fill) with overrides: --outlet, --seed
+//                  (the recycling's draws; the fill is the saved one), --time, --backend, --out.
+#pragma once
+
+#include <chrono>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "apps/sandglass/commands.h"
+#include "core/scene/scene_loader.h"
+#include "core/sim/checkpoint.h"
+
+namespace sg::app {
+
+// What a run starts from, once --resume or --from is resolved.
+struct RunStart {
+  RunArgs args;                                   // the flags the run goes on with
+  LoadedScene loaded;                             // the scene with every override applied
+  std::string scene_text, scene_source;           // as the checkpoints record them
+  std::optional<Checkpoint> checkpoint;           // --resume and --from
+  bool resume = false;                            // --resume: restore all; --from: Simulation::continue_from
+  bool refill = true;                             // --seed fills the hopper again (false: it seeds the recycling only)
+  std::string out;                                // the output folder
+  std::chrono::steady_clock::time_point started;  // when this process began the run (prepare_run)
+};
+
+// Loads the scene (or the checkpoint's), checks the flags that go together, applies the overrides.
+RunStart prepare_run(const RunArgs& given);
+
+// Restores (--resume) or continues from (--from) the checkpoint into `sim` and `outputs`, if any.
+void start_from_checkpoint(const RunStart& start, Simulation& sim, const std::vector<RunOutput*>& outputs);
+
+// Removes what a killed run leaves in `dir`: AtomicFile's `*.tmp.<pid>` files, in it, snapshots/ and
+// replica_NNN/ (and their snapshots/). Returns how many were removed.
+int remove_stale_temporaries(const std::string& dir);
+
+class RunCheckpoints;
+// The lines of a run's start that --resume and --from add, and where its checkpoints go.
+void print_start(const RunStart& rs, Simulation& sim, const RunCheckpoints& checkpoints);
+
+class RunCheckpoints {
+ public:
+  RunCheckpoints(const RunStart& start, Simulation& sim, std::vector<const RunOutput*> outputs);
+  // Between slices of the run (the progress callback): writes a checkpoint when one is due.
+  void poll();
+  // Writes one now, unless the cadence is "off" and `always` is false or the backend writes none. A
+  // checkpoint that cannot be written is a warning on stderr: the run goes on.
+  void write(bool always);
+  const std::string& path() const { return path_; }
+  // Wall time of the run so far, over every process that ran it (a resumed run adds its own), s.
+  double wall_seconds() const;
+  std::string cadence() const;  // "every 5 min wall", or why there are none
+
+ private:
+  CheckpointRecipe recipe_;
+  CheckpointCadence cadence_;
+  bool supported_ = false;  // the backend writes checkpoints
+  Simulation& sim_;
+  std::vector<const RunOutput*> outputs_;
+  std::string path_;
+  double next_simulated_ = 0;  // s
+  std::chrono::steady_clock::time_point last_wall_, started_;
+  double wall_before_ = 0;  // s, of the processes before this one
+};
+
+}  // namespace sg::app
