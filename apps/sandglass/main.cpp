@@ -2,7 +2,9 @@
 // below, in its order (subcommand.h says what a row holds).
 #include <CLI/CLI.hpp>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <vector>
 
@@ -17,6 +19,7 @@
 #include "apps/sandglass/sweep_command.h"
 #include "apps/sandglass/validate.h"
 #include "core/scene/toml_reader.h"
+#include "core/sim/health_monitor.h"
 #include "core/sim/instability_output.h"
 #include "core/version.h"
 
@@ -69,10 +72,23 @@ int run_reporting_errors(const Subcommand& command) {
   } catch (const sg::InstabilityError& e) {
     std::fprintf(stderr, "error: unstable run stopped at %s\n", e.what());
     return sg::kExitUnstable;
+  } catch (const sg::BlownUpError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return sg::kExitUnstable;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;
   }
+}
+
+// What was printed must have reached its destination: a full disk or /dev/full behind stdout is an
+// error (exit 1), not a silent success.
+int checked_output(int code) {
+  if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
+    std::fprintf(stderr, "error: cannot write the standard output (%s)\n", std::strerror(errno));
+    return code == 0 ? 1 : code;
+  }
+  return code;
 }
 
 }  // namespace
@@ -87,8 +103,13 @@ int main(int argc, char** argv) {
     parsed.push_back(app.add_subcommand(s.name, s.description));
     s.add_options(*parsed.back());
   }
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return checked_output(app.exit(e));  // --help and --version print to stdout too
+  }
+  int code = 0;
   for (std::size_t k = 0; k < table.size(); ++k)
-    if (*parsed[k]) return run_reporting_errors(table[k]);
-  return 0;
+    if (*parsed[k]) code = run_reporting_errors(table[k]);
+  return checked_output(code);
 }

@@ -40,6 +40,13 @@ class InstabilityError : public std::runtime_error {
   double last_good_time_;
 };
 
+// Thrown by Simulation when a time-series sample finds non-finite energies although the stability
+// checks are off ([stability] enabled = false): the run has blown up and no last good state was kept.
+class BlownUpError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 class HealthMonitor {
  public:
   explicit HealthMonitor(const Scene& scene);

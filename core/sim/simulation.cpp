@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 #include "core/sim/recycler.h"
 
@@ -127,6 +128,17 @@ void Simulation::sample() {
     Lane& l = lanes_[r];
     if (l.failure) continue;
     const StateTotals& t = totals[r];
+    if (!std::isfinite(t.kinetic_translational) || !std::isfinite(t.kinetic_rotational)) {
+      // With the checks on, a blow-up is caught (and the last good state kept) by the check before;
+      // with them off, this is the only sign, and the results from here on would be meaningless.
+      const std::string who = lanes_.size() > 1
+                                  ? "replica " + std::to_string(r) + " (seed " + std::to_string(l.scene.seed) + ")"
+                                  : "the run";
+      throw BlownUpError(who + " blew up by t = " + std::to_string(static_cast<double>(step_) * base().dt) +
+                         " s: its kinetic energy is not finite (a grain's speed or position overflowed). The "
+                         "stability checks are off ([stability] enabled = false), so no last good state was "
+                         "kept: turn them on to stop at the first bad step, or take a smaller time step");
+    }
     TimeSeriesRow row;
     row.time = static_cast<double>(step_) * base().dt;
     row.grains_in_hopper = t.above;

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "support/cli.h"
+#include "support/paths.h"
 #include "support/scene_samples.h"
 
 namespace sg {
@@ -39,6 +40,32 @@ TEST(CliUnstable, RunStopsWithExitCode3AndWritesTheLastGoodState) {
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3);  // header + two grains
   EXPECT_EQ(csv.find("nan"), std::string::npos);
   EXPECT_FALSE(test::read_text(out + "/timeseries.csv").empty());
+}
+
+// With the checks off nothing stops the blow-up at its first step; the run must still not end as a
+// success with meaningless numbers (nor with a signal).
+TEST(CliUnstable, ABlowUpWithTheChecksOffIsAClearErrorNotASuccess) {
+  const std::string dir = test::fresh_temp_dir("cli_unstable_unchecked");
+  std::system(("mkdir -p '" + dir + "'").c_str());
+  // The small test hopper with 50 grains at dt = 3 T_R: grains overflow to NaN within 0.02 s.
+  std::string scene = test::read_text(test::source_dir() + "/tests/data/scenes/small_hopper.toml");
+  scene = test::edited(scene, "dt_fraction = 0.2", "dt_fraction = 3\nallow_unsafe_dt = true");
+  scene = test::edited(scene, "count = 500", "count = 50");
+  std::ofstream(dir + "/boom.toml") << scene << "\n[stability]\nenabled = false\n";
+  const test::CliResult r = test::run_sandglass("run " + dir + "/boom.toml --out " + dir + "/out --no-snapshots");
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_NE(r.output.find("error: the run blew up by t = "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("[stability] enabled = false"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("done "), std::string::npos) << r.output;
+}
+
+// What a command prints must reach its destination: stdout on a full device is an error.
+TEST(CliUnstable, OutputThatCannotBeWrittenIsAnError) {
+  for (const char* args : {"--version", "--help", "check", "default-scene"}) {
+    const test::CliResult r = test::run_shell("{ " + test::cli_path() + " " + args + " > /dev/full; }");
+    EXPECT_EQ(r.code, 1) << args << "\n" << r.output;
+    EXPECT_NE(r.output.find("error: cannot write the standard output"), std::string::npos) << args << "\n" << r.output;
+  }
 }
 
 }  // namespace
