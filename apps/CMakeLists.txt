@@ -23,6 +23,7 @@ add_executable(sandglass
   sandglass/replica_run.cpp
   sandglass/run_checkpoints.cpp
   sandglass/interrupts.cpp
+  sandglass/output_folder.cpp
   sandglass/validate.cpp
   sandglass/validate_cases.cpp
   sandglass/bench_command.cpp

@@ -13,6 +13,7 @@
 
 #include "apps/sandglass/cli_checks.h"
 #include "apps/sandglass/interrupts.h"
+#include "apps/sandglass/output_folder.h"
 #include "apps/sandglass/progress.h"
 #include "apps/sandglass/replica_run.h"
 #include "apps/sandglass/run_checkpoints.h"
@@ -24,6 +25,7 @@
 #include "core/scene/embedded_scene.h"
 #include "core/scene/hopper_builder.h"
 #include "core/scene/replicas.h"
+#include "core/scene/run_limits.h"
 #include "core/scene/scene_loader.h"
 #include "core/sim/instability_output.h"
 #include "core/sim/run_output.h"
@@ -40,13 +42,6 @@ LoadedScene load(const std::string& path) {
                                : load_scene_file(path);
   for (const auto& w : s.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   return s;
-}
-
-// Rough memory of the CPU backend: state, reference positions, wall springs and a dense packing's
-// ~14 neighbours per grain (partner, id, spring).
-double memory_estimate_bytes(const Scene& s) {
-  const double n = static_cast<double>(s.grains.size());
-  return n * (17 * 8 + 3 * 4 + 3 * 8 + 1 + 24.0 * static_cast<double>(s.walls.size()) + 8 + 14 * (4 + 4 + 24));
 }
 
 // A run stopped by a failed stability check: keep what it has, say where, exit kExitUnstable.
@@ -191,7 +186,10 @@ int check_command(const CheckArgs& a) {
   const Scene& sc = ls.scene;
   std::printf("neighbours   skin %.3g d, rebuilt once a grain moved %.3g of it%s\n", sc.neighbor_skin,
               sc.rebuild_trigger, sc.rebuild_trigger > 0.5 ? " (above 0.5: contacts can be missed)" : "");
-  std::printf("memory       ≈ %.1f MiB (CPU backend)\n", memory_estimate_bytes(ls.scene) / (1024.0 * 1024.0));
+  std::printf("memory       ≈ %.1f MiB (CPU backend)\n",
+              run_memory_bytes(static_cast<double>(sc.grains.size()), sc.walls.size()) / (1024.0 * 1024.0));
+  const std::vector<std::string> problems = run_size_problems(sc, ts, static_cast<double>(sc.grains.size()));
+  if (!problems.empty()) throw SceneError(problems);
   std::printf("ok: %s is valid\n", ls.scene.source_path.c_str());
   return 0;
 }
@@ -216,6 +214,8 @@ void add_run_options(CLI::App& cmd, RunArgs& run) {
                  "[replicas] lists may set seeds, outlet widths and grain counts); outputs in DIR/replica_NNN/")
       ->check(CLI::Range(1, 65536));
   cmd.add_option("--threads", run.threads, "CPU threads (default: all cores)")->check(CLI::Range(1, 4096));
+  cmd.add_flag("--overwrite", run.overwrite,
+               "Clear the outputs of an earlier run in the output folder first (without it they are refused)");
   cmd.add_option("--resume", run.resume,
                  "Continue the run in this output folder from its last checkpoint (checkpoint.sgc), to its end "
                  "time; its outputs equal those of the run uninterrupted");
@@ -251,9 +251,7 @@ int run_command(const RunArgs& given) {
   Scene& scene = rs.loaded.scene;
   const std::string& out = rs.out;
   const FolderLock lock(out);  // also the check that the folder can be written, before any step
-  if (const int n = remove_stale_temporaries(out))
-    std::fprintf(stderr, "note: removed %d temporary file%s a killed run left in %s\n", n, n == 1 ? "" : "s",
-                 out.c_str());
+  prepare_output_folder(out, a.overwrite, rs.resume);
 
   BackendOptions opt;
   opt.threads = a.threads > 0 ? a.threads : omp_get_max_threads();

@@ -26,6 +26,7 @@ struct RunArgs {
   int fps = 30;           // --fps: movie frames per second
   RenderArgs view;        // --size, --colour-map, --gl, …
   // Checkpoints (apps/sandglass/run_checkpoints.h).
+  bool overwrite = false;                       // --overwrite: clear an earlier run's outputs in the folder
   std::string resume;                           // --resume DIR: continue DIR's run from its checkpoint
   std::string from;                             // --from FILE: a new run from a checkpoint's state
   std::optional<std::string> outlet;            // --outlet W (with --from): "6d" or metres

@@ -262,7 +262,7 @@ void add_ensemble_options(CLI::App& cmd, EnsembleArgs& a) {
   });
   cmd.add_option("run-args", a.run_args,
                  "After --: the arguments of each `sandglass run` (scene, --backend, --time, ...), to which "
-                 "--seed S --no-snapshots --out DIR/seed-S are added");
+                 "--seed S --no-snapshots --overwrite --out DIR/seed-S are added");
 }
 
 int ensemble_command(const EnsembleArgs& a) {
@@ -286,7 +286,7 @@ int ensemble_command(const EnsembleArgs& a) {
     const std::string seed = std::to_string(s), dir = a.out + "/seed-" + seed;
     ChildRun run{"seed " + seed, {"run"}, dir + ".log"};
     run.args.insert(run.args.end(), a.run_args.begin(), a.run_args.end());
-    run.args.insert(run.args.end(), {"--seed", seed, "--no-snapshots", "--out", dir});
+    run.args.insert(run.args.end(), {"--seed", seed, "--no-snapshots", "--overwrite", "--out", dir});
     runs.push_back(std::move(run));
   }
   run_children(runs, static_cast<std::size_t>(jobs));

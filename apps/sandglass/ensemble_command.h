@@ -7,7 +7,7 @@
 // precisions therefore means comparing ensemble means, each with its standard error over seeds.
 //
 //   sandglass ensemble [--seeds N] [--first-seed S] [--jobs J] --out DIR -- [RUN_ARGS…]
-//       runs `sandglass run RUN_ARGS --seed S --no-snapshots --out DIR/seed-S` (log DIR/seed-S.log) for
+//       runs `sandglass run RUN_ARGS --seed S --no-snapshots --overwrite --out DIR/seed-S` (log DIR/seed-S.log) for
 //       N seeds (default 4, from S = 1), J at a time (default 1); writes DIR/ensemble.csv (one row per
 //       seed: summary.json's mean_flow_rate over the scene's fixed window, its block error, the wall time)
 //       and DIR/ensemble.txt (mean, scatter, standard error), and prints the latter.

@@ -10,6 +10,7 @@ namespace sg::app {
 
 namespace {
 std::string format_duration(double s) {
+  s = s > 0 ? s : 0.0;  // the last report may land a hair past the end: never "-0s"
   char buf[32];
   if (s < 60) std::snprintf(buf, sizeof buf, "%.0fs", s);
   else if (s < 3600) std::snprintf(buf, sizeof buf, "%dm%02ds", static_cast<int>(s) / 60, static_cast<int>(s) % 60);
@@ -29,9 +30,9 @@ void ProgressPrinter::operator()(const Progress& p) {
     const int width = 24, filled = static_cast<int>(frac * width + 0.5);
     std::string bar(filled, '#');
     bar.append(width - filled, '-');
-    std::fprintf(stderr, "\r[%s] %3.0f%%  t = %.3f / %.3f s  %8.0f steps/s  %lld in hopper  ETA %s   ",
-                 bar.c_str(), 100 * frac, p.time, p.end_time, p.steps_per_second,
-                 static_cast<long long>(p.grains_in_hopper), format_duration(p.eta_seconds).c_str());
+    std::fprintf(stderr, "\r[%s] %3.0f%%  t = %.3f / %.3f s  %8.0f steps/s  %lld in hopper  ETA %s   ", bar.c_str(),
+                 100 * frac, p.time, p.end_time, p.steps_per_second, static_cast<long long>(p.grains_in_hopper),
+                 format_duration(p.eta_seconds).c_str());
     std::fflush(stderr);
     drew_ = true;
     return;

@@ -1,9 +1,5 @@
 #include "apps/sandglass/run_checkpoints.h"
 
-#include <sys/types.h>
-#include <signal.h>
-#include <unistd.h>
-
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -17,6 +13,8 @@
 #include "core/scene/embedded_scene.h"
 #include "core/scene/hopper_builder.h"
 #include "core/scene/replicas.h"
+#include "core/scene/run_limits.h"
+#include "core/scene/time_step.h"
 #include "core/study/study_geometry.h"
 #include "core/version.h"
 
@@ -153,6 +151,30 @@ void apply_overrides(Scene& scene, const RunArgs& a, bool refill) {
   }
 }
 
+// The run's size against the limits of core/scene/run_limits.h, before anything is allocated for it.
+void refuse_unbounded(const Scene& scene, const RunArgs& a) {
+  const TimeStepReport ts = compute_time_step(scene);
+  double grains = static_cast<double>(scene.grains.size());
+  if (scene.replicas.count > 0) {
+    grains = 0;
+    for (int r = 0; r < scene.replicas.count; ++r)
+      grains += r < static_cast<int>(scene.replicas.grain_count.size()) ? scene.replicas.grain_count[r]
+                                                                        : static_cast<double>(scene.grains.size());
+  }
+  const std::vector<std::string> problems = run_size_problems(scene, ts, grains);
+  if (!problems.empty()) throw SceneError(problems);
+  const double every = a.every > 0 ? a.every : (a.movie.empty() ? 0.0 : 1.0 / a.fps);
+  char why[256] = "";
+  if (every > 0 && every < ts.dt)
+    std::snprintf(why, sizeof why, "%.3g s is shorter than a time step (dt = %.3g s): give at least dt", every, ts.dt);
+  else if (every > 0 && scene.end_time / every > 1e5)
+    std::snprintf(why, sizeof why, "%.3g frames over the %.3g s run, more than 1e5: take a longer interval",
+                  scene.end_time / every, scene.end_time);
+  char flag[64];
+  std::snprintf(flag, sizeof flag, "--every %.3g: ", every);
+  if (*why) throw std::runtime_error(flag + std::string(why));
+}
+
 }  // namespace
 
 RunStart prepare_run(const RunArgs& given) {
@@ -174,6 +196,7 @@ RunStart prepare_run(const RunArgs& given) {
     refuse(given.outlet.has_value(), "--outlet", why);
     refuse(!given.frames.empty() || !given.movie.empty(), "--frames/--movie", why);
     refuse(!given.snapshots, "--no-snapshots", why);
+    refuse(given.overwrite, "--overwrite", why);
     s.checkpoint = read_given("--resume", given.resume);
     s.args = parse_flags(s.checkpoint->recipe.run_flags, s.checkpoint->path, refill);
     s.args.resume = given.resume;
@@ -212,6 +235,7 @@ RunStart prepare_run(const RunArgs& given) {
     throw std::runtime_error("--from " + given.from + ": the run would end at " +
                              std::to_string(s.loaded.scene.end_time) + " s, not after the checkpoint's t = " +
                              std::to_string(s.checkpoint->recipe.time) + " s; give a later --time");
+  refuse_unbounded(s.loaded.scene, s.args);
   if (s.out.empty()) s.out = given.out.empty() ? "sandglass-output/" + s.loaded.scene.name : given.out;
   s.args.out = s.out;
   return s;
@@ -237,34 +261,6 @@ void print_start(const RunStart& rs, Simulation& sim, const RunCheckpoints& chec
     std::printf("started      from the state of %s at t = %.6g s (its grains and springs; this run's walls)\n",
                 rs.checkpoint->path.c_str(), now);
   std::printf("checkpoint   %s, %s\n", checkpoints.path().c_str(), checkpoints.cadence().c_str());
-}
-
-int remove_stale_temporaries(const std::string& dir) {
-  namespace fs = std::filesystem;
-  int removed = 0;
-  auto sweep = [&removed](const fs::path& folder) {
-    std::error_code ec;
-    for (const fs::directory_entry& e : fs::directory_iterator(folder, ec)) {
-      const std::string name = e.path().filename().string();
-      const std::size_t at = name.rfind(".tmp.");
-      if (at == std::string::npos || !e.is_regular_file(ec)) continue;
-      const std::string pid = name.substr(at + 5);
-      if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) continue;
-      const long p = std::stol(pid);
-      if (p != ::getpid() && ::kill(static_cast<pid_t>(p), 0) == 0) continue;  // a live writer's
-      if (fs::remove(e.path(), ec)) ++removed;
-    }
-  };
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec)) return 0;
-  sweep(dir);
-  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
-    const std::string name = e.path().filename().string();
-    if (!e.is_directory(ec) || (name != "snapshots" && name.rfind("replica_", 0) != 0)) continue;
-    sweep(e.path());
-    if (fs::is_directory(e.path() / "snapshots", ec)) sweep(e.path() / "snapshots");
-  }
-  return removed;
 }
 
 RunCheckpoints::RunCheckpoints(const RunStart& start, Simulation& sim, std::vector<const RunOutput*> outputs)

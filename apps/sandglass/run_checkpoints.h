@@ -35,10 +35,6 @@ RunStart prepare_run(const RunArgs& given);
 // Restores (--resume) or continues from (--from) the checkpoint into `sim` and `outputs`, if any.
 void start_from_checkpoint(const RunStart& start, Simulation& sim, const std::vector<RunOutput*>& outputs);
 
-// Removes what a killed run leaves in `dir`: AtomicFile's `*.tmp.<pid>` files, in it, snapshots/ and
-// replica_NNN/ (and their snapshots/). Returns how many were removed.
-int remove_stale_temporaries(const std::string& dir);
-
 class RunCheckpoints;
 // The lines of a run's start that --resume and --from add, and where its checkpoints go.
 void print_start(const RunStart& rs, Simulation& sim, const RunCheckpoints& checkpoints);

@@ -1,4 +1,5 @@
 #include "core/scene/hopper_builder.h"
+#include "core/scene/run_limits.h"
 
 #include <algorithm>
 #include <cmath>
@@ -254,6 +255,27 @@ void read_hopper(TomlReader& top, Scene& s, const std::map<std::string, int>& ma
   if (depth) r.require(*depth > 0, "removal_depth", "must be > 0 m");
   if (!top.diagnostics().errors.empty()) return;
 
+  // Before the fill is made: its lattice and its grains must fit in memory.
+  const double spacing = h.fill_spacing * dmax;
+  const double sites = std::floor(h.width / spacing) * (h.planar ? 1.0 : std::floor(h.thickness / spacing));
+  if (!(sites <= kMaxFillSitesPerLayer)) {
+    std::ostringstream m;
+    m << "the fill's lattice would have " << sites << " sites per layer (" << section
+      << ".width / (fill_spacing × d) = " << h.width / spacing << "), more than " << kMaxFillSitesPerLayer
+      << ": narrow the " << section << " or take larger grains";
+    r.require(false, width_key, m.str());
+    return;
+  }
+  const double need = h.grain_count * (sizeof(ExplicitGrain) + run_memory_bytes(1, 6));
+  const double free = available_memory_bytes();
+  if (free > 0 && need > free) {
+    std::ostringstream m;
+    m << h.grain_count << " grains need about " << need / (1u << 30)
+      << " GiB (the fill and the run), and this machine has " << free / (1u << 30)
+      << " GiB free: lower grains.count, or run where there is more memory";
+    g.require(false, "count", m.str());
+    return;
+  }
   double top_z = 0;
   if (!rain_hopper_grains(h, s.seed, s.grains, top_z)) {
     std::ostringstream m;

@@ -20,7 +20,20 @@ TEST(Cli, CheckPrintsDerivedQuantities) {
   EXPECT_NE(r.output.find("0.200 T_R"), std::string::npos);
   EXPECT_NE(r.output.find("grains       3000"), std::string::npos);
   EXPECT_NE(r.output.find("memory"), std::string::npos);
-  EXPECT_NE(r.output.find("neighbours   skin 0.3 d, rebuilt once a grain moved 0.5 of it\n"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("neighbours   skin 0.3 d, rebuilt once a grain moved 0.5 of it\n"), std::string::npos)
+      << r.output;
+}
+
+TEST(Cli, RunsThatWouldTakeNoStepOrAFramePerStepAreRefusedBeforeStepping) {
+  const test::CliResult none = test::run_sandglass("run --time 1e-300 --out " + test::fresh_temp_dir("cli_no_step"));
+  EXPECT_EQ(none.code, 2) << none.output;
+  EXPECT_NE(none.output.find("end_time = 1e-300 s is shorter than one time step"), std::string::npos) << none.output;
+  const test::CliResult frames = test::run_sandglass("run --time 1 --frames " + test::fresh_temp_dir("cli_frames") +
+                                                     " --every 1e-9 --out " + test::fresh_temp_dir("cli_frames_run"));
+  EXPECT_EQ(frames.code, 1) << frames.output;
+  EXPECT_NE(frames.output.find("--every 1e-09: 1e-09 s is shorter than a time step"), std::string::npos)
+      << frames.output;
+  EXPECT_EQ(frames.output.find("progress"), std::string::npos) << frames.output;
 }
 
 TEST(Cli, BadSceneExitsWithFileLineAndKey) {
@@ -40,8 +53,8 @@ TEST(Cli, BadFlagsAreRejected) {
   EXPECT_NE(test::run_sandglass("run --backend gpu").code, 0);
   EXPECT_NE(test::run_sandglass("run --time -1").code, 0);
   EXPECT_NE(test::run_sandglass("run /no/such/scene.toml").code, 0);
-  const test::CliResult r =
-      test::run_sandglass("run --backend cuda --time 0.001 --out " + test::fresh_temp_dir("cli_cuda"));
+  const test::CliResult r = test::run_sandglass("run --backend cuda --time 0.001 --out " +
+                                                test::fresh_temp_dir("cli_cuda"));
   // Without a GPU in this build the CUDA backend says why instead of running on the CPU.
   if (r.code != 0) EXPECT_NE(r.output.find("--backend cuda: not available"), std::string::npos) << r.output;
 }
@@ -119,7 +132,8 @@ TEST(Cli, SeedFillsTheHopperAgain) {
     const auto summary = nlohmann::json::parse(test::read_text(out + "/summary.json"));
     return std::make_pair(summary["seed"].get<std::uint64_t>(), test::read_text(out + "/particles_final.csv"));
   };
-  const auto scene_seed = final_state("", "a"), seven = final_state("--seed 7", "b"), again = final_state("--seed 7", "c");
+  const auto scene_seed = final_state("", "a"), seven = final_state("--seed 7", "b"),
+             again = final_state("--seed 7", "c");
   EXPECT_EQ(scene_seed.first, 11u);
   EXPECT_EQ(seven.first, 7u);
   ASSERT_GT(seven.second.size(), 10000u);
@@ -154,13 +168,17 @@ TEST(Cli, SeedFillsTheHopperAgain) {
   std::ofstream(dir + "/fixed.toml") << fixed;
   fixed.replace(fixed.find("fill_spacing = 1.0"), 18, "fill_spacing = 1.0\ndischarge = \"delete\"");
   std::ofstream(dir + "/fixed_delete.toml") << fixed;
-  const test::CliResult del = test::run_sandglass("run " + dir + "/fixed_delete.toml --backend cpu --time 0.001 "
-                                                  "--no-snapshots --seed 4 --out " + dir + "/del");
+  const test::CliResult del = test::run_sandglass("run " + dir +
+                                                  "/fixed_delete.toml --backend cpu --time 0.001 "
+                                                  "--no-snapshots --seed 4 --out " +
+                                                  dir + "/del");
   EXPECT_NE(del.code, 0) << del.output;
   EXPECT_NE(del.output.find("is the same for every seed"), std::string::npos) << del.output;
   EXPECT_NE(del.output.find("every seed gives the same run"), std::string::npos) << del.output;
-  const test::CliResult rec = test::run_sandglass("run " + dir + "/fixed.toml --backend cpu --time 0.001 "
-                                                  "--no-snapshots --seed 4 --out " + dir + "/rec");
+  const test::CliResult rec = test::run_sandglass("run " + dir +
+                                                  "/fixed.toml --backend cpu --time 0.001 "
+                                                  "--no-snapshots --seed 4 --out " +
+                                                  dir + "/rec");
   EXPECT_EQ(rec.code, 0) << rec.output;
   EXPECT_NE(rec.output.find("only where recycled grains go in changes"), std::string::npos) << rec.output;
 }

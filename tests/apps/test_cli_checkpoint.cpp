@@ -2,7 +2,7 @@
 // resumed with --resume writes the files of the run uninterrupted, bit for bit; Ctrl-C (SIGINT) ends
 // with a checkpoint, every output so far and exit 130, and a second signal exits at once; --from starts
 // a new run from a saved fill with another outlet; a folder in use or not writable is refused before
-// any step; what a killed run leaves is cleaned up.
+// any step; what a killed run leaves is cleaned up; an earlier run's files are never mixed with a new run's.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -201,6 +201,26 @@ TEST_F(CliCheckpoint, AFolderInUseOrNotWritableIsRefusedBeforeAnyStep) {
   EXPECT_EQ(ro.code, 1) << ro.output;
   EXPECT_NE(ro.output.find("cannot write into the output folder /proc/self"), std::string::npos) << ro.output;
   EXPECT_EQ(ro.output.find("progress"), std::string::npos) << ro.output;
+}
+
+TEST_F(CliCheckpoint, AnEarlierRunsOutputsAreRefusedUnlessOverwriteClearsThem) {
+  const std::string out = path("again");
+  ASSERT_EQ(test::run_sandglass("run " + scene() + " --backend cpu --time 0.3 --out " + out).code, 0);
+  ASSERT_TRUE(fs::exists(out + "/arch.csv"));
+  std::ofstream(out + "/notes.txt") << "the user's own";
+  const std::string shorter = "run " + scene() + " --backend cpu --time 0.02 --out " + out;
+  const test::CliResult refused = test::run_sandglass(shorter);
+  EXPECT_EQ(refused.code, 1) << refused.output;
+  EXPECT_NE(refused.output.find("holds the outputs of an earlier run (arch.csv, centerline.csv, checkpoint.sgc"),
+            std::string::npos)
+      << refused.output;
+  EXPECT_NE(refused.output.find("give --overwrite to clear them first, --resume " + out), std::string::npos);
+  const test::CliResult cleared = test::run_sandglass(shorter + " --overwrite");
+  ASSERT_EQ(cleared.code, 0) << cleared.output;
+  EXPECT_FALSE(fs::exists(out + "/arch.csv"));  // the statistics of the earlier run, which this one has none of
+  EXPECT_FALSE(fs::exists(out + "/snapshots/snapshot_000003.vtu"));
+  EXPECT_TRUE(fs::exists(out + "/snapshots/snapshot_000001.vtu"));
+  EXPECT_EQ(test::read_text(out + "/notes.txt"), "the user's own");
 }
 
 }  // namespace
