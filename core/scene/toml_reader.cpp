@@ -81,7 +81,12 @@ void TomlReader::type_error(const std::string& key, const std::string& expected)
 }
 
 void TomlReader::require(bool ok, const std::string& key, const std::string& message) {
-  if (!ok) diag_.error(line_of(key), path(key), message);
+  if (ok) return;
+  // One error per key: a missing or mistyped value is not also reported as out of range.
+  const std::string tag = ": " + path(key) + ": ";
+  for (const std::string& e : diag_.errors)
+    if (e.find(tag) != std::string::npos) return;
+  diag_.error(line_of(key), path(key), message);
 }
 
 std::optional<double> TomlReader::optional_number(const std::string& key, const std::string& unit) {

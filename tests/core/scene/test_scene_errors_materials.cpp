@@ -22,9 +22,34 @@ using namespace test;
 
 // [SECTION] Materials --------------------------------------------------------------------------------
 
+TEST(SceneErrors, AMissingKeyIsOneErrorNotAlsoOutOfRange) {
+  const std::string text = edited(kNamedHopper, "youngs_modulus = 5.0e7\n", "");
+  const std::vector<std::string> errors = load_errors(text);
+  ASSERT_EQ(errors.size(), 1u) << listed(errors);
+  EXPECT_NE(errors[0].find("materials[0].youngs_modulus: missing"), std::string::npos) << errors[0];
+}
+
+TEST(SceneWarnings, ARigidWallWithoutRestitutionOrFrictionSaysWhatEachPairGets) {
+  std::string text = edited(kNamedHopper, "restitution = 0.6\n", "");
+  text = edited(text, "restitution = 0.5", "restitution = 0.98");
+  const std::vector<std::string> warnings = loads(text);
+  ASSERT_EQ(warnings.size(), 1u) << listed(warnings);
+  EXPECT_NE(warnings[0].find("materials[1].restitution: not given: 0.5 is assumed and averaged into its pairs "
+                             "(perspex–glass e = 0.74)"),
+            std::string::npos)
+      << warnings[0];
+  // A [[material_pairs]] entry for the pair settles it.
+  EXPECT_TRUE(loads(text + "\n[[material_pairs]]\na = \"glass\"\nb = \"perspex\"\nrestitution = 0.9\n").empty());
+  const std::string no_friction = edited(kNamedHopper, "friction = 0.3\n", "");
+  const std::vector<std::string> w = loads(no_friction);
+  ASSERT_EQ(w.size(), 1u) << listed(w);
+  EXPECT_NE(w[0].find("materials[1].friction: not given"), std::string::npos) << w[0];
+  EXPECT_NE(w[0].find("perspex–glass μ = 0.5"), std::string::npos) << w[0];
+}
+
 TEST(SceneErrors, UnknownMaterialOfAParticle) {
-  const std::string text =
-      edited(kParticles, "radius = 0.005\nmaterial = \"steel\"\n\n", "radius = 0.005\nmaterial = \"stele\"\n\n");
+  const std::string text = edited(kParticles, "radius = 0.005\nmaterial = \"steel\"\n\n",
+                                  "radius = 0.005\nmaterial = \"stele\"\n\n");
   EXPECT_TRUE(rejected(text, line_of(text, "\"stele\""), "particles[0].material",
                        {"unknown material \"stele\"", "defined: \"floor\", \"steel\""}));
 }
@@ -48,8 +73,8 @@ TEST(SceneErrors, UnknownWallMaterialIsNotReportedAgainForTheBottom) {
 }
 
 TEST(SceneErrors, UnknownBottomMaterial) {
-  const std::string text =
-      edited(kNamedHopper, "wall_material = \"perspex\"", "wall_material = \"perspex\"\nbottom_material = \"steel\"");
+  const std::string text = edited(kNamedHopper, "wall_material = \"perspex\"",
+                                  "wall_material = \"perspex\"\nbottom_material = \"steel\"");
   EXPECT_TRUE(rejected(text, line_of(text, "\"steel\""), "hopper.bottom_material",
                        {"unknown material \"steel\"", "defined: \"glass\", \"perspex\""}));
 }
@@ -67,7 +92,8 @@ restitution = 0.5
 friction = 0.1
 )";
   EXPECT_TRUE(rejected(text, 1, "materials", {"at least one [[materials]] entry is required"}));
-  EXPECT_TRUE(rejected(text, line_of(text, "a = \"x\""), "material_pairs[0].a", {"unknown material \"x\"", "defined: none"}));
+  EXPECT_TRUE(rejected(text, line_of(text, "a = \"x\""), "material_pairs[0].a",
+                       {"unknown material \"x\"", "defined: none"}));
 }
 
 TEST(SceneErrors, DuplicateMaterialName) {
@@ -117,26 +143,22 @@ TEST(SceneErrors, ElasticMaterialWithoutYoungsModulus) {
 
 TEST(SceneErrors, PoissonRatioOfOneHalf) {
   const std::string text = edited(kNamedHopper, "poisson_ratio = 0.3", "poisson_ratio = 0.5");
-  EXPECT_TRUE(rejected(text, line_of(text, "poisson_ratio"), "materials[0].poisson_ratio",
-                       {"must be in (−1, 0.5)"}));
+  EXPECT_TRUE(rejected(text, line_of(text, "poisson_ratio"), "materials[0].poisson_ratio", {"must be in (−1, 0.5)"}));
 }
 
 TEST(SceneErrors, PoissonRatioOfMinusOne) {
   const std::string text = edited(kParticles, "poisson_ratio = 0.3", "poisson_ratio = -1.0");
-  EXPECT_TRUE(rejected(text, line_of(text, "poisson_ratio"), "materials[0].poisson_ratio",
-                       {"must be in (−1, 0.5)"}));
+  EXPECT_TRUE(rejected(text, line_of(text, "poisson_ratio"), "materials[0].poisson_ratio", {"must be in (−1, 0.5)"}));
 }
 
 TEST(SceneErrors, RestitutionOfZero) {
   const std::string text = edited(kNamedHopper, "restitution = 0.5", "restitution = 0.0");
-  EXPECT_TRUE(rejected(text, line_of(text, "restitution = 0.0"), "materials[0].restitution",
-                       {"must be in (0, 1]"}));
+  EXPECT_TRUE(rejected(text, line_of(text, "restitution = 0.0"), "materials[0].restitution", {"must be in (0, 1]"}));
 }
 
 TEST(SceneErrors, RestitutionAboveOne) {
   const std::string text = edited(kNamedHopper, "restitution = 0.6", "restitution = 1.2");
-  EXPECT_TRUE(rejected(text, line_of(text, "restitution = 1.2"), "materials[1].restitution",
-                       {"must be in (0, 1]"}));
+  EXPECT_TRUE(rejected(text, line_of(text, "restitution = 1.2"), "materials[1].restitution", {"must be in (0, 1]"}));
 }
 
 TEST(SceneErrors, NegativeFriction) {
@@ -146,8 +168,7 @@ TEST(SceneErrors, NegativeFriction) {
 
 TEST(SceneErrors, NegativeYoungsModulus) {
   const std::string text = edited(kNamedHopper, "youngs_modulus = 5.0e7", "youngs_modulus = -5.0e7");
-  EXPECT_TRUE(rejected(text, line_of(text, "youngs_modulus"), "materials[0].youngs_modulus",
-                       {"must be > 0 Pa"}));
+  EXPECT_TRUE(rejected(text, line_of(text, "youngs_modulus"), "materials[0].youngs_modulus", {"must be > 0 Pa"}));
 }
 
 TEST(SceneErrors, MaterialPairNamingAnUnknownMaterial) {
@@ -172,8 +193,7 @@ TEST(SceneErrors, MaterialPairRestitutionOutOfRange) {
 
 TEST(SceneErrors, BothDtAndDtFraction) {
   const std::string text = edited(kNamedHopper, "dt_fraction = 0.1", "dt = 1e-5\ndt_fraction = 0.1");
-  EXPECT_TRUE(rejected(text, line_of(text, "dt = 1e-5"), "time.dt",
-                       {"give either dt or dt_fraction, not both"}));
+  EXPECT_TRUE(rejected(text, line_of(text, "dt = 1e-5"), "time.dt", {"give either dt or dt_fraction, not both"}));
 }
 
 TEST(SceneErrors, NeitherDtNorDtFraction) {
@@ -201,8 +221,7 @@ TEST(SceneErrors, UnsafeAbsoluteDt) {
 }
 
 TEST(SceneErrors, UnsafeDtIsAcceptedWhenAllowedWithAWarning) {
-  const std::string text =
-      edited(kNamedHopper, "dt_fraction = 0.1", "dt_fraction = 0.6\nallow_unsafe_dt = true");
+  const std::string text = edited(kNamedHopper, "dt_fraction = 0.1", "dt_fraction = 0.6\nallow_unsafe_dt = true");
   std::vector<std::string> warnings;
   ASSERT_NO_THROW(warnings = loads(text));
   const std::string head = std::string(kFile) + ":" + std::to_string(line_of(text, "dt_fraction")) +
