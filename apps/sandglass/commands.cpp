@@ -27,6 +27,7 @@
 #include "core/scene/replicas.h"
 #include "core/scene/run_limits.h"
 #include "core/scene/scene_loader.h"
+#include "core/sim/health_monitor.h"
 #include "core/sim/instability_output.h"
 #include "core/sim/run_output.h"
 #include "core/sim/run_summary.h"
@@ -188,7 +189,19 @@ int check_command(const CheckArgs& a) {
               sc.rebuild_trigger, sc.rebuild_trigger > 0.5 ? " (above 0.5: contacts can be missed)" : "");
   std::printf("memory       ≈ %.1f MiB (CPU backend)\n",
               run_memory_bytes(static_cast<double>(sc.grains.size()), sc.walls.size()) / (1024.0 * 1024.0));
-  const std::vector<std::string> problems = run_size_problems(sc, ts, static_cast<double>(sc.grains.size()));
+  std::vector<std::string> problems = run_size_problems(sc, ts, static_cast<double>(sc.grains.size()));
+  if (problems.empty() && sc.stability.enabled) {
+    // The run's first stability check, made here: a grain placed inside a wall (or overlapping
+    // another) is a scene error, not an instability at step 0.
+    BackendOptions one;
+    one.threads = 1;
+    Scene stepped = sc;
+    stepped.dt = ts.dt;
+    const HealthReport first = make_backend("cpu", stepped, one)->check_health(health_limits(stepped));
+    if (!first.ok())
+      problems.push_back(sc.source_path + ": the grains as placed fail the run's first stability check: " +
+                         describe(first) + "; move them (or the walls) apart");
+  }
   if (!problems.empty()) throw SceneError(problems);
   std::printf("ok: %s is valid\n", ls.scene.source_path.c_str());
   return 0;

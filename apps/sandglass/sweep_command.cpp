@@ -55,6 +55,11 @@ int sweep_command(const SweepArgs& a) {
   const HopperSpec& h = *base.scene.hopper;
   const double d = h.sizes.largest();
   const std::vector<double> widths = parse_outlets(a.outlets, d);
+  // The scene's own rule for hopper.outlet_width, before any run: not after the runs, in the fit.
+  for (double w : widths)
+    if (!(w < h.width))
+      throw std::runtime_error("--outlet: " + outlet_label(w, d).substr(7) + " (" + std::to_string(w) +
+                               " m) is not smaller than the hopper's width (" + std::to_string(h.width) + " m)");
   const std::string out = a.out.empty() ? "sandglass-output/" + base.scene.name + "-sweep" : a.out;
   ensure_directory(out);
   BackendOptions opt;

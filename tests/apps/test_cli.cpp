@@ -9,6 +9,7 @@
 #include "core/backend/backend.h"
 #include "support/cli.h"
 #include "support/impact_harness.h"
+#include "support/scene_samples.h"
 
 namespace sg {
 namespace {
@@ -34,6 +35,21 @@ TEST(Cli, RunsThatWouldTakeNoStepOrAFramePerStepAreRefusedBeforeStepping) {
   EXPECT_NE(frames.output.find("--every 1e-09: 1e-09 s is shorter than a time step"), std::string::npos)
       << frames.output;
   EXPECT_EQ(frames.output.find("progress"), std::string::npos) << frames.output;
+}
+
+TEST(Cli, CheckRefusesGrainsPlacedInsideAWall) {
+  const std::string dir = test::fresh_temp_dir("cli_in_wall");
+  std::system(("mkdir -p '" + dir + "'").c_str());
+  std::ofstream(dir + "/in_wall.toml") << test::edited(test::kParticles, "position = [0.02, 0.0, 0.01]",
+                                                       "position = [0.02, 0.0, -0.001]");
+  const test::CliResult r = test::run_sandglass("check " + dir + "/in_wall.toml");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("in_wall.toml: the grains as placed fail the run's first stability check: step 0"),
+            std::string::npos)
+      << r.output;
+  EXPECT_EQ(r.output.find("ok:"), std::string::npos) << r.output;
+  std::ofstream(dir + "/fine.toml") << test::kParticles;
+  EXPECT_EQ(test::run_sandglass("check " + dir + "/fine.toml").code, 0);
 }
 
 TEST(Cli, BadSceneExitsWithFileLineAndKey) {

@@ -18,13 +18,19 @@ TEST(Sweep, RefusesBadOutletLists) {
   r = test::run_sandglass("sweep --outlet 4d,6d");
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.output.find("at least 3 widths"), std::string::npos) << r.output;
+  // The default hopper is 0.16 m = 40 d wide: 100 d is refused before any run, as the scene's key would be.
+  r = test::run_sandglass("sweep --outlet 4d,6d,100d --out " + test::fresh_temp_dir("sweep_wide"));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.output.find("--outlet: 100d (0.4"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("is not smaller than the hopper's width (0.16"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("sweep: D0"), std::string::npos) << r.output;
 }
 
 TEST(Sweep, RunsEachOutletAndFitsBeverloo) {
   const std::string dir = test::fresh_temp_dir("sweep");
-  const test::CliResult r =
-      test::run_sandglass("sweep " + test::source_dir() + "/tests/data/scenes/small_hopper.toml --outlet 4d,5d,6d " +
-                          "--time 0.6 --backend cpu --threads 2 --out " + dir);
+  const test::CliResult r = test::run_sandglass("sweep " + test::source_dir() +
+                                                "/tests/data/scenes/small_hopper.toml --outlet 4d,5d,6d " +
+                                                "--time 0.6 --backend cpu --threads 2 --out " + dir);
   ASSERT_EQ(r.code, 0) << r.output;
   const std::string table = test::read_text(dir + "/sweep.csv");
   EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), 4) << table;
