@@ -46,7 +46,8 @@ std::string written(const std::string& name, const std::string& text) {
 TEST(HopperReference, WhatIsWrittenIsReadBack) {
   for (int seeds : {1, 3}) {
     const HopperAccuracyRun r = reference(seeds);
-    const HopperAccuracyRun back = read_hopper_reference(written("ref" + std::to_string(seeds), hopper_reference_json(r, key())), key());
+    const HopperAccuracyRun back =
+        read_hopper_reference(written("ref" + std::to_string(seeds), hopper_reference_json(r, key())), key());
     EXPECT_EQ(back.backend, r.backend);
     EXPECT_EQ(back.made_by, r.made_by) << "the build that made it, not the one that read it";
     EXPECT_EQ(back.dt_over_rayleigh, r.dt_over_rayleigh);
@@ -81,7 +82,10 @@ TEST(HopperReference, AFileWithoutAVersionIsReadAsMadeByAnUnknownBuild) {
 
 TEST(HopperReference, AnotherConfigurationIsRefusedNamingTheKey) {
   const std::string path = written("ref_key", hopper_reference_json(reference(1), key()));
-  struct Case { void (*change)(HopperReferenceKey&); std::string says; };
+  struct Case {
+    void (*change)(HopperReferenceKey&);
+    std::string says;
+  };
   const Case cases[] = {
       {[](HopperReferenceKey& k) { k.grains = 2000; }, "key.grains is 3000, this sweep has 2000"},
       {[](HopperReferenceKey& k) { k.end_time = 1.5; }, "key.end_time_s is 2.5, this sweep has 1.5"},
@@ -121,6 +125,38 @@ TEST(HopperReference, AFileThatIsNotAReferenceIsRefused) {
   const std::string m = message(written("ref_missing", text));
   EXPECT_NE(m.find("ref_missing.json: "), std::string::npos) << m;
   EXPECT_NE(m.find("skin_d"), std::string::npos) << m;
+}
+
+// A corrupt or hand-edited value must not pass as a reference: each is refused, naming the field.
+TEST(HopperReference, EveryFieldIsCheckedAndNamed) {
+  const std::string good = hopper_reference_json(reference(3), key());
+  struct Case {
+    std::string from, to, says;
+  };
+  const Case cases[] = {
+      {"\"uncertainty_kg_per_s\": 0.0011876", "\"uncertainty_kg_per_s\": -0.0011876",
+       "flow_rate.uncertainty_kg_per_s is -0.0011876; it must be ≥ 0 kg/s"},
+      {"\"kg_per_s\": 0.09947226857123", "\"kg_per_s\": -0.09947226857123", "flow_rate.kg_per_s is -0.0994"},
+      {"\"seeds\": 3", "\"seeds\": 0", "seeds is 0; it must be a whole number ≥ 1"},
+      {"\"seeds\": 3", "\"seeds\": 2.5", "seeds is 2.5; it must be a whole number ≥ 1"},
+      {"\"skin_d\": 0.3", "\"skin_d\": \"0.3\"", "skin_d is 0.3; a number > 0 is required"},
+      {"\"scatter_m\": 0.00041", "\"scatter_m\": -1", "arch_height.scatter_m is -1"},
+      {"\"valid\": true", "\"valid\": \"yes\"", "flow_rate.valid is yes; true or false is required"},
+      {"\"seeds\": 3,", "\"seeds\": 3,\n  \"seeds\": 30,", "the key \"seeds\" occurs twice in one object"},
+  };
+  for (const Case& c : cases) {
+    std::string text = good;
+    const auto at = text.find(c.from);
+    ASSERT_NE(at, std::string::npos) << c.from << "\n" << text;
+    text.replace(at, c.from.size(), c.to);
+    try {
+      read_hopper_reference(written("ref_corrupt", text), key());
+      ADD_FAILURE() << "accepted " << c.to;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("ref_corrupt.json: "), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(c.says), std::string::npos) << c.to << ": " << e.what();
+    }
+  }
 }
 
 }  // namespace
