@@ -221,7 +221,13 @@ void add_run_options(CLI::App& cmd, RunArgs& run) {
   cmd.add_option("--time", run.time, "Simulated time to run, s (overrides time.end_time)")->check(kPositive);
   cmd.add_option("--seed", run.seed,
                  "Random seed (overrides the scene's seed): the hopper is filled again with it and it "
-                 "places recycled grains; hopper and silo scenes only");
+                 "places recycled grains; hopper and silo scenes only")
+      ->check(CLI::Validator(
+          [](std::string& t) {
+            const bool ok = !t.empty() && t.size() <= 19 && t.find_first_not_of("0123456789") == std::string::npos;
+            return ok ? std::string() : "give a whole number from 0 to 9999999999999999999";
+          },
+          "SEED"));
   cmd.add_option("--replicas", run.replicas,
                  "Run N independent replicas of the scene at once (seeds seed, seed + 1, ...; the scene's "
                  "[replicas] lists may set seeds, outlet widths and grain counts); outputs in DIR/replica_NNN/")
@@ -256,6 +262,16 @@ void add_run_options(CLI::App& cmd, RunArgs& run) {
 #endif
   add_render_options(&cmd, run.view, true);
   add_readback_option(&cmd, run.view);
+  // The picture flags draw frames: without --frames or --movie they would be ignored, so refuse them.
+  cmd.parse_complete_callback([&cmd]() {
+    if (cmd.count("--frames") || cmd.count("--movie")) return;
+    for (const char* f :
+         {"--every", "--size", "--colour-map", "--speed-range", "--gl", "--camera", "--samples", "--no-hud",
+          "--no-colour-bar", "--region", "--inset", "--dim-recycled", "--heat-map", "--readback-buffers"})
+      if (cmd.count(f))
+        throw CLI::ValidationError(f, "sets how frames are drawn: give --frames DIR (with --every) or --movie "
+                                      "FILE.mp4 too, or leave it out");
+  });
 }
 
 int run_command(const RunArgs& given) {

@@ -17,16 +17,36 @@ namespace {
 double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
+
+// A check of one text flag at parse time (so that a bad value is CLI11's exit code, before any work):
+// the view made from that flag alone must be valid.
+CLI::Validator view_check(std::string RenderArgs::*field) {
+  return CLI::Validator(
+      [field](std::string& text) {
+        RenderArgs a;
+        a.*field = text;
+        try {
+          view_options(a);
+        } catch (const std::exception& e) {
+          const std::string why = e.what();  // "--size \"12\": ..."; CLI11 names the flag itself
+          return why.rfind("--", 0) == 0 && why.find(' ') != std::string::npos ? why.substr(why.find(' ') + 1) : why;
+        }
+        return std::string();
+      },
+      "");
+}
 }  // namespace
 
 void add_render_options(CLI::App* cmd, RenderArgs& a, bool heat_map) {
   cmd->add_option(
-      "--size", a.size,
-      "Frame size WxH in pixels (default 1280x720), or auto[:H]: H px high (720), as wide as the scene needs");
+         "--size", a.size,
+         "Frame size WxH in pixels (default 1280x720), or auto[:H]: H px high (720), as wide as the scene needs")
+      ->check(view_check(&RenderArgs::size));
   cmd->add_option("--colour-map", a.colour_map, "Speed colour map: viridis (default) or turbo")
       ->check(CLI::IsMember({"viridis", "turbo"}));
   cmd->add_option("--speed-range", a.speed_range,
-                  "Fixed colour range LO:HI in m/s (default: 0 … a round number above sqrt(2 g D0) for a hopper)");
+                  "Fixed colour range LO:HI in m/s (default: 0 … a round number above sqrt(2 g D0) for a hopper)")
+      ->check(view_check(&RenderArgs::speed_range));
   cmd->add_option("--gl", a.gl, "OpenGL platform: auto, egl-device, egl-surfaceless, osmesa (or SANDGLASS_GL)")
       ->check(CLI::IsMember({"auto", "egl-device", "egl-surfaceless", "osmesa"}));
   cmd->add_option("--camera", a.camera, "auto (front for quasi-2D, orbit for 3D), front or orbit")
@@ -35,7 +55,8 @@ void add_render_options(CLI::App* cmd, RenderArgs& a, bool heat_map) {
   cmd->add_flag("!--no-hud", a.hud, "No panel of scene, time, grains and flow rate");
   cmd->add_flag("!--no-colour-bar", a.colour_bar, "No colour bar (the scene then takes the whole width)");
   cmd->add_option("--region", a.region,
-                  "Frame only X0:X1,Z0:Z1 (m), e.g. -0.06:0.06,-0.01:0.05 for the outlet region (default: all)");
+                  "Frame only X0:X1,Z0:Z1 (m), e.g. -0.06:0.06,-0.01:0.05 for the outlet region (default: all)")
+      ->check(view_check(&RenderArgs::region));
   cmd->add_flag("--inset", a.inset,
                 "A magnified inset of the outlet region with every arch and the ideal semicircle, h/D0 of each");
   cmd->add_flag("--dim-recycled", a.dim_recycled,
@@ -108,6 +129,8 @@ render::ViewOptions view_options(const RenderArgs& a) {
       ok = ok && *end == '\0' && colon + 1 < a.speed_range.size();
     }
     if (!ok) throw std::invalid_argument("--speed-range \"" + a.speed_range + "\": expected LO:HI in m/s, e.g. 0:1.5");
+    if (!std::isfinite(r.min) || !std::isfinite(r.max))
+      throw std::invalid_argument("--speed-range \"" + a.speed_range + "\": LO and HI must be finite numbers in m/s");
     v.speed_range = r;
   }
   if (!a.region.empty()) {
@@ -116,6 +139,8 @@ render::ViewOptions view_options(const RenderArgs& a) {
     if (std::sscanf(a.region.c_str(), "%lf:%lf,%lf:%lf%c", &r[0], &r[1], &r[2], &r[3], &tail) != 4)
       throw std::invalid_argument("--region \"" + a.region +
                                   "\": expected X0:X1,Z0:Z1 in m, e.g. -0.06:0.06,-0.01:0.05");
+    if (!std::all_of(r, r + 4, [](double x) { return std::isfinite(x); }))
+      throw std::invalid_argument("--region \"" + a.region + "\": every bound must be a finite number in m");
     v.region = render::ViewOptions::Region{r[0], r[1], r[2], r[3]};
   }
   v.camera = a.camera == "front"   ? render::ViewOptions::CameraKind::Front

@@ -52,6 +52,29 @@ TEST(Cli, CheckRefusesGrainsPlacedInsideAWall) {
   EXPECT_EQ(test::run_sandglass("check " + dir + "/fine.toml").code, 0);
 }
 
+TEST(Cli, BadOrPointlessRunFlagsAreCli11ErrorsBeforeAnyWork) {
+  struct Case {
+    std::string args, says;
+  };
+  const Case cases[] = {
+      {"--seed -4", "--seed: give a whole number from 0 to"},
+      {"--seed 12x", "--seed: give a whole number from 0 to"},
+      {"--frames F --every 0.01 --size 12", "--size: \"12\": expected WIDTHxHEIGHT in pixels"},
+      {"--frames F --every 0.01 --speed-range nan:1", "--speed-range: \"nan:1\": LO and HI must be finite numbers"},
+      {"--frames F --every 0.01 --region nan:1,0:1", "--region: \"nan:1,0:1\": every bound must be a finite number"},
+      {"--every 0.1", "--every: sets how frames are drawn: give --frames DIR"},
+      {"--size 640x480", "--size: sets how frames are drawn"},
+      {"--colour-map turbo", "--colour-map: sets how frames are drawn"},
+  };
+  for (const Case& c : cases) {
+    const test::CliResult r = test::run_sandglass("run --time 0.01 --out " + test::fresh_temp_dir("cli_flags") + " " +
+                                                  c.args);
+    EXPECT_EQ(r.code, 105) << c.args << "\n" << r.output;
+    EXPECT_NE(r.output.find(c.says), std::string::npos) << c.args << "\n" << r.output;
+    EXPECT_EQ(r.output.find("scene  "), std::string::npos) << c.args << "\n" << r.output;
+  }
+}
+
 TEST(Cli, BadSceneExitsWithFileLineAndKey) {
   const std::string dir = test::fresh_temp_dir("cli_bad");
   std::system(("mkdir -p '" + dir + "'").c_str());
@@ -174,8 +197,8 @@ TEST(Cli, SeedFillsTheHopperAgain) {
   for (const char* bad : {"-1", "1x", "99999999999999999999"}) {
     const test::CliResult b = test::run_sandglass("run " + scene + " --backend cpu --time 0.001 --seed " + bad +
                                                   " --out " + dir + "/bad");
-    EXPECT_NE(b.code, 0) << bad;
-    EXPECT_NE(b.output.find("--seed " + std::string(bad) + ": give a whole number"), std::string::npos) << b.output;
+    EXPECT_EQ(b.code, 105) << bad;  // CLI11's code for a value it refuses
+    EXPECT_NE(b.output.find("--seed: give a whole number"), std::string::npos) << b.output;
   }
   // A fill with no randomness (no jitter at fill_spacing = 1, one size) that deletes what discharges:
   // every seed would give the same run, so --seed is refused; with recycling it only warns.

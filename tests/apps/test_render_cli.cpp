@@ -123,16 +123,16 @@ TEST(RenderCli, TheColourRangeIsTheSameInEveryFrameOfARun) {
 TEST(RenderCli, BadFlagsNameTheFlagAndWhatIsAllowed) {
   const test::CliResult size = test::run_sandglass("bench-render --grains 10 --size 1920");
   EXPECT_NE(size.code, 0);
-  EXPECT_NE(size.output.find("--size \"1920\": expected WIDTHxHEIGHT"), std::string::npos) << size.output;
+  EXPECT_NE(size.output.find("--size: \"1920\": expected WIDTHxHEIGHT"), std::string::npos) << size.output;
   const test::CliResult range = test::run_sandglass("bench-render --grains 10 --size 64x64 --speed-range 2");
   EXPECT_NE(range.code, 0);
-  EXPECT_NE(range.output.find("--speed-range \"2\": expected LO:HI"), std::string::npos) << range.output;
+  EXPECT_NE(range.output.find("--speed-range: \"2\": expected LO:HI"), std::string::npos) << range.output;
   const test::CliResult region = test::run_sandglass("bench-render --grains 10 --size 64x64 --region 0:1");
   EXPECT_NE(region.code, 0);
-  EXPECT_NE(region.output.find("--region \"0:1\": expected X0:X1,Z0:Z1"), std::string::npos) << region.output;
+  EXPECT_NE(region.output.find("--region: \"0:1\": expected X0:X1,Z0:Z1"), std::string::npos) << region.output;
   const test::CliResult size_auto = test::run_sandglass("bench-render --grains 10 --size auto:9");
   EXPECT_NE(size_auto.code, 0);
-  EXPECT_NE(size_auto.output.find("--size \"auto:9\": expected auto, auto:HEIGHT"), std::string::npos)
+  EXPECT_NE(size_auto.output.find("--size: \"auto:9\": expected auto, auto:HEIGHT"), std::string::npos)
       << size_auto.output;
   const test::CliResult gl = test::run_sandglass("bench-render --gl vulkan");
   EXPECT_NE(gl.code, 0);
