@@ -1,5 +1,7 @@
 #include "apps/sandglass/render_command.h"
 
+#include <cctype>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -24,7 +26,15 @@ namespace sg::app {
 
 void add_render_command_options(CLI::App& cmd, RenderCommandArgs& a) {
   cmd.add_option("snapshot", a.snapshot, "Snapshot written by sandglass run")->required()->check(CLI::ExistingFile);
-  cmd.add_option("-o,--output", a.output, "PNG to write")->required();
+  cmd.add_option("-o,--output", a.output, "PNG to write")
+      ->required()
+      ->check(CLI::Validator(
+          [](std::string& path) {
+            std::string ext = path.size() >= 4 ? path.substr(path.size() - 4) : "";
+            for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+            return ext == ".png" ? std::string() : "\"" + path + "\": render writes PNG only; name the file *.png";
+          },
+          "FILE.png"));
   cmd.add_option("--scene", a.scene, "Scene file for the walls and framing (default: none, frame the grains)")
       ->check(CLI::ExistingFile);
   add_render_options(&cmd, a.view, true);
@@ -34,10 +44,34 @@ void add_render_command_options(CLI::App& cmd, RenderCommandArgs& a) {
       ->check(CLI::IsMember({"free-fall", "contacts", "vz", "vx"}));
 }
 
+namespace {
+// Every grain must be drawable: a NaN or far-flung position (which would be dropped, or shrink the
+// framed scene to nothing) or a radius that is not a length is refused, naming the grain.
+void check_drawable(const ParticleState& s, const std::string& path) {
+  constexpr double kFar = 1e6;  // m: no hopper is a thousand kilometres across
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double c[3] = {s.x[i], s.y[i], s.z[i]};
+    const char* what = nullptr;
+    double value = 0;
+    for (int k = 0; k < 3 && !what; ++k)
+      if (!std::isfinite(c[k]) || std::abs(c[k]) > kFar) what = "position", value = c[k];
+    if (!what && !(s.radius[i] > 0 && s.radius[i] < kFar)) what = "radius", value = s.radius[i];
+    if (!what) continue;
+    char msg[256];
+    std::snprintf(msg, sizeof msg, "%s: grain %zu (id %d) has %s %g m; ", path.c_str(), i, s.id[i], what, value);
+    throw std::runtime_error(std::string(msg) +
+                             (what[0] == 'p' ? "positions must be finite and within 1e6 m"
+                                             : "radii must be > 0 and below 1e6 m") +
+                             ": the snapshot is damaged, or not of a run");
+  }
+}
+}  // namespace
+
 int render_command(const RenderCommandArgs& a) {
   view_options(a.view);  // the flags' mistakes before the snapshot is read
   double time = 0;
   const ParticleState state = read_vtu(a.snapshot, &time);
+  check_drawable(state, a.snapshot);
   std::vector<GrainInstance> grains(state.size());
   Scene scene;
   if (!a.scene.empty()) {

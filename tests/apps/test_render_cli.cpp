@@ -2,10 +2,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 
+#include "core/io/vtu_writer.h"
 #include "render/image.h"
 #include "render/scene_builder.h"
 #include "support/cli.h"
@@ -118,6 +120,37 @@ TEST(RenderCli, TheColourRangeIsTheSameInEveryFrameOfARun) {
   for (int y = int(bar.y); y < 240; ++y)
     for (int x = int(bar.x) - 1; x < 320; ++x) differ += std::memcmp(first.at(x, y), last.at(x, y), 3) != 0;
   EXPECT_EQ(differ, 0) << "the colour bar changed between t = 0 and t = 0.3 s";
+}
+
+// Grains that cannot be drawn are refused by name before any OpenGL is set up (so this runs anywhere).
+TEST(RenderCli, ASnapshotWithGrainsThatCannotBeDrawnIsRefused) {
+  const std::string dir = test::fresh_temp_dir("render_bad_grains");
+  std::filesystem::create_directories(dir);
+  struct Case {
+    double z, radius;
+    std::string says;
+  };
+  const Case cases[] = {{std::nan(""), 0.002, "grain 1 (id 1) has position nan m; positions must be finite"},
+                        {1e300, 0.002, "grain 1 (id 1) has position 1e+300 m"},
+                        {0.01, -0.002, "grain 1 (id 1) has radius -0.002 m; radii must be > 0"},
+                        {0.01, 1e9, "grain 1 (id 1) has radius 1e+09 m"}};
+  for (const Case& c : cases) {
+    ParticleState s;
+    s.resize(2);
+    s.id = {0, 1};
+    s.radius = {0.002, c.radius};
+    s.mass = {1e-4, 1e-4};
+    s.z = {0.01, c.z};
+    const std::string snap = dir + "/bad.vtu";
+    write_vtu(snap, make_host_view(s), 0.0);
+    const test::CliResult r = test::run_sandglass("render " + snap + " -o " + dir + "/bad.png");
+    EXPECT_EQ(r.code, 1) << r.output;
+    EXPECT_NE(r.output.find(snap + ": " + c.says), std::string::npos) << r.output;
+    EXPECT_FALSE(std::filesystem::exists(dir + "/bad.png"));
+  }
+  const test::CliResult jpg = test::run_sandglass("render " + dir + "/bad.vtu -o " + dir + "/out.jpg");
+  EXPECT_EQ(jpg.code, 105) << jpg.output;
+  EXPECT_NE(jpg.output.find("render writes PNG only; name the file *.png"), std::string::npos) << jpg.output;
 }
 
 TEST(RenderCli, BadFlagsNameTheFlagAndWhatIsAllowed) {
