@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <functional>
 #include <cstdio>
 #include <iostream>
@@ -150,10 +151,17 @@ void print_scene_header(const Scene& s, const TimeStepReport& ts) {
   std::printf("scene        %s (%s)\n", s.name.c_str(), s.source_path.c_str());
   std::printf("grains       %zu, walls %zu, materials %zu\n", s.grains.size(), s.walls.size(), s.materials.size());
   std::printf("Rayleigh     T_R = %.4g s\n", ts.rayleigh_time);
-  std::printf("Hertz        t_c = %.4g s at %.3g m/s (%s)\n", ts.contact_time, ts.impact_speed,
-              ts.impact_speed_source.c_str());
-  std::printf("time step    dt = %.4g s = %.3f T_R = t_c/%.1f\n", ts.dt, ts.dt_over_rayleigh,
-              ts.dt_over_contact > 0 ? 1.0 / ts.dt_over_contact : 0.0);
+  const bool hertz = std::isfinite(ts.contact_time) && ts.contact_time > 0 && ts.dt_over_contact > 0;
+  if (hertz)
+    std::printf("Hertz        t_c = %.4g s at %.3g m/s (%s)\n", ts.contact_time, ts.impact_speed,
+                ts.impact_speed_source.c_str());
+  else
+    std::printf("Hertz        no contact time: the impact speed is %.3g m/s (%s); give time.expected_impact_speed\n",
+                ts.impact_speed, ts.impact_speed_source.c_str());
+  if (hertz)
+    std::printf("time step    dt = %.4g s = %.3f T_R = t_c/%.1f\n", ts.dt, ts.dt_over_rayleigh,
+                1.0 / ts.dt_over_contact);
+  else std::printf("time step    dt = %.4g s = %.3f T_R\n", ts.dt, ts.dt_over_rayleigh);
   std::printf("run          %.4g s simulated, %.0f steps\n", s.end_time, s.end_time / ts.dt);
 }
 

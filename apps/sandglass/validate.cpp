@@ -99,6 +99,8 @@ void add_validate_options(CLI::App& cmd, ValidateArgs& a) {
   cmd.add_option("--out", a.out, "Output folder (default sandglass-output/validation)");
   cmd.add_option("--precision", a.precision, "CUDA backend: float (default) or double")
       ->check(CLI::IsMember({"float", "double"}));
+  cmd.add_option("--threads", a.threads, "CPU threads (default 1: each impact scene holds one or two grains)")
+      ->check(CLI::Range(1, 4096));
 }
 
 int validate_command(const ValidateArgs& args) {
@@ -107,7 +109,7 @@ int validate_command(const ValidateArgs& args) {
   const Reference ref;
   {
     BackendOptions opt;
-    opt.threads = 1;
+    opt.threads = args.threads;
     opt.precision = args.precision;
     const auto probe = make_backend(args.backend, validation_scene("chung_ooi_1_glass.toml"), opt);
     std::printf("validation   Chung & Ooi (2011) impact tests 1, 2, 3, 5, 6, 7 on the %s backend\n",
@@ -119,7 +121,7 @@ int validate_command(const ValidateArgs& args) {
   Rows rows;
   std::vector<CurvePoint> curve;
   BackendOptions opt;
-  opt.threads = 1;
+  opt.threads = args.threads;
   opt.precision = args.precision;
   const Context cx{ref, args.backend, opt, rows};
   run_all_benchmarks(cx, curve);

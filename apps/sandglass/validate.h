@@ -13,6 +13,7 @@ struct ValidateArgs {
   std::string backend = "auto";  // cpu | cuda | auto (CUDA when a GPU is present)
   std::string out;               // output folder; empty = sandglass-output/validation
   std::string precision;         // CUDA: float (default) | double
+  int threads = 1;               // CPU threads (the impact scenes hold one or two grains)
 };
 
 // Exit code of a validation in which at least one checked case is out of its tolerance.

@@ -35,7 +35,8 @@ const char* health_issue_name(HealthIssue issue) {
     case HealthIssue::None: return "healthy";
     case HealthIssue::NonFinite: return "non-finite state (NaN or Inf in position, velocity or spin)";
     case HealthIssue::OutsideDomain: return "grain outside the domain";
-    case HealthIssue::TooFast: return "speed beyond the fastest fall the domain allows";
+    case HealthIssue::TooFast:
+      return "speed beyond the fastest fall the domain allows (or half the smallest radius per step)";
     case HealthIssue::InsideWall: return "grain centre inside a wall";
     case HealthIssue::WallOverlap: return "grain-wall overlap beyond the limit";
     case HealthIssue::GrainOverlap: return "grain-grain overlap beyond the limit";

@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -402,6 +403,21 @@ LoadedScene parse_document(const toml::table& doc, const std::string& source, Di
                      "because time.allow_unsafe_dt = true");
   else if (ts.dt_over_rayleigh > kDtWarnFraction)
     diag.warning(line, key, "dt = " + frac.str() + " T_R is above 0.2 T_R; contacts may be under-resolved");
+  // A grain that travels more than half the smallest radius in one step can step over a contact
+  // (two grains at ±5000 m/s passed through each other): judged on the grains' own speeds.
+  double vmax = 0, rmin = std::numeric_limits<double>::infinity();
+  for (const ExplicitGrain& g : s.grains) {
+    vmax = std::max(vmax, std::sqrt(glm::dot(g.velocity, g.velocity)));
+    rmin = std::min(rmin, g.radius);
+  }
+  if (vmax * ts.dt > 0.5 * rmin) {
+    std::ostringstream m;
+    m.precision(3);
+    m << "the fastest grain (" << vmax << " m/s) travels " << vmax * ts.dt << " m per step of dt = " << ts.dt
+      << " s, more than half the smallest radius (" << 0.5 * rmin << " m): contacts could be stepped over";
+    if (s.allow_unsafe_dt) diag.warning(line, key, m.str() + "; running anyway because time.allow_unsafe_dt = true");
+    else diag.error(line, key, m.str() + "; lower dt or the speeds, or set time.allow_unsafe_dt = true");
+  }
   if (!diag.errors.empty()) throw SceneError(diag.errors);
   s.dt = ts.dt;
   out.warnings = diag.warnings;

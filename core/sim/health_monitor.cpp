@@ -3,6 +3,7 @@
 #include "core/io/byte_stream.h"
 
 #include <algorithm>
+#include <limits>
 #include <chrono>
 #include <cmath>
 
@@ -16,6 +17,12 @@ double largest_diameter(const Scene& s) {
   double d = s.hopper ? s.hopper->sizes.largest() : 0.0;
   for (const auto& g : s.grains) d = std::max(d, 2.0 * g.radius);
   return d;
+}
+
+double smallest_radius(const Scene& s) {
+  double r = s.hopper ? 0.5 * s.hopper->sizes.smallest() : std::numeric_limits<double>::infinity();
+  for (const auto& g : s.grains) r = std::min(r, g.radius);
+  return r;
 }
 
 }  // namespace
@@ -56,6 +63,8 @@ HealthLimits health_limits(const Scene& s) {
   lim.domain_hi = hi + Vec3d{margin, margin, margin};
   // A scene at rest without gravity has no speed to compare with: then one diameter per millisecond.
   lim.max_speed = st.speed_factor * (fastest > 0 ? fastest : largest_diameter(s) / 1e-3);
+  // Faster than half the smallest radius per step, a grain can step over a contact (tunnel).
+  if (s.dt > 0) lim.max_speed = std::min(lim.max_speed, 0.5 * smallest_radius(s) / s.dt);
   return lim;
 }
 

@@ -64,6 +64,12 @@ RunSummary summarize_run(Simulation& sim, double wall_seconds, int threads, cons
     r.flow_rate.note = sc.hopper ? "the outlet did not open before the end of the run" : "no outlet in this scene";
     return r;
   }
+  // Nothing drives a discharge without gravity along the outlet's axis: a rate of 0 ± 0 would read as
+  // a measured result.
+  if (sc.hopper && !(std::abs(sc.gravity.z) > 0)) {
+    r.flow_rate.note = "no gravity along the hopper's axis (physics.gravity z = 0): nothing drives the discharge";
+    return r;
+  }
   std::vector<double> t, m;
   double t_end = ts.empty() ? r.simulated_time : ts.back().time;  // an unstable replica's records end early
   const bool deleting = sc.hopper && !sim.recycling();            // as the run ends (the GUI may have switched it)

@@ -75,6 +75,24 @@ TEST(Cli, BadOrPointlessRunFlagsAreCli11ErrorsBeforeAnyWork) {
   }
 }
 
+TEST(Cli, WithoutGravityNoFlowRateIsReportedAndNoContactTimeIsMadeUp) {
+  const std::string dir = test::fresh_temp_dir("cli_no_gravity");
+  std::system(("mkdir -p '" + dir + "'").c_str());
+  std::ofstream(dir + "/zero_g.toml") << test::read_text(test::source_path("tests/data/scenes/small_hopper.toml"))
+                                      << "\n[physics]\ngravity = [0.0, 0.0, 0.0]\n";
+  const test::CliResult c = test::run_sandglass("check " + dir + "/zero_g.toml");
+  EXPECT_EQ(c.code, 0) << c.output;
+  EXPECT_NE(c.output.find("Hertz        no contact time: the impact speed is 0 m/s"), std::string::npos) << c.output;
+  EXPECT_EQ(c.output.find("t_c/0"), std::string::npos) << c.output;
+  const test::CliResult r = test::run_sandglass("run " + dir + "/zero_g.toml --time 0.2 --no-snapshots --out " + dir +
+                                                "/out");
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("flow rate    not measured: no gravity along the hopper's axis"), std::string::npos)
+      << r.output;
+  const nlohmann::json j = nlohmann::json::parse(test::read_text(dir + "/out/summary.json"));
+  EXPECT_FALSE(j["mean_flow_rate"]["valid"].get<bool>());
+}
+
 TEST(Cli, BadSceneExitsWithFileLineAndKey) {
   const std::string dir = test::fresh_temp_dir("cli_bad");
   std::system(("mkdir -p '" + dir + "'").c_str());

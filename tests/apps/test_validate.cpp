@@ -53,7 +53,8 @@ std::vector<Required> required_cases() {
   const double none = std::nan("");
   std::vector<Required> req;
   for (const char* m : {"glass", "limestone"})
-    for (const char* q : {"delta_max_um", "f_max_kN", "t_c_us", "rebound_ratio"}) req.push_back({"1", m, "non_attractive", q, none});
+    for (const char* q : {"delta_max_um", "f_max_kN", "t_c_us", "rebound_ratio"})
+      req.push_back({"1", m, "non_attractive", q, none});
   for (const char* m : {"al_alloy", "mg_alloy"})
     for (const char* q : {"delta_max_um", "f_max_kN", "t_c_us"}) req.push_back({"2", m, "non_attractive", q, none});
   for (const char* m : {"al_oxide", "cast_iron"})
@@ -64,7 +65,8 @@ std::vector<Required> required_cases() {
       for (const char* q : {"psi_out", "Omega_out"}) req.push_back({"5", m, "non_attractive", q, psi});
   for (const char* m : {"al_alloy", "nylon"})
     for (double w : {10.0, 20.0, 40.0})
-      for (const char* q : {"vt_out_m_s", "spin_out_rad_s", "vn_out_m_s"}) req.push_back({"6", m, "non_attractive", q, w});
+      for (const char* q : {"vt_out_m_s", "spin_out_rad_s", "vn_out_m_s"})
+        req.push_back({"6", m, "non_attractive", q, w});
   for (const char* m : {"al_alloy", "copper"}) {
     for (const char* q : {"spin0_out_rad_s", "spin1_out_rad_s", "vt0_out_m_s", "vt1_out_m_s", "rebound_ratio"})
       req.push_back({"7a", m, "non_attractive", q, 10.0});
@@ -87,7 +89,7 @@ class Validate : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     out_ = new std::string(test::fresh_temp_dir("validate_cpu"));
-    result_ = new test::CliResult(test::run_sandglass("validate --backend cpu --out " + *out_));
+    result_ = new test::CliResult(test::run_sandglass("validate --backend cpu --threads 2 --out " + *out_));
   }
   static void TearDownTestSuite() {
     delete out_;
@@ -116,9 +118,9 @@ void expect_every_required_case_passes(const std::string& dir) {
     for (const auto& r : rows)
       if (matches(r, q)) {
         ++found;
-        EXPECT_EQ(r.at("result"), "pass") << "test " << q.test << " " << q.material << " " << q.normal_force << " "
-                                          << q.quantity << " at " << q.value << ": measured " << r.at("measured")
-                                          << ", expected " << r.at("expected");
+        EXPECT_EQ(r.at("result"), "pass")
+            << "test " << q.test << " " << q.material << " " << q.normal_force << " " << q.quantity << " at " << q.value
+            << ": measured " << r.at("measured") << ", expected " << r.at("expected");
       }
     EXPECT_EQ(found, 1) << "test " << q.test << " " << q.material << " " << q.normal_force << " " << q.quantity
                         << " at " << q.value;
@@ -186,8 +188,8 @@ TEST(ValidateCli, BadFlagsAreRejected) {
   // Without a GPU the CUDA backend says why instead of validating the CPU (with one:
   // CudaValidate.EveryRequiredCasePassesInFloatAndDouble).
   if (!cuda_available(nullptr)) {
-    const test::CliResult r =
-        test::run_sandglass("validate --backend cuda --out " + test::fresh_temp_dir("validate_cuda"));
+    const test::CliResult r = test::run_sandglass("validate --backend cuda --out " +
+                                                  test::fresh_temp_dir("validate_cuda"));
     EXPECT_EQ(r.code, 1) << r.output;
     EXPECT_NE(r.output.find("--backend cuda: not available"), std::string::npos) << r.output;
   }
@@ -199,8 +201,8 @@ TEST(CudaValidate, EveryRequiredCasePassesInFloatAndDouble) {
   SKIP_WITHOUT_GPU();
   for (const char* precision : {"double", "float"}) {
     const std::string out = test::fresh_temp_dir(std::string("validate_cuda_") + precision);
-    const test::CliResult r =
-        test::run_sandglass(std::string("validate --backend cuda --precision ") + precision + " --out " + out);
+    const test::CliResult r = test::run_sandglass(std::string("validate --backend cuda --precision ") + precision +
+                                                  " --out " + out);
     EXPECT_EQ(r.code, 0) << precision << ":\n" << r.output;
     EXPECT_NE(r.output.find(" 0 fail;"), std::string::npos) << precision << ":\n" << r.output;
     expect_every_required_case_passes(out);

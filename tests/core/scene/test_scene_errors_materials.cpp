@@ -47,6 +47,19 @@ TEST(SceneWarnings, ARigidWallWithoutRestitutionOrFrictionSaysWhatEachPairGets) 
   EXPECT_NE(w[0].find("perspex–glass μ = 0.5"), std::string::npos) << w[0];
 }
 
+// Two grains at ±5000 m/s would pass through each other in one step: refused on their own speeds.
+TEST(SceneErrors, GrainsFastEnoughToStepOverAContactAreRefused) {
+  std::string text = edited(kParticles, "dt = 5e-7", "dt_fraction = 0.1");
+  text = edited(text, "position = [0.0, 0.0, 0.01]\n", "position = [0.0, 0.0, 0.01]\nvelocity = [5000.0, 0.0, 0.0]\n");
+  text = edited(text, "position = [0.02, 0.0, 0.01]\n",
+                "position = [0.02, 0.0, 0.01]\nvelocity = [-5000.0, 0.0, 0.0]\n");
+  EXPECT_TRUE(rejected(text, line_of(text, "dt_fraction = 0.1"), "time.dt_fraction",
+                       {"the fastest grain (5e+03 m/s) travels", "more than half the smallest radius",
+                        "contacts could be stepped over"}));
+  EXPECT_FALSE(loads(edited(text, "dt_fraction = 0.1", "dt_fraction = 0.1\nallow_unsafe_dt = true")).empty());
+  EXPECT_TRUE(loads(edited(text, "dt_fraction = 0.1", "dt_fraction = 0.01")).empty());
+}
+
 TEST(SceneErrors, UnknownMaterialOfAParticle) {
   const std::string text = edited(kParticles, "radius = 0.005\nmaterial = \"steel\"\n\n",
                                   "radius = 0.005\nmaterial = \"stele\"\n\n");

@@ -2,6 +2,8 @@
 // Random extreme scenes are in test_stress_random.cpp. Filter: --gtest_filter='Stress*'.
 #include <gtest/gtest.h>
 
+#include <memory>
+
 #include <cmath>
 #include <cstdio>
 
@@ -65,8 +67,8 @@ TEST(StressDtSweep, HealthyUpToHalfTRAndDetectedBeyond) {
   }
   std::printf("blow-up threshold of the landing column: first failure at dt = %.2f T_R\n", threshold);
   RecordProperty("blow_up_dt_over_TR", std::to_string(threshold));
-  EXPECT_GT(threshold, 0.5);   // healthy up to the refusal limit
-  EXPECT_LE(threshold, 4.0);   // and detection fires
+  EXPECT_GT(threshold, 0.5);  // healthy up to the refusal limit
+  EXPECT_LE(threshold, 4.0);  // and detection fires
 }
 
 // One grain fired at a wall at v = fraction × d/dt, stiff (steel-like) or soft; the wall is a plane or a
@@ -89,15 +91,25 @@ TEST(StressWalls, GrainsFiredAtWallsBounceOrAreStopped) {
       s.grains.push_back(g);
       s.end_time = 400 * s.dt;
       s.stability.check_every = s.dt;  // every step: a crossing is caught before it completes
-      Simulation sim(s, "cpu", BackendOptions{1, "", true});
+      // From 0.25 d/dt (half a radius per step: fast enough to step over a contact) the first check, in
+      // the constructor, stops the run at step 0 with the grain where it started.
+      std::unique_ptr<Simulation> sim;
       bool stopped = false;
       try {
-        sim.run_until(s.end_time);
+        sim = std::make_unique<Simulation>(s, "cpu", BackendOptions{1, "", true});
+        sim->run_until(s.end_time);
       } catch (const InstabilityError& e) {
         stopped = true;
-        std::printf("%s at %.2f d/dt (%.3g m/s): stopped: %s\n", rectangle ? "plate" : "plane", fraction, speed, e.what());
+        std::printf("%s at %.2f d/dt (%.3g m/s): stopped: %s\n", rectangle ? "plate" : "plane", fraction, speed,
+                    e.what());
+        EXPECT_TRUE(sim || fraction >= 0.25) << fraction << " d/dt: stopped at step 0 below the tunnelling speed";
       }
-      const ParticleView v = stopped ? sim.backend().checkpoint_view() : sim.backend().host_view();
+      ParticleState initial;
+      initial.resize(1);
+      initial.z[0] = g.position.z, initial.vz[0] = g.velocity.z;
+      const ParticleView v = !sim      ? make_host_view(initial)
+                             : stopped ? sim->backend().checkpoint_view()
+                                       : sim->backend().host_view();
       EXPECT_GT(v.z[0], 0.0) << (rectangle ? "plate" : "plane") << " at " << fraction << " d/dt: behind the wall";
       if (!stopped) {
         EXPECT_GT(v.vz[0], 0.0) << fraction << " d/dt: did not bounce";
