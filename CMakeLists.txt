@@ -24,6 +24,13 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)  # libeigen3-dev
 find_package(nlohmann_json 3 REQUIRED)       # nlohmann-json3-dev
 find_package(OpenMP REQUIRED COMPONENTS CXX) # libgomp (g++)
 
+# ---- fuzzing: a build of the fuzz targets alone (clang, libFuzzer, ASan/UBSan; tools/fuzz.sh) ------
+option(SANDGLASS_FUZZ "Build only the libFuzzer targets (configure with CXX=clang++)" OFF)
+if(SANDGLASS_FUZZ)
+  add_subdirectory(fuzz)
+  return()
+endif()
+
 # ---- CUDA: optional language ---------------------------------------------------------------------
 set(SANDGLASS_HAVE_CUDA OFF)
 if(SANDGLASS_CUDA)

@@ -1,5 +1,6 @@
 #include "gui/gui_script.h"
 
+#include <cmath>
 #include <cstdlib>
 #include <sstream>
 #include <stdexcept>
@@ -15,19 +16,28 @@ struct VerbShape {
   const char* usage;
 };
 constexpr VerbShape kVerbs[] = {
-    {"open", "", "open"},           {"close", "", "close"},
-    {"play", "?", "play [N]"},      {"pause", "", "pause"},
-    {"step", "", "step"},           {"reset", "", "reset"},
-    {"restart", "", "restart"},     {"speed", "n", "speed N"},
+    {"open", "", "open"},
+    {"close", "", "close"},
+    {"play", "?", "play [N]"},
+    {"pause", "", "pause"},
+    {"step", "", "step"},
+    {"reset", "", "reset"},
+    {"restart", "", "restart"},
+    {"speed", "n", "speed N"},
     {"recycling", "w", "recycling on|off"},
     {"toggle", "w", "toggle free-fall|arch|heat-map|colour-bar"},
     {"set", "ww", "set free-fall|arch|heat-map|colour-bar on|off"},
     {"edit", "wn", "edit outlet_width|friction|restitution|dt_fraction|grain_count VALUE"},
-    {"click", "nn", "click X Y"},   {"click-grain", "n", "click-grain ID"},
-    {"zoom", "n", "zoom F"},        {"pan", "nn", "pan DX DY"},
-    {"orbit", "nn", "orbit DAZIMUTH DELEVATION"}, {"camera-reset", "", "camera-reset"},
-    {"frames", "n", "frames N"},    {"screenshot", "w", "screenshot FILE.png"},
-    {"movie", "w", "movie FILE.mp4 | movie stop"}, {"quit", "", "quit"},
+    {"click", "nn", "click X Y"},
+    {"click-grain", "n", "click-grain ID"},
+    {"zoom", "n", "zoom F"},
+    {"pan", "nn", "pan DX DY"},
+    {"orbit", "nn", "orbit DAZIMUTH DELEVATION"},
+    {"camera-reset", "", "camera-reset"},
+    {"frames", "n", "frames N"},
+    {"screenshot", "w", "screenshot FILE.png"},
+    {"movie", "w", "movie FILE.mp4 | movie stop"},
+    {"quit", "", "quit"},
 };
 
 const char* const kOverlays[] = {"free-fall", "arch", "heat-map", "colour-bar"};
@@ -87,7 +97,11 @@ std::vector<ScriptCommand> parse_script(const std::string& text) {
       if (args[k] == 'w') continue;
       char* end = nullptr;
       const double x = std::strtod(cmd.words[k].c_str(), &end);
-      if (end == cmd.words[k].c_str() || *end != '\0') throw std::invalid_argument(where + "\"" + cmd.words[k] + "\" is not a number; expected " + shape->usage);
+      if (end == cmd.words[k].c_str() || *end != '\0')
+        throw std::invalid_argument(where + "\"" + cmd.words[k] + "\" is not a number; expected " + shape->usage);
+      if (!std::isfinite(x))
+        throw std::invalid_argument(where + "\"" + cmd.words[k] + "\" is not a finite number; expected " +
+                                    shape->usage);
       cmd.numbers.push_back(x);
     }
     // The words that must be one of a list.
@@ -98,9 +112,13 @@ std::vector<ScriptCommand> parse_script(const std::string& text) {
     if (cmd.verb == "toggle") check(one_of(cmd.words[0], kOverlays));
     if (cmd.verb == "set") check(one_of(cmd.words[0], kOverlays) && (cmd.words[1] == "on" || cmd.words[1] == "off"));
     if (cmd.verb == "edit") check(one_of(cmd.words[0], kEditKeys));
-    if (cmd.verb == "play" && !cmd.numbers.empty()) check(cmd.numbers[0] >= 1 && cmd.numbers[0] == double((long long)cmd.numbers[0]));
-    if (cmd.verb == "speed" || cmd.verb == "frames") check(cmd.numbers[0] >= 1 && cmd.numbers[0] == double((long long)cmd.numbers[0]));
-    if (cmd.verb == "zoom") check(cmd.numbers[0] > 0);
+    if (cmd.verb == "play" && !cmd.numbers.empty())
+      check(cmd.numbers[0] >= 1 && cmd.numbers[0] == double((long long)cmd.numbers[0]));
+    if (cmd.verb == "speed" || cmd.verb == "frames")
+      check(cmd.numbers[0] >= 1 && cmd.numbers[0] == double((long long)cmd.numbers[0]));
+    // A zoom is a factor on the view: beyond 1e-6 … 1e6 the camera leaves the scene's scale altogether.
+    if (cmd.verb == "zoom" && !(cmd.numbers[0] >= 1e-6 && cmd.numbers[0] <= 1e6))
+      throw std::invalid_argument(where + "the factor must be in [1e-6, 1e6]; expected " + shape->usage);
     out.push_back(std::move(cmd));
   }
   return out;

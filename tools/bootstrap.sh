@@ -19,6 +19,7 @@ packages=(cmake ninja-build g++ pkg-config
           libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri libosmesa6-dev libimgui-dev libstb-dev fonts-dejavu-core
           python3-matplotlib python3-numpy  # plots: tools/plot_statistics.py, tools/plot_accuracy.py
           clang-format git  # tools/check_format.sh, run by the test job (Debian 12's clang-format is version 14)
+          clang  # tools/fuzz.sh: libFuzzer with ASan/UBSan, a short run in the test job
           libglfw3-dev xvfb xauth  # sandglass gui; its test runs in Xvfb
           libopenmpi-dev openmpi-bin)  # mpirun -n K sandglass study
 missing=()
@@ -53,5 +54,7 @@ case "$job" in
     # One test at a time: several tests use all cores through OpenMP, and OpenMP slows down badly
     # when its threads must share cores with another process.
     ctest --test-dir "$build" --output-on-failure --timeout 900
+    # The readers of user files (scenes, snapshots) under libFuzzer for 30 s each; a crash fails the job.
+    "$root/tools/fuzz.sh" 30
     ;;
 esac

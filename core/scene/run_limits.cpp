@@ -1,7 +1,9 @@
 #include "core/scene/run_limits.h"
 
 #include <cmath>
+#include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -20,13 +22,26 @@ double run_memory_bytes(double grains, std::size_t walls) {
 }
 
 double available_memory_bytes() {
+  double free = 0;
   std::ifstream in("/proc/meminfo");
   std::string key;
   double kib = 0;
   std::string unit;
   while (in >> key >> kib >> unit)
-    if (key == "MemAvailable:") return kib * 1024.0;
-  return 0;
+    if (key == "MemAvailable:") free = kib * 1024.0;
+  // SANDGLASS_MEMORY_LIMIT=8G (K, M, G or bytes): as if the machine had no more (a shared machine, a
+  // job's share, the fuzz targets).
+  if (const char* env = std::getenv("SANDGLASS_MEMORY_LIMIT")) {
+    char* end = nullptr;
+    double limit = std::strtod(env, &end);
+    if (end != env && limit > 0) {
+      if (*end == 'K' || *end == 'k') limit *= 1024.0;
+      else if (*end == 'M' || *end == 'm') limit *= 1024.0 * 1024.0;
+      else if (*end == 'G' || *end == 'g') limit *= 1024.0 * 1024.0 * 1024.0;
+      free = free > 0 ? std::min(free, limit) : limit;
+    }
+  }
+  return free;
 }
 
 std::vector<std::string> run_size_problems(const Scene& s, const TimeStepReport& ts, double grains) {

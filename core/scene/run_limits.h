@@ -21,7 +21,8 @@ constexpr double kMaxFillSitesPerLayer = 1e7;  // lattice sites of one layer of 
 // wall springs and a dense packing's ~14 neighbours per grain (partner, id, spring), bytes.
 double run_memory_bytes(double grains, std::size_t walls);
 
-// MemAvailable of /proc/meminfo, bytes (0 when it cannot be read: no check is made then).
+// MemAvailable of /proc/meminfo, or SANDGLASS_MEMORY_LIMIT (bytes, or with K, M or G) when that is
+// lower, bytes (0 when neither can be read: no check is made then).
 double available_memory_bytes();
 
 // What makes the run of `s` (with `replica_grains` grains in all, every replica counted) unbounded:
