@@ -84,6 +84,7 @@ TEST_F(CliCheckpoint, ARunKilledAtSeveralMomentsAndResumedWritesTheUninterrupted
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("checkpoint   " + whole + "/checkpoint.sgc, every 0.02 s simulated"), std::string::npos)
       << r.output;
+  EXPECT_EQ(r.output.find("ETA -"), std::string::npos) << r.output;  // the last report lands at or past the end
   int killed = 0;
   for (double delay : {0.0, 0.4, 0.9}) {
     const std::string out = path("killed_" + std::to_string(killed++));

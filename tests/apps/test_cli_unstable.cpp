@@ -57,6 +57,14 @@ TEST(CliUnstable, ABlowUpWithTheChecksOffIsAClearErrorNotASuccess) {
   EXPECT_NE(r.output.find("error: the run blew up by t = "), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("[stability] enabled = false"), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find("done "), std::string::npos) << r.output;
+  // With the checks on, at a coarse cadence (the blow-up falls between two checks): exit 3 and the
+  // last healthy state, never a signal.
+  std::ofstream(dir + "/checked.toml") << scene << "\n[stability]\ncheck_every = 0.005\n";
+  const test::CliResult c = test::run_sandglass("run " + dir + "/checked.toml --out " + dir +
+                                                "/checked --no-snapshots");
+  EXPECT_EQ(c.code, 3) << c.output;
+  EXPECT_NE(c.output.find("error: unstable run stopped at step "), std::string::npos) << c.output;
+  EXPECT_NE(test::read_text(dir + "/checked/particles_last_good.csv").find("id,x,y,z"), std::string::npos);
 }
 
 // What a command prints must reach its destination: stdout on a full device is an error.
