@@ -44,7 +44,7 @@ cmake --build "$build" --parallel "$(nproc)"
 case "$job" in
   demo)
     # The default hopper with a movie of its discharge (30 frames per simulated second, real time).
-    "$build/bin/sandglass" run --out "$root/sandglass-output/hopper_default" \
+    "$build/bin/sandglass" run --overwrite --out "$root/sandglass-output/hopper_default" \
       --movie "$root/sandglass-output/hopper_default/discharge.mp4" --fps 30 --size 1280x720
     ;;
   test)

@@ -111,10 +111,10 @@ fi
 if has movie; then
   run movie-encoder $B/sandglass_movie_bench
   # The movie path against none: the default scene on the GPU for 3 s, 30 frames per simulated second at 1080p.
-  run run-no-movie $B/sandglass run --backend cuda --time 3 --no-snapshots --out "$out/run-no-movie"
-  run run-movie $B/sandglass run --backend cuda --time 3 --no-snapshots --out "$out/run-movie" \
+  run run-no-movie $B/sandglass run --overwrite --backend cuda --time 3 --no-snapshots --out "$out/run-no-movie"
+  run run-movie $B/sandglass run --overwrite --backend cuda --time 3 --no-snapshots --out "$out/run-movie" \
       --movie "$out/discharge.mp4" --fps 30 --size 1920x1080
-  run run-frames $B/sandglass run --backend cuda --time 3 --no-snapshots --out "$out/run-frames" \
+  run run-frames $B/sandglass run --overwrite --backend cuda --time 3 --no-snapshots --out "$out/run-frames" \
       --frames "$out/frames" --every 0.5 --size 1280x720
 fi
 if has switches; then
@@ -124,9 +124,9 @@ if has switches; then
     { cat "$root/assets/scenes/hopper_default.toml"; printf '\n[%s]\nenabled = false\n' "$v"; } >"$out/no-$v.toml"
   done
   for pass in 1 2; do
-    run sw-all-on-$pass $B/sandglass run --backend cuda --time 3 --no-snapshots --out "$out/sw-all-on"
-    run sw-no-statistics-$pass $B/sandglass run "$out/no-statistics.toml" --backend cuda --time 3 --no-snapshots --out "$out/sw-no-stat"
-    run sw-no-stability-$pass $B/sandglass run "$out/no-stability.toml" --backend cuda --time 3 --no-snapshots --out "$out/sw-no-stab"
+    run sw-all-on-$pass $B/sandglass run --overwrite --backend cuda --time 3 --no-snapshots --out "$out/sw-all-on"
+    run sw-no-statistics-$pass $B/sandglass run --overwrite "$out/no-statistics.toml" --backend cuda --time 3 --no-snapshots --out "$out/sw-no-stat"
+    run sw-no-stability-$pass $B/sandglass run --overwrite "$out/no-stability.toml" --backend cuda --time 3 --no-snapshots --out "$out/sw-no-stab"
   done
 fi
 if has racecheck; then
@@ -145,12 +145,12 @@ fi
 if has replicas; then
   run bench-replicas $B/sandglass bench --backend cuda --replicas "${REPLICAS:-1,16,64,256}" --json "$out/bench_replicas.json"
   SANDGLASS_PROFILE=1 run bench-replicas-phases $B/sandglass bench --backend cuda --replicas 64
-  run run-replicas $B/sandglass run --replicas 4 --backend cuda --time 0.8 --no-snapshots --out /tmp/gpu-check-replicas
+  run run-replicas $B/sandglass run --overwrite --replicas 4 --backend cuda --time 0.8 --no-snapshots --out /tmp/gpu-check-replicas
 fi
 if has long; then
   # The same run as the CPU reference in docs/benchmarks.md (run --time 6.5: W over [0.9, 6.5] s).
-  run long-float $B/sandglass run --backend cuda --time "${LONG_TIME:-6.5}" --no-snapshots --out "$out/long-float"
-  run long-double $B/sandglass run --backend cuda --precision double --time "${LONG_TIME:-6.5}" --no-snapshots --out "$out/long-double"
+  run long-float $B/sandglass run --overwrite --backend cuda --time "${LONG_TIME:-6.5}" --no-snapshots --out "$out/long-float"
+  run long-double $B/sandglass run --overwrite --backend cuda --precision double --time "${LONG_TIME:-6.5}" --no-snapshots --out "$out/long-double"
 fi
 if has accuracy; then
   # Run time against error on the GPU (docs/accuracy.md): the impact benchmarks, then the default hopper

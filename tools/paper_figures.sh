@@ -52,7 +52,7 @@ simulate() {
   [ -n "$threads" ] && common+=(--threads "$threads")
   mkdir -p "$out"
   echo "== run: default scene, fields, arches, centre line -> $out/run"
-  "$sandglass" run ${scene:+"$scene"} "${common[@]}" --no-snapshots --out "$out/run"
+  "$sandglass" run ${scene:+"$scene"} "${common[@]}" --no-snapshots --overwrite --out "$out/run"
   echo "== sweep: outlets $outlets -> $out/sweep"
   "$sandglass" sweep ${scene:+"$scene"} --outlet "$outlets" "${common[@]}" --out "$out/sweep"
 }
