@@ -230,12 +230,8 @@ void add_run_options(CLI::App& cmd, RunArgs& run) {
   cmd.add_option("--seed", run.seed,
                  "Random seed (overrides the scene's seed): the hopper is filled again with it and it "
                  "places recycled grains; hopper and silo scenes only")
-      ->check(CLI::Validator(
-          [](std::string& t) {
-            const bool ok = !t.empty() && t.size() <= 19 && t.find_first_not_of("0123456789") == std::string::npos;
-            return ok ? std::string() : "give a whole number from 0 to 9999999999999999999";
-          },
-          "SEED"));
+      ->check(CLI::Validator([](std::string& t) { return is_seed_text(t) ? std::string() : std::string(kSeedRule); },
+                             "SEED"));
   cmd.add_option("--replicas", run.replicas,
                  "Run N independent replicas of the scene at once (seeds seed, seed + 1, ...; the scene's "
                  "[replicas] lists may set seeds, outlet widths and grain counts); outputs in DIR/replica_NNN/")

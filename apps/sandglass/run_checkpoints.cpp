@@ -32,8 +32,7 @@ bool same_fill(const std::vector<ExplicitGrain>& a, const std::vector<ExplicitGr
 }
 
 std::uint64_t parse_seed(const std::string& seed_text) {
-  if (seed_text.empty() || seed_text.size() > 19 || seed_text.find_first_not_of("0123456789") != std::string::npos)
-    throw std::runtime_error("--seed " + seed_text + ": give a whole number from 0 to 9999999999999999999");
+  if (!is_seed_text(seed_text)) throw std::runtime_error("--seed " + seed_text + ": " + kSeedRule);
   return std::stoull(seed_text);
 }
 
@@ -69,8 +68,7 @@ void set_outlet(Scene& scene, const std::string& text) {
   if (!(w[0] < span))
     throw std::runtime_error("--outlet " + text + ": the outlet must be narrower than the hopper (" +
                              std::to_string(span) + " m)");
-  scene.hopper->outlet_width = w[0];
-  scene.walls[scene.outlet_wall].slot_half_width = 0.5 * w[0];
+  set_outlet_width(scene, w[0]);
 }
 
 // The flags a checkpoint records, one "key=value" per line; `refill` says whether --seed filled the
@@ -176,6 +174,10 @@ void refuse_unbounded(const Scene& scene, const RunArgs& a) {
 }
 
 }  // namespace
+
+bool is_seed_text(const std::string& t) {
+  return !t.empty() && t.size() <= 19 && t.find_first_not_of("0123456789") == std::string::npos;
+}
 
 RunStart prepare_run(const RunArgs& given) {
   RunStart s;

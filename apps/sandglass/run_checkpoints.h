@@ -29,6 +29,10 @@ struct RunStart {
   std::chrono::steady_clock::time_point started;  // when this process began the run (prepare_run)
 };
 
+// A --seed: decimal digits, at most 19 (so that it fits 64 bits), else kSeedRule says what to give.
+bool is_seed_text(const std::string& text);
+inline constexpr const char* kSeedRule = "give a whole number from 0 to 9999999999999999999";
+
 // Loads the scene (or the checkpoint's), checks the flags that go together, applies the overrides.
 RunStart prepare_run(const RunArgs& given);
 

@@ -11,6 +11,7 @@
 #include "core/scene/replicas.h"
 #include "core/io/atomic_file.h"
 #include "core/scene/embedded_scene.h"
+#include "core/scene/hopper_builder.h"
 #include "core/scene/scene_loader.h"
 #include "core/sim/run_output.h"
 #include "core/sim/run_summary.h"
@@ -73,8 +74,7 @@ int sweep_command(const SweepArgs& a) {
   const double g = std::sqrt(glm::dot(base.scene.gravity, base.scene.gravity));
   for (double w : widths) {
     Scene s = base.scene;
-    s.hopper->outlet_width = w;
-    s.walls[s.outlet_wall].slot_half_width = 0.5 * w;
+    set_outlet_width(s, w);
     if (a.time > 0) s.end_time = a.time;
     const std::string dir = "/" + outlet_label(w, d);
     std::fprintf(stderr, "sweep: D0 = %.4g m (%.3g d) ...\n", w, w / d);

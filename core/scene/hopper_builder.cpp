@@ -131,6 +131,11 @@ void rebuild_hopper_walls(Scene& s) {
   std::copy(fresh.begin(), fresh.end(), s.walls.begin() + first);
 }
 
+void set_outlet_width(Scene& s, double width) {
+  s.hopper->outlet_width = width;
+  s.walls.at(s.outlet_wall).slot_half_width = 0.5 * width;
+}
+
 bool refill_hopper(Scene& s, std::uint64_t seed, double& top_z) {
   if (!s.hopper) return false;
   std::vector<ExplicitGrain> grains;

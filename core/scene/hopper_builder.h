@@ -35,6 +35,10 @@ double sample_diameter(const SizeDistribution& d, std::mt19937_64& rng);
 // bottom up. Returns false (grains untouched) if they do not fit below the hopper height.
 bool rain_hopper_grains(const HopperSpec& h, std::uint64_t seed, std::vector<ExplicitGrain>& grains, double& top_z);
 
+// Give s's hopper (or silo) an outlet `width` m wide: the spec and the outlet wall's slot together.
+// The caller checks the width against the scene's rule (0 < width < hopper width).
+void set_outlet_width(Scene& s, double width);
+
 // Fill s's hopper again with seed `seed` (the lattice jitter and the size draws), replacing s.grains and
 // setting s.seed, which also seeds the recycler's placement of discharged grains. Returns false (s
 // untouched) if the fill does not fit below the hopper height; top_z is then the height it needs, m.

@@ -95,10 +95,7 @@ std::vector<Scene> replica_scenes(const Scene& scene) {
     Scene s = scene;
     s.replicas = ReplicaSpec{};
     HopperSpec& h = *s.hopper;
-    if (!rs.outlet_width.empty()) {
-      h.outlet_width = rs.outlet_width[r];
-      s.walls.at(s.outlet_wall).slot_half_width = 0.5 * h.outlet_width;
-    }
+    if (!rs.outlet_width.empty()) set_outlet_width(s, rs.outlet_width[r]);
     if (!rs.grain_count.empty()) h.grain_count = rs.grain_count[r];
     double top_z = 0;
     if (!refill_hopper(s, replica_seed(scene, r), top_z)) {

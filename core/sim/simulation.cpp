@@ -175,6 +175,13 @@ void Simulation::set_recycling(bool recycle) {
   switches_.recycling = recycle;
 }
 
+void Simulation::open_outlet_by_itself() {
+  backend_->set_slot_open(base().outlet_wall, true);
+  for (Lane& l : lanes_) l.health.set_slot_open(base().outlet_wall, true);
+  switches_.outlet_open = true;
+  open_time_ = static_cast<double>(step_) * base().dt;
+}
+
 void Simulation::run_until(double t) {
   const std::uint64_t end = steps_for(t);
   while (step_ < end && !all_stopped() && !stop_requested()) {
@@ -194,12 +201,7 @@ void Simulation::run_until(double t) {
     step_ = next;
     const double now = static_cast<double>(step_) * base().dt;
 
-    if (base().outlet_wall >= 0 && !switches_.outlet_open && step_ >= switches_.open_step) {
-      backend_->set_slot_open(base().outlet_wall, true);
-      for (Lane& l : lanes_) l.health.set_slot_open(base().outlet_wall, true);
-      switches_.outlet_open = true;
-      open_time_ = now;
-    }
+    if (base().outlet_wall >= 0 && !switches_.outlet_open && step_ >= switches_.open_step) open_outlet_by_itself();
     if (step_ % check_every_ == 0) handle_discharge();
     if (health_every_ && step_ % health_every_ == 0) check_health();
     if (step_ % sample_every_ == 0) sample();

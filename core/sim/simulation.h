@@ -157,6 +157,7 @@ class Simulation {
   // replicas and recycles them to the top of its fill, or removes them.
   void discharge(const GrainSelection& gone, const std::function<bool(int, const Vec3d&, double)>& leaves);
   void close_through_the_stream();  // set_outlet_open(false) during a discharge
+  void open_outlet_by_itself();     // at the scene's settle time (open_step), now
   void sample();
   void sample_fields();   // one field snapshot, on the backend's side when it can
   void collect_fields();  // move the backend's field sums into the fields

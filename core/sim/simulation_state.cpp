@@ -88,7 +88,6 @@ void Simulation::restore_state(ByteReader& in) {
 void Simulation::continue_from(ByteReader& in) {
   step_ = read_head(in, lanes_.size());
   backend_->restore_state(in, true);
-  const double now = static_cast<double>(step_) * base().dt;
   open_time_ = -1, particle_steps_ = 0, step_seconds_ = 0, health_seconds_ = 0;
   checkpoint_first_.clear();
   for (int r = 0; r < replica_count(); ++r) {
@@ -100,12 +99,8 @@ void Simulation::continue_from(ByteReader& in) {
     l.failure.reset();
   }
   // The outlet opens now if this run's settle time has passed (the saved fill's gate is shut).
-  if (base().outlet_wall >= 0 && switches_.open_step != UINT64_MAX && step_ >= switches_.open_step) {
-    backend_->set_slot_open(base().outlet_wall, true);
-    for (Lane& l : lanes_) l.health.set_slot_open(base().outlet_wall, true);
-    switches_.outlet_open = true;
-    open_time_ = now;
-  }
+  if (base().outlet_wall >= 0 && switches_.open_step != UINT64_MAX && step_ >= switches_.open_step)
+    open_outlet_by_itself();
   check_health();
   sample();
 }
