@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "support/cli.h"
+#include "support/gpu_skip.h"
 #include "support/paths.h"
 #include "support/temp_dir_test.h"
 
@@ -23,9 +24,9 @@ namespace fs = std::filesystem;
 std::string scene() { return test::source_dir() + "/tests/data/scenes/small_hopper.toml"; }
 
 // The run's flags: 0.3 s of the 500-grain hopper (opens at 0.15 s), a checkpoint every 0.02 s.
-std::string run_flags(const std::string& out, int threads) {
-  return "run " + scene() + " --backend cpu --time 0.3 --checkpoint-every 0.02 --threads " + std::to_string(threads) +
-         " --out " + out;
+std::string run_flags(const std::string& out, int threads, const std::string& backend = "cpu") {
+  return "run " + scene() + " --backend " + backend + " --time 0.3 --checkpoint-every 0.02 --threads " +
+         std::to_string(threads) + " --out " + out;
 }
 
 // summary.json without what differs between two processes (wall times, threads, the resume).
@@ -99,6 +100,21 @@ TEST_F(CliCheckpoint, ARunKilledAtSeveralMomentsAndResumedWritesTheUninterrupted
     EXPECT_TRUE(temporaries(out).empty());
     expect_same_outputs(whole, out);
   }
+}
+
+TEST_F(CliCheckpoint, OnTheGpuARunKilledAndResumedWritesTheUninterruptedFiles) {
+  SKIP_WITHOUT_GPU();
+  const std::string whole = path("whole");
+  const test::CliResult r = test::run_sandglass(run_flags(whole, 2, "cuda"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("checkpoint   " + whole + "/checkpoint.sgc, every 0.02 s simulated"), std::string::npos)
+      << r.output;
+  const std::string out = path("killed");
+  const test::CliResult k = run_and_signal(run_flags(out, 2, "cuda"), out, 0.0, "-9");
+  ASSERT_TRUE(fs::exists(out + "/checkpoint.sgc")) << k.output;
+  const test::CliResult resumed = test::run_sandglass("run --resume " + out);
+  ASSERT_EQ(resumed.code, 0) << resumed.output;
+  expect_same_outputs(whole, out);
 }
 
 TEST_F(CliCheckpoint, CtrlCWritesACheckpointAndTheOutputsSoFarAndExits130) {

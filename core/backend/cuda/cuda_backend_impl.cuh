@@ -1,6 +1,6 @@
 // CudaBackend<Real>: the CUDA backend's class, shared by its .cu drivers: cuda_backend.cu (set-up,
 // stepping, commands), cuda_rebuild.cu (neighbour rebuild and reorder), cuda_step_graph.cu,
-// cuda_sampling.cu and cuda_health.cu. Included only by those.
+// cuda_sampling.cu, cuda_health.cu and cuda_backend_state.cu (checkpoints). Included only by those.
 //
 // It holds one or more replicas of a scene (make_backend with several scenes): replica r's grains are
 // [first_[r], first_[r + 1]) of every per-grain array, each grain knows its replica (a row of ints_),
@@ -107,6 +107,11 @@ class CudaBackend final : public Backend {
   void remove_grains(const std::vector<char>& keep) override;
   BackendCounters counters() const override { return counters_; }
   bool uses_graph() const { return use_graph_; }
+  // Checkpoints (cuda_backend_state.cu): the device state as it is, downloaded; a restore uploads it
+  // and captures the step graph again.
+  bool writes_checkpoints() const override { return true; }
+  void save_state(ByteWriter& out) override;
+  void restore_state(ByteReader& in, bool grains_only) override;
 
  private:
   cuda::Grains<Real> grains();

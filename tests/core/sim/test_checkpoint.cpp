@@ -11,9 +11,9 @@
 
 #include "core/io/atomic_file.h"
 #include "core/io/byte_stream.h"
-#include "core/scene/replicas.h"
 #include "core/sim/checkpoint.h"
 #include "core/version.h"
+#include "support/checkpoint_runs.h"
 #include "support/scene_samples.h"
 #include "support/state_compare.h"
 #include "support/temp_dir_test.h"
@@ -21,20 +21,9 @@
 namespace sg {
 namespace {
 
-// The 60-grain test hopper opening at 0.05 s, fields from 0.02 s after; `replicas` adds two more of
-// other seeds, outlets and grain counts.
-Scene hopper(const std::string& discharge, bool replicas) {
-  std::string text = test::edited(test::kUnnamedHopper, "outlet_width = 0.012",
-                                  "outlet_width = 0.012\nsettle_time = 0.05\ndischarge = \"" + discharge + "\"");
-  text += "\n[flow]\nsteady_after = 0.02\n\n[statistics]\nsample_every = 0.002\n";
-  if (replicas)
-    text += "\n[replicas]\nseeds = [7, 8, 9]\noutlet_width = [0.012, 0.010, 0.016]\ngrain_count = [60, 50, 70]\n";
-  return test::load(text);
-}
+using test::scenes_of;
 
-std::vector<Scene> scenes_of(const Scene& s) {
-  return s.replicas.count > 0 ? replica_scenes(s) : std::vector<Scene>{s};
-}
+Scene hopper(const std::string& discharge, bool replicas) { return test::checkpoint_hopper(discharge, replicas); }
 
 BackendOptions threads(int n) {
   BackendOptions o;
@@ -42,12 +31,7 @@ BackendOptions threads(int n) {
   return o;
 }
 
-CheckpointRecipe recipe() {
-  CheckpointRecipe r;
-  r.build = sandglass_version();
-  r.scene_source = "test", r.scene_text = "# test", r.run_flags = "threads=2\n";
-  return r;
-}
+CheckpointRecipe recipe() { return test::test_recipe("threads=2\n"); }
 
 class CheckpointTest : public test::TempDirTest {
  protected:
@@ -71,21 +55,7 @@ class CheckpointTest : public test::TempDirTest {
     EXPECT_EQ(resumed.steps(), c.recipe.step);
     resumed.run(end, nullptr);
 
-    ASSERT_EQ(resumed.steps(), whole.steps());
-    for (int r = 0; r < whole.replica_count(); ++r) {
-      test::expect_same_series(resumed.timeseries(r), whole.timeseries(r), r);
-      test::expect_same_bits(resumed.replica_view(r), whole.replica_view(r), r);
-      ASSERT_EQ(resumed.fields(r) != nullptr, whole.fields(r) != nullptr);
-      if (!whole.fields(r)) continue;
-      EXPECT_GT(whole.fields(r)->snapshots(), 0u);
-      EXPECT_EQ(resumed.fields(r)->snapshot_weight(), whole.fields(r)->snapshot_weight());
-      const std::vector<double>& a = resumed.fields(r)->sums();
-      const std::vector<double>& b = whole.fields(r)->sums();
-      ASSERT_EQ(a.size(), b.size());
-      EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(double)), 0) << "replica " << r;
-      EXPECT_EQ(resumed.health(r).checks(), whole.health(r).checks());
-      EXPECT_EQ(resumed.health(r).energy_budget(), whole.health(r).energy_budget());
-    }
+    test::expect_same_run(resumed, whole);
   }
 };
 
