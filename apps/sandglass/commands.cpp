@@ -288,11 +288,13 @@ int run_command(const RunArgs& given) {
 
   BackendOptions opt;
   opt.threads = a.threads > 0 ? a.threads : omp_get_max_threads();
+  opt.tune_threads = a.threads <= 0;  // none given: follow the machine's load (thread_tuner.h)
   opt.precision = a.precision;
   if (scene.replicas.count > 0) return run_replicas(rs, opt);
   Simulation sim(scene, a.backend, opt);
   print_scene_header(sim.scene(), sim.time_step());
-  std::printf("backend      %s, %d threads\noutput       %s\n", sim.backend().name().c_str(), opt.threads, out.c_str());
+  std::printf("backend      %s, %d threads%s\noutput       %s\n", sim.backend().name().c_str(), opt.threads,
+              sim.thread_tuner() ? " (fewer while other processes hold cores)" : "", out.c_str());
 
   if (!rs.resume) start_from_checkpoint(rs, sim, {});  // --from: before the first snapshot
   RunOutput output(out, sim, a.snapshots, 0, rs.resume);
@@ -327,6 +329,9 @@ int run_command(const RunArgs& given) {
   std::printf("discharged   %lld grains, %.5g kg\n", static_cast<long long>(summary.discharged_grains),
               summary.discharged_mass);
   print_flow(summary);
+  if (summary.threads_final > 0)
+    std::printf("threads      %d at the end (%d probe slices, %d changes of the count)\n", summary.threads_final,
+                summary.thread_probes, summary.thread_changes);
   if (sim.health().enabled())
     std::printf("stability    %llu checks, healthy; %.3g s in checks = %.2f %% of the step time\n",
                 static_cast<unsigned long long>(sim.health().checks()), sim.health_seconds(),

@@ -247,6 +247,7 @@ int study_command(const StudyArgs& a) {
   // other ranks on its host.
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   opt.threads = a.threads > 0 ? a.threads : std::max(1, std::min(omp_get_max_threads(), cores / ranks.local_size()));
+  opt.tune_threads = a.threads <= 0;  // none given: follow the machine's load (thread_tuner.h)
   opt.precision = a.precision;
   if (ranks.size() > 1) opt.cuda_device = ranks.local_rank();  // one GPU per rank, round robin on the host
   auto announce = [&](const std::string& backend) {

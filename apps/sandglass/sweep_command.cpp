@@ -65,6 +65,7 @@ int sweep_command(const SweepArgs& a) {
   ensure_directory(out);
   BackendOptions opt;
   opt.threads = a.threads > 0 ? a.threads : omp_get_max_threads();
+  opt.tune_threads = a.threads <= 0;  // none given: follow the machine's load (thread_tuner.h)
   opt.precision = a.precision;
 
   std::vector<OutletRate> rates;

@@ -38,6 +38,8 @@ struct BackendOptions {
   // CUDA: the device to run on, modulo the device count (a study's MPI ranks pass their rank on the
   // host, so that K ranks share the host's GPUs round robin); -1: the CUDA runtime's current device.
   int cuda_device = -1;
+  // CPU: Simulation::run may change the thread count between slices (core/sim/thread_tuner.h).
+  bool tune_threads = false;
 };
 
 // Counters since the backend was made.
@@ -161,6 +163,9 @@ class Backend {
   // std::runtime_error when the bytes do not fit (another backend, replica count or wall count). The
   // default of both throws: the backend writes no checkpoints.
   virtual bool writes_checkpoints() const { return false; }
+  // CPU threads of the next steps (a backend whose results do not depend on it may change it between
+  // steps); false where the backend has no such count.
+  virtual bool set_threads(int) { return false; }
   virtual void save_state(ByteWriter& out);
   virtual void restore_state(ByteReader& in, bool grains_only);
 

@@ -40,6 +40,8 @@ RunSummary summarize_run(Simulation& sim, double wall_seconds, int threads, cons
   r.seed = sc.seed;
   r.backend = sim.backend().name();
   r.threads = threads;
+  if (const ThreadTuner* t = sim.thread_tuner())
+    r.threads_final = t->threads(), r.thread_probes = t->probes(), r.thread_changes = t->changes();
   r.grains = sim.initial_grains(replica);
   r.grains_final = static_cast<std::int64_t>(sim.replica_view(replica).count);
   r.steps = sim.steps();
@@ -124,6 +126,8 @@ std::string summary_json(const RunSummary& s) {
   if (s.interrupted) j["status"] = "interrupted";
   if (s.resumed_from >= 0) j["resumed_from_s"] = s.resumed_from;
   j["threads"] = s.threads;
+  if (s.threads_final > 0)
+    j["threads_tuned"] = {{"final", s.threads_final}, {"probes", s.thread_probes}, {"changes", s.thread_changes}};
   j["grains"] = s.grains;
   j["grains_final"] = s.grains_final;
   j["steps"] = s.steps;

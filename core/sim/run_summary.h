@@ -14,6 +14,9 @@ struct RunSummary {
   std::string scene, scene_file, backend;
   std::uint64_t seed = 0;  // the scene's random seed (fill jitter, size draws, recycler)
   int threads = 0;
+  // A run whose thread count was tuned (core/sim/thread_tuner.h): the count at its end, the probe
+  // slices and the switches; threads_final = 0 when it was not.
+  int threads_final = 0, thread_probes = 0, thread_changes = 0;
   std::int64_t grains = 0, grains_final = 0;
   std::uint64_t steps = 0, neighbor_rebuilds = 0;
   double dt = 0, dt_over_rayleigh = 0, rayleigh_time = 0, contact_time = 0;

@@ -58,6 +58,8 @@ Simulation::Simulation(const std::vector<Scene>& replicas, const std::string& ba
   lanes_.reserve(scenes.size());
   for (const Scene& s : scenes) lanes_.emplace_back(s);
   backend_ = make_backend(backend_kind, scenes, opt);
+  if (opt.tune_threads && opt.threads > 1 && backend_->set_threads(opt.threads))
+    tuner_ = std::make_unique<ThreadTuner>(opt.threads);
   const Scene& b = base();
   if (b.hopper) {
     switches_.open_step = steps_for(b.hopper->settle_time);
@@ -224,11 +226,16 @@ void Simulation::run(double end, const std::function<void(const Progress&)>& pro
   double slice = std::max(dt, std::min(end / 100.0, 200.0 * dt));
   while (static_cast<double>(step_) * dt < end - 0.5 * dt && !all_stopped()) {
     if (stop_requested()) return;
-    const double target = std::min(end, static_cast<double>(step_) * dt + slice);
+    const bool probe = tuner_ && tuner_->probing();
+    const double length = probe ? ThreadTuner::kProbeLength * slice : slice;
+    const double target = std::min(end, static_cast<double>(step_) * dt + std::max(dt, length));
+    const std::uint64_t slice_first = step_;
+    const auto slice_start = Clock::now();
     run_until(target);
+    if (tuner_) backend_->set_threads(tuner_->after_slice(step_ - slice_first, seconds_since(slice_start)));
     const double since = seconds_since(last);
-    if (since < 0.2 * report_seconds) slice *= 2.0;
-    else if (since > 2.0 * report_seconds && slice > dt) slice *= 0.5;
+    if (!probe && since < 0.2 * report_seconds) slice *= 2.0;  // a probe's short slice says nothing of it
+    else if (!probe && since > 2.0 * report_seconds && slice > dt) slice *= 0.5;
     if (progress && (since >= report_seconds || static_cast<double>(step_) * dt >= end - 0.5 * dt)) {
       Progress p;
       p.time = static_cast<double>(step_) * dt;

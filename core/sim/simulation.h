@@ -21,6 +21,7 @@
 #include "core/scene/scene.h"
 #include "core/scene/time_step.h"
 #include "core/sim/health_monitor.h"
+#include "core/sim/thread_tuner.h"
 #include "core/stats/fields.h"
 
 namespace sg {
@@ -76,6 +77,8 @@ class Simulation {
   void finish();
 
   Backend& backend() { return *backend_; }
+  // The thread tuner of a CPU run given no thread count (BackendOptions::tune_threads), else null.
+  const ThreadTuner* thread_tuner() const { return tuner_.get(); }
   int replica_count() const { return static_cast<int>(lanes_.size()); }
   // Replica r's scene as given, with dt resolved to the step in use (time_step().dt); constant for the
   // life of the Simulation: commands change the run state, not the scene.
@@ -177,6 +180,7 @@ class Simulation {
   TimeStepReport time_step_;
   std::vector<Lane> lanes_;
   std::unique_ptr<Backend> backend_;
+  std::unique_ptr<ThreadTuner> tuner_;
   std::vector<SnapshotHook> snapshot_hooks_;
   std::vector<std::size_t> checkpoint_first_;  // replica_first of every replica when the checkpoint was kept
 

@@ -48,6 +48,10 @@ class CpuBackend final : public Backend {
   // Checkpoints (cpu_backend_state.cpp): the arrays, lists and springs as they are, so a restored
   // backend steps on bit for bit.
   bool writes_checkpoints() const override { return true; }
+  bool set_threads(int n) override {
+    threads_ = n > 0 ? n : threads_;
+    return true;
+  }
   void save_state(ByteWriter& out) override;
   void restore_state(ByteReader& in, bool grains_only) override;
 
