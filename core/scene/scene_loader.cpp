@@ -11,6 +11,7 @@
 #include <cstring>
 #include <limits>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "core/scene/hopper_builder.h"
@@ -82,18 +83,19 @@ void read_output_section(TomlReader& top, Scene& s) {
   r.require(s.snapshot_every >= 0, "snapshot_every", "must be ≥ 0 s (0: no snapshots)");
   s.timeseries_every = r.number("timeseries_every", s.timeseries_every, "s");
   r.require(s.timeseries_every >= 0, "timeseries_every", "must be ≥ 0 s (0: every 1/200 of the run)");
-  if (r.has("checkpoint_every")) {
-    // A number is simulated seconds; a string a wall-clock time or "off" (checkpoint_cadence.h).
-    std::string text;
-    if (r.is_string("checkpoint_every")) text = r.string("checkpoint_every", "");
-    else if (auto v = r.optional_number("checkpoint_every", "s")) {
-      char b[32];
-      std::snprintf(b, sizeof b, "%.17g", *v);
-      text = b;
-    }
+  // A number is simulated seconds; a string a wall-clock time or "off" (checkpoint_cadence.h). Read
+  // (and so known to the unknown-key message) whether it is there or not.
+  std::optional<std::string> text;
+  if (r.is_string("checkpoint_every")) text = r.string("checkpoint_every", "");
+  else if (auto v = r.optional_number("checkpoint_every", "s")) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.17g", *v);
+    text = b;
+  }
+  if (text) {
     std::string why;
-    const auto c = parse_checkpoint_cadence(text, why);
-    r.require(text.empty() || c.has_value(), "checkpoint_every", "\"" + text + "\": " + why);
+    const auto c = parse_checkpoint_cadence(*text, why);
+    r.require(c.has_value(), "checkpoint_every", "\"" + *text + "\": " + why);
     if (c) s.checkpoint_every = *c;
   }
   r.finish();

@@ -72,6 +72,8 @@ TEST(RunLimits, CheckpointCadenceIsANumberAWallClockTimeOrOff) {
                        {"\"5 parsecs\": give simulated seconds (0.05), a wall-clock time"}));
   const std::string negative = with("-1");
   EXPECT_TRUE(rejected(negative, line_of(negative, "= -1"), "output.checkpoint_every", {"\"-1\""}));
+  const std::string empty = with("\"\"");
+  EXPECT_TRUE(rejected(empty, line_of(empty, "= \"\""), "output.checkpoint_every", {"\"\": give simulated seconds"}));
 }
 
 }  // namespace
