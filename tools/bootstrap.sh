@@ -13,15 +13,21 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build="$root/build/release"
 
 # ---- Debian packages ------------------------------------------------------------------------------
+# The demo's: what `sandglass run --movie` needs to build and run. The other jobs add the test suite's
+# tools, the GUI and MPI.
 packages=(cmake ninja-build g++ pkg-config
-          libtomlplusplus-dev libcli11-dev libglm-dev libeigen3-dev nlohmann-json3-dev libgtest-dev
-          libavcodec-dev libavformat-dev libswscale-dev libavutil-dev libx264-dev ffmpeg  # movies; ffmpeg/ffprobe for its tests
-          libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri libosmesa6-dev libimgui-dev libstb-dev fonts-dejavu-core
-          python3-matplotlib python3-numpy  # plots: tools/plot_statistics.py, tools/plot_accuracy.py
-          clang-format git  # tools/check_format.sh, run by the test job (Debian 12's clang-format is version 14)
-          clang  # tools/fuzz.sh: libFuzzer with ASan/UBSan, a short run in the test job
-          libglfw3-dev xvfb xauth  # sandglass gui; its test runs in Xvfb
-          libopenmpi-dev openmpi-bin)  # mpirun -n K sandglass study
+          libtomlplusplus-dev libcli11-dev libglm-dev libeigen3-dev nlohmann-json3-dev
+          libavcodec-dev libavformat-dev libswscale-dev libavutil-dev libx264-dev  # movies
+          libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri libosmesa6-dev libimgui-dev libstb-dev fonts-dejavu-core)
+if [ "$job" != demo ]; then
+  packages+=(libgtest-dev ffmpeg  # the test suite; ffmpeg/ffprobe for the movie tests
+             python3-matplotlib python3-numpy  # plots: tools/plot_statistics.py, tools/plot_accuracy.py
+             clang-format git  # tools/check_format.sh, run by the test job (Debian 12's clang-format is version 14)
+             clang  # tools/fuzz.sh: libFuzzer with ASan/UBSan, a short run in the test job
+             libglfw3-dev xvfb xauth  # sandglass gui; its test runs in Xvfb
+             libopenmpi-dev openmpi-bin)  # mpirun -n K sandglass study
+fi
+started=$SECONDS
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -36,16 +42,30 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
+installed=$SECONDS
+
 # ---- build ---------------------------------------------------------------------------------------
-cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build "$build" --parallel "$(nproc)"
+# The demo builds the one binary it runs, without the tests, and with the CUDA backend only where a
+# GPU answers (nvidia-smi); the other jobs build everything nvcc allows.
+if [ "$job" = demo ]; then
+  cuda=OFF
+  command -v nvidia-smi >/dev/null && nvidia-smi -L >/dev/null 2>&1 && cuda=ON
+  cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DSANDGLASS_TESTS=OFF -DSANDGLASS_CUDA=$cuda >/dev/null
+  cmake --build "$build" --parallel "$(nproc)" --target sandglass
+else
+  cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DSANDGLASS_TESTS=ON -DSANDGLASS_CUDA=ON >/dev/null
+  cmake --build "$build" --parallel "$(nproc)"
+fi
+built=$SECONDS
 
 # ---- the job -------------------------------------------------------------------------------------
 case "$job" in
   demo)
-    # The default hopper with a movie of its discharge (30 frames per simulated second, real time).
-    "$build/bin/sandglass" run --overwrite --out "$root/sandglass-output/hopper_default" \
+    # The default hopper, settled and discharging for its first second, with a movie (30 frames per
+    # simulated second, real time). The whole default run: sandglass run (2.5 s simulated).
+    "$build/bin/sandglass" run --overwrite --time 1.5 --no-snapshots --out "$root/sandglass-output/hopper_default" \
       --movie "$root/sandglass-output/hopper_default/discharge.mp4" --fps 30 --size 1280x720
+    echo "bootstrap: install $((installed - started)) s, build $((built - installed)) s, run $((SECONDS - built)) s"
     ;;
   test)
     # The layout of the C/C++/CUDA sources (.clang-format; tools/format_pending.txt lists the files not
