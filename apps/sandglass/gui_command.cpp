@@ -20,7 +20,7 @@ void add_gui_options(CLI::App& cmd, GuiArgs& a) {
   cmd.add_option("--samples", a.samples, "Multisampling of the view, 1 (none) … 16 (default 4)")
       ->check(CLI::Range(1, 16));
   CLI::Option* script = cmd.add_option("--script", a.script,
-                                       "Commands to run, separated by ';' (README \"GUI\" lists them)");
+                                       "Commands to run, separated by ';' (docs/gui.md lists them)");
   cmd.add_option("--script-file", a.script_file, "The same commands from a file, one a line")
       ->check(CLI::ExistingFile)
       ->excludes(script);

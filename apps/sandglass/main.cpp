@@ -49,7 +49,7 @@ std::vector<Subcommand> subcommands() {
                             "Every (outlet, seed) pair as replicas of one run: mean ± standard error over seeds of "
                             "the flow rate and arch heights per outlet, profiles and fits",
                             add_study_options, study_command),
-      subcommand<GuiArgs>("gui", "Open the interactive window (needs a display; see README \"GUI\")", add_gui_options,
+      subcommand<GuiArgs>("gui", "Open the interactive window (needs a display; see docs/gui.md)", add_gui_options,
                           gui_command),
       subcommand<AccuracyArgs>(
           "accuracy",

@@ -28,7 +28,7 @@ namespace {
 void read_scene_section(TomlReader& top, Scene& s) {
   const toml::table* t = top.table("scene");
   if (!t) {
-    top.require(false, "scene", "missing [scene] table with at least type = \"hopper\" or \"particles\"");
+    top.require(false, "scene", "missing [scene] table with at least type = \"hopper\", \"silo\" or \"particles\"");
     return;
   }
   TomlReader r(*t, "scene", top.diagnostics());

@@ -65,7 +65,7 @@ std::string check_against_golden(const std::string& name, const render::RgbaImag
     return "";
   }
   if (!std::filesystem::exists(golden))
-    return golden + " is missing; render it with SANDGLASS_BLESS=1 (see README, \"Image tests\")";
+    return golden + " is missing; render it with SANDGLASS_BLESS=1 (see docs/rendering.md, \"Image tests\")";
   const render::RgbaImage expected = render::read_png(golden);
   const ImageDifference d = compare_images(expected, actual, t);
   if (d.within(t)) return "";

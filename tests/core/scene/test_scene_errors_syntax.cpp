@@ -85,7 +85,7 @@ TEST(SceneErrors, MisspelledKeyInASectionSuggestsTheRightOne) {
 TEST(SceneErrors, MissingSceneTable) {
   const std::string text = edited(kNamedHopper, "[scene]\nname = \"tiny_hopper\"\ntype = \"hopper\"\nseed = 7\n", "");
   // Nothing to point at: the message is placed at the top of the document.
-  EXPECT_TRUE(rejected(text, 1, "scene", {"missing [scene] table", "type = \"hopper\" or \"particles\""}));
+  EXPECT_TRUE(rejected(text, 1, "scene", {"missing [scene] table", "type = \"hopper\", \"silo\" or \"particles\""}));
 }
 
 TEST(SceneErrors, MissingSceneType) {

@@ -164,5 +164,26 @@ TEST(SceneKeysDocumented, EveryTablesKeysAreTheLoadersAndDocumented) {
     EXPECT_TRUE(loader.count(section)) << "docs/scenes.md documents [" << section << "], the test reads no such table";
 }
 
+// The quoted names in `text` ("a", "b").
+std::set<std::string> quoted(const std::string& text) {
+  std::set<std::string> out;
+  static const std::regex name("\"([a-z_]+)\"");
+  for (std::sregex_iterator it(text.begin(), text.end(), name), end; it != end; ++it) out.insert((*it)[1]);
+  return out;
+}
+
+TEST(SceneKeysDocumented, TheSceneTypesAreTheLoaders) {
+  std::set<std::string> loader;
+  for (const std::string& e : test::load_errors(test::edited(test::kNamedHopper, "type = \"hopper\"", "type = \"zz\"")))
+    if (e.find("scene.type") != std::string::npos && e.find("one of ") != std::string::npos)
+      loader = quoted(e.substr(e.find("one of ")));
+  ASSERT_FALSE(loader.empty()) << "no error names the allowed scene types";
+  const std::string doc = test::read_text(test::source_dir() + "/docs/scenes.md");
+  const std::size_t row = doc.find("| `type` | string");
+  ASSERT_NE(row, std::string::npos) << "docs/scenes.md has no row for scene.type";
+  const std::string line = doc.substr(row, doc.find('\n', row) - row);
+  EXPECT_EQ(quoted(line.substr(line.rfind('|', line.size() - 2))), loader) << line;
+}
+
 }  // namespace
 }  // namespace sg
