@@ -10,11 +10,10 @@ std::vector<Vec3d> place_at_top(const TopLayer& top, const std::vector<std::size
                                 const std::vector<double>& mover_radius, const HopperSpec& h, std::mt19937_64& rng) {
   const double dmax = h.sizes.largest();
   const std::unordered_set<std::size_t> moving(movers.begin(), movers.end());
-  // The band is fixed just below the top of the walls. It used to start above the highest grain that
-  // stays, but that counted the grains re-inserted earlier and still falling, so every batch went in
-  // above the last one and the band climbed without bound (15 m after 2.5 s in the default scene, with
-  // half the grains in flight; docs/benchmarks.md). Grains that are there already, falling or resting,
-  // are obstacles; a pile that fills the band pushes new grains up (see the attempt loop).
+  // The band is fixed just below the top of the walls, not above the highest grain that stays: that
+  // would count the grains re-inserted earlier and still falling, so every batch would go in above the
+  // last one and the band would climb without bound. Grains that are there already, falling or
+  // resting, are obstacles; a pile that fills the band pushes new grains up (see the attempt loop).
   const double band_lo = h.height - 3.0 * dmax;
   // Obstacles: grains that stay and reach into the band (+ the ones placed so far).
   struct Ball { Vec3d c; double r; };
