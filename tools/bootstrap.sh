@@ -50,7 +50,10 @@ installed=$SECONDS
 if [ "$job" = demo ]; then
   cuda=OFF
   command -v nvidia-smi >/dev/null && nvidia-smi -L >/dev/null 2>&1 && cuda=ON
-  cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DSANDGLASS_TESTS=OFF -DSANDGLASS_CUDA=$cuda >/dev/null
+  # A unity build (the sources of each target compiled in a few large units): the Debian headers
+  # (toml++, CLI11, nlohmann/json, glm) are parsed a few times instead of once per source file.
+  cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DSANDGLASS_TESTS=OFF -DSANDGLASS_CUDA=$cuda \
+    -DCMAKE_UNITY_BUILD=ON >/dev/null
   cmake --build "$build" --parallel "$(nproc)" --target sandglass
 else
   cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DSANDGLASS_TESTS=ON -DSANDGLASS_CUDA=ON >/dev/null

@@ -7,7 +7,7 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 bin=${1:-$root/build/release/bin}
 mkdir -p "$root/.gpulibs"
 grep -qx '/.gpulibs/' "$root/.git/info/exclude" 2>/dev/null || echo '/.gpulibs/' >>"$root/.git/info/exclude"
-for b in "$bin"/sandglass "$bin"/sandglass_tests "$bin"/sandglass_movie_bench; do [ -x "$b" ] && ldd "$b"; done |
+for b in "$bin"/sandglass "$bin"/sandglass_tests "$bin"/sandglass_movie_bench; do if [ -x "$b" ]; then ldd "$b"; fi; done |
   awk '$3 ~ /^\// {print $3}' | sort -u |
   grep -vE '/(libc|libm|libpthread|libdl|librt)\.so|ld-linux|/libEGL|/libGL|/libOpenGL|/libGLX|/libGLdispatch|/libcuda\.so' \
   >"$root/.gpulibs/libs.txt"

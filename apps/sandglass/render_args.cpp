@@ -13,10 +13,11 @@
 
 namespace sg::app {
 
-namespace {
 double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
+
+namespace {
 
 // A check of one text flag at parse time (so that a bad value is CLI11's exit code, before any work):
 // the view made from that flag alone must be valid.

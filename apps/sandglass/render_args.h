@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <chrono>
 #include <memory>
 #include <optional>
 #include <string>
@@ -16,6 +17,9 @@
 #include "render/scene_builder.h"
 
 namespace sg::app {
+
+// Wall-clock seconds since t.
+double seconds_since(std::chrono::steady_clock::time_point t);
 
 struct RenderArgs {
   std::string size = "1280x720";  // --size WxH, px

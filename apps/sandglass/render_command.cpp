@@ -1,4 +1,5 @@
 #include "apps/sandglass/render_command.h"
+#include "apps/sandglass/render_args.h"
 
 #include <cctype>
 
@@ -128,10 +129,6 @@ render::Bounds3 bench_bounds(long grains) {
   const double area = double(grains) / layers * spacing * spacing / 0.6;
   const double width = std::sqrt(area * 16.0 / 9.0), height = area / width;
   return {{-0.5 * width, 0, -0.05 * height}, {0.5 * width, 0.012, height}};
-}
-
-double seconds_since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
 }  // namespace

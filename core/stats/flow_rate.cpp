@@ -9,8 +9,8 @@ namespace sg {
 namespace {
 
 // Least-squares line through (t, m) for indices [b, e); returns slope and its standard error.
-bool fit_line(const std::vector<double>& t, const std::vector<double>& m, std::size_t b, std::size_t e,
-              double& slope, double& slope_se) {
+bool fit_window(const std::vector<double>& t, const std::vector<double>& m, std::size_t b, std::size_t e, double& slope,
+                double& slope_se) {
   const Eigen::Index n = static_cast<Eigen::Index>(e - b);
   if (n < 2) return false;
   Eigen::MatrixXd a(n, 2);
@@ -34,8 +34,8 @@ bool fit_line(const std::vector<double>& t, const std::vector<double>& m, std::s
 
 }  // namespace
 
-FlowRateEstimate estimate_flow_rate(const std::vector<double>& t, const std::vector<double>& mass, double t0,
-                                    double t1, int blocks) {
+FlowRateEstimate estimate_flow_rate(const std::vector<double>& t, const std::vector<double>& mass, double t0, double t1,
+                                    int blocks) {
   FlowRateEstimate out;
   out.window_start = t0;
   out.window_end = t1;
@@ -45,7 +45,7 @@ FlowRateEstimate estimate_flow_rate(const std::vector<double>& t, const std::vec
   while (e < t.size() && t[e] <= t1) ++e;
   out.samples = static_cast<int>(e - b);
   double se = 0;
-  if (t1 <= t0 || !fit_line(t, mass, b, e, out.rate, se)) {
+  if (t1 <= t0 || !fit_window(t, mass, b, e, out.rate, se)) {
     out.note = "steady window too short: fewer than 2 samples between " + std::to_string(t0) + " s and " +
                std::to_string(t1) + " s";
     return out;
@@ -60,7 +60,7 @@ FlowRateEstimate estimate_flow_rate(const std::vector<double>& t, const std::vec
     const std::size_t kb = k;
     while (k < e && (t[k] < hi || blk == blocks - 1)) ++k;
     double s = 0, s_se = 0;
-    if (k - kb >= 3 && fit_line(t, mass, kb, k, s, s_se)) slopes.push_back(s);
+    if (k - kb >= 3 && fit_window(t, mass, kb, k, s, s_se)) slopes.push_back(s);
   }
   if (slopes.size() >= 2) {
     double mean = 0, var = 0;
@@ -86,7 +86,7 @@ bool slope_between(const std::vector<double>& t, const std::vector<double>& m, d
   std::size_t e = i;
   while (e < t.size() && t[e] < b) ++e;
   double se = 0;
-  return e - i >= 3 && fit_line(t, m, i, e, slope, se);
+  return e - i >= 3 && fit_window(t, m, i, e, slope, se);
 }
 }  // namespace
 

@@ -21,7 +21,7 @@ const char* seed_status_name(SeedStatus s) {
 
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kNoValue = std::numeric_limits<double>::quiet_NaN();
 
 // Mean ± standard error of one quantity over the used seeds.
 template <class F>
@@ -38,7 +38,7 @@ SeedResult seed_result(const SeedRun& run, const Scene& scene, double gravity, s
   SeedResult r;
   r.seed = sum.seed;
   r.replica = sum.replica;
-  r.arch_height.fill(kNaN);
+  r.arch_height.fill(kNoValue);
   if (sum.unstable) {
     r.status = SeedStatus::Unstable;
     r.note = "stopped as unstable: " + sum.instability;
@@ -48,13 +48,13 @@ SeedResult seed_result(const SeedRun& run, const Scene& scene, double gravity, s
   } else if (sum.steady.drifting) {
     r.note = "its rate drifts between the halves of the steady window";
   }
-  r.rate = sum.steady.found ? sum.steady.rate.rate : kNaN;
-  r.rate_error = sum.steady.found ? sum.steady.rate.uncertainty : kNaN;
-  r.window_rate = sum.flow_rate.valid ? sum.flow_rate.rate : kNaN;
+  r.rate = sum.steady.found ? sum.steady.rate.rate : kNoValue;
+  r.rate_error = sum.steady.found ? sum.steady.rate.uncertainty : kNoValue;
+  r.window_rate = sum.flow_rate.valid ? sum.flow_rate.rate : kNoValue;
   const HopperSpec& h = *scene.hopper;
   const double rho_s = scene.materials[h.grain_material].density;
   if (!run.fields || run.fields->snapshots() == 0) {
-    r.field_rate = r.bulk_density = r.bed_depth = kNaN;
+    r.field_rate = r.bulk_density = r.bed_depth = kNoValue;
     if (r.status == SeedStatus::Steady) r.status = SeedStatus::NoSteadyState, r.note = "no time-averaged fields";
     return r;
   }
@@ -62,13 +62,13 @@ SeedResult seed_result(const SeedRun& run, const Scene& scene, double gravity, s
   r.field_rate = plane_mass_flux(f, 0.0, rho_s);
   r.bulk_density = bulk_density(f, scene);
   arches = find_arches(f, scene.statistics, 0.5 * h.outlet_width, gravity);
-  for (int a = 0; a < kArchDefinitions; ++a) r.arch_height[a] = arches[a].arch ? arches[a].height : kNaN;
+  for (int a = 0; a < kArchDefinitions; ++a) r.arch_height[a] = arches[a].arch ? arches[a].height : kNoValue;
   // The settled depth: the grains left in the hopper at the measured solid fraction ρ_b/ρ_s.
   double volume = 0;
   for (const ExplicitGrain& g : scene.grains) volume += sphere_volume(g.radius);
   const double mean_volume = scene.grains.empty() ? 0.0 : volume / static_cast<double>(scene.grains.size());
   const double area = h.shape == HopperSpec::Shape::Cylinder ? 0.25 * kPi * h.width * h.width : h.width * h.thickness;
-  r.bed_depth = r.bulk_density > 0 ? run.grains_in_hopper * mean_volume / (r.bulk_density / rho_s * area) : kNaN;
+  r.bed_depth = r.bulk_density > 0 ? run.grains_in_hopper * mean_volume / (r.bulk_density / rho_s * area) : kNoValue;
   return r;
 }
 
@@ -109,7 +109,7 @@ std::vector<CenterlineSample> centerline_profile(const std::vector<const FieldAc
   if (used.empty()) return out;
   const FieldGrid& g = used[0]->grid();
   const double d0 = o.geometry.outlet_width, vscale = 1.0 / std::sqrt(o.gravity * d0);
-  const double h = o.ensemble_arches.empty() ? kNaN : o.ensemble_arches[0].height;
+  const double h = o.ensemble_arches.empty() ? kNoValue : o.ensemble_arches[0].height;
   const int i = g.centre_column();
   for (int k = 0; k < g.nz; ++k) {
     CenterlineSample s;
@@ -123,7 +123,7 @@ std::vector<CenterlineSample> centerline_profile(const std::vector<const FieldAc
       free_fall.push_back(c.free_fall.at(epsilon_index(*f, o.statistics.epsilon)));
     }
     s.vz = ensemble_mean(vz), s.free_fall = ensemble_mean(free_fall);
-    s.free_fall_prediction = std::isfinite(h) && z < h ? -std::sqrt(2 * (h - z) / d0) : kNaN;
+    s.free_fall_prediction = std::isfinite(h) && z < h ? -std::sqrt(2 * (h - z) / d0) : kNoValue;
     out.push_back(s);
   }
   return out;
@@ -153,14 +153,14 @@ OutletStudy summarize_outlet(const OutletGeometry& geometry, const Scene& scene,
     for (int a = 0; a < kArchDefinitions; ++a)
       if (arches[a].arch) contours[a].push_back(*arches[a].arch);
   }
-  o.mean_block_error = o.used ? block_errors / o.used : kNaN;
+  o.mean_block_error = o.used ? block_errors / o.used : kNoValue;
   o.rate = over_used(o.seeds, [](const SeedResult& s) { return s.rate; });
   o.window_rate = over_used(o.seeds, [](const SeedResult& s) { return s.window_rate; });
   o.field_rate = over_used(o.seeds, [](const SeedResult& s) { return s.field_rate; });
   o.bulk_density = over_used(o.seeds, [](const SeedResult& s) { return s.bulk_density; });
   o.bed_depth = over_used(o.seeds, [](const SeedResult& s) { return s.bed_depth; });
   o.flux_difference = over_used(o.seeds, [](const SeedResult& s) {
-    return s.window_rate > 0 ? (s.field_rate - s.window_rate) / s.window_rate : kNaN;
+    return s.window_rate > 0 ? (s.field_rate - s.window_rate) / s.window_rate : kNoValue;
   });
   for (int a = 0; a < kArchDefinitions; ++a)
     o.arch_height[a] = over_used(o.seeds, [a](const SeedResult& s) { return s.arch_height[a]; });

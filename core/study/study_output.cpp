@@ -15,7 +15,7 @@ namespace sg {
 namespace {
 
 using Json = nlohmann::ordered_json;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kNoEntry = std::numeric_limits<double>::quiet_NaN();
 
 Json value(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 
@@ -41,8 +41,8 @@ std::string d_label(const OutletStudy& o) { return outlet_label(o.geometry.outle
 double over_d(const OutletStudy& o) { return o.geometry.outlet_width / o.diameter; }
 
 // The mean and its standard error (NaN for fewer than two seeds), scaled.
-double mean(const EnsembleMean& m, double scale = 1.0) { return m.n ? m.mean * scale : kNaN; }
-double error(const EnsembleMean& m, double scale = 1.0) { return m.n >= 2 ? m.error * scale : kNaN; }
+double mean(const EnsembleMean& m, double scale = 1.0) { return m.n ? m.mean * scale : kNoEntry; }
+double error(const EnsembleMean& m, double scale = 1.0) { return m.n >= 2 ? m.error * scale : kNoEntry; }
 
 Json outlet_json(const OutletStudy& o) {
   Json j;
@@ -144,7 +144,7 @@ std::string study_csv(const StudyReport& r) {
                             mean(o.bed_depth), static_cast<double>(o.seeds.size()), static_cast<double>(o.used),
                             mean(o.rate), error(o.rate), mean(o.bulk_density), error(o.bulk_density)});
     for (int a = 0; a < kArchDefinitions; ++a) {
-      const double ens = o.ensemble_arches.empty() ? kNaN : o.ensemble_arches[a].height / d0;
+      const double ens = o.ensemble_arches.empty() ? kNoEntry : o.ensemble_arches[a].height / d0;
       line += row({mean(o.arch_height[a]), error(o.arch_height[a]), mean(o.arch_height[a], 1 / d0),
                    error(o.arch_height[a], 1 / d0), ens});
     }
@@ -227,7 +227,7 @@ std::string arch_band_csv(const OutletStudy& o) {
   for (int a = 0; a < kArchDefinitions; ++a)
     for (const ArchBandPoint& p : o.bands[a]) {
       const bool has = !o.ensemble_arches.empty() && o.ensemble_arches[a].arch;
-      const double z = has ? height_at_centre(*o.ensemble_arches[a].arch, p.x) : kNaN;
+      const double z = has ? height_at_centre(*o.ensemble_arches[a].arch, p.x) : kNoEntry;
       std::string line = std::string(kArchDefinitionNames[a]) + "," +
                          row({p.x, p.x / d0, z, p.mean_z, p.std_z, static_cast<double>(p.n)});
       line.back() = '\n';
