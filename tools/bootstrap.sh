@@ -18,7 +18,7 @@ build="$root/build/release"
 packages=(cmake ninja-build g++ pkg-config
           libtomlplusplus-dev libcli11-dev libglm-dev libeigen3-dev nlohmann-json3-dev
           libavcodec-dev libavformat-dev libswscale-dev libavutil-dev libx264-dev  # movies
-          libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri libosmesa6-dev libimgui-dev libstb-dev fonts-dejavu-core)
+          libegl-dev libgl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri libosmesa6-dev libimgui-dev libstb-dev fonts-dejavu-core)
 if [ "$job" != demo ]; then
   packages+=(libgtest-dev ffmpeg  # the test suite; ffmpeg/ffprobe for the movie tests
              python3-matplotlib python3-numpy  # plots: tools/plot_statistics.py, tools/plot_accuracy.py
