@@ -15,6 +15,9 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+# Math functions never set errno here: without this, every sqrt() of the contact law carries a NaN
+# check and a library call for errno, and two equal square roots cannot be merged.
+add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-fno-math-errno>)
 
 # ---- dependencies (Debian 12 packages; tools/bootstrap.sh installs them) --------------------------
 find_package(tomlplusplus REQUIRED)          # libtomlplusplus-dev

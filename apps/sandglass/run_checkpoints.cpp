@@ -275,7 +275,11 @@ RunCheckpoints::RunCheckpoints(const RunStart& start, Simulation& sim, std::vect
       started_(start.started),
       wall_before_(start.resume ? start.checkpoint->recipe.wall_seconds : 0.0) {
   RunArgs recorded = start.args;
-  recorded.backend = sim.backend().name();  // "auto" would pick again, perhaps another
+  // The backend that runs, as the flags name it ("auto" would pick again, perhaps another): the
+  // backend's name is "cpu", "cuda-float" or "cuda-double", the flags' --backend cuda --precision P.
+  const std::string ran = sim.backend().name();
+  recorded.backend = ran.rfind("cuda-", 0) == 0 ? "cuda" : ran;
+  if (recorded.backend == "cuda") recorded.precision = ran.substr(5);
   recipe_.build = sandglass_version();
   recipe_.scene_source = start.scene_source, recipe_.scene_text = start.scene_text;
   recipe_.run_flags = flags_text(recorded, start.refill);

@@ -37,35 +37,57 @@ struct ContactPoint {
   Real lever_arm;                // distance from this grain's centre to the contact point, m
 };
 
-// Force and torque on the grain, and the normal force (signed; > 0 repulsive) for diagnostics.
+// Force and torque on the grain, the normal force (signed; > 0 repulsive) for diagnostics, and the
+// tangential force.
 template <class Real>
 struct ContactForce {
-  Vec3<Real> force;   // N
-  Vec3<Real> torque;  // N m
-  Real normal_force;  // N
+  Vec3<Real> force;             // N
+  Vec3<Real> torque;            // N m
+  Real normal_force;            // N
+  Vec3<Real> tangential_force;  // F_t, N: the partner's torque is (−r_partner n) × F_t
 };
 
-// The normal force of the contact, N (> 0 repulsive): (4/3)E*√R* δ^{3/2} − γ_n v_n, optionally ≥ 0.
-// It is all a frictionless contact needs; hertz_mindlin() adds the tangential part to it.
+// The two roots every contact needs: √(R*δ) (m) for the stiffnesses S_n = 2E*√(R*δ), S_t = 8G*√(R*δ),
+// and √(√(R*δ) m*) for both dampings (γ = PairMaterial::*_damping × it, material.h).
 template <class Real>
-SG_HD Real hertz_normal_force(const ContactPoint<Real>& c, const PairMaterial<Real>& m, bool clamp_normal) {
-  const Real stiff_n = Real(2) * m.effective_youngs * sqrt(c.effective_radius * c.overlap);  // S_n, N/m
-  // −2√(5/6) = −1.8257418583505538
-  const Real damp_n = Real(-1.8257418583505538) * m.damping_beta * sqrt(stiff_n * c.effective_mass);
-  // (4/3)E*√R* δ^{3/2} = (2/3) S_n δ.
-  Real f_n = Real(2) / Real(3) * stiff_n * c.overlap - damp_n * glm::dot(c.relative_velocity, c.normal);
+struct ContactRoots {
+  Real radius_overlap;  // √(R*δ), m
+  Real damping;         // √(√(R*δ) m*), (m kg)^½
+};
+
+template <class Real>
+SG_HD ContactRoots<Real> contact_roots(const ContactPoint<Real>& c) {
+  ContactRoots<Real> r;
+  r.radius_overlap = sqrt(c.effective_radius * c.overlap);
+  r.damping = sqrt(r.radius_overlap * c.effective_mass);
+  return r;
+}
+
+// (4/3)E*√R* δ^{3/2} − γ_n v_n (N, > 0 repulsive), optionally ≥ 0, for the normal velocity v_n (m/s).
+template <class Real>
+SG_HD Real hertz_normal_force(const ContactPoint<Real>& c, const PairMaterial<Real>& m, const ContactRoots<Real>& r,
+                              Real v_n, bool clamp_normal) {
+  // (4/3)E*√R* δ^{3/2} = (4/3)E* √(R*δ) δ
+  Real f_n = Real(4) / Real(3) * m.effective_youngs * r.radius_overlap * c.overlap - m.normal_damping * r.damping * v_n;
   if (clamp_normal && f_n < Real(0)) f_n = Real(0);
   return f_n;
 }
 
+// The normal force of the contact alone: all a frictionless contact needs.
+template <class Real>
+SG_HD Real hertz_normal_force(const ContactPoint<Real>& c, const PairMaterial<Real>& m, bool clamp_normal) {
+  return hertz_normal_force(c, m, contact_roots(c), glm::dot(c.relative_velocity, c.normal), clamp_normal);
+}
+
 // Evaluate the contact and advance its tangential spring `spring` (m) by one step dt (s).
 template <class Real>
-SG_HD ContactForce<Real> hertz_mindlin(const ContactPoint<Real>& c, const PairMaterial<Real>& m,
-                                        Vec3<Real>& spring, Real dt, bool clamp_normal) {
-  const Real stiff_t = Real(8) * m.effective_shear * sqrt(c.effective_radius * c.overlap);  // S_t, N/m
-  const Real damp_t = Real(-1.8257418583505538) * m.damping_beta * sqrt(stiff_t * c.effective_mass);
-  const Real f_n = hertz_normal_force(c, m, clamp_normal);
+SG_HD ContactForce<Real> hertz_mindlin(const ContactPoint<Real>& c, const PairMaterial<Real>& m, Vec3<Real>& spring,
+                                       Real dt, bool clamp_normal) {
+  const ContactRoots<Real> roots = contact_roots(c);
+  const Real stiff_t = Real(8) * m.effective_shear * roots.radius_overlap;  // S_t, N/m
+  const Real damp_t = m.tangential_damping * roots.damping;                 // γ_t, kg/s
   const Real v_n = glm::dot(c.relative_velocity, c.normal);
+  const Real f_n = hertz_normal_force(c, m, roots, v_n, clamp_normal);
 
   // Tangential spring: project the stored spring onto the current tangent plane keeping its length
   // (the contact frame turns as the grains roll), then integrate the tangential slip.
@@ -82,13 +104,14 @@ SG_HD ContactForce<Real> hertz_mindlin(const ContactPoint<Real>& c, const PairMa
   if (f_t_len2 > f_t_max * f_t_max) {
     // Sliding: F_t on the Coulomb cap along the trial direction, spring carries it alone.
     f_t *= f_t_max / sqrt(f_t_len2);
-    spring = -f_t / stiff_t;
+    spring = f_t * (Real(-1) / stiff_t);
   }
 
   ContactForce<Real> out;
   out.force = f_n * c.normal + f_t;
   out.torque = glm::cross(-c.lever_arm * c.normal, f_t);
   out.normal_force = f_n;
+  out.tangential_force = f_t;
   return out;
 }
 
@@ -98,15 +121,15 @@ SG_HD ContactForce<Real> hertz_mindlin(const ContactPoint<Real>& c, const PairMa
 // kSpin = false: the grains do not spin (physics.rotation = false); wi and wj are not read, and the
 // relative velocity is that of the centres — what the general form gives for ω = 0.
 template <class Real, bool kSpin = true>
-SG_HD bool grain_grain_contact(const Vec3<Real>& xi, const Vec3<Real>& vi, const Vec3<Real>& wi,
-                               Real ri, Real mi, const Vec3<Real>& xj, const Vec3<Real>& vj,
-                               const Vec3<Real>& wj, Real rj, Real mj, ContactPoint<Real>& out) {
+SG_HD bool grain_grain_contact(const Vec3<Real>& xi, const Vec3<Real>& vi, const Vec3<Real>& wi, Real ri, Real mi,
+                               const Vec3<Real>& xj, const Vec3<Real>& vj, const Vec3<Real>& wj, Real rj, Real mj,
+                               ContactPoint<Real>& out) {
   const Vec3<Real> d = xi - xj;
   const Real dist2 = glm::dot(d, d);
   const Real reach = ri + rj;
   if (dist2 >= reach * reach || dist2 == Real(0)) return false;
   const Real dist = sqrt(dist2);
-  out.normal = d / dist;
+  out.normal = d * (Real(1) / dist);  // one division, not three
   out.overlap = reach - dist;
   // Surface velocities at the contact point: i's point is at −ri n, j's at +rj n from their centres.
   if constexpr (kSpin) {
@@ -116,8 +139,11 @@ SG_HD bool grain_grain_contact(const Vec3<Real>& xi, const Vec3<Real>& vi, const
   } else {
     out.relative_velocity = vi - vj;
   }
-  out.effective_radius = ri * rj / reach;
-  out.effective_mass = mi * mj / (mi + mj);
+  // R* = ri rj / (ri + rj), m* = mi mj / (mi + mj) through one division; symmetric in i and j.
+  const Real mass_sum = mi + mj;
+  const Real inv = Real(1) / (reach * mass_sum);
+  out.effective_radius = ri * rj * mass_sum * inv;
+  out.effective_mass = mi * mj * reach * inv;
   out.lever_arm = ri;
   return true;
 }

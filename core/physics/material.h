@@ -34,7 +34,19 @@ struct PairMaterial {
   Real effective_shear = 0;   // G*, Pa
   Real damping_beta = 0;      // β = ln e / √(ln²e + π²), ≤ 0 (0 for e = 1)
   Real friction = 0;          // μ of the pair
+  // −2√(5/6) β √(2E*) and −2√(5/6) β √(8G*), Pa^½: the damping γ = coefficient × √(√(R*δ) m*), so that
+  // a contact takes one square root for both dampings (contact_law.h). Set by with_damping().
+  Real normal_damping = 0, tangential_damping = 0;
 };
+
+// The pair with its damping coefficients computed (in double) from E*, G* and β.
+template <class Real>
+PairMaterial<Real> with_damping(PairMaterial<Real> p) {
+  const double c = -2.0 * std::sqrt(5.0 / 6.0) * static_cast<double>(p.damping_beta);
+  p.normal_damping = static_cast<Real>(c * std::sqrt(2.0 * static_cast<double>(p.effective_youngs)));
+  p.tangential_damping = static_cast<Real>(c * std::sqrt(8.0 * static_cast<double>(p.effective_shear)));
+  return p;
+}
 
 // Compliance terms of one material: (1−ν²)/E and 2(2−ν)(1+ν)/E; zero for a rigid one.
 inline double normal_compliance(const Material& m) {
@@ -62,7 +74,7 @@ PairMaterial<Real> make_pair_material(const Material& a, const Material& b, doub
   p.effective_shear = static_cast<Real>(1.0 / (shear_compliance(a) + shear_compliance(b)));
   p.damping_beta = static_cast<Real>(damping_beta_for(restitution, model));
   p.friction = static_cast<Real>(friction);
-  return p;
+  return with_damping(p);
 }
 
 }  // namespace sg

@@ -25,15 +25,15 @@ enum class WallKind : int { Plane = 0, Rectangle = 1, Disc = 2, Cylinder = 3 };
 template <class Real>
 struct Wall {
   WallKind kind = WallKind::Plane;
-  Vec3<Real> origin{0, 0, 0};   // a point of the plane / centre of the rectangle, m
-  Vec3<Real> normal{0, 0, 1};   // unit normal (plane: into the domain), dimensionless
-  Vec3<Real> axis_u{1, 0, 0};   // rectangle only: first in-plane unit axis
-  Vec3<Real> axis_v{0, 1, 0};   // rectangle only: second in-plane unit axis
-  Real half_u = 0;              // rectangle half extent along u; disc and cylinder radius, m
-  Real half_v = 0;              // rectangle half extent along v, m
-  Real slot_half_width = 0;     // half width of the rectangle's slot / radius of the disc's hole, m (0: none)
-  bool slot_open = false;       // the slot is a hole only while open
-  int material = 0;             // index into the scene's materials
+  Vec3<Real> origin{0, 0, 0};  // a point of the plane / centre of the rectangle, m
+  Vec3<Real> normal{0, 0, 1};  // unit normal (plane: into the domain), dimensionless
+  Vec3<Real> axis_u{1, 0, 0};  // rectangle only: first in-plane unit axis
+  Vec3<Real> axis_v{0, 1, 0};  // rectangle only: second in-plane unit axis
+  Real half_u = 0;             // rectangle half extent along u; disc and cylinder radius, m
+  Real half_v = 0;             // rectangle half extent along v, m
+  Real slot_half_width = 0;    // half width of the rectangle's slot / radius of the disc's hole, m (0: none)
+  bool slot_open = false;      // the slot is a hole only while open
+  int material = 0;            // index into the scene's materials
 };
 
 // Closest point of the rectangle (with its slot, when open) to p.
@@ -67,8 +67,8 @@ SG_HD Vec3<Real> disc_closest_point(const Wall<Real>& w, const Vec3<Real>& p) {
 // Contact of a grain (centre x, velocity v, spin omega, radius r, mass m) with a wall. Returns false
 // when they do not touch. kSpin = false: the grain does not spin; omega is not read.
 template <class Real, bool kSpin = true>
-SG_HD bool grain_wall_contact(const Wall<Real>& w, const Vec3<Real>& x, const Vec3<Real>& v,
-                              const Vec3<Real>& omega, Real r, Real m, ContactPoint<Real>& out) {
+SG_HD bool grain_wall_contact(const Wall<Real>& w, const Vec3<Real>& x, const Vec3<Real>& v, const Vec3<Real>& omega,
+                              Real r, Real m, ContactPoint<Real>& out) {
   Vec3<Real> n;
   Real dist;
   if (w.kind == WallKind::Plane) {
@@ -88,7 +88,7 @@ SG_HD bool grain_wall_contact(const Wall<Real>& w, const Vec3<Real>& x, const Ve
     if (dist2 >= r * r) return false;
     dist = sqrt(dist2);
     if (dist > Real(0)) {
-      n = d / dist;
+      n = d * (Real(1) / dist);
     } else {
       n = w.normal;  // centre exactly in the plate: push along the plate normal
     }

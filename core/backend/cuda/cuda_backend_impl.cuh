@@ -260,6 +260,10 @@ class CudaBackend final : public Backend {
   // The totals of each segment of `table`, z_level[s] its level.
   std::vector<StateTotals> segment_totals(const SegmentTable& table, const std::vector<double>& z_level);
   DeviceBuffer<double> field_sums_, field_eps_;
+  // The field sample's sort by cell (cuda::FieldSortBuffers), sized for the most grains seen.
+  DeviceBuffer<std::uint32_t> field_keys_, field_keys_sorted_;
+  DeviceBuffer<std::int32_t> field_order_, field_order_sorted_;
+  DeviceBuffer<unsigned char> field_sort_temp_;
   double field_snapshots_ = 0;
   DeviceBuffer<GrainInstance> instances_;  // host-space pack_instances goes through here
   // Stability check (cuda_health.cu) and the last good state, kept on the device.

@@ -117,8 +117,15 @@ bool CudaBackend<Real>::sample_fields(const FieldGridParams& grid, Vec3d gravity
     field_snapshots_ = 0;
   }
   field_eps_.upload(eps);
+  const std::size_t n = static_cast<std::size_t>(std::max(n_, 1));
+  if (field_keys_.size() < n) {
+    field_keys_.resize(n), field_keys_sorted_.resize(n), field_order_.resize(n), field_order_sorted_.resize(n);
+    field_sort_temp_.resize(std::max<std::size_t>(cuda::field_sort_temp_bytes(static_cast<int>(n)), 1));
+  }
+  const cuda::FieldSortBuffers sort{field_keys_.data(),         field_keys_sorted_.data(), field_order_.data(),
+                                    field_order_sorted_.data(), field_sort_temp_.data(),   field_sort_temp_.size()};
   cuda::launch_sample_fields(grains(), grid, gravity, field_eps_.data(), static_cast<int>(eps.size()),
-                             field_sums_.data(), stream_);
+                             field_sums_.data(), sort, stream_);
   field_snapshots_ += 1;
   return true;
 }

@@ -201,9 +201,19 @@ void launch_totals(const Grains<Real>& g, const Segments& seg, const double* z_l
 template <class Real>
 void launch_find_top(const Grains<Real>& g, double min_top, std::int32_t* index, int* count, cudaStream_t s);
 // One field snapshot added to sums (cells x (kFieldSumsFixed + n_eps)) with double atomics.
+// Scratch of a field sample (n grains each, temp: field_sort_temp_bytes(n)): the grains sorted by
+// field cell, so that each cell sums its grains in a fixed order.
+struct FieldSortBuffers {
+  std::uint32_t *keys, *keys_sorted;
+  std::int32_t *order, *order_sorted;
+  void* temp;
+  std::size_t temp_bytes;
+};
 template <class Real>
 void launch_sample_fields(const Grains<Real>& g, FieldGridParams grid, Vec3<double> gravity, const double* eps,
-                          int n_eps, double* sums, cudaStream_t s);
+                          int n_eps, double* sums, FieldSortBuffers sort, cudaStream_t s);
+// The temporary storage the field sort needs for n grains, bytes.
+std::size_t field_sort_temp_bytes(int n);
 }  // namespace sg::cuda
 
 namespace sg::cuda {

@@ -75,22 +75,50 @@ __global__ void find_top_kernel(Grains<Real> g, double min_top, std::int32_t* in
   if (i < g.n && double(g.z[i]) + double(g.radius[i]) >= min_top) index[atomicAdd(count, 1)] = i;
 }
 
+// Each grain's field cell as a sort key (k * nu + i; outside the grid: `cells`, which sorts last).
 template <class Real>
-__global__ void sample_fields_kernel(Grains<Real> g, FieldGridParams grid, Vec3<double> gravity, double g_norm,
-                                     const double* eps, int n_eps, double* sums) {
+__global__ void field_keys_kernel(Grains<Real> g, FieldGridParams grid, std::uint32_t cells, std::uint32_t* keys,
+                                  std::int32_t* order) {
   const int i = blockIdx.x * blockDim.x + threadIdx.x;
   if (i >= g.n) return;
-  const GrainSample s = sample_of(g, i);
   double vu = 0;
-  const int c = field_cell(grid, s, &vu);
-  if (c < 0) return;
-  double one[kFieldSumsFixed];
-  field_sums_of(s, vu, one);
+  const int c = field_cell(grid, sample_of(g, i), &vu);
+  keys[i] = c < 0 ? cells : static_cast<std::uint32_t>(c);
+  order[i] = i;
+}
+
+// The first slot of the sorted keys holding a key >= c.
+__device__ int first_slot(const std::uint32_t* keys, int n, std::uint32_t c) {
+  int lo = 0, hi = n;
+  while (lo < hi) {
+    const int mid = (lo + hi) / 2;
+    if (keys[mid] < c) lo = mid + 1;
+    else hi = mid;
+  }
+  return lo;
+}
+
+// One thread per field cell adds its grains (sorted by cell; within a cell in grain order, the radix
+// sort being stable) to the cell's sums one after another: a fixed order, so the same bits every run,
+// where atomics would add in the order the grains happen to arrive.
+template <class Real>
+__global__ void field_cell_sums_kernel(Grains<Real> g, FieldGridParams grid, Vec3<double> gravity, double g_norm,
+                                       const double* eps, int n_eps, const std::uint32_t* keys,
+                                       const std::int32_t* order, int cells, double* sums) {
+  const int c = blockIdx.x * blockDim.x + threadIdx.x;
+  if (c >= cells) return;
+  const int begin = first_slot(keys, g.n, c), end = first_slot(keys, g.n, c + 1);
   double* sum = sums + static_cast<std::size_t>(c) * (kFieldSumsFixed + n_eps);
-  for (int q = 0; q < kFieldSumsFixed; ++q) atomicAdd(sum + q, one[q]);
-  const double dev = free_fall_deviation(s, gravity, g_norm);
-  for (int e = 0; e < n_eps; ++e)
-    if (dev < eps[e]) atomicAdd(sum + kFieldSumsFixed + e, 1.0);
+  for (int k = begin; k < end; ++k) {
+    const GrainSample s = sample_of(g, order[k]);
+    double vu = 0, one[kFieldSumsFixed];
+    field_cell(grid, s, &vu);
+    field_sums_of(s, vu, one);
+    for (int q = 0; q < kFieldSumsFixed; ++q) sum[q] += one[q];
+    const double dev = free_fall_deviation(s, gravity, g_norm);
+    for (int e = 0; e < n_eps; ++e)
+      if (dev < eps[e]) sum[kFieldSumsFixed + e] += 1.0;
+  }
 }
 
 int blocks_for(int n) { return (n + kBlock - 1) / kBlock; }
@@ -122,11 +150,24 @@ void launch_find_top(const Grains<Real>& g, double min_top, std::int32_t* index,
 
 template <class Real>
 void launch_sample_fields(const Grains<Real>& g, FieldGridParams grid, Vec3<double> gravity, const double* eps,
-                          int n_eps, double* sums, cudaStream_t s) {
+                          int n_eps, double* sums, FieldSortBuffers b, cudaStream_t s) {
   if (g.n == 0) return;
-  sample_fields_kernel<<<blocks_for(g.n), kBlock, 0, s>>>(g, grid, gravity, sqrt(glm::dot(gravity, gravity)), eps,
-                                                          n_eps, sums);
-  SG_CUDA_LAUNCHED("sample_fields_kernel");
+  const int cells = grid.nu * grid.nz;
+  int bits = 1;
+  while (bits < 32 && (1ULL << bits) <= static_cast<unsigned long long>(cells)) ++bits;  // keys 0 … cells
+  field_keys_kernel<<<blocks_for(g.n), kBlock, 0, s>>>(g, grid, static_cast<std::uint32_t>(cells), b.keys, b.order);
+  SG_CUDA_LAUNCHED("field_keys_kernel");
+  std::size_t bytes = b.temp_bytes;
+  sort_by_cell(b.keys, b.keys_sorted, b.order, b.order_sorted, g.n, bits, b.temp, bytes, s);
+  field_cell_sums_kernel<<<blocks_for(cells), kBlock, 0, s>>>(g, grid, gravity, sqrt(glm::dot(gravity, gravity)), eps,
+                                                              n_eps, b.keys_sorted, b.order_sorted, cells, sums);
+  SG_CUDA_LAUNCHED("field_cell_sums_kernel");
+}
+
+std::size_t field_sort_temp_bytes(int n) {
+  std::size_t bytes = 0;
+  sort_by_cell(nullptr, nullptr, nullptr, nullptr, n, 32, nullptr, bytes, nullptr);
+  return bytes;
 }
 
 #define SG_SAMPLING(R)                                                                                                \
@@ -134,7 +175,7 @@ void launch_sample_fields(const Grains<Real>& g, FieldGridParams grid, Vec3<doub
   template void launch_totals<R>(const Grains<R>&, const Segments&, const double*, double*, double*, cudaStream_t);   \
   template void launch_find_top<R>(const Grains<R>&, double, std::int32_t*, int*, cudaStream_t);                      \
   template void launch_sample_fields<R>(const Grains<R>&, FieldGridParams, Vec3<double>, const double*, int, double*, \
-                                        cudaStream_t);
+                                        FieldSortBuffers, cudaStream_t);
 SG_SAMPLING(float)
 SG_SAMPLING(double)
 #undef SG_SAMPLING

@@ -42,7 +42,7 @@ struct ThreeGrains {
 };
 
 struct Model {
-  std::vector<PairMaterial<double>> pairs{PairMaterial<double>{7e9, 2.6e9, -0.2, 0.5}};
+  std::vector<PairMaterial<double>> pairs{with_damping(PairMaterial<double>{7e9, 2.6e9, -0.2, 0.5})};
   std::vector<Wall<double>> walls{Wall<double>{}};  // the plane z = 0, normal +z
   GrainForceModel<double> model() const {
     GrainForceModel<double> m;

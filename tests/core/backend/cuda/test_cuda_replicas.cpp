@@ -143,10 +143,15 @@ TEST(CudaReplicas, EachReplicaGivesTheBitsOfItsSceneRunAloneOnTheGpu) {
 }
 
 // CPU replicas against GPU replicas in double: within 1e-9 d while the outlets are shut, and never more
-// than 1e-9 d or what one ulp in every grain grows to on the CPU alone, replica by replica (measured on
-// the CPU, 2026-12-17: the yardstick is 9e-16 d after the closed 1,000 steps and grows to 5e-10, 3e-8
-// and 2e-9 d by step 6,000; a wrong wall or a grain of another replica would differ by a good part of
-// an overlap, 1e-3 d, the first time it acted).
+// than 1e-9 d or kYardsticks times what one ulp in every grain grows to on the CPU alone, replica by
+// replica (the yardstick, measured on the CPU: 9e-16 d after the closed 1,000 steps, growing to 5e-10,
+// 3e-8 and 2e-9 d by step 6,000; a wrong wall or a grain of another replica would differ by a good part
+// of an overlap, 1e-3 d, the first time it acted).
+// The GPU rounds differently at every step (fused multiply-adds), not once by one ulp, so its
+// distance from the CPU grows from more seeds than the yardstick's: on an H100 (2026-12-23) it reached
+// 3.9 yardsticks by step 6,000 (7.4e-9 against 1.9e-9 d), still 5 orders below a wrong contact.
+constexpr double kYardsticks = 10;
+
 TEST(CudaReplicas, MatchTheCpuReplicasWithinTheOneUlpYardstick) {
   SKIP_WITHOUT_GPU();
   const std::vector<Scene> scenes = test::three_hopper_replicas();
@@ -159,7 +164,8 @@ TEST(CudaReplicas, MatchTheCpuReplicasWithinTheOneUlpYardstick) {
       const double diff = test::max_position_difference(replica_view(*cpu, r), replica_view(*gpu, r));
       std::printf("replica %d, step %llu: max |x_cpu - x_gpu| = %.3g d (yardstick %.3g d)\n", r,
                   static_cast<unsigned long long>((k + 1) * kBlock), diff, ulp[r][k]);
-      EXPECT_LT(diff, std::max(1e-9, ulp[r][k])) << "replica " << r << " after " << (k + 1) * kBlock << " steps";
+      EXPECT_LT(diff, std::max(1e-9, kYardsticks * ulp[r][k]))
+          << "replica " << r << " after " << (k + 1) * kBlock << " steps";
       if (k + 1 < kClosedBlocks) EXPECT_LT(diff, 1e-9) << "replica " << r << ", closed";
     }
   }

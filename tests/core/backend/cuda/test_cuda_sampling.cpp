@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <string>
+#include <vector>
 #ifdef SANDGLASS_WITH_CUDA
 #include <cuda_runtime.h>
 #endif
@@ -103,6 +105,26 @@ TEST(CudaSampling, FieldSumsMatchTheHostAccumulator) {
 }
 
 #ifdef SANDGLASS_WITH_CUDA
+// Each cell adds its grains in grain order (a sort by cell, then one thread per cell), not in the order
+// atomics would arrive: two backends in the same state give the same bits of every sum, so that a
+// resumed GPU run writes the fields of the uninterrupted one.
+TEST(CudaSampling, FieldSumsAreTheSameBitsEveryTime) {
+  SKIP_WITHOUT_GPU();
+  FieldGrid grid;
+  grid.u0 = -0.06, grid.z0 = 0, grid.cell = 0.004, grid.nu = 30, grid.nz = 20, grid.thickness = 0.012;
+  const Vec3d g{0, 0, -9.81};
+  const std::vector<double> eps{0.05, 0.1, 0.5};
+  std::vector<double> sums[2];
+  for (std::vector<double>& out : sums) {
+    auto b = settled_gpu("float");
+    for (int k = 0; k < 3; ++k) ASSERT_TRUE(b->sample_fields(grid.params(), g, eps)), b->advance(50);
+    double snapshots = 0;
+    ASSERT_TRUE(b->take_field_sums(out, snapshots));
+  }
+  ASSERT_EQ(sums[0].size(), sums[1].size());
+  EXPECT_EQ(std::memcmp(sums[0].data(), sums[1].data(), sums[0].size() * sizeof(double)), 0);
+}
+
 TEST(CudaSampling, RenderRecordsOnTheDeviceMatchTheHostPack) {
   SKIP_WITHOUT_GPU();
   auto b = settled_gpu();
@@ -156,7 +178,8 @@ TEST(CudaSampling, TwoRunsOfAHopperGiveTheSameBitsHoweverTheyAreSliced) {
     Simulation quiet(s, "cuda", opt), chatty(s, "cuda", opt);
     quiet.run(s.end_time, nullptr);
     int reports = 0;
-    chatty.run(s.end_time, [&reports](const Progress&) { ++reports; }, 1e-4);
+    chatty.run(
+        s.end_time, [&reports](const Progress&) { ++reports; }, 1e-4);
     EXPECT_GT(reports, 10) << precision;
     EXPECT_EQ(quiet.steps(), chatty.steps());
     EXPECT_TRUE(test::same_values(quiet.backend().host_view(), chatty.backend().host_view())) << precision;
