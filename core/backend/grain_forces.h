@@ -1,10 +1,13 @@
-// The force on one grain, written once for both backends: the OpenMP loop of the CPU backend and the
-// force kernel of the CUDA backend call grain_forces() for every grain (one grain per thread), with
-// their own storage of the list row and the wall springs. A new contact term is added here, once.
-//
-// Each grain sums gravity, the contact law of each overlapping listed neighbour (in list order) and of
-// each touching wall, and writes only its own force, torque and contact count: the list is full (i
-// lists j and j lists i), so no atomics are needed and the sum is the same for any thread count.
+// The force on one grain, written once for both backends. The per-pair physics (listed_contact) and a
+// grain's walls (wall_contacts) serve both force loops:
+//  * CUDA: grain_forces() for every grain, one grain per thread, over a full list (i lists j and j
+//    lists i): each grain writes only its own force, torque and contact count, so no atomics are
+//    needed and the sum has the same order in every run.
+//  * CPU (cpu_forces.cpp): a half list, each pair evaluated once and written to both grains, in slab
+//    phases that keep the order of every grain's sum fixed for any thread count (half_list.h). A
+//    pair's two sides are exact negatives (contact_law.h), so the two lists give the same terms, summed
+//    in another order.
+// A new contact term is added here, once.
 #pragma once
 
 #include "core/neighbor/neighbor_build.h"
@@ -36,56 +39,70 @@ struct WallSprings {
   int stride = 1;
 };
 
-// Grain i's force, torque and contact count from its list row and the walls. The variants (chosen
-// at compile time for what a scene uses, core/backend/step_variant.h):
-//  kFriction = false: μ = 0 everywhere; only the normal force acts, no spring is read or written.
-//  kSpin = false: spins are not read and torques not summed (grain_grain_contact / grain_wall_contact
-//    <Real, false> take the centre velocities as the relative velocity).
-//  kPlanar: y, v_y, ω_x, ω_z are not read (grain–grain geometry with y = 0 for both grains: only
-//    differences enter, exactly 0 in y; the walls see the grain at the plane's y).
-// Components a variant does not compute (F_y in a plane, the torques without spin) are not written:
-// they keep the value given at upload and relocation (0, or m g_y).
-template <class Real, bool kFriction, bool kSpin, bool kPlanar>
-SG_HD_LOOP_BODY void grain_forces(const GrainArrays<Real>& g, int i, const NeighborRow<Real>& row,
-                                  WallSprings<Real> walls, const GrainForceModel<Real>& p) {
-  static_assert(kFriction || !kSpin, "the frictionless loop has no spin");
+// Grain i as the contact routines read it (the variant's components only).
+template <class Real>
+struct GrainAtContact {
+  Vec3<Real> x, v, w;  // centre (y = 0 in a plane), velocity, spin
+  Vec3<Real> x_wall;   // the centre as the walls see it (at the plane's y in a plane)
+  Real r, m;           // radius, mass
+  int material;
+};
+
+template <class Real, bool kSpin, bool kPlanar>
+SG_HD GrainAtContact<Real> grain_at_contact(const GrainArrays<Real>& g, int i, const GrainForceModel<Real>& p) {
   // read the grain (MEM: 11 words; no spin 8, 2D 6)
-  const Vec3<Real> xi = position_of<kPlanar>(g, i), vi = velocity_of<kPlanar>(g, i);
-  const Vec3<Real> wi = spin_of<kSpin, kPlanar>(g, i);
-  const Vec3<Real> xi_wall = kPlanar ? Vec3<Real>{xi.x, p.plane_y, xi.z} : xi;
-  const Real ri = g.radius[i], mi = g.mass[i];
-  const int mat_i = g.material[i];
-  Vec3<Real> force = mi * p.gravity, torque{0, 0, 0};
-  int contacts = 0;
-  for (int k = 0; k < row.count; ++k) {
-    const int e = k * row.stride;
-    const int j = row.partner[e];
-    // read the partner (MEM: 11 words; no spin 8, 2D 6 or 7; mostly from cache: partners are near in
-    // memory once the CUDA backend has sorted the grains by cell)
-    ContactPoint<Real> c;
-    const bool touching = grain_grain_contact<Real, kSpin>(xi, vi, wi, ri, mi, position_of<kPlanar>(g, j),
-                                                           velocity_of<kPlanar>(g, j), spin_of<kSpin, kPlanar>(g, j),
-                                                           g.radius[j], g.mass[j], c);
-    const PairMaterial<Real>& pm = p.grain_pairs[mat_i * p.n_materials + g.material[j]];
-    if constexpr (!kFriction) {
-      if (touching) force += hertz_normal_force(c, pm, p.clamp_normal) * c.normal, ++contacts;
-      continue;
-    }
-    if (!touching) {
-      row.spring[e] = Vec3<Real>{0, 0, 0};  // the contact opened: its history is dropped
-      continue;
-    }
-    // read and write the spring (MEM: 6 words)
-    Vec3<Real> spring = row.spring[e];
-    const auto f = hertz_mindlin(c, pm, spring, p.dt, p.clamp_normal);
-    row.spring[e] = spring;
-    force += f.force, ++contacts;
-    if constexpr (kSpin) torque += f.torque;
+  GrainAtContact<Real> a;
+  a.x = position_of<kPlanar>(g, i), a.v = velocity_of<kPlanar>(g, i), a.w = spin_of<kSpin, kPlanar>(g, i);
+  a.x_wall = kPlanar ? Vec3<Real>{a.x.x, p.plane_y, a.x.z} : a.x;
+  a.r = g.radius[i], a.m = g.mass[i], a.material = g.material[i];
+  return a;
+}
+
+// The contact of grain a with its listed partner j, whose entry holds the tangential spring `spring`
+// (a's side; reset to 0 when the grains part). Returns false when they do not touch; else `force` is
+// the force on a (−force acts on j) and, with spin, torque_a and torque_j the torques on each. The
+// per-pair physics of both backends' force loops.
+template <class Real, bool kFriction, bool kSpin, bool kPlanar>
+SG_HD bool listed_contact(const GrainArrays<Real>& g, const GrainAtContact<Real>& a, int j, Vec3<Real>* spring,
+                          const GrainForceModel<Real>& p, Vec3<Real>& force, Vec3<Real>& torque_a,
+                          Vec3<Real>& torque_j) {
+  // read the partner (MEM: 11 words; no spin 8, 2D 6 or 7; mostly from cache: partners are near in
+  // memory once the CUDA backend has sorted the grains by cell)
+  ContactPoint<Real> c;
+  const bool touching = grain_grain_contact<Real, kSpin>(a.x, a.v, a.w, a.r, a.m, position_of<kPlanar>(g, j),
+                                                         velocity_of<kPlanar>(g, j), spin_of<kSpin, kPlanar>(g, j),
+                                                         g.radius[j], g.mass[j], c);
+  const PairMaterial<Real>& pm = p.grain_pairs[a.material * p.n_materials + g.material[j]];
+  if constexpr (!kFriction) {
+    if (touching) force = hertz_normal_force(c, pm, p.clamp_normal) * c.normal;
+    return touching;
   }
+  if (!touching) {
+    *spring = Vec3<Real>{0, 0, 0};  // the contact opened: its history is dropped
+    return false;
+  }
+  // read and write the spring (MEM: 6 words)
+  Vec3<Real> s = *spring;
+  const auto f = hertz_mindlin(c, pm, s, p.dt, p.clamp_normal);
+  *spring = s;
+  force = f.force;
+  if constexpr (kSpin) {
+    torque_a = f.torque;
+    // j's side: its normal is −n and its tangential force −F_t, so (−r_j(−n)) × (−F_t) = (−r_j n) × F_t.
+    torque_j = glm::cross(-g.radius[j] * c.normal, f.tangential_force);
+  }
+  return true;
+}
+
+// Adds the force and torque of each wall grain a touches; returns how many it touches.
+template <class Real, bool kFriction, bool kSpin>
+SG_HD int wall_contacts(const GrainAtContact<Real>& a, WallSprings<Real> walls, const GrainForceModel<Real>& p,
+                        Vec3<Real>& force, Vec3<Real>& torque) {
+  int contacts = 0;
   for (int w = 0; w < p.n_walls; ++w) {
     ContactPoint<Real> c;
-    const bool touching = grain_wall_contact<Real, kSpin>(p.walls[w], xi_wall, vi, wi, ri, mi, c);
-    const PairMaterial<Real>& pm = p.wall_pairs[mat_i * p.n_walls + w];
+    const bool touching = grain_wall_contact<Real, kSpin>(p.walls[w], a.x_wall, a.v, a.w, a.r, a.m, c);
+    const PairMaterial<Real>& pm = p.wall_pairs[a.material * p.n_walls + w];
     if constexpr (!kFriction) {
       if (touching) force += hertz_normal_force(c, pm, p.clamp_normal) * c.normal, ++contacts;
       continue;
@@ -101,13 +118,48 @@ SG_HD_LOOP_BODY void grain_forces(const GrainArrays<Real>& g, int i, const Neigh
     force += f.force, ++contacts;
     if constexpr (kSpin) torque += f.torque;
   }
-  // write the force, torque and contacts (MEM: 7 words; 2D 4, no spin 4 or 3)
+  return contacts;
+}
+
+// Writes the components of a force and torque that the variant computes (the others keep the value
+// given at upload and relocation: 0, or m g_y).
+template <class Real, bool kSpin, bool kPlanar>
+SG_HD void store_force(const GrainArrays<Real>& g, int i, const Vec3<Real>& force, const Vec3<Real>& torque) {
+  // write the force and torque (MEM: 6 words; 2D 3, no spin 3 or 2)
   g.fx[i] = force.x, g.fz[i] = force.z;
   if constexpr (!kPlanar) g.fy[i] = force.y;
   if constexpr (kSpin) {
     g.ty[i] = torque.y;
     if constexpr (!kPlanar) g.tx[i] = torque.x, g.tz[i] = torque.z;
   }
+}
+
+// Grain i's force, torque and contact count from its list row and the walls. The variants (chosen
+// at compile time for what a scene uses, core/backend/step_variant.h):
+//  kFriction = false: μ = 0 everywhere; only the normal force acts, no spring is read or written.
+//  kSpin = false: spins are not read and torques not summed (grain_grain_contact / grain_wall_contact
+//    <Real, false> take the centre velocities as the relative velocity).
+//  kPlanar: y, v_y, ω_x, ω_z are not read (grain–grain geometry with y = 0 for both grains: only
+//    differences enter, exactly 0 in y; the walls see the grain at the plane's y).
+// Components a variant does not compute (F_y in a plane, the torques without spin) are not written:
+// they keep the value given at upload and relocation (0, or m g_y).
+template <class Real, bool kFriction, bool kSpin, bool kPlanar>
+SG_HD_LOOP_BODY void grain_forces(const GrainArrays<Real>& g, int i, const NeighborRow<Real>& row,
+                                  WallSprings<Real> walls, const GrainForceModel<Real>& p) {
+  static_assert(kFriction || !kSpin, "the frictionless loop has no spin");
+  const GrainAtContact<Real> a = grain_at_contact<Real, kSpin, kPlanar>(g, i, p);
+  Vec3<Real> force = a.m * p.gravity, torque{0, 0, 0};
+  int contacts = 0;
+  for (int k = 0; k < row.count; ++k) {
+    const int e = k * row.stride;
+    Vec3<Real> f, t_i, t_j;
+    if (listed_contact<Real, kFriction, kSpin, kPlanar>(g, a, row.partner[e], row.spring + e, p, f, t_i, t_j)) {
+      force += f, ++contacts;
+      if constexpr (kSpin) torque += t_i;
+    }
+  }
+  contacts += wall_contacts<Real, kFriction, kSpin>(a, walls, p, force, torque);
+  store_force<Real, kSpin, kPlanar>(g, i, force, torque);
   g.contacts[i] = contacts;
 }
 

@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/state/grain_arrays.h"
+
 namespace sg {
 
 class ByteWriter;
@@ -97,5 +99,20 @@ ParticleView slice_of(const ParticleView& v, std::size_t first, std::size_t coun
 
 // A copy of host view `v` (torques, which a view does not carry, are zero).
 ParticleState copy_of(const ParticleView& v);
+
+// The state's arrays as the shared per-grain routines take them (no rebuild references or reset flags,
+// which the state does not hold).
+inline GrainArrays<double> grain_arrays(ParticleState& s) {
+  GrainArrays<double> g;
+  g.n = static_cast<int>(s.size());
+  g.x = s.x.data(), g.y = s.y.data(), g.z = s.z.data();
+  g.vx = s.vx.data(), g.vy = s.vy.data(), g.vz = s.vz.data();
+  g.wx = s.wx.data(), g.wy = s.wy.data(), g.wz = s.wz.data();
+  g.fx = s.fx.data(), g.fy = s.fy.data(), g.fz = s.fz.data();
+  g.tx = s.tx.data(), g.ty = s.ty.data(), g.tz = s.tz.data();
+  g.radius = s.radius.data(), g.mass = s.mass.data();
+  g.material = s.material.data(), g.id = s.id.data(), g.contacts = s.contacts.data();
+  return g;
+}
 
 }  // namespace sg

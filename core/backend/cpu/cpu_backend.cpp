@@ -74,16 +74,7 @@ std::size_t CpuBackend::replica_first(int r) const {
 }
 
 GrainArrays<double> CpuBackend::grains() {
-  ParticleState& s = state_;
-  GrainArrays<double> g;
-  g.n = static_cast<int>(s.size());
-  g.x = s.x.data(), g.y = s.y.data(), g.z = s.z.data();
-  g.vx = s.vx.data(), g.vy = s.vy.data(), g.vz = s.vz.data();
-  g.wx = s.wx.data(), g.wy = s.wy.data(), g.wz = s.wz.data();
-  g.fx = s.fx.data(), g.fy = s.fy.data(), g.fz = s.fz.data();
-  g.tx = s.tx.data(), g.ty = s.ty.data(), g.tz = s.tz.data();
-  g.radius = s.radius.data(), g.mass = s.mass.data();
-  g.material = s.material.data(), g.id = s.id.data(), g.contacts = s.contacts.data();
+  GrainArrays<double> g = grain_arrays(state_);
   g.x_ref = x_ref_.data(), g.y_ref = y_ref_.data(), g.z_ref = z_ref_.data();
   g.reset = reset_.data();
   return g;
@@ -101,35 +92,12 @@ GrainForceModel<double> CpuBackend::force_model(const Replica& rep) const {
 void CpuBackend::rebuild(int r) {
   Replica& rep = replicas_[r];
   const GrainArrays<double> g = slice_of(grains(), rep.first, rep.count);
-  rebuild_neighbor_list(g, rep.skin, rep.list, rep.grid, threads_);
+  rebuild_half_list(g, rep.skin, rep.list, rep.slabs, rep.grid, threads_);
+  rep.sums.resize(static_cast<std::size_t>(rep.count));
   std::copy_n(g.x, rep.count, g.x_ref), std::copy_n(g.y, rep.count, g.y_ref), std::copy_n(g.z, rep.count, g.z_ref);
   std::fill_n(g.reset, rep.count, 0);
   rep.force_rebuild = false;
   ++counters_.neighbor_rebuilds;
-}
-
-// Every grain runs grain_forces() on its replica's slice, with its own row of the replica's list (rows
-// packed one after another) and its own wall springs (n_walls consecutive): no shared writes,
-// bit-identical for any thread count.
-void CpuBackend::compute_forces() {
-  const GrainArrays<double> all = grains();
-  std::vector<GrainArrays<double>> slices;
-  std::vector<GrainForceModel<double>> models;
-  for (const Replica& rep : replicas_) {
-    slices.push_back(slice_of(all, rep.first, rep.count));
-    models.push_back(force_model(rep));
-  }
-  with_force_variant(variant_, [&](auto friction, auto spin, auto planar) {
-#pragma omp parallel for schedule(static) num_threads(threads_)
-    for (int i = 0; i < all.n; ++i) {
-      const int r = replica_of_[i];
-      Replica& rep = replicas_[r];
-      const int k = i - rep.first;
-      grain_forces<double, decltype(friction)::value, decltype(spin)::value, decltype(planar)::value>(
-          slices[r], k, rep.list.row(k), {rep.wall_spring.data() + static_cast<std::size_t>(k) * rep.walls.size(), 1},
-          models[r]);
-    }
-  });
 }
 
 void CpuBackend::kick(double half_dt) {

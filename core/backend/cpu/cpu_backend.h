@@ -10,7 +10,7 @@
 
 #include "core/backend/backend.h"
 #include "core/backend/grain_forces.h"
-#include "core/neighbor/neighbor_list.h"
+#include "core/neighbor/half_list.h"
 #include "core/physics/material.h"
 
 namespace sg {
@@ -55,6 +55,12 @@ class CpuBackend final : public Backend {
   void save_state(ByteWriter& out) override;
   void restore_state(ByteReader& in, bool grains_only) override;
 
+  // A grain's force (N), torque (N m) and contacts while the force loop sums them.
+  struct ContactSums {
+    Vec3d force{0, 0, 0}, torque{0, 0, 0};
+    int contacts = 0;
+  };
+
  private:
   // One replica's own part of the run: its slice of the arrays, walls, list and rebuild state.
   struct Replica {
@@ -65,7 +71,9 @@ class CpuBackend final : public Backend {
     double skin = 0;                               // absolute Verlet skin, m
     double trigger = 0;                            // a displacement beyond this since the last rebuild rebuilds, m
     double plane_y = 0;                            // the plane of a 2D scene (every grain's y), m
-    NeighborList list;                             // rows and partners in the replica's own numbering
+    NeighborList list;                             // a half list, in the replica's own numbering (half_list.h)
+    GrainSlabs slabs;                              // its slabs
+    std::vector<ContactSums> sums;                 // each grain's sums in slab order (slabs.slot), cpu_forces.cpp
     CellGrid grid;
     bool force_rebuild = true;
   };

@@ -1,5 +1,6 @@
 // CpuBackend's checkpoints: everything advance() reads besides the scene, as it is in memory. The
 // cell grids are not saved: each rebuild makes its grid anew from the positions.
+#include <algorithm>
 #include <string>
 
 #include "core/backend/cpu/cpu_backend.h"
@@ -8,7 +9,7 @@
 namespace sg {
 
 namespace {
-constexpr std::uint32_t kCpuStateTag = 0x43505531;  // "CPU1": the layout below
+constexpr std::uint32_t kCpuStateTag = 0x43505532;  // "CPU2": the layout below (half lists with their slabs)
 }
 
 void CpuBackend::save_state(ByteWriter& out) {
@@ -23,6 +24,7 @@ void CpuBackend::save_state(ByteWriter& out) {
     for (const Wall<double>& w : rep.walls) out.put(w.slot_open);
     out.put(rep.wall_spring);
     out.put(rep.list.offset), out.put(rep.list.partner), out.put(rep.list.partner_id), out.put(rep.list.spring);
+    out.put(rep.slabs.start), out.put(rep.slabs.grains), out.put(rep.slabs.slot);
   }
   put_state(out, checkpoint_);
 }
@@ -66,6 +68,18 @@ void CpuBackend::restore_state(ByteReader& in, bool grains_only) {
       in.fail("a neighbour list's rows do not cover its entries");
     for (std::int32_t p : rep.list.partner)
       if (p < 0 || p >= rep.count) in.fail("a neighbour list names a grain outside its replica");
+    in.get(rep.slabs.start), in.get(rep.slabs.grains), in.get(rep.slabs.slot);
+    in.expect(rep.slabs.grains.size(), static_cast<std::uint64_t>(rep.count), "grains in the slabs");
+    in.expect(rep.slabs.slot.size(), static_cast<std::uint64_t>(rep.count), "slots in the slabs");
+    rep.sums.resize(static_cast<std::size_t>(rep.count));
+    if (rep.slabs.start.empty() || rep.slabs.start.front() != 0 ||
+        static_cast<std::size_t>(rep.slabs.start.back()) != rep.slabs.grains.size() ||
+        !std::is_sorted(rep.slabs.start.begin(), rep.slabs.start.end()))
+      in.fail("a neighbour list's slabs do not cover its grains");
+    for (int q = 0; q < rep.count; ++q) {
+      const std::int32_t i = rep.slabs.grains[q];
+      if (i < 0 || i >= rep.count || rep.slabs.slot[i] != q) in.fail("a slab names a grain outside its replica");
+    }
   }
   in.expect(next_first, n, "grains in the replicas");
   for (std::size_t i = 0; i < n; ++i)

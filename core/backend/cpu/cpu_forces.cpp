@@ -1,0 +1,93 @@
+// The CPU backend's force loop over its half lists (core/neighbor/half_list.h): first every grain's
+// gravity and walls, then each listed pair once, written to both of its grains, slab by slab — the
+// slabs of even index, then the odd ones, each slab by one thread in grain order. Two slabs done at once
+// are two apart and write disjoint grains, and every grain's sum runs in one order that no thread count
+// changes: the results are the same bits for any number of threads.
+#include <omp.h>
+
+#include <utility>
+#include <vector>
+
+#include "core/backend/cpu/cpu_backend.h"
+
+namespace sg {
+
+namespace {
+
+// Adds f, t and contacts to a grain's sums.
+void add_contact(CpuBackend::ContactSums& sums, const Vec3d& f, const Vec3d& t, int contacts = 1) {
+  sums.force += f, sums.torque += t, sums.contacts += contacts;
+}
+
+}  // namespace
+
+void CpuBackend::compute_forces() {
+  const GrainArrays<double> all = grains();
+  std::vector<GrainArrays<double>> slices;
+  std::vector<GrainForceModel<double>> models;
+  for (const Replica& rep : replicas_) {
+    slices.push_back(slice_of(all, rep.first, rep.count));
+    models.push_back(force_model(rep));
+  }
+  // The slabs of each phase, of every replica.
+  std::vector<std::pair<int, int>> phase[2];
+  for (int r = 0; r < replica_count(); ++r)
+    for (int s = 0; s < replicas_[r].slabs.count(); ++s) phase[s % 2].push_back({r, s});
+
+  with_force_variant(variant_, [&](auto friction, auto spin, auto planar) {
+    constexpr bool kFriction = decltype(friction)::value, kSpin = decltype(spin)::value;
+    constexpr bool kPlanar = decltype(planar)::value;
+    // Gravity and the walls, every grain on its own.
+#pragma omp parallel for schedule(static) num_threads(threads_)
+    for (int i = 0; i < all.n; ++i) {
+      const int r = replica_of_[i];
+      Replica& rep = replicas_[r];
+      const int k = i - rep.first;
+      const GrainAtContact<double> a = grain_at_contact<double, kSpin, kPlanar>(slices[r], k, models[r]);
+      ContactSums& sums = rep.sums[rep.slabs.slot[k]];
+      sums.force = a.m * models[r].gravity, sums.torque = Vec3d{0, 0, 0};
+      const std::size_t nw = rep.walls.size();
+      sums.contacts =
+          wall_contacts<double, kFriction, kSpin>(a, {rep.wall_spring.data() + static_cast<std::size_t>(k) * nw, 1},
+                                                  models[r], sums.force, sums.torque);
+    }
+    // The pairs, slab by slab.
+    for (const std::vector<std::pair<int, int>>& slabs : phase) {
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads_)
+      for (std::size_t t = 0; t < slabs.size(); ++t) {
+        const auto [r, s] = slabs[t];
+        Replica& rep = replicas_[r];
+        const GrainArrays<double>& g = slices[r];
+        const GrainForceModel<double>& model = models[r];
+        for (int q = rep.slabs.start[s]; q < rep.slabs.start[s + 1]; ++q) {
+          const int i = rep.slabs.grains[q];
+          const GrainAtContact<double> a = grain_at_contact<double, kSpin, kPlanar>(g, i, model);
+          const NeighborRow<double> row = rep.list.row(i);
+          Vec3d force{0, 0, 0}, torque{0, 0, 0};  // i's row, added to i at its end
+          int contacts = 0;
+          for (int e = 0; e < row.count; ++e) {
+            const int j = row.partner[e];
+            Vec3d f, t_i{0, 0, 0}, t_j{0, 0, 0};
+            if (!listed_contact<double, kFriction, kSpin, kPlanar>(g, a, j, row.spring + e, model, f, t_i, t_j))
+              continue;
+            force += f, torque += t_i, ++contacts;
+            add_contact(rep.sums[rep.slabs.slot[j]], -f, t_j);
+          }
+          if (contacts > 0) add_contact(rep.sums[q], force, torque, contacts);
+        }
+      }
+    }
+    // The sums into the grains' arrays.
+#pragma omp parallel for schedule(static) num_threads(threads_)
+    for (int i = 0; i < all.n; ++i) {
+      const int r = replica_of_[i];
+      const Replica& rep = replicas_[r];
+      const int k = i - rep.first;
+      const ContactSums& sums = rep.sums[rep.slabs.slot[k]];
+      store_force<double, kSpin, kPlanar>(slices[r], k, sums.force, sums.torque);
+      slices[r].contacts[k] = sums.contacts;
+    }
+  });
+}
+
+}  // namespace sg

@@ -1,0 +1,124 @@
+// The CPU backend's half list: every pair within reach once, in its owner's row (the lower slab, or
+// the lower index within a slab), partners in the owner's slab or the next, the slabs covering every
+// grain in ascending order; springs carried to a new owner with their sign turned, dropped for reset
+// grains.
+#include <gtest/gtest.h>
+
+#include <map>
+#include <random>
+#include <utility>
+#include <vector>
+
+#include "core/neighbor/half_list.h"
+
+namespace sg {
+namespace {
+
+struct Grains {
+  std::vector<double> x, y, z, radius;
+  std::vector<std::int32_t> id;
+  std::vector<std::uint8_t> reset;
+  GrainArrays<double> arrays() {
+    GrainArrays<double> g;
+    g.n = static_cast<int>(x.size());
+    g.x = x.data(), g.y = y.data(), g.z = z.data(), g.radius = radius.data(), g.id = id.data(), g.reset = reset.data();
+    return g;
+  }
+};
+
+Grains random_grains(int n, std::uint64_t seed) {
+  Grains s;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0, 0.03), r(0.0008, 0.0012);
+  for (int i = 0; i < n; ++i) {
+    s.x.push_back(2 * u(rng)), s.y.push_back(0.3 * u(rng)), s.z.push_back(u(rng));  // longest along x
+    s.radius.push_back(r(rng)), s.id.push_back(1000 + i), s.reset.push_back(0);
+  }
+  return s;
+}
+
+// slab of each grain, from the slabs
+std::vector<int> slab_of(const GrainSlabs& slabs, int n) {
+  std::vector<int> out(n, -1);
+  for (int s = 0; s < slabs.count(); ++s)
+    for (int q = slabs.start[s]; q < slabs.start[s + 1]; ++q) out[slabs.grains[q]] = s;
+  return out;
+}
+
+constexpr double kSkin = 0.0005;
+
+TEST(HalfList, ListsEveryPairOnceInItsOwnersRow) {
+  Grains s = random_grains(900, 3);
+  const GrainArrays<double> g = s.arrays();
+  NeighborList list;
+  GrainSlabs slabs;
+  CellGrid grid;
+  rebuild_half_list(g, kSkin, list, slabs, grid, 2);
+  const int n = g.n;
+  ASSERT_EQ(slabs.grains.size(), static_cast<std::size_t>(n));
+  EXPECT_GT(slabs.count(), 4) << "the grid has several layers along x";
+  const std::vector<int> slab = slab_of(slabs, n);
+  for (int s = 0; s < slabs.count(); ++s)
+    for (int q = slabs.start[s] + 1; q < slabs.start[s + 1]; ++q) EXPECT_LT(slabs.grains[q - 1], slabs.grains[q]);
+  std::map<std::pair<int, int>, int> listed;
+  for (int i = 0; i < n; ++i) {
+    ASSERT_GE(slab[i], 0) << "grain " << i << " is in no slab";
+    for (auto e = list.offset[i]; e < list.offset[i + 1]; ++e) {
+      const int j = list.partner[e];
+      EXPECT_EQ(list.partner_id[e], s.id[j]);
+      EXPECT_TRUE(slab[j] == slab[i] + 1 || (slab[j] == slab[i] && j > i)) << "pair " << i << ", " << j;
+      ++listed[std::make_pair(std::min(i, j), std::max(i, j))];
+    }
+  }
+  std::size_t pairs = 0;
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) {
+      const double dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j], dz = s.z[i] - s.z[j];
+      const double reach = s.radius[i] + s.radius[j] + kSkin;
+      if (dx * dx + dy * dy + dz * dz >= reach * reach) continue;
+      ++pairs;
+      EXPECT_EQ(listed[std::make_pair(i, j)], 1) << "pair " << i << ", " << j;
+    }
+  EXPECT_EQ(list.entries(), pairs);
+  EXPECT_GT(pairs, 900u);  // real neighbourhoods
+}
+
+TEST(HalfList, SpringsFollowTheirPairToItsNewOwnerTurnedAndResetGrainsLoseThem) {
+  Grains s = random_grains(600, 4);
+  NeighborList list;
+  GrainSlabs slabs;
+  CellGrid grid;
+  rebuild_half_list(s.arrays(), kSkin, list, slabs, grid, 1);
+  // A spring for each pair from the owner's side, keyed by (owner id, partner id).
+  std::map<std::pair<int, int>, Vec3<double>> spring;
+  for (std::size_t i = 0; i < s.x.size(); ++i)
+    for (auto e = list.offset[i]; e < list.offset[i + 1]; ++e) {
+      list.spring[e] = Vec3<double>{1e-9 * s.id[i], 1e-9 * list.partner_id[e], 1e-9 * static_cast<double>(e)};
+      spring[std::make_pair(s.id[i], list.partner_id[e])] = list.spring[e];
+    }
+  // Mirrored along x, the slabs run the other way: every pair across two slabs changes owner.
+  for (double& x : s.x) x = 0.06 - x;
+  s.reset[7] = 1;
+  rebuild_half_list(s.arrays(), kSkin, list, slabs, grid, 2);
+  int kept = 0, turned = 0;
+  for (std::size_t i = 0; i < s.x.size(); ++i)
+    for (auto e = list.offset[i]; e < list.offset[i + 1]; ++e) {
+      const int a = s.id[i], b = list.partner_id[e];
+      const Vec3<double> got = list.spring[e];
+      if (i == 7 || list.partner[e] == 7) {
+        EXPECT_TRUE(got == Vec3<double>(0, 0, 0)) << "pair with the reset grain";
+      } else if (spring.count(std::make_pair(a, b))) {
+        EXPECT_TRUE(got == spring[std::make_pair(a, b)]);
+        ++kept;
+      } else {
+        ASSERT_TRUE(spring.count(std::make_pair(b, a))) << "pair " << a << ", " << b << " was not listed before";
+        EXPECT_TRUE(got == -spring[std::make_pair(b, a)]);
+        ++turned;
+      }
+    }
+  EXPECT_GT(kept, 50);
+  EXPECT_GT(turned, 50);
+}
+
+}  // namespace
+}  // namespace sg
