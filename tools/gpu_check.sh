@@ -1,15 +1,16 @@
 #!/usr/bin/env bash
 # Runs on the GPU machine: GPU tests, the whole suite, validation, the simulation, render and movie
 # benchmarks, a long default-scene run, then a short table last. How to send it there:
-#   tools/gpu_bundle.sh      (here: the shared libraries and the font a bare GPU machine lacks, into .gpulibs/)
-#   device run, carrying build/release/bin, .gpulibs and .gl (the GL loader packages, see the device README;
-#   without .gl, .gpulibs/egl's copy of the loader lets everything but the GPU rendering run; the 64 MiB
-#   carry limit may leave no room for .gl, the tests binary and the font all at once):
-#     bash tools/gpu_check.sh [PARTS]     PARTS: any of tests racecheck ensemble bench replicas dram render movie long accuracy switches paper (default: tests bench render movie long)
+#   tools/gpu_bundle.sh      (here: the shared libraries and the font a bare GPU machine lacks, into .gpulibs/,
+#                             and the stripped binaries into .gpubin/)
+#   device run, carrying .gpubin, .gpulibs and .gl (the GL loader packages, see the device README;
+#   without .gl, .gpulibs/egl's copy of the loader lets everything but the GPU rendering run):
+#     bash tools/gpu_check.sh [PARTS]     PARTS: any of tests racecheck ensemble bench replicas study dram render movie long accuracy switches paper (default: tests bench render movie long)
 # Everything it writes goes to $OUT (or gpu-check-output/). Environment switches (all optional):
 #   tests:     GPU_TEST_FILTER, MEMCHECK_FILTER, MEMCHECK_S (time limit, s), SKIP_ALL_TESTS, SKIP_SANITIZER, SKIP_RACECHECK, SKIP_VALIDATE
 #   racecheck: RACECHECK_FILTER, RACECHECK_S (time limit, s)
 #   replicas:  REPLICAS (1,16,64,256): bench --replicas in float (and its R = 64 phases), then `run --replicas 4`
+#   study:     STUDY_S (time limit, s; 420)
 #   ensemble:  ENS_SEEDS (8), ENS_JOBS (1 run at a time: 4 at once on one H200 took 104 s each, 26 s per run), ENS_PRECISION ("float double"); long: LONG_TIME (6.5 s)
 #   bench:     ONLY_SPECIALISATIONS;  dram: (none; needs Nsight Compute's ncu on the machine)  accuracy: ACC_PRECISION, ACC_CASES, ACC_DT, ACC_SKIN, ACC_REBUILD, ACC_REF_SEEDS, ACC_REF_FROM (a reference.json)
 set -uo pipefail
@@ -21,7 +22,10 @@ mkdir -p "$out"
 export SANDGLASS_SOURCE_DIR=$root SANDGLASS_CLI=$build/bin/sandglass
 B=$build/bin
 
-# ---- a bare machine: GL loaders (.gl), shared libraries and the font (.gpulibs) -------------------
+# ---- a bare machine: the binaries (.gpubin), GL loaders (.gl), shared libraries and the font (.gpulibs)
+if [ -d "$root/.gpubin" ]; then
+  mkdir -p "$B" && for f in "$root"/.gpubin/*.xz; do xz -dc "$f" >"$B/$(basename "$f" .xz)" && chmod +x "$B/$(basename "$f" .xz)"; done
+fi
 if [ -d "$root/.gl" ]; then for f in "$root"/.gl/*.deb; do dpkg -x "$f" /; done; ldconfig
 elif [ -d "$root/.gpulibs/egl" ]; then export LD_LIBRARY_PATH=$root/.gpulibs/egl${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}; fi
 if [ -f "$root/.gpulibs/libs.tar.xz" ]; then
@@ -147,6 +151,13 @@ if has replicas; then
   SANDGLASS_PROFILE=1 run bench-replicas-phases $B/sandglass bench --backend cuda --replicas 64
   run run-replicas $B/sandglass run --overwrite --replicas 4 --backend cuda --time 0.8 --no-snapshots --out /tmp/gpu-check-replicas
 fi
+if has study; then
+  # The recorded study of docs/study.md (56 replicas, 200,520 grains, 9.8 s each; about 280 s on an
+  # H100): its tables and plots come back, the per-replica folders do not.
+  run study timeout "${STUDY_S:-420}" $B/sandglass study "$root/assets/scenes/hopper_study.toml" \
+      --outlet 4d,5d,6d,8d,10d,12d,16d --seeds 8 --backend cuda --out "$out/study"
+  [ -d "$out/study" ] && find "$out/study" -mindepth 2 -type f -size +2M -delete
+fi
 if has long; then
   # The same run as the CPU reference in docs/benchmarks.md (run --time 6.5: W over [0.9, 6.5] s).
   run long-float $B/sandglass run --overwrite --backend cuda --time "${LONG_TIME:-6.5}" --no-snapshots --out "$out/long-float"
@@ -184,6 +195,7 @@ for p in ${ENS_PRECISION:-float double}; do [ -f "$out/ensemble-$p/ensemble.txt"
 [ -f "$out/dram.log" ] && grep -E "forces_kernel|kick_drift_kernel|dram__bytes|gpu__time_duration|no Nsight|ERR" "$out/dram.log" | sed 's/^/  dram: /'
 [ -f "$out/racecheck.log" ] && grep -E "RACECHECK SUMMARY|hazard|PASSED|FAILED" "$out/racecheck.log" | sed 's/^/  racecheck: /'
 [ -f "$out/accuracy.log" ] && grep -E "^(accuracy|wrote) " "$out/accuracy.log" | sed 's/^/  /'
+[ -f "$out/study.log" ] && grep -E "^(study|wrote|done)" "$out/study.log" | sed 's/^/  study: /'
 for r in run-no-movie run-movie run-frames long-float long-double sw-all-on-1 sw-no-statistics-1 sw-no-stability-1 sw-all-on-2 sw-no-statistics-2 sw-no-stability-2; do [ -f "$out/$r.log" ] && grep -E "^done|^flow rate|^movie" "$out/$r.log" | sed "s/^/  $r: /"; done
 # Only a few files come back from the device machine: everything but the movie and the frames goes
 # into one tarball (tar -xzf gpu-check.tar.gz), the rest is removed.
