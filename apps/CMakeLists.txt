@@ -55,6 +55,7 @@ if(SANDGLASS_MPI AND MPI_CXX_FOUND)
   message(STATUS "Sandglass: MPI for sandglass study (${MPI_CXX_LIBRARIES})")
   target_link_libraries(sandglass PRIVATE MPI::MPI_CXX)
   set_source_files_properties(sandglass/study_ranks.cpp PROPERTIES COMPILE_DEFINITIONS SANDGLASS_WITH_MPI)
+  set(SANDGLASS_CLI_MPI ON PARENT_SCOPE)  # the tests of `mpirun sandglass study` run only then
 else()
   message(STATUS "Sandglass: no MPI; sandglass study runs as one process")
 endif()

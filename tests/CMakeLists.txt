@@ -29,6 +29,9 @@ endif()
 target_compile_definitions(sandglass_tests PRIVATE
   SANDGLASS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SANDGLASS_CLI="$<TARGET_FILE:sandglass>")
+if(SANDGLASS_CLI_MPI)
+  target_compile_definitions(sandglass_tests PRIVATE SANDGLASS_CLI_MPI=1)
+endif()
 add_dependencies(sandglass_tests sandglass)
 include(GoogleTest)
 gtest_discover_tests(sandglass_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -160,6 +160,9 @@ std::string mpirun(int ranks) {
 }
 
 TEST(Study, TwoMpiRanksWriteTheFilesOfOneProcess) {
+#ifndef SANDGLASS_CLI_MPI
+  GTEST_SKIP() << "this sandglass was built without MPI (-DSANDGLASS_MPI=OFF, or no libopenmpi-dev): it refuses mpirun";
+#endif
   if (test::run_shell("command -v mpirun").code != 0)
     GTEST_SKIP() << "mpirun not found (Debian: openmpi-bin and libopenmpi-dev; tools/bootstrap.sh installs them)";
   const std::string dir = test::fresh_temp_dir("study_mpi");
