@@ -67,7 +67,7 @@ case "$job" in
     # The default hopper, settled and discharging for its first second, with a movie (30 frames per
     # simulated second, real time). The whole default run: sandglass run (2.5 s simulated).
     "$build/bin/sandglass" run --overwrite --time 1.5 --no-snapshots --out "$root/sandglass-output/hopper_default" \
-      --movie "$root/sandglass-output/hopper_default/discharge.mp4" --fps 30 --size 1280x720
+      --movie "$root/sandglass-output/hopper_default/discharge.mp4" --fps 30 --size auto:720
     echo "bootstrap: install $((installed - started)) s, build $((built - installed)) s, run $((SECONDS - built)) s"
     ;;
   test)
