@@ -16,8 +16,8 @@ namespace {
 GrainVerdict<double> check_one(const ParticleView& v, const NeighborList& list, const HealthLimits& lim,
                                std::int64_t i) {
   const bool listed = list.offset.size() == v.count + 1;
-  const std::int64_t first = listed ? list.offset[i] : 0;
-  const int partners = listed ? static_cast<int>(list.offset[i + 1] - first) : 0;
+  const std::int64_t first = listed ? list.row_begin(i) : 0;
+  const int partners = listed ? list.row_count(i) : 0;
   return check_grain(Vec3<double>{v.x[i], v.y[i], v.z[i]}, Vec3<double>{v.vx[i], v.vy[i], v.vz[i]},
                      Vec3<double>{v.wx[i], v.wy[i], v.wz[i]}, v.radius[i], lim.domain_lo, lim.domain_hi, lim.max_speed,
                      lim.walls.data(), static_cast<int>(lim.walls.size()), lim.max_overlap_fraction, partners,

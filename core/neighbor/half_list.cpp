@@ -36,36 +36,6 @@ void rebuild_half_list(const GrainArrays<double>& g, double skin, NeighborList& 
   for (int i = 0; i < n; ++i) slab[i] = grid_coord(geo, axis, along[i]);
   const auto owns = [&slab](int i, int j) { return slab[j] > slab[i] || (slab[j] == slab[i] && j > i); };
 
-  // Pass 1: count the pairs each grain owns.
-  std::vector<std::int64_t> count(static_cast<std::size_t>(n) + 1, 0);
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (int i = 0; i < n; ++i) {
-    std::int64_t c = 0;
-    for_each_candidate(g, geo, grid, i, skin, [&](int j) { c += owns(i, j) ? 1 : 0; });
-    count[i + 1] = c;
-  }
-  for (int i = 0; i < n; ++i) count[i + 1] += count[i];
-
-  // Pass 2: fill, in the candidate order of the full list.
-  NeighborList next;
-  next.offset = count;
-  next.partner.resize(count[n]);
-  next.partner_id.resize(count[n]);
-  next.spring.resize(count[n]);
-  const bool have_old = list.offset.size() == static_cast<std::size_t>(n) + 1;
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (int i = 0; i < n; ++i) {
-    std::int64_t e = next.offset[i];
-    for_each_candidate(g, geo, grid, i, skin, [&](int j) {
-      if (!owns(i, j)) return;
-      next.partner[e] = j;
-      next.partner_id[e] = g.id[j];
-      next.spring[e] = carried_half_spring(list, have_old, g, i, j);
-      ++e;
-    });
-  }
-  list = std::move(next);
-
   // The slabs: a counting sort of the grains by slab (stable: ascending index within a slab).
   const int layers = geo.dims[axis];
   slabs.start.assign(static_cast<std::size_t>(layers) + 1, 0);
@@ -75,6 +45,40 @@ void rebuild_half_list(const GrainArrays<double>& g, double skin, NeighborList& 
   slabs.grains.resize(n);
   slabs.slot.resize(n);
   for (int i = 0; i < n; ++i) slabs.slot[i] = fill[slab[i]], slabs.grains[fill[slab[i]]++] = i;
+
+  // Pass 1: count the pairs each grain owns, by slot (rows are stored in slab order, so that the threads
+  // of the force loop write their springs apart in memory).
+  std::vector<std::int64_t> count(static_cast<std::size_t>(n) + 1, 0);
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (int q = 0; q < n; ++q) {
+    const int i = slabs.grains[q];
+    std::int64_t c = 0;
+    for_each_candidate(g, geo, grid, i, skin, [&](int j) { c += owns(i, j) ? 1 : 0; });
+    count[q + 1] = c;
+  }
+  for (int q = 0; q < n; ++q) count[q + 1] += count[q];
+
+  // Pass 2: fill, in the candidate order of the full list.
+  NeighborList next;
+  next.offset = count;
+  next.row_of = slabs.slot;
+  next.partner.resize(count[n]);
+  next.partner_id.resize(count[n]);
+  next.spring.resize(count[n]);
+  const bool have_old = list.offset.size() == static_cast<std::size_t>(n) + 1;
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (int q = 0; q < n; ++q) {
+    const int i = slabs.grains[q];
+    std::int64_t e = next.offset[q];
+    for_each_candidate(g, geo, grid, i, skin, [&](int j) {
+      if (!owns(i, j)) return;
+      next.partner[e] = j;
+      next.partner_id[e] = g.id[j];
+      next.spring[e] = carried_half_spring(list, have_old, g, i, j);
+      ++e;
+    });
+  }
+  list = std::move(next);
 }
 
 }  // namespace sg

@@ -21,11 +21,20 @@ struct NeighborList {
   std::vector<std::int32_t> partner_id;  // stable id of the partner, to carry springs across rebuilds  (entries)
   std::vector<Vec3<double>> spring;      // tangential spring ξ of the contact, m; 0 = not in contact  (entries)
 
+  // The row of grain i where rows are stored in another order (the CPU's half list keeps them in slab
+  // order, half_list.h); empty: row i. offset is indexed by row.
+  std::vector<std::int32_t> row_of;  // (n or 0)
+
   std::size_t entries() const { return partner.size(); }
+  std::int64_t row_begin(std::size_t i) const { return offset[row_of.empty() ? i : row_of[i]]; }
+  int row_count(std::size_t i) const {
+    const std::size_t r = row_of.empty() ? i : static_cast<std::size_t>(row_of[i]);
+    return static_cast<int>(offset[r + 1] - offset[r]);
+  }
   // Grain i's row as the shared routines see it (neighbor_build.h).
   NeighborRow<double> row(std::size_t i) {
-    const std::int64_t b = offset[i];
-    return {partner.data() + b, partner_id.data() + b, spring.data() + b, 1, static_cast<int>(offset[i + 1] - b)};
+    const std::int64_t b = row_begin(i);
+    return {partner.data() + b, partner_id.data() + b, spring.data() + b, 1, row_count(i)};
   }
 };
 

@@ -185,7 +185,8 @@ void CpuBackend::remove_grains(const std::vector<char>& keep) {
     std::vector<Vec3d> springs;
     for (int k = 0; k < rep.count; ++k) {
       if (!keep[rep.first + k]) continue;
-      for (std::int64_t e = rep.list.offset[k]; e < rep.list.offset[k + 1]; ++e) {
+      const std::int64_t begin = rep.list.row_begin(k), end = begin + rep.list.row_count(k);
+      for (std::int64_t e = begin; e < end; ++e) {
         old.partner.push_back(0);
         old.partner_id.push_back(rep.list.partner_id[e]);
         old.spring.push_back(rep.list.spring[e]);

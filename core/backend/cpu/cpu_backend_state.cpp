@@ -72,6 +72,7 @@ void CpuBackend::restore_state(ByteReader& in, bool grains_only) {
     in.expect(rep.slabs.grains.size(), static_cast<std::uint64_t>(rep.count), "grains in the slabs");
     in.expect(rep.slabs.slot.size(), static_cast<std::uint64_t>(rep.count), "slots in the slabs");
     rep.sums.resize(static_cast<std::size_t>(rep.count));
+    rep.list.row_of = rep.slabs.slot;  // the half list's rows are in slab order
     if (rep.slabs.start.empty() || rep.slabs.start.front() != 0 ||
         static_cast<std::size_t>(rep.slabs.start.back()) != rep.slabs.grains.size() ||
         !std::is_sorted(rep.slabs.start.begin(), rep.slabs.start.end()))

@@ -63,7 +63,7 @@ TEST(HalfList, ListsEveryPairOnceInItsOwnersRow) {
   std::map<std::pair<int, int>, int> listed;
   for (int i = 0; i < n; ++i) {
     ASSERT_GE(slab[i], 0) << "grain " << i << " is in no slab";
-    for (auto e = list.offset[i]; e < list.offset[i + 1]; ++e) {
+    for (auto e = list.row_begin(i); e < list.row_begin(i) + list.row_count(i); ++e) {
       const int j = list.partner[e];
       EXPECT_EQ(list.partner_id[e], s.id[j]);
       EXPECT_TRUE(slab[j] == slab[i] + 1 || (slab[j] == slab[i] && j > i)) << "pair " << i << ", " << j;
@@ -80,6 +80,9 @@ TEST(HalfList, ListsEveryPairOnceInItsOwnersRow) {
       EXPECT_EQ(listed[std::make_pair(i, j)], 1) << "pair " << i << ", " << j;
     }
   EXPECT_EQ(list.entries(), pairs);
+  for (int q = 1; q < n; ++q)  // rows stored in slab order
+    EXPECT_EQ(list.row_begin(slabs.grains[q]),
+              list.row_begin(slabs.grains[q - 1]) + list.row_count(slabs.grains[q - 1]));
   EXPECT_GT(pairs, 900u);  // real neighbourhoods
 }
 
@@ -92,7 +95,7 @@ TEST(HalfList, SpringsFollowTheirPairToItsNewOwnerTurnedAndResetGrainsLoseThem) 
   // A spring for each pair from the owner's side, keyed by (owner id, partner id).
   std::map<std::pair<int, int>, Vec3<double>> spring;
   for (std::size_t i = 0; i < s.x.size(); ++i)
-    for (auto e = list.offset[i]; e < list.offset[i + 1]; ++e) {
+    for (auto e = list.row_begin(i); e < list.row_begin(i) + list.row_count(i); ++e) {
       list.spring[e] = Vec3<double>{1e-9 * s.id[i], 1e-9 * list.partner_id[e], 1e-9 * static_cast<double>(e)};
       spring[std::make_pair(s.id[i], list.partner_id[e])] = list.spring[e];
     }
@@ -102,7 +105,7 @@ TEST(HalfList, SpringsFollowTheirPairToItsNewOwnerTurnedAndResetGrainsLoseThem) 
   rebuild_half_list(s.arrays(), kSkin, list, slabs, grid, 2);
   int kept = 0, turned = 0;
   for (std::size_t i = 0; i < s.x.size(); ++i)
-    for (auto e = list.offset[i]; e < list.offset[i + 1]; ++e) {
+    for (auto e = list.row_begin(i); e < list.row_begin(i) + list.row_count(i); ++e) {
       const int a = s.id[i], b = list.partner_id[e];
       const Vec3<double> got = list.spring[e];
       if (i == 7 || list.partner[e] == 7) {
