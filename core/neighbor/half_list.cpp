@@ -1,6 +1,7 @@
 #include "core/neighbor/half_list.h"
 
 #include <algorithm>
+#include <utility>
 
 namespace sg {
 
@@ -43,8 +44,8 @@ void rebuild_half_list(const GrainArrays<double>& g, double skin, NeighborList& 
   for (int s = 0; s < layers; ++s) slabs.start[s + 1] += slabs.start[s];
   std::vector<std::int32_t> fill(slabs.start.begin(), slabs.start.end() - 1);
   slabs.grains.resize(n);
-  slabs.slot.resize(n);
-  for (int i = 0; i < n; ++i) slabs.slot[i] = fill[slab[i]], slabs.grains[fill[slab[i]]++] = i;
+  std::vector<std::int32_t> row_of(n);
+  for (int i = 0; i < n; ++i) row_of[i] = fill[slab[i]], slabs.grains[fill[slab[i]]++] = i;
 
   // Pass 1: count the pairs each grain owns, by slot (rows are stored in slab order, so that the threads
   // of the force loop write their springs apart in memory).
@@ -61,7 +62,7 @@ void rebuild_half_list(const GrainArrays<double>& g, double skin, NeighborList& 
   // Pass 2: fill, in the candidate order of the full list.
   NeighborList next;
   next.offset = count;
-  next.row_of = slabs.slot;
+  next.row_of = std::move(row_of);
   next.partner.resize(count[n]);
   next.partner_id.resize(count[n]);
   next.spring.resize(count[n]);

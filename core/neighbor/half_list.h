@@ -18,12 +18,12 @@
 namespace sg {
 
 // The slabs of a half list: slab s holds grains[start[s] … start[s + 1]), in ascending index.
-// slot[i] is grain i's place in `grains`: the force loop sums into arrays in slot order, so that the
-// slabs done at once write apart in memory, not into the same cache lines.
+// Grain i's place in `grains` is its row of the half list (NeighborList::row_of): the rows, and the force
+// loop's sums, are stored in slab order, so that the slabs done at once write apart in memory, not into
+// the same cache lines.
 struct GrainSlabs {
   std::vector<std::int32_t> start;   // (slabs + 1)
   std::vector<std::int32_t> grains;  // (n)
-  std::vector<std::int32_t> slot;    // (n)
   int count() const { return start.empty() ? 0 : static_cast<int>(start.size()) - 1; }
 };
 

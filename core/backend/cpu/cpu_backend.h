@@ -73,7 +73,7 @@ class CpuBackend final : public Backend {
     double plane_y = 0;                            // the plane of a 2D scene (every grain's y), m
     NeighborList list;                             // a half list, in the replica's own numbering (half_list.h)
     GrainSlabs slabs;                              // its slabs
-    std::vector<ContactSums> sums;                 // each grain's sums in slab order (slabs.slot), cpu_forces.cpp
+    std::vector<ContactSums> sums;                 // each grain's sums in slab order (list.row_of), cpu_forces.cpp
     CellGrid grid;
     bool force_rebuild = true;
   };

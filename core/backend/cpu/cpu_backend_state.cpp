@@ -24,7 +24,7 @@ void CpuBackend::save_state(ByteWriter& out) {
     for (const Wall<double>& w : rep.walls) out.put(w.slot_open);
     out.put(rep.wall_spring);
     out.put(rep.list.offset), out.put(rep.list.partner), out.put(rep.list.partner_id), out.put(rep.list.spring);
-    out.put(rep.slabs.start), out.put(rep.slabs.grains), out.put(rep.slabs.slot);
+    out.put(rep.slabs.start), out.put(rep.slabs.grains), out.put(rep.list.row_of);
   }
   put_state(out, checkpoint_);
 }
@@ -68,18 +68,17 @@ void CpuBackend::restore_state(ByteReader& in, bool grains_only) {
       in.fail("a neighbour list's rows do not cover its entries");
     for (std::int32_t p : rep.list.partner)
       if (p < 0 || p >= rep.count) in.fail("a neighbour list names a grain outside its replica");
-    in.get(rep.slabs.start), in.get(rep.slabs.grains), in.get(rep.slabs.slot);
+    in.get(rep.slabs.start), in.get(rep.slabs.grains), in.get(rep.list.row_of);
     in.expect(rep.slabs.grains.size(), static_cast<std::uint64_t>(rep.count), "grains in the slabs");
-    in.expect(rep.slabs.slot.size(), static_cast<std::uint64_t>(rep.count), "slots in the slabs");
+    in.expect(rep.list.row_of.size(), static_cast<std::uint64_t>(rep.count), "rows of the slabs' grains");
     rep.sums.resize(static_cast<std::size_t>(rep.count));
-    rep.list.row_of = rep.slabs.slot;  // the half list's rows are in slab order
     if (rep.slabs.start.empty() || rep.slabs.start.front() != 0 ||
         static_cast<std::size_t>(rep.slabs.start.back()) != rep.slabs.grains.size() ||
         !std::is_sorted(rep.slabs.start.begin(), rep.slabs.start.end()))
       in.fail("a neighbour list's slabs do not cover its grains");
     for (int q = 0; q < rep.count; ++q) {
       const std::int32_t i = rep.slabs.grains[q];
-      if (i < 0 || i >= rep.count || rep.slabs.slot[i] != q) in.fail("a slab names a grain outside its replica");
+      if (i < 0 || i >= rep.count || rep.list.row_of[i] != q) in.fail("a slab names a grain outside its replica");
     }
   }
   in.expect(next_first, n, "grains in the replicas");

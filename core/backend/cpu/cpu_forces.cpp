@@ -44,7 +44,7 @@ void CpuBackend::compute_forces() {
       Replica& rep = replicas_[r];
       const int k = i - rep.first;
       const GrainAtContact<double> a = grain_at_contact<double, kSpin, kPlanar>(slices[r], k, models[r]);
-      ContactSums& sums = rep.sums[rep.slabs.slot[k]];
+      ContactSums& sums = rep.sums[rep.list.row_of[k]];
       sums.force = a.m * models[r].gravity, sums.torque = Vec3d{0, 0, 0};
       const std::size_t nw = rep.walls.size();
       sums.contacts =
@@ -71,7 +71,7 @@ void CpuBackend::compute_forces() {
             if (!listed_contact<double, kFriction, kSpin, kPlanar>(g, a, j, row.spring + e, model, f, t_i, t_j))
               continue;
             force += f, torque += t_i, ++contacts;
-            add_contact(rep.sums[rep.slabs.slot[j]], -f, t_j);
+            add_contact(rep.sums[rep.list.row_of[j]], -f, t_j);
           }
           if (contacts > 0) add_contact(rep.sums[q], force, torque, contacts);
         }
@@ -83,7 +83,7 @@ void CpuBackend::compute_forces() {
       const int r = replica_of_[i];
       const Replica& rep = replicas_[r];
       const int k = i - rep.first;
-      const ContactSums& sums = rep.sums[rep.slabs.slot[k]];
+      const ContactSums& sums = rep.sums[rep.list.row_of[k]];
       store_force<double, kSpin, kPlanar>(slices[r], k, sums.force, sums.torque);
       slices[r].contacts[k] = sums.contacts;
     }
