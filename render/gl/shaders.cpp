@@ -18,7 +18,7 @@ uniform float u_dim_below;                    // m: grains whose centre is lower
 uniform float u_dim_free_above;               // and free-falling ones whose centre is higher (recycled)
 uniform sampler2D u_colour_map;               // 256 × 1
 out vec3 v_centre;                            // eye space
-out vec3 v_position;                          // eye space point of the billboard
+out vec3 v_position;                          // eye space point of the billboard (the sphere's front plane)
 flat out float v_radius;
 flat out vec3 v_colour;
 flat out float v_rim;                         // 1: free-falling, drawn with a rim of the highlight colour
@@ -26,9 +26,14 @@ const vec2 kCorner[4] = vec2[](vec2(-1, -1), vec2(1, -1), vec2(-1, 1), vec2(1, 1
 void main() {
   v_centre = (u_view * vec4(centre_radius.xyz, 1.0)).xyz;
   v_radius = centre_radius.w;
-  // A perspective silhouette is a little larger than the radius off the view axis.
-  float grow = u_orthographic ? 1.05 : 1.5;
-  v_position = v_centre + vec3(kCorner[gl_VertexID] * v_radius * grow, 0.0);
+  // The billboard lies in the plane that touches the sphere's front (eye space looks down −z), so every
+  // ray's hit is at or behind it: the fragment shader can declare depth_greater and the GPU keeps its
+  // early depth test, which rejects the hidden layers of a packed bed before they are shaded. In
+  // perspective, a ray through the sphere crosses that plane within r (1 + 2 |c_xy| / (|c_z| + r)) of
+  // the centre's xy: the sphere's points lie within r of it, and the rays towards them converge on the
+  // eye by at most 2 r / (|c_z| + r) of their offset |c_xy| between the sphere's back and its front.
+  float grow = u_orthographic ? 1.05 : 1.05 * (1.0 + 2.0 * length(v_centre.xy) / max(abs(v_centre.z) + v_radius, 1e-30));
+  v_position = vec3(v_centre.xy + kCorner[gl_VertexID] * v_radius * grow, v_centre.z + v_radius);
   gl_Position = u_projection * vec4(v_position, 1.0);
   float t = clamp((length(velocity_dev.xyz) - u_speed_range.x) / (u_speed_range.y - u_speed_range.x), 0.0, 1.0);
   v_colour = texture(u_colour_map, vec2((t * 255.0 + 0.5) / 256.0, 0.5)).rgb;  // the speed, always
@@ -49,6 +54,7 @@ uniform mat4 u_projection;
 uniform bool u_orthographic;
 uniform vec4 u_light;   // ambient, diffuse, specular, shininess
 out vec4 frag_colour;
+layout(depth_greater) out float gl_FragDepth;  // the hit is never in front of the billboard (see above)
 void main() {
   // The ray through this fragment: along −z (orthographic) or from the eye at the origin.
   vec3 origin = u_orthographic ? vec3(v_position.xy, v_centre.z + 2.0 * v_radius) : vec3(0.0);

@@ -12,13 +12,14 @@
 
 namespace sg::test {
 
-Scene hopper_replica(int count, double outlet, std::uint64_t seed) {
-  // A nearly touching staggered lattice (1.05 d: a jitter of ±0.0125 d, so that seeds differ), so that
-  // grains press on each other and the walls from the start and the first fall through the outlet
-  // within a few thousand steps.
+Scene hopper_replica(int count, double outlet, std::uint64_t seed, double spacing) {
+  // By default a nearly touching staggered lattice (1.05 d: a jitter of ±0.0125 d, so that seeds
+  // differ), so that grains press on each other and the walls from the start and the first fall
+  // through the outlet within a few thousand steps.
   std::string text = edited(kUnnamedHopper, "count = 60", "count = " + std::to_string(count));
   text = edited(text, "wall_material = \"perspex\"\n",
-                "wall_material = \"perspex\"\nfill_spacing = 1.05\nfill_lattice = \"staggered\"\n");
+                "wall_material = \"perspex\"\nfill_spacing = " + std::to_string(spacing) +
+                    "\nfill_lattice = \"staggered\"\n");
   Scene s = load(text);
   s.walls[s.outlet_wall].slot_half_width = 0.5 * outlet;
   s.hopper->outlet_width = outlet;

@@ -14,9 +14,9 @@
 
 namespace sg::test {
 
-// The 60-grain test hopper with `count` grains on a nearly touching staggered lattice, another outlet
-// width (m) and the fill of `seed`.
-Scene hopper_replica(int count, double outlet, std::uint64_t seed);
+// The 60-grain test hopper with `count` grains on a staggered lattice of `spacing` diameters (1.05: nearly
+// touching), another outlet width (m) and the fill of `seed`.
+Scene hopper_replica(int count, double outlet, std::uint64_t seed, double spacing = 1.05);
 
 // Three such hoppers of 300, 170 and 280 grains, outlets of 12, 10 and 16 mm and fills 11, 12, 13: each
 // more than a block of 256 grains, so that replicas share blocks of every kernel and span several.

@@ -4,6 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include <glm/gtc/matrix_inverse.hpp>
 
 #include "render/gl/gl_test_scenes.h"
 
@@ -124,6 +128,66 @@ TEST(GlChecks, ArchContourLiesWhereItWasPut) {
   EXPECT_GT(channel_distance(img.at(int(on.x), int(on.y) - 6), white), 100);
   const glm::dvec3 beyond = scene.camera.to_pixel({0.065, 0.006, 0.05});  // past its end
   EXPECT_GT(channel_distance(img.at(int(beyond.x), int(beyond.y)), white), 100);
+}
+
+// The grain billboards lie in each sphere's front plane and declare depth_greater (the GPU's early depth
+// test then rejects hidden grains): a grain behind another stays hidden whichever is drawn first.
+TEST(GlChecks, AGrainBehindAnotherStaysHiddenInEitherDrawOrder) {
+  SG_REQUIRE_RENDERER(renderer);
+  TestFrame f = grains_only_frame();
+  const render::RenderScene scene = render::build_render_scene(f.geometry, f.options, f.info, 0);
+  const float r = 0.005f;
+  const GrainInstance a{0.0f, 0.002f, 0.06f, r, 0, 0, -0.2f, 1.0f}, b{0.0f, 0.010f, 0.06f, r, 0, 0, -1.8f, 1.0f};
+  const glm::dvec3 pa = scene.camera.to_pixel({0.0, 0.002, 0.06}), pb = scene.camera.to_pixel({0.0, 0.010, 0.06});
+  const bool a_in_front = pa.z < pb.z;
+  const render::Rgb front = render::sample_colour_map(scene.grains.colour_map, a_in_front ? 0.1 : 0.9);
+  const float k = scene.grains.ambient + scene.grains.diffuse, sp = scene.grains.specular;
+  const render::Rgba8 want = render::to_rgba8({front.r * k + sp, front.g * k + sp, front.b * k + sp});
+  for (bool a_first : {true, false}) {
+    f.grains = a_first ? std::vector<GrainInstance>{a, b} : std::vector<GrainInstance>{b, a};
+    const render::RgbaImage img = render_frame(*renderer, f);
+    EXPECT_LE(channel_distance(img.at(int(pa.x), int(pa.y)), want), 8) << (a_first ? "a drawn first" : "b drawn first");
+  }
+}
+
+// In perspective the billboard (in the sphere's front plane) covers the whole silhouette of a grain far
+// off the view axis: at a 90° field of view, near a corner, the silhouette's outermost point (where the
+// ray from the eye grazes the sphere) is drawn and the pixels just beyond it are background.
+TEST(GlChecks, AGrainFarOffAxisInPerspectiveHasItsWholeSilhouette) {
+  SG_REQUIRE_RENDERER(renderer);
+  TestFrame f = silo_test_frame();
+  f.info.arch.reset();
+  f.info.heat_map.reset();
+  f.options.fov_deg = 90;
+  const render::RenderScene scene = render::build_render_scene(f.geometry, f.options, f.info, 0);
+  const glm::dmat4 to_world = glm::inverse(scene.camera.view);
+  // A grain at 35° off the axis towards the top right corner, 30 % of the way to the far end of the box.
+  const glm::dvec3 box_centre = glm::dvec3(scene.camera.view * glm::dvec4(f.geometry.bounds.centre(), 1.0));
+  const double depth = -box_centre.z, t = std::tan(35.0 * M_PI / 180) / std::sqrt(2.0);
+  const glm::dvec3 c{t * depth, t * depth, -depth};
+  const double radius = 0.15 * depth;
+  f.grains = {{0, 0, 0, float(radius), 0, 0, -1.0f, 1.0f}};
+  const glm::dvec3 c_world = glm::dvec3(to_world * glm::dvec4(c, 1.0));
+  f.grains[0].x = float(c_world.x), f.grains[0].y = float(c_world.y), f.grains[0].z = float(c_world.z);
+  const render::RgbaImage img = render_frame(*renderer, f);
+  // The grazing rays furthest from and nearest to the axis: ĉ turned away from it, or towards it, by
+  // asin(r / |c|). The front plane's billboard must reach furthest on the side towards the axis.
+  const glm::dvec3 c_hat = glm::normalize(c), c_xy{c.x, c.y, 0};
+  const glm::dvec3 away = glm::normalize(c_xy - glm::dot(c_xy, c_hat) * c_hat);
+  const double alpha = std::asin(radius / glm::length(c));
+  const glm::dvec3 centre = scene.camera.to_pixel(c_world);
+  const render::Rgba8 bg = render::to_rgba8(render::RenderScene{}.background);
+  for (double side : {1.0, -1.0}) {
+    const glm::dvec3 graze = (std::cos(alpha) * c_hat + side * std::sin(alpha) * away) *
+                             (glm::length(c) * std::cos(alpha));
+    const glm::dvec3 edge = scene.camera.to_pixel(glm::dvec3(to_world * glm::dvec4(graze, 1.0)));
+    const glm::dvec2 out = glm::normalize(glm::dvec2(edge) - glm::dvec2(centre));
+    std::printf("silhouette edge %s the axis at (%.1f, %.1f) px, %.1f px from the centre's image\n",
+                side > 0 ? "away from" : "towards", edge.x, edge.y, glm::length(glm::dvec2(edge) - glm::dvec2(centre)));
+    const glm::dvec2 inside = glm::dvec2(edge) - 2.5 * out, beyond = glm::dvec2(edge) + 2.5 * out;
+    EXPECT_GT(channel_distance(img.at(int(inside.x), int(inside.y)), bg), 20) << "2.5 px inside, side " << side;
+    EXPECT_LE(channel_distance(img.at(int(beyond.x), int(beyond.y)), bg), 1) << "2.5 px beyond, side " << side;
+  }
 }
 
 TEST(GlContextSelection, UnknownPlatformNameIsRefusedWithTheAllowedOnes) {

@@ -77,6 +77,52 @@ std::vector<std::vector<double>> one_ulp_yardsticks(const std::vector<Scene>& sc
   return out;
 }
 
+// The three replicas on a lattice of 1.4 d: the closest grains are about 0.2 d apart, so a list's
+// first build has short rows, which grow as the fills fall and pack.
+std::vector<Scene> loose_hopper_replicas() {
+  return {test::hopper_replica(230, 0.012, 11, 1.4), test::hopper_replica(170, 0.010, 12, 1.4),
+          test::hopper_replica(210, 0.016, 13, 1.4)};
+}
+constexpr std::uint64_t kLooseSteps = 6000;  // the overflowing-list test's steps
+
+// The most grains that one grain has within a skin (gap < skin x the larger diameter): a list row's length.
+long longest_row(const ParticleView& v, double skin) {
+  long longest = 0;
+  for (std::size_t i = 0; i < v.count; ++i) {
+    long row = 0;
+    for (std::size_t j = 0; j < v.count; ++j) {
+      const double gap = std::hypot(v.x[i] - v.x[j], v.y[i] - v.y[j], v.z[i] - v.z[j]) - v.radius[i] - v.radius[j];
+      row += j != i && gap < skin * 2 * std::max(v.radius[i], v.radius[j]);
+    }
+    longest = std::max(longest, row);
+  }
+  return longest;
+}
+
+// The loose fills of the overflowing-list test fit their hoppers, start with no contact and rows that
+// are shorter than those of the packed fills after that test's steps (so a tight list must grow).
+TEST(CudaReplicasScene, LooseFillsStartApartAndPackOnTheCpu) {
+  const std::vector<Scene> scenes = loose_hopper_replicas();
+  auto cpu = make_backend("cpu", scenes, options(""));
+  const double skin = scenes[0].neighbor_skin;
+  std::vector<long> first;
+  for (int r = 0; r < 3; ++r) first.push_back(longest_row(replica_view(*cpu, r), skin));
+  cpu->advance(1);
+  auto touching = [&](int r) {
+    const ParticleView v = replica_view(*cpu, r);
+    return std::count_if(v.contacts, v.contacts + v.count, [](std::int32_t c) { return c > 0; });
+  };
+  for (int r = 0; r < 3; ++r) EXPECT_EQ(touching(r), 0) << "replica " << r << " at the start";
+  cpu->advance(kLooseSteps - 1);
+  for (int r = 0; r < 3; ++r) {
+    const ParticleView v = replica_view(*cpu, r);
+    const long last = longest_row(v, skin);
+    std::printf("replica %d: longest row %ld at the start, %ld after %llu steps; %ld of %zu grains touching\n", r,
+                first[r], last, static_cast<unsigned long long>(kLooseSteps), static_cast<long>(touching(r)), v.count);
+    EXPECT_GT(last, first[r]) << "replica " << r;
+  }
+}
+
 // The scenario reaches what the GPU tests compare: every replica drops grains through its own outlet
 // (the widest the most), so that a wrong outlet of one replica (another replica's, or none) shows.
 TEST(CudaReplicasScene, EachReplicaDischargesThroughItsOwnOutletOnTheCpu) {
@@ -173,7 +219,9 @@ TEST(CudaReplicas, MatchTheCpuReplicasWithinTheOneUlpYardstick) {
 
 // SANDGLASS_CUDA_REBUILD=all: every replica rebuilds whenever one must. That changes only the listed
 // non-touching pairs and the order of a grain's contacts, so each replica stays within its yardstick of
-// its scene alone.
+// its scene alone. The replicas of this scenario may well rebuild at the same steps (their fills fall
+// and pack alike), so a grain of replica 1 alone is moved at the end: alone, only replica 1 rebuilds
+// for it; in the batch all three do.
 TEST(CudaReplicas, TheRebuildAllPolicyStaysWithinTheYardstick) {
   SKIP_WITHOUT_GPU();
   const std::vector<Scene> scenes = test::three_hopper_replicas();
@@ -183,15 +231,34 @@ TEST(CudaReplicas, TheRebuildAllPolicyStaysWithinTheYardstick) {
   unsetenv("SANDGLASS_CUDA_REBUILD");
   ReplicaRuns gpu("cuda", scenes, options("double"));
   gpu.batch = std::move(all);
+  auto rebuilds = [&] {
+    std::uint64_t alone = 0;
+    for (const auto& a : gpu.alone) alone += a->counters().neighbor_rebuilds;
+    return std::make_pair(gpu.batch->counters().neighbor_rebuilds, alone);
+  };
   run_scenario(gpu, scenes[0], [&](int k) {
     for (int r = 0; r < 3; ++r) {
       const double diff = test::max_position_difference(replica_view(*gpu.batch, r), gpu.alone[r]->host_view());
       EXPECT_LT(diff, std::max(1e-9, ulp[r][k])) << "replica " << r << " after block " << k;
     }
   });
-  std::uint64_t alone_rebuilds = 0;
-  for (const auto& a : gpu.alone) alone_rebuilds += a->counters().neighbor_rebuilds;
-  EXPECT_GT(gpu.batch->counters().neighbor_rebuilds, alone_rebuilds) << "replicas rebuilt for the others";
+  const auto before = rebuilds();
+  std::printf("after the scenario: %llu replica rebuilds in the batch, %llu alone\n",
+              static_cast<unsigned long long>(before.first), static_cast<unsigned long long>(before.second));
+  EXPECT_GE(before.first, before.second);
+  gpu.same([&](int r, Backend& b) {
+    if (r == 0 || r == 2) return;
+    const std::size_t first = r < 0 ? b.replica_first(1) : 0;
+    const ParticleView v = r < 0 ? replica_view(b, 1) : b.host_view();
+    for (std::size_t i = 0; i < v.count; ++i)
+      if (v.id[i] == 4) b.relocate_grains({first + i}, {Vec3d{0.0, 0.006, 0.09}});
+  });
+  gpu.advance(1);
+  const auto after = rebuilds();
+  std::printf("after moving one grain of replica 1: %llu in the batch, %llu alone\n",
+              static_cast<unsigned long long>(after.first), static_cast<unsigned long long>(after.second));
+  EXPECT_EQ(after.second - before.second, 1u) << "alone, only replica 1 rebuilt for its moved grain";
+  EXPECT_EQ(after.first - before.first, 3u) << "in the batch, every replica rebuilt with replica 1";
 }
 
 TEST(CudaReplicas, GrainsOfTwoReplicasAtTheSameSpotDoNotTouch) {
@@ -241,16 +308,17 @@ TEST(CudaReplicas, PlanarReplicasStayInTheirOwnPlanes) {
 }
 
 // The step graph, the stepwise path and a list with no headroom (it overflows inside the graph as the
-// fills pack, while other replicas keep their rows) give the same bits with replicas too.
+// fills pack, while other replicas keep their rows) give the same bits with replicas too. The fills
+// start loose (loose_hopper_replicas) so that the list's longest row grows after its first build.
 TEST(CudaReplicas, StepGraphStepwisePathAndOverflowingListGiveTheSameBits) {
   SKIP_WITHOUT_GPU();
-  const std::vector<Scene> scenes = test::three_hopper_replicas();
+  const std::vector<Scene> scenes = loose_hopper_replicas();
   BackendOptions stepwise = options("double"), tight = options("double");
   stepwise.cuda_graph = false;
   tight.tight_list = true;
   auto graph = make_backend("cuda", scenes, options("double"));
   auto step = make_backend("cuda", scenes, stepwise), packed = make_backend("cuda", scenes, tight);
-  for (std::uint64_t n : {1u, 2u, 7u, 64u, 500u, 1426u}) graph->advance(n), step->advance(n), packed->advance(n);
+  for (std::uint64_t n : {1u, 2u, 7u, 64u, 500u, 1426u, 4000u}) graph->advance(n), step->advance(n), packed->advance(n);
   for (int r = 0; r < 3; ++r) {
     EXPECT_TRUE(same_bits_by_id(replica_view(*graph, r), replica_view(*step, r))) << "stepwise, replica " << r;
     EXPECT_TRUE(same_bits_by_id(replica_view(*graph, r), replica_view(*packed, r))) << "tight list, replica " << r;
