@@ -126,13 +126,19 @@ void Simulation::sample() {
   // Grains in the hopper: centre above the bottom (z = 0) for hoppers, all grains otherwise.
   const double level = base().hopper ? 0.0 : -std::numeric_limits<double>::infinity();
   const std::vector<StateTotals> totals = backend_->replica_totals(std::vector<double>(lanes_.size(), level));
+  auto finite = [](const StateTotals& t) {
+    return std::isfinite(t.kinetic_translational) && std::isfinite(t.kinetic_rotational);
+  };
+  // A blow-up since the last stability check: check now, so that it stops the run (or its replica)
+  // with the last good state, as the next check would have (the time series never holds the bad row).
+  if (lanes_[0].health.enabled() && !std::all_of(totals.begin(), totals.end(), finite)) check_health();
   for (std::size_t r = 0; r < lanes_.size(); ++r) {
     Lane& l = lanes_[r];
     if (l.failure) continue;
     const StateTotals& t = totals[r];
-    if (!std::isfinite(t.kinetic_translational) || !std::isfinite(t.kinetic_rotational)) {
-      // With the checks on, a blow-up is caught (and the last good state kept) by the check before;
-      // with them off, this is the only sign, and the results from here on would be meaningless.
+    if (!finite(t)) {
+      // With the checks on, the check above has stopped this replica; with them off, this is the only
+      // sign, and the results from here on would be meaningless.
       const std::string who = lanes_.size() > 1
                                   ? "replica " + std::to_string(r) + " (seed " + std::to_string(l.scene.seed) + ")"
                                   : "the run";

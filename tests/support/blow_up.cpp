@@ -44,7 +44,8 @@ void expect_blow_up_keeps_a_healthy_state(Scene s, const std::string& backend, s
     EXPECT_NE(r.issue, HealthIssue::None);
     EXPECT_GE(r.grain_id, 0);
     EXPECT_GT(r.step, e.last_good_step());
-    EXPECT_EQ(r.step - e.last_good_step(), check_steps);
+    // Stopped at the first check after the blow-up, or at a time-series sample before it that saw it.
+    EXPECT_LE(r.step - e.last_good_step(), check_steps);
     const std::string what = e.what();
     EXPECT_NE(what.find("step " + std::to_string(r.step)), std::string::npos) << what;
     EXPECT_NE(what.find("grain id " + std::to_string(r.grain_id)), std::string::npos) << what;

@@ -3,12 +3,17 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <string>
 
 #include "core/backend/cpu/cpu_backend.h"
 #include "core/physics/timestep.h"
 #include "core/sim/simulation.h"
 #include "support/blow_up.h"
+#include "support/cli.h"
+#include "support/paths.h"
+#include "support/scene_samples.h"
 
 namespace sg {
 namespace {
@@ -100,6 +105,32 @@ TEST(HealthMonitor, EnergyFromNowhereIsCaughtAnnouncedEnergyIsNot) {
 TEST(HealthMonitor, BlowUpStopsTheRunAndKeepsTheLastGoodState) {
   // dt = 3 T_R cannot resolve a contact: the landing column explodes.
   test::expect_blow_up_keeps_a_healthy_state(column(20, 3.0), "cpu", 20, 20);
+}
+
+// The small test hopper with 50 grains at dt = 3 T_R overflows to NaN within 0.02 s; with a check every
+// 0.2 s, the time-series sample that first sees the non-finite energy checks at once: the run stops as an
+// instability with the last good state (the check at step 0), not as a blow-up with the checks off.
+TEST(HealthMonitor, ABlowUpBetweenTwoChecksStopsAtTheSampleThatSeesIt) {
+  std::string text = test::read_text(test::source_dir() + "/tests/data/scenes/small_hopper.toml");
+  text = test::edited(text, "dt_fraction = 0.2", "dt_fraction = 3\nallow_unsafe_dt = true");
+  text = test::edited(text, "count = 500", "count = 50");
+  Scene s = test::load(text + "\n[stability]\ncheck_every = 0.2\n");
+  Simulation sim(s, "cpu", BackendOptions{});
+  try {
+    sim.run_until(0.2);
+    FAIL() << "the run did not stop";
+  } catch (const InstabilityError& e) {
+    const std::uint64_t check_steps = std::llround(0.2 / s.dt), sample_steps = std::llround(0.005 / s.dt);
+    std::printf("stopped at step %llu (checks every %llu steps, samples every %llu)\n",
+                static_cast<unsigned long long>(e.report().step), static_cast<unsigned long long>(check_steps),
+                static_cast<unsigned long long>(sample_steps));
+    EXPECT_LT(e.report().step, check_steps);
+    EXPECT_EQ(e.last_good_step(), 0u);
+    EXPECT_NE(e.report().issue, HealthIssue::None);
+    const ParticleView good = sim.backend().checkpoint_view();
+    ASSERT_EQ(good.count, 50u);
+    EXPECT_TRUE(scan_health(good, NeighborList{}, health_limits(s), 1).ok());
+  }
 }
 
 TEST(HealthMonitor, DisabledChecksNeverStopARun) {
