@@ -52,6 +52,8 @@ struct GrainStyle {
   float dim_free_above_z = 3.0e38f;  // and free-falling grains with a higher one (recycled, in flight)
   // Headlight shading: colour × (ambient + diffuse n·l) + specular (n·l)^shininess, white.
   float ambient = 0.35f, diffuse = 0.65f, specular = 0.2f, shininess = 24.0f;
+  float largest_radius = 0;  // m: no grain is larger (0: unknown); sizes the point sprites
+  float nearest_depth = 0;   // m: perspective, how far in front of the eye the framed box begins (0: unknown)
 };
 
 // A field drawn as a textured rectangle over the grains (blended, no depth test), one texel per grid

@@ -21,8 +21,11 @@ SceneGeometry scene_geometry(const Scene& scene, const GrainInstance* grains, st
   g.walls = scene.walls;
   g.free_fall_epsilon = scene.statistics.epsilon;
   const double gravity = glm::length(glm::dvec3(scene.gravity.x, scene.gravity.y, scene.gravity.z));
+  for (const ExplicitGrain& e : scene.grains) g.largest_radius = std::max(g.largest_radius, e.radius);
+  for (std::size_t i = 0; i < count; ++i) g.largest_radius = std::max(g.largest_radius, double(grains[i].radius));
   if (scene.hopper) {
     const HopperSpec& h = *scene.hopper;
+    g.largest_radius = std::max(g.largest_radius, 0.5 * h.sizes.largest());
     g.outlet_wall = scene.outlet_wall;
     g.outlet_width = h.outlet_width;
     if (scene.outlet_wall >= 0) g.outlet_z = scene.walls[scene.outlet_wall].origin.z;
@@ -296,6 +299,16 @@ RenderScene build_render_scene(const SceneGeometry& g, const ViewOptions& o, con
                                         : auto_range(g.speed_scale > 0 ? g.speed_scale : max_speed_m_s);
   rs.grains.highlight_free_fall = o.highlight_free_fall;
   rs.grains.free_fall_epsilon = float(g.free_fall_epsilon);
+  rs.grains.largest_radius = float(g.largest_radius);
+  // The framed box's nearest corner in eye space (the eye looks along −z): the largest point sprite's
+  // depth. None when the eye is inside the box or beside its front.
+  double front_z = -1e300;
+  for (int k = 0; k < 8; ++k) {
+    const glm::dvec3 corner{k & 1 ? g.bounds.hi.x : g.bounds.lo.x, k & 2 ? g.bounds.hi.y : g.bounds.lo.y,
+                            k & 4 ? g.bounds.hi.z : g.bounds.lo.z};
+    front_z = std::max(front_z, (rs.camera.view * glm::dvec4(corner, 1.0)).z);
+  }
+  rs.grains.nearest_depth = front_z < 0 ? float(-front_z) : 0.0f;
   if (o.dim_recycled && g.outlet_z > -1e300) {
     rs.grains.dim_below_z = float(g.outlet_z);
     rs.grains.dim_free_above_z = float(g.outlet_z + 2 * g.outlet_width);

@@ -30,6 +30,7 @@ struct SceneGeometry {
   // the colour map and the jet below saturates), else √(2 |g| H) over the framed height H or the
   // fastest grain given, whichever is larger; 0: unknown (the frame's fastest grain then).
   double speed_scale = 0;
+  double largest_radius = 0;  // m: the scene's largest grain (0: unknown)
 };
 
 // Walls, bounds, ε and speed scale of `scene`. Hoppers and silos are framed from the outlet's removal plane to the

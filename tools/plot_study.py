@@ -7,7 +7,9 @@
 #                           of the seeds' arches (mean ± sd) and the ideal semicircle
 #   study_profiles.png      the horizontal profiles (v_z/√(g D0), packing, free-fall share, contacts) at
 #                           each height, all outlets on one axis
-#   study_centerline.png    the centre line, v_z/√(g D0) against z/D0, with the free fall from the arch
+#   study_centerline.png    the centre line up to 1.5 D0 above the outlet (higher, in the shallow beds of
+#                           the wide outlets, recycled grains rain through the bed's top), v_z/√(g D0)
+#                           against z/D0, with the free fall from the arch
 #   study_flux.png          the flow rate from the fields against the counted one
 import math
 import os
@@ -20,6 +22,7 @@ ARCHES_PX = (1000, 700)
 PROFILES_PX = (1800, 1400)
 CENTERLINE_PX = (900, 700)
 FLUX_PX = (1200, 550)
+CENTERLINE_TOP_OVER_D0 = 1.5
 PROFILE_COLUMNS = [("vz_over_sqrt_gD0", r"$v_z / \sqrt{g D_0}$"), ("packing_fraction", "packing fraction"),
                    ("free_fall_fraction", "free-fall fraction"), ("contacts_per_grain", "contacts per grain")]
 
@@ -174,7 +177,7 @@ def plot_centerline(folder):
                                                             "vz_over_sqrt_gD0_se", "free_fall_prediction_over_sqrt_gD0"])
     fig, ax = plt.subplots(constrained_layout=True)
     for k, o in enumerate(np.unique(t["outlet_over_d"])):
-        sel = (t["outlet_over_d"] == o) & (t["z_over_D0"] <= 3.0)
+        sel = (t["outlet_over_d"] == o) & (t["z_over_D0"] <= CENTERLINE_TOP_OVER_D0)
         z = t["z_over_D0"][sel]
         ax.errorbar(t["vz_over_sqrt_gD0"][sel], z, xerr=np.nan_to_num(t["vz_over_sqrt_gD0_se"][sel]), fmt="o", ms=3,
                     color=colour(k), label=f"D0 = {o:g} d")

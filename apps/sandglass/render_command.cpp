@@ -151,9 +151,11 @@ int bench_render_command(const BenchRenderArgs& a) {
   scene.name = "bench-render";
   render::SceneGeometry geometry = render::scene_geometry(scene);
   geometry.bounds = bench_bounds(a.grains);
+  geometry.three_dimensional = false;  // a quasi-2D hopper: the front view unless --camera says otherwise
   render::SyntheticGrainOptions so;
   so.count = std::size_t(a.grains), so.radius = 0.002, so.seed = 1;
   const std::vector<GrainInstance> grains = render::synthetic_grains(geometry.bounds, so);
+  geometry.largest_radius = so.radius;
 
   RenderSession session = open_render_session(a.view);
   render::GlRenderer& r = *session.renderer;
@@ -242,8 +244,12 @@ int bench_render_command(const BenchRenderArgs& a) {
   }
 
   const double n = a.frames;
-  std::printf("bench-render %ld grains, %dx%d, %d samples, %d frames, %s grains, %s, on %s\n", a.grains, view.width,
-              view.height, view.samples, a.frames, a.backend == "cpu" ? "host-uploaded" : "interop",
+  const float sprite_px = r.point_sprite_px(frame, frame.camera);
+  const std::string primitive = sprite_px > 0 ? "point sprites (" + std::to_string(int(std::lround(sprite_px))) + " px)"
+                                              : "instanced quads";
+  std::printf("bench-render %ld grains, %dx%d, %d samples, %d frames, %s grains as %s, %s, on %s\n", a.grains,
+              view.width, view.height, view.samples, a.frames, a.backend == "cpu" ? "host-uploaded" : "interop",
+              primitive.c_str(),
               readback ? ("pipelined readback (" + std::to_string(readback->buffers()) + " pixel buffers)").c_str()
                        : "synchronous readback",
               session.context->description().c_str());

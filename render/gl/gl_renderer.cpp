@@ -2,6 +2,8 @@
 
 #include <glm/gtc/type_ptr.hpp>
 
+#include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <stdexcept>
 #include <string>
@@ -28,13 +30,19 @@ bool same_vertices(const std::vector<Vertex>& before, const std::vector<Vertex>&
 }  // namespace
 
 GlRenderer::GlRenderer(GlContext& context) : context_(context), gl_(context.gl()) {
-  grain_program_ = build_program(gl_, "grain", kGrainVertexShader, kGrainFragmentShader);
+  grain_program_ = build_program(gl_, "grain", kGrainVertexShader, kGrainFragmentShader, "#define GRAIN_POINTS 0\n");
+  point_program_ = build_program(gl_, "grain point", kGrainVertexShader, kGrainFragmentShader,
+                                 "#define GRAIN_POINTS 1\n");
+  GLint sizes[2] = {1, 1};
+  gl_.GetIntegerv(GL_POINT_SIZE_RANGE, sizes);
+  max_point_px_ = sizes[1];
   mesh_program_ = build_program(gl_, "wall", kMeshVertexShader, kMeshFragmentShader);
   heat_program_ = build_program(gl_, "heat map", kHeatMapVertexShader, kHeatMapFragmentShader);
   overlay_program_ = build_program(gl_, "overlay", kOverlayVertexShader, kOverlayFragmentShader);
 
-  // Grains: two vec4 attributes per instance from the 32-byte GrainInstance.
+  // Grains: two vec4 attributes from the 32-byte GrainInstance, per instance (quads) or per vertex (points).
   gl_.GenVertexArrays(1, &grain_vao_);
+  gl_.GenVertexArrays(1, &point_vao_);
   gl_.GenBuffers(1, &instance_vbo_);
   instance_buffer(1024);
 
@@ -78,11 +86,12 @@ GlRenderer::~GlRenderer() {
   timeline_.reset();
   const GLuint buffers[] = {instance_vbo_, mesh_vbo_, overlay_vbo_};
   gl_.DeleteBuffers(3, buffers);
-  const GLuint arrays[] = {grain_vao_, mesh_vao_, empty_vao_, overlay_vao_};
-  gl_.DeleteVertexArrays(4, arrays);
+  const GLuint arrays[] = {grain_vao_, point_vao_, mesh_vao_, empty_vao_, overlay_vao_};
+  gl_.DeleteVertexArrays(5, arrays);
   const GLuint textures[] = {colour_map_texture_, heat_texture_};
   gl_.DeleteTextures(2, textures);
-  for (GLuint p : {grain_program_, mesh_program_, heat_program_, overlay_program_}) gl_.DeleteProgram(p);
+  for (GLuint p : {grain_program_, point_program_, mesh_program_, heat_program_, overlay_program_})
+    gl_.DeleteProgram(p);
   delete_framebuffers();
 }
 
@@ -105,14 +114,16 @@ unsigned GlRenderer::instance_buffer(std::size_t count) {
   // until its owner re-registers.
   gl_.DeleteBuffers(1, &instance_vbo_);
   gl_.GenBuffers(1, &instance_vbo_);
-  gl_.BindVertexArray(grain_vao_);
   gl_.BindBuffer(GL_ARRAY_BUFFER, instance_vbo_);
   gl_.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(capacity * sizeof(GrainInstance)), nullptr, GL_DYNAMIC_DRAW);
   const auto stride = GLsizei(sizeof(GrainInstance));
-  for (GLuint a = 0; a < 2; ++a) {
-    gl_.EnableVertexAttribArray(a);
-    gl_.VertexAttribPointer(a, 4, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(std::size_t(a) * 16));
-    gl_.VertexAttribDivisor(a, 1);
+  for (GLuint vao : {grain_vao_, point_vao_}) {
+    gl_.BindVertexArray(vao);
+    for (GLuint a = 0; a < 2; ++a) {
+      gl_.EnableVertexAttribArray(a);
+      gl_.VertexAttribPointer(a, 4, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(std::size_t(a) * 16));
+      gl_.VertexAttribDivisor(a, vao == grain_vao_ ? 1 : 0);
+    }
   }
   gl_.BindVertexArray(0);
   instance_capacity_ = capacity;
@@ -246,22 +257,48 @@ void GlRenderer::draw_grains(const RenderScene& s, std::size_t count, const Came
     gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, 256, 1, 0, GL_RGBA, GL_UNSIGNED_BYTE, lut.data());
     colour_map_loaded_ = int(g.colour_map);
   }
-  gl_.UseProgram(grain_program_);
-  set_matrix(gl_, grain_program_, "u_view", camera.view);
-  set_matrix(gl_, grain_program_, "u_projection", camera.projection);
-  gl_.Uniform1i(uniform(gl_, grain_program_, "u_orthographic"), camera.orthographic);
-  gl_.Uniform2f(uniform(gl_, grain_program_, "u_speed_range"), float(g.speed_range.min), float(g.speed_range.max));
-  gl_.Uniform1i(uniform(gl_, grain_program_, "u_highlight"), g.highlight_free_fall);
-  gl_.Uniform1f(uniform(gl_, grain_program_, "u_epsilon"), g.free_fall_epsilon);
-  gl_.Uniform3f(uniform(gl_, grain_program_, "u_highlight_colour"), g.highlight.r, g.highlight.g, g.highlight.b);
-  gl_.Uniform1f(uniform(gl_, grain_program_, "u_dim_below"), g.dim_below_z);
-  gl_.Uniform1f(uniform(gl_, grain_program_, "u_dim_free_above"), g.dim_free_above_z);
-  gl_.Uniform4f(uniform(gl_, grain_program_, "u_light"), g.ambient, g.diffuse, g.specular, g.shininess);
-  gl_.Uniform1i(uniform(gl_, grain_program_, "u_colour_map"), 0);
+  const float sprite_px = point_sprite_px(s, camera);
+  const bool points = sprite_px > 0;
+  const GLuint p = points ? point_program_ : grain_program_;
+  gl_.UseProgram(p);
+  set_matrix(gl_, p, "u_view", camera.view);
+  set_matrix(gl_, p, "u_projection", camera.projection);
+  gl_.Uniform1i(uniform(gl_, p, "u_orthographic"), camera.orthographic);
+  gl_.Uniform2f(uniform(gl_, p, "u_speed_range"), float(g.speed_range.min), float(g.speed_range.max));
+  gl_.Uniform1i(uniform(gl_, p, "u_highlight"), g.highlight_free_fall);
+  gl_.Uniform1f(uniform(gl_, p, "u_epsilon"), g.free_fall_epsilon);
+  gl_.Uniform3f(uniform(gl_, p, "u_highlight_colour"), g.highlight.r, g.highlight.g, g.highlight.b);
+  gl_.Uniform1f(uniform(gl_, p, "u_dim_below"), g.dim_below_z);
+  gl_.Uniform1f(uniform(gl_, p, "u_dim_free_above"), g.dim_free_above_z);
+  gl_.Uniform4f(uniform(gl_, p, "u_light"), g.ambient, g.diffuse, g.specular, g.shininess);
+  gl_.Uniform1i(uniform(gl_, p, "u_colour_map"), 0);
   gl_.ActiveTexture(GL_TEXTURE0);
   gl_.BindTexture(GL_TEXTURE_2D, colour_map_texture_);
-  gl_.BindVertexArray(grain_vao_);
-  gl_.DrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(count));
+  if (!points) {
+    gl_.BindVertexArray(grain_vao_);
+    gl_.DrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(count));
+    return;
+  }
+  const int guard = int(std::ceil(0.5 * sprite_px)) + 1;
+  gl_.Uniform2f(uniform(gl_, p, "u_frame_px"), float(s.width), float(s.height));
+  gl_.Uniform1f(uniform(gl_, p, "u_guard_px"), float(guard));
+  gl_.Viewport(-guard, -guard, s.width + 2 * guard, s.height + 2 * guard);
+  gl_.Enable(GL_PROGRAM_POINT_SIZE);
+  gl_.BindVertexArray(point_vao_);
+  gl_.DrawArrays(GL_POINTS, 0, GLsizei(count));
+  gl_.Disable(GL_PROGRAM_POINT_SIZE);
+  gl_.Viewport(0, 0, s.width, s.height);
+}
+
+float GlRenderer::point_sprite_px(const RenderScene& s, const Camera& camera) const {
+  // Orthographic: the pixels per metre are the same at every depth; perspective: at the framed box's
+  // nearest point, less the largest grain's radius (the billboard lies at a sphere's front).
+  if (!(s.grains.largest_radius > 0)) return 0;
+  const double depth = s.grains.nearest_depth - s.grains.largest_radius;
+  if (!camera.orthographic && !(depth > 0)) return 0;
+  const double px_per_m = camera.projection[1][1] * 0.5 * s.height / (camera.orthographic ? 1.0 : depth);
+  const double px = 2.0 * s.grains.largest_radius * 1.05 * px_per_m + 1.0;  // as the grain vertex shader sizes it
+  return px <= max_point_px_ ? float(px) : 0.0f;
 }
 
 void GlRenderer::draw_overlay(const RenderScene& s) {

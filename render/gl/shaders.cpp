@@ -1,13 +1,20 @@
 #include "render/gl/shaders.h"
 
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace sg::render {
 
 const char* const kGrainVertexShader = R"(#version 450 core
+// GRAIN_POINTS 1: one point sprite per grain (one vertex: the cheapest for the GPU's front end, which
+// limits a million small instanced quads); 0: an instanced quad (a triangle strip of 4) per grain.
 layout(location = 0) in vec4 centre_radius;   // m
 layout(location = 1) in vec4 velocity_dev;    // m/s, free_fall_deviation
+uniform vec2 u_frame_px;                      // px: the frame drawn into
+uniform float u_guard_px;                     // points: the viewport reaches this far beyond the frame
+flat out float v_half;                        // eye-space half side of the billboard
+flat out vec3 v_centre_px;                    // points: the billboard centre in window pixels, and px per eye unit
 uniform mat4 u_view, u_projection;
 uniform bool u_orthographic;
 uniform vec2 u_speed_range;                   // m/s
@@ -33,8 +40,22 @@ void main() {
   // the centre's xy: the sphere's points lie within r of it, and the rays towards them converge on the
   // eye by at most 2 r / (|c_z| + r) of their offset |c_xy| between the sphere's back and its front.
   float grow = u_orthographic ? 1.05 : 1.05 * (1.0 + 2.0 * length(v_centre.xy) / max(abs(v_centre.z) + v_radius, 1e-30));
-  v_position = vec3(v_centre.xy + kCorner[gl_VertexID] * v_radius * grow, v_centre.z + v_radius);
+  v_half = v_radius * grow;
+#if GRAIN_POINTS
+  // A point is clipped by its centre: the viewport reaches u_guard_px (at least half the largest
+  // sprite) beyond the frame on every side and the projection shrinks to match, so that a grain partly
+  // in the frame is drawn; pixels outside the frame are not written.
+  v_position = vec3(v_centre.xy, v_centre.z + v_radius);
   gl_Position = u_projection * vec4(v_position, 1.0);
+  const vec2 viewport = u_frame_px + 2.0 * u_guard_px;
+  gl_Position.xy *= u_frame_px / viewport;
+  float px_per_unit = u_projection[1][1] * 0.5 * u_frame_px.y / (u_orthographic ? 1.0 : -v_position.z);
+  gl_PointSize = 2.0 * v_half * px_per_unit + 1.0;  // + 1: the rasteriser may round the size down
+  v_centre_px = vec3((gl_Position.xy / gl_Position.w * 0.5 + 0.5) * viewport - u_guard_px, px_per_unit);
+#else
+  v_position = vec3(v_centre.xy + kCorner[gl_VertexID] * v_half, v_centre.z + v_radius);
+  gl_Position = u_projection * vec4(v_position, 1.0);
+#endif
   float t = clamp((length(velocity_dev.xyz) - u_speed_range.x) / (u_speed_range.y - u_speed_range.x), 0.0, 1.0);
   v_colour = texture(u_colour_map, vec2((t * 255.0 + 0.5) / 256.0, 0.5)).rgb;  // the speed, always
   if (centre_radius.z < u_dim_below || (velocity_dev.w < u_epsilon && centre_radius.z > u_dim_free_above))
@@ -46,6 +67,8 @@ void main() {
 const char* const kGrainFragmentShader = R"(#version 450 core
 in vec3 v_centre;
 in vec3 v_position;
+flat in float v_half;
+flat in vec3 v_centre_px;
 flat in float v_radius;
 flat in vec3 v_colour;
 flat in float v_rim;
@@ -56,9 +79,17 @@ uniform vec4 u_light;   // ambient, diffuse, specular, shininess
 out vec4 frag_colour;
 layout(depth_greater) out float gl_FragDepth;  // the hit is never in front of the billboard (see above)
 void main() {
+#if GRAIN_POINTS
+  // The billboard's point under this pixel, from the window position (exact whatever size the
+  // rasteriser gave the sprite).
+  const vec3 position = vec3(v_position.xy + (gl_FragCoord.xy - v_centre_px.xy) / v_centre_px.z, v_position.z);
+  if (any(greaterThan(abs(position.xy - v_position.xy), vec2(v_half)))) discard;  // beyond the billboard
+#else
+  const vec3 position = v_position;
+#endif
   // The ray through this fragment: along −z (orthographic) or from the eye at the origin.
-  vec3 origin = u_orthographic ? vec3(v_position.xy, v_centre.z + 2.0 * v_radius) : vec3(0.0);
-  vec3 dir = u_orthographic ? vec3(0.0, 0.0, -1.0) : normalize(v_position);
+  vec3 origin = u_orthographic ? vec3(position.xy, v_centre.z + 2.0 * v_radius) : vec3(0.0);
+  vec3 dir = u_orthographic ? vec3(0.0, 0.0, -1.0) : normalize(position);
   vec3 oc = origin - v_centre;
   float b = dot(oc, dir);
   float h = b * b - (dot(oc, oc) - v_radius * v_radius);
@@ -175,9 +206,20 @@ GLuint compile(const GlApi& gl, const char* name, GLenum kind, const char* sourc
 }
 }  // namespace
 
-GLuint build_program(const GlApi& gl, const char* name, const char* vertex_source, const char* fragment_source) {
-  const GLuint vs = compile(gl, name, GL_VERTEX_SHADER, vertex_source);
-  const GLuint fs = compile(gl, name, GL_FRAGMENT_SHADER, fragment_source);
+namespace {
+// `source` with `defines` inserted after its #version line.
+std::string with_defines(const char* source, const std::string& defines) {
+  std::string s = source;
+  if (defines.empty()) return s;
+  const std::size_t eol = s.find('\n');
+  return s.insert(eol == std::string::npos ? s.size() : eol + 1, defines);
+}
+}  // namespace
+
+GLuint build_program(const GlApi& gl, const char* name, const char* vertex_source, const char* fragment_source,
+                     const std::string& defines) {
+  const GLuint vs = compile(gl, name, GL_VERTEX_SHADER, with_defines(vertex_source, defines).c_str());
+  const GLuint fs = compile(gl, name, GL_FRAGMENT_SHADER, with_defines(fragment_source, defines).c_str());
   const GLuint p = gl.CreateProgram();
   gl.AttachShader(p, vs);
   gl.AttachShader(p, fs);

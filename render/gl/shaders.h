@@ -21,6 +21,8 @@ extern const char* const kOverlayVertexShader;
 extern const char* const kOverlayFragmentShader;
 
 // Compiles and links; throws std::runtime_error with `name` and the driver's log on failure.
-GLuint build_program(const GlApi& gl, const char* name, const char* vertex_source, const char* fragment_source);
+// `defines` ("#define NAME VALUE\n" lines) go after each source's #version line.
+GLuint build_program(const GlApi& gl, const char* name, const char* vertex_source, const char* fragment_source,
+                     const std::string& defines = "");
 
 }  // namespace sg::render

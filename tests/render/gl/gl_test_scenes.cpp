@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdlib>
+
 #include "core/scene/embedded_scene.h"
 #include "core/scene/hopper_builder.h"
 #include "core/scene/scene_loader.h"
@@ -97,9 +100,19 @@ TestFrame silo_test_frame() {
   return f;
 }
 
+TestFrame without_overlays(TestFrame f) {
+  f.info.arch.reset();
+  f.info.heat_map.reset();
+  return f;
+}
+
+int channel_distance(const std::uint8_t* p, const render::Rgba8& c) {
+  return std::max({std::abs(p[0] - c.r), std::abs(p[1] - c.g), std::abs(p[2] - c.b)});
+}
+
 render::RgbaImage render_frame(render::GlRenderer& r, const TestFrame& f) {
-  const render::RenderScene scene = render::build_render_scene(
-      f.geometry, f.options, f.info, render::max_speed(f.grains.data(), f.grains.size()));
+  const render::RenderScene scene = render::build_render_scene(f.geometry, f.options, f.info,
+                                                               render::max_speed(f.grains.data(), f.grains.size()));
   r.upload_instances(f.grains.data(), f.grains.size());
   r.draw(scene, f.grains.size());
   return r.read_pixels();

@@ -2,6 +2,7 @@
 // platform works) and small seeded scenes.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -29,9 +30,15 @@ TestFrame silo_test_frame();
 
 render::RgbaImage render_frame(render::GlRenderer& r, const TestFrame& f);
 
+// `f` without its arch and heat map: for grains placed by hand.
+TestFrame without_overlays(TestFrame f);
+
+// The largest difference of the red, green and blue channels of pixel `p` from `c` (0…255).
+int channel_distance(const std::uint8_t* p, const render::Rgba8& c);
+
 }  // namespace sg::test
 
-#define SG_REQUIRE_RENDERER(var)                      \
-  std::string why_no_gl;                              \
+#define SG_REQUIRE_RENDERER(var)                         \
+  std::string why_no_gl;                                 \
   render::GlRenderer* var = shared_renderer(&why_no_gl); \
   if (!var) GTEST_SKIP() << why_no_gl

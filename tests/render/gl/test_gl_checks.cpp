@@ -14,10 +14,6 @@
 namespace sg::test {
 namespace {
 
-int channel_distance(const std::uint8_t* p, const render::Rgba8& c) {
-  return std::max({std::abs(p[0] - c.r), std::abs(p[1] - c.g), std::abs(p[2] - c.b)});
-}
-
 TEST(GlChecks, BackgroundWhereNothingIsDrawn) {
   SG_REQUIRE_RENDERER(renderer);
   const TestFrame f = hopper_test_frame();
@@ -47,9 +43,7 @@ TEST(GlChecks, ColourBarPixelsFollowTheColourMap) {
 
 // The test hopper without its arch and heat map, speeds coloured over 0 … 2 m/s: for grains placed by hand.
 TestFrame grains_only_frame() {
-  TestFrame f = hopper_test_frame();
-  f.info.arch.reset();
-  f.info.heat_map.reset();
+  TestFrame f = without_overlays(hopper_test_frame());
   f.options.speed_range = render::ColourRange{0, 2};
   return f;
 }
@@ -155,9 +149,7 @@ TEST(GlChecks, AGrainBehindAnotherStaysHiddenInEitherDrawOrder) {
 // ray from the eye grazes the sphere) is drawn and the pixels just beyond it are background.
 TEST(GlChecks, AGrainFarOffAxisInPerspectiveHasItsWholeSilhouette) {
   SG_REQUIRE_RENDERER(renderer);
-  TestFrame f = silo_test_frame();
-  f.info.arch.reset();
-  f.info.heat_map.reset();
+  TestFrame f = without_overlays(silo_test_frame());
   f.options.fov_deg = 90;
   const render::RenderScene scene = render::build_render_scene(f.geometry, f.options, f.info, 0);
   const glm::dmat4 to_world = glm::inverse(scene.camera.view);
