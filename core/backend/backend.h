@@ -128,12 +128,18 @@ class Backend {
   virtual TopLayer top_layer(double level);
 
   // Field sampling on the backend's side, for backends that can keep the sums where the grains are
-  // (CUDA: on the device, so a sample copies nothing to the host). Adds one snapshot to the backend's
-  // sums and returns true, or returns false when this backend has no such path (the caller then
-  // samples host_view()). Sums are in grain_sample.h's layout, one free-fall count per ε.
-  virtual bool sample_fields(const FieldGridParams& grid, Vec3d gravity, const std::vector<double>& epsilons);
-  // Move the sums gathered by sample_fields (cells x (kFieldSumsFixed + ε count)) into `sums` and the
-  // snapshot count into `snapshots`, and zero them; false when there are none.
+  // (CUDA: on the device, so a sample copies nothing to the host). `grids`: one per replica, replica r's
+  // grains sampled on grids[r]. Adds one snapshot to the backend's sums and returns true, or returns
+  // false when this backend has no such path (the caller then samples host_view()). Sums are in
+  // grain_sample.h's layout, one free-fall count per ε.
+  virtual bool sample_fields(const std::vector<FieldGridParams>& grids, Vec3d gravity,
+                             const std::vector<double>& epsilons);
+  bool sample_fields(const FieldGridParams& grid, Vec3d gravity, const std::vector<double>& epsilons) {
+    return sample_fields(std::vector<FieldGridParams>{grid}, gravity, epsilons);
+  }
+  // Move the sums gathered by sample_fields (replica 0's cells, then replica 1's ..., each cell
+  // kFieldSumsFixed + ε count values) into `sums` and the snapshot count into `snapshots`, and zero
+  // them; false when there are none.
   virtual bool take_field_sums(std::vector<double>& sums, double& snapshots);
 
   // Write grain_count() render records into `dst`, which lives in `space` (host memory, or device

@@ -66,7 +66,7 @@ TopLayer Backend::top_layer(double level) {
   return t;
 }
 
-bool Backend::sample_fields(const FieldGridParams&, Vec3d, const std::vector<double>&) { return false; }
+bool Backend::sample_fields(const std::vector<FieldGridParams>&, Vec3d, const std::vector<double>&) { return false; }
 bool Backend::take_field_sums(std::vector<double>&, double&) { return false; }
 
 void Backend::pack_instances(GrainInstance* dst, MemorySpace space, Vec3d gravity) {

@@ -31,6 +31,7 @@ void Simulation::check_health() {
     if (!reports[r].ok()) failed.push_back(r);
   }
   if (!failed.empty()) {
+    collect_fields();  // the field sums on the backend's side so far, the failing replicas' included
     // The failing replicas' last good states from the checkpoint, in its layout (grains may have
     // been deleted since), before their grains leave the backend.
     const ParticleView kept = backend_->checkpoint_view();

@@ -162,9 +162,16 @@ void Simulation::sample() {
 }
 
 void Simulation::sample_fields() {
+  // On the backend's side when it can (CUDA: each replica on its own grid, nothing copied to the host).
+  std::vector<FieldGridParams> grids;
+  bool same_eps = true;
+  for (const Lane& l : lanes_) {
+    grids.push_back(l.fields->grid().params());
+    same_eps = same_eps && l.fields->epsilons() == lanes_[0].fields->epsilons();
+  }
+  if (same_eps && backend_->sample_fields(grids, base().gravity, lanes_[0].fields->epsilons())) return;
   if (lanes_.size() == 1) {
-    FieldAccumulator& f = *lanes_[0].fields;
-    if (!backend_->sample_fields(f.grid().params(), base().gravity, f.epsilons())) f.add(backend_->host_view());
+    lanes_[0].fields->add(backend_->host_view());
     return;
   }
   const ParticleView all = backend_->host_view();
@@ -175,7 +182,16 @@ void Simulation::sample_fields() {
 void Simulation::collect_fields() {
   std::vector<double> sums;
   double snapshots = 0;
-  if (lanes_[0].fields && backend_->take_field_sums(sums, snapshots)) lanes_[0].fields->add_sums(sums, snapshots);
+  if (!lanes_[0].fields || !backend_->take_field_sums(sums, snapshots)) return;
+  // Replica after replica; a stopped replica's share (its sums up to its stop were collected then) is
+  // dropped.
+  std::size_t at = 0;
+  for (Lane& l : lanes_) {
+    const std::size_t n = l.fields->sums().size();
+    if (at + n > sums.size()) throw std::logic_error("collect_fields: the backend's field sums are too short");
+    if (!l.failure) l.fields->add_sums(std::vector<double>(sums.begin() + at, sums.begin() + at + n), snapshots);
+    at += n;
+  }
 }
 
 void Simulation::set_recycling(bool recycle) {

@@ -81,7 +81,9 @@ class CudaBackend final : public Backend {
   StateTotals totals(double z_level) override;
   TopLayer top_layer(double level) override;
   // With several replicas: false (the caller samples the host view's slices).
-  bool sample_fields(const FieldGridParams& grid, Vec3d gravity, const std::vector<double>& epsilons) override;
+  using Backend::sample_fields;
+  bool sample_fields(const std::vector<FieldGridParams>& grids, Vec3d gravity,
+                     const std::vector<double>& epsilons) override;
   bool take_field_sums(std::vector<double>& sums, double& snapshots) override;
   // Over all grains of all replicas against one set of limits (the first failure: lowest replica, then
   // lowest index; sums over all); replicas whose walls differ want check_replica_health.
@@ -260,6 +262,13 @@ class CudaBackend final : public Backend {
   // The totals of each segment of `table`, z_level[s] its level.
   std::vector<StateTotals> segment_totals(const SegmentTable& table, const std::vector<double>& z_level);
   DeviceBuffer<double> field_sums_, field_eps_;
+  // The grids of the field sample, one per replica, and where each replica's cells start in field_sums_
+  // (and their host copies: uploaded again only when they change).
+  DeviceBuffer<FieldGridParams> field_grids_;
+  DeviceBuffer<std::uint32_t> field_first_;
+  std::vector<FieldGridParams> field_grids_host_;
+  std::vector<std::uint32_t> field_first_host_;
+  std::vector<double> field_eps_host_;
   // The field sample's sort by cell (cuda::FieldSortBuffers), sized for the most grains seen.
   DeviceBuffer<std::uint32_t> field_keys_, field_keys_sorted_;
   DeviceBuffer<std::int32_t> field_order_, field_order_sorted_;

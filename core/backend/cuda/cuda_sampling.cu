@@ -3,6 +3,10 @@
 // selected grains or a few numbers cross to the host.
 #include "core/backend/cuda/cuda_backend_impl.cuh"
 
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
 namespace sg::cuda_detail {
 
 template <class Real>
@@ -108,15 +112,31 @@ std::vector<StateTotals> CudaBackend<Real>::replica_totals(const std::vector<dou
 }
 
 template <class Real>
-bool CudaBackend<Real>::sample_fields(const FieldGridParams& grid, Vec3d gravity, const std::vector<double>& eps) {
-  if (replicas_ > 1) return false;  // the Simulation samples each replica's slice of the host view
-  const std::size_t size = static_cast<std::size_t>(grid.nu) * grid.nz * (kFieldSumsFixed + eps.size());
-  if (field_sums_.size() != size) {  // first sample (or a new grid): start from zero
+bool CudaBackend<Real>::sample_fields(const std::vector<FieldGridParams>& grids, Vec3d gravity,
+                                      const std::vector<double>& eps) {
+  if (static_cast<int>(grids.size()) != replicas_)
+    throw std::invalid_argument("sample_fields: " + std::to_string(grids.size()) + " grids for " +
+                                std::to_string(replicas_) + " replicas; one per replica");
+  std::vector<std::uint32_t> first(grids.size());
+  std::size_t cells = 0;
+  for (std::size_t r = 0; r < grids.size(); ++r) {
+    first[r] = static_cast<std::uint32_t>(cells);
+    cells += static_cast<std::size_t>(grids[r].nu) * grids[r].nz;
+  }
+  if (cells >= 0xffffffffULL) throw std::length_error("sample_fields: more field cells than 32-bit keys number");
+  const std::size_t size = cells * (kFieldSumsFixed + eps.size());
+  if (field_sums_.size() != size) {  // first sample (or new grids): start from zero
     field_sums_.resize(size);
     field_sums_.zero(stream_);
     field_snapshots_ = 0;
   }
-  field_eps_.upload(eps);
+  if (field_eps_host_ != eps) field_eps_.upload(eps, stream_), field_eps_host_ = eps;
+  if (field_first_host_ != first) field_first_.upload(first, stream_), field_first_host_ = first;
+  if (field_grids_.size() != grids.size() ||
+      std::memcmp(field_grids_host_.data(), grids.data(), grids.size() * sizeof(FieldGridParams)) != 0) {
+    field_grids_host_ = grids;
+    field_grids_.upload(field_grids_host_, stream_);
+  }
   const std::size_t n = static_cast<std::size_t>(std::max(n_, 1));
   if (field_keys_.size() < n) {
     field_keys_.resize(n), field_keys_sorted_.resize(n), field_order_.resize(n), field_order_sorted_.resize(n);
@@ -124,8 +144,9 @@ bool CudaBackend<Real>::sample_fields(const FieldGridParams& grid, Vec3d gravity
   }
   const cuda::FieldSortBuffers sort{field_keys_.data(),         field_keys_sorted_.data(), field_order_.data(),
                                     field_order_sorted_.data(), field_sort_temp_.data(),   field_sort_temp_.size()};
-  cuda::launch_sample_fields(grains(), grid, gravity, field_eps_.data(), static_cast<int>(eps.size()),
-                             field_sums_.data(), sort, stream_);
+  const cuda::FieldGrids on_device{replicas_, field_grids_.data(), field_first_.data(), replicas().of};
+  cuda::launch_sample_fields(grains(), on_device, static_cast<int>(cells), gravity, field_eps_.data(),
+                             static_cast<int>(eps.size()), field_sums_.data(), sort, stream_);
   field_snapshots_ += 1;
   return true;
 }
@@ -154,14 +175,14 @@ void CudaBackend<Real>::pack_instances(GrainInstance* dst, MemorySpace space, Ve
   SG_CUDA(cudaStreamSynchronize(stream_));
 }
 
-#define SG_SAMPLING_MEMBERS(R)                                                                                       \
-  template GrainSelection CudaBackend<R>::grains_below(double);                                                      \
-  template TopLayer CudaBackend<R>::top_layer(double);                                                               \
-  template std::vector<StateTotals> CudaBackend<R>::segment_totals(const SegmentTable&, const std::vector<double>&); \
-  template StateTotals CudaBackend<R>::totals(double);                                                               \
-  template std::vector<StateTotals> CudaBackend<R>::replica_totals(const std::vector<double>&);                      \
-  template bool CudaBackend<R>::sample_fields(const FieldGridParams&, Vec3d, const std::vector<double>&);            \
-  template bool CudaBackend<R>::take_field_sums(std::vector<double>&, double&);                                      \
+#define SG_SAMPLING_MEMBERS(R)                                                                                         \
+  template GrainSelection CudaBackend<R>::grains_below(double);                                                        \
+  template TopLayer CudaBackend<R>::top_layer(double);                                                                 \
+  template std::vector<StateTotals> CudaBackend<R>::segment_totals(const SegmentTable&, const std::vector<double>&);   \
+  template StateTotals CudaBackend<R>::totals(double);                                                                 \
+  template std::vector<StateTotals> CudaBackend<R>::replica_totals(const std::vector<double>&);                        \
+  template bool CudaBackend<R>::sample_fields(const std::vector<FieldGridParams>&, Vec3d, const std::vector<double>&); \
+  template bool CudaBackend<R>::take_field_sums(std::vector<double>&, double&);                                        \
   template void CudaBackend<R>::pack_instances(GrainInstance*, MemorySpace, Vec3d);
 SG_SAMPLING_MEMBERS(float)
 SG_SAMPLING_MEMBERS(double)

@@ -200,7 +200,14 @@ void launch_totals(const Grains<Real>& g, const Segments& seg, const double* z_l
 // Indices of the grains with z + r >= min_top, appended at *count (any order).
 template <class Real>
 void launch_find_top(const Grains<Real>& g, double min_top, std::int32_t* index, int* count, cudaStream_t s);
-// One field snapshot added to sums (cells x (kFieldSumsFixed + n_eps)) with double atomics.
+// The field grids of a sample, one per replica (device arrays): replica r's cells are numbered from
+// first_cell[r] in the concatenated sums.
+struct FieldGrids {
+  int replicas = 1;
+  const FieldGridParams* grid = nullptr;      // (replicas)
+  const std::uint32_t* first_cell = nullptr;  // (replicas)
+  const std::int32_t* replica_of = nullptr;   // replica of each grain (Replicas::of)  (n)
+};
 // Scratch of a field sample (n grains each, temp: field_sort_temp_bytes(n)): the grains sorted by
 // field cell, so that each cell sums its grains in a fixed order.
 struct FieldSortBuffers {
@@ -209,9 +216,11 @@ struct FieldSortBuffers {
   void* temp;
   std::size_t temp_bytes;
 };
+// One field snapshot added to sums (cells, all replicas' together, x (kFieldSumsFixed + n_eps)): each
+// cell's grains in a fixed order (sorted by cell, stable).
 template <class Real>
-void launch_sample_fields(const Grains<Real>& g, FieldGridParams grid, Vec3<double> gravity, const double* eps,
-                          int n_eps, double* sums, FieldSortBuffers sort, cudaStream_t s);
+void launch_sample_fields(const Grains<Real>& g, const FieldGrids& grids, int cells, Vec3<double> gravity,
+                          const double* eps, int n_eps, double* sums, FieldSortBuffers sort, cudaStream_t s);
 // The temporary storage the field sort needs for n grains, bytes.
 std::size_t field_sort_temp_bytes(int n);
 }  // namespace sg::cuda

@@ -75,15 +75,17 @@ __global__ void find_top_kernel(Grains<Real> g, double min_top, std::int32_t* in
   if (i < g.n && double(g.z[i]) + double(g.radius[i]) >= min_top) index[atomicAdd(count, 1)] = i;
 }
 
-// Each grain's field cell as a sort key (k * nu + i; outside the grid: `cells`, which sorts last).
+// Each grain's field cell as a sort key: its replica's first cell plus k * nu + i of its replica's grid
+// (outside the grid: `cells`, the total, which sorts last).
 template <class Real>
-__global__ void field_keys_kernel(Grains<Real> g, FieldGridParams grid, std::uint32_t cells, std::uint32_t* keys,
+__global__ void field_keys_kernel(Grains<Real> g, FieldGrids grids, std::uint32_t cells, std::uint32_t* keys,
                                   std::int32_t* order) {
   const int i = blockIdx.x * blockDim.x + threadIdx.x;
   if (i >= g.n) return;
+  const int r = grids.replica_of[i];
   double vu = 0;
-  const int c = field_cell(grid, sample_of(g, i), &vu);
-  keys[i] = c < 0 ? cells : static_cast<std::uint32_t>(c);
+  const int c = field_cell(grids.grid[r], sample_of(g, i), &vu);
+  keys[i] = c < 0 ? cells : grids.first_cell[r] + static_cast<std::uint32_t>(c);
   order[i] = i;
 }
 
@@ -98,16 +100,30 @@ __device__ int first_slot(const std::uint32_t* keys, int n, std::uint32_t c) {
   return lo;
 }
 
+// The replica whose cells hold cell c: the last r with first_cell[r] <= c.
+__device__ int replica_of_cell(const FieldGrids& grids, std::uint32_t c) {
+  int lo = 0, hi = grids.replicas - 1;
+  while (lo < hi) {
+    const int mid = (lo + hi + 1) / 2;
+    if (grids.first_cell[mid] <= c) lo = mid;
+    else hi = mid - 1;
+  }
+  return lo;
+}
+
 // One thread per field cell adds its grains (sorted by cell; within a cell in grain order, the radix
 // sort being stable) to the cell's sums one after another: a fixed order, so the same bits every run,
-// where atomics would add in the order the grains happen to arrive.
+// where atomics would add in the order the grains happen to arrive. A replica's grains are in the order
+// they have alone, so each replica's sums are its own run's bits.
 template <class Real>
-__global__ void field_cell_sums_kernel(Grains<Real> g, FieldGridParams grid, Vec3<double> gravity, double g_norm,
+__global__ void field_cell_sums_kernel(Grains<Real> g, FieldGrids grids, Vec3<double> gravity, double g_norm,
                                        const double* eps, int n_eps, const std::uint32_t* keys,
                                        const std::int32_t* order, int cells, double* sums) {
   const int c = blockIdx.x * blockDim.x + threadIdx.x;
   if (c >= cells) return;
   const int begin = first_slot(keys, g.n, c), end = first_slot(keys, g.n, c + 1);
+  if (begin == end) return;
+  const FieldGridParams grid = grids.grid[replica_of_cell(grids, c)];
   double* sum = sums + static_cast<std::size_t>(c) * (kFieldSumsFixed + n_eps);
   for (int k = begin; k < end; ++k) {
     const GrainSample s = sample_of(g, order[k]);
@@ -149,17 +165,16 @@ void launch_find_top(const Grains<Real>& g, double min_top, std::int32_t* index,
 }
 
 template <class Real>
-void launch_sample_fields(const Grains<Real>& g, FieldGridParams grid, Vec3<double> gravity, const double* eps,
-                          int n_eps, double* sums, FieldSortBuffers b, cudaStream_t s) {
+void launch_sample_fields(const Grains<Real>& g, const FieldGrids& grids, int cells, Vec3<double> gravity,
+                          const double* eps, int n_eps, double* sums, FieldSortBuffers b, cudaStream_t s) {
   if (g.n == 0) return;
-  const int cells = grid.nu * grid.nz;
   int bits = 1;
   while (bits < 32 && (1ULL << bits) <= static_cast<unsigned long long>(cells)) ++bits;  // keys 0 … cells
-  field_keys_kernel<<<blocks_for(g.n), kBlock, 0, s>>>(g, grid, static_cast<std::uint32_t>(cells), b.keys, b.order);
+  field_keys_kernel<<<blocks_for(g.n), kBlock, 0, s>>>(g, grids, static_cast<std::uint32_t>(cells), b.keys, b.order);
   SG_CUDA_LAUNCHED("field_keys_kernel");
   std::size_t bytes = b.temp_bytes;
   sort_by_cell(b.keys, b.keys_sorted, b.order, b.order_sorted, g.n, bits, b.temp, bytes, s);
-  field_cell_sums_kernel<<<blocks_for(cells), kBlock, 0, s>>>(g, grid, gravity, sqrt(glm::dot(gravity, gravity)), eps,
+  field_cell_sums_kernel<<<blocks_for(cells), kBlock, 0, s>>>(g, grids, gravity, sqrt(glm::dot(gravity, gravity)), eps,
                                                               n_eps, b.keys_sorted, b.order_sorted, cells, sums);
   SG_CUDA_LAUNCHED("field_cell_sums_kernel");
 }
@@ -170,12 +185,12 @@ std::size_t field_sort_temp_bytes(int n) {
   return bytes;
 }
 
-#define SG_SAMPLING(R)                                                                                                \
-  template void launch_pack_instances<R>(const Grains<R>&, GrainInstance*, Vec3<double>, cudaStream_t);               \
-  template void launch_totals<R>(const Grains<R>&, const Segments&, const double*, double*, double*, cudaStream_t);   \
-  template void launch_find_top<R>(const Grains<R>&, double, std::int32_t*, int*, cudaStream_t);                      \
-  template void launch_sample_fields<R>(const Grains<R>&, FieldGridParams, Vec3<double>, const double*, int, double*, \
-                                        FieldSortBuffers, cudaStream_t);
+#define SG_SAMPLING(R)                                                                                              \
+  template void launch_pack_instances<R>(const Grains<R>&, GrainInstance*, Vec3<double>, cudaStream_t);             \
+  template void launch_totals<R>(const Grains<R>&, const Segments&, const double*, double*, double*, cudaStream_t); \
+  template void launch_find_top<R>(const Grains<R>&, double, std::int32_t*, int*, cudaStream_t);                    \
+  template void launch_sample_fields<R>(const Grains<R>&, const FieldGrids&, int, Vec3<double>, const double*, int, \
+                                        double*, FieldSortBuffers, cudaStream_t);
 SG_SAMPLING(float)
 SG_SAMPLING(double)
 #undef SG_SAMPLING

@@ -131,8 +131,6 @@ TEST(CudaReplicaSampling, SelectionsAreEachReplicasOwnInBackendIndices) {
   EXPECT_EQ(top.index, top_alone);
   EXPECT_GT(below.size(), 0u);
   EXPECT_GT(top.index.size(), 0u);
-  FieldGridParams grid;
-  EXPECT_FALSE(gpu.batch->sample_fields(grid, scenes[0].gravity, {0.1}));
 }
 
 TEST(CudaReplicaSampling, RemovingAWholeReplicaLeavesTheOthersGoing) {
