@@ -137,6 +137,8 @@ BenchRow run_bench_case(const BenchCase& c, const std::string& backend, const Ba
   const auto before = sim.backend().counters();
   const double dev0 = sim.backend().device_seconds();
   const double ps0 = sim.particle_steps();
+  const double step0 = sim.step_seconds(), health0 = sim.health_seconds(), discharge0 = sim.discharge_seconds(),
+               sample0 = sim.sample_seconds();
   const auto t0 = std::chrono::steady_clock::now();
   sim.run_until(warm + c.timed_steps * scene.dt);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -158,6 +160,13 @@ BenchRow run_bench_case(const BenchCase& c, const std::string& backend, const Ba
   for (std::size_t i = 0; i < v.count; ++i) contacts += v.contacts[i];
   r.mean_contacts = v.count ? contacts / static_cast<double>(v.count) : 0.0;
   r.phases = sim.backend().phase_seconds();
+  r.host = {{"backend advance", sim.step_seconds() - step0},
+            {"stability checks", sim.health_seconds() - health0},
+            {"discharge and recycling", sim.discharge_seconds() - discharge0},
+            {"samples and fields", sim.sample_seconds() - sample0}};
+  double known = 0;
+  for (const auto& [name, seconds] : r.host) known += seconds;
+  r.host.emplace_back("other", wall - known);
   return r;
 }
 
@@ -179,6 +188,14 @@ std::string bench_table(const std::vector<BenchRow>& rows) {
       std::snprintf(line, sizeof line, "    %-40s %9.3f s\n", phase.c_str(), s);
       out += line;
     }
+    if (r.replicas > 1 && !r.host.empty()) {  // where a replica row's wall time goes on the host
+      out += "    host:";
+      for (const auto& [name, s] : r.host) {
+        std::snprintf(line, sizeof line, " %s %.3f s;", name.c_str(), s);
+        out += line;
+      }
+      out.back() = '\n';
+    }
   }
   return out;
 }
@@ -196,6 +213,7 @@ std::string bench_json(const std::vector<BenchRow>& rows, const std::string& dev
     row["particle_steps_per_second"] = r.particle_steps_per_second;
     row["neighbor_rebuilds"] = r.neighbor_rebuilds, row["mean_contacts_per_grain"] = r.mean_contacts;
     for (const auto& [phase, s] : r.phases) row["phase_seconds"][phase] = s;
+    for (const auto& [name, s] : r.host) row["host_seconds"][name] = s;
     j["rows"].push_back(row);
   }
   return j.dump(2) + "\n";

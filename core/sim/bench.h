@@ -35,6 +35,9 @@ struct BenchRow {
   long long neighbor_rebuilds = 0;                     // during the timed part
   double mean_contacts = 0;                            // contacts per grain at the end
   std::vector<std::pair<std::string, double>> phases;  // SANDGLASS_PROFILE=1 on CUDA
+  // Where the timed part's wall time went on the host: inside the backend's advance (launching and
+  // waiting for the steps), stability checks, discharge and recycling, samples, the rest; s.
+  std::vector<std::pair<std::string, double>> host;
 };
 
 // The standard cases: the default hopper (discharging with recycling), and the 1M-grain wide hopper

@@ -226,12 +226,15 @@ void Simulation::run_until(double t) {
     const double now = static_cast<double>(step_) * base().dt;
 
     if (base().outlet_wall >= 0 && !switches_.outlet_open && step_ >= switches_.open_step) open_outlet_by_itself();
-    if (step_ % check_every_ == 0) handle_discharge();
+    auto t1 = Clock::now();
+    if (step_ % check_every_ == 0) handle_discharge(), discharge_seconds_ += seconds_since(t1);
     if (health_every_ && step_ % health_every_ == 0) check_health();
+    t1 = Clock::now();
     if (step_ % sample_every_ == 0) sample();
     // Fields are averaged over the steady window only.
     if (fields_every_ && step_ % fields_every_ == 0 && switches_.outlet_open && now >= open_time_ + base().steady_after)
       sample_fields();
+    sample_seconds_ += seconds_since(t1);
     if (snapshot_every_ && step_ % snapshot_every_ == 0 && !snapshot_hooks_.empty()) {
       const ParticleView all = backend_->host_view();
       for (const SnapshotHook& hook : snapshot_hooks_) hook(now, all);

@@ -97,6 +97,8 @@ class Simulation {
   const FieldAccumulator* fields(int r = 0) const { return lanes_.at(r).fields.get(); }
   const HealthMonitor& health(int r = 0) const { return lanes_.at(r).health; }
   double health_seconds() const { return health_seconds_; }  // wall time of every stability check, s
+  double discharge_seconds() const { return discharge_seconds_; }  // wall time counting and recycling discharged grains, s
+  double sample_seconds() const { return sample_seconds_; }        // wall time of time-series rows and field snapshots, s
   // Replica r's grains now, or its last good state once stopped.
   ParticleView replica_view(int r);
   // Replica r's grains within a view of the whole backend (the snapshot hook's).
@@ -191,6 +193,8 @@ class Simulation {
   double particle_steps_ = 0;
   double step_seconds_ = 0;
   double health_seconds_ = 0;
+  double discharge_seconds_ = 0;
+  double sample_seconds_ = 0;
   bool stop_alone_ = false;
   const std::atomic<bool>* stop_flag_ = nullptr;
   std::uint64_t fields_every_ = 0;  // steps between field snapshots (0: none)

@@ -311,11 +311,10 @@ void CudaBackend<Real>::relocate_grains(const std::vector<std::size_t>& index, c
   std::vector<std::int32_t> idx(index.begin(), index.end());
   std::vector<Real> pos;
   for (const auto& p : position) pos.insert(pos.end(), {Real(p.x), Real(p.y), Real(p.z)});
-  DeviceBuffer<std::int32_t> didx;
-  DeviceBuffer<Real> dpos;
-  didx.upload(idx);
-  dpos.upload(pos);
-  cuda::launch_relocate(grains(), didx.data(), dpos.data(), static_cast<int>(idx.size()), gravity_, wall_spring_.data(),
+  relocate_index_.upload_fit(idx, stream_);
+  relocate_position_.upload_fit(pos, stream_);
+  cuda::launch_relocate(grains(), relocate_index_.data(), relocate_position_.data(), static_cast<int>(idx.size()),
+                        gravity_, wall_spring_.data(),
                         n_walls_, replicas(), need_rebuild(), stream_);  // their replicas rebuild at the next step
   SG_CUDA(cudaStreamSynchronize(stream_));
   host_copy_step_ = ~0ULL;

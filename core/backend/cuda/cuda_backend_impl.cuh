@@ -255,7 +255,8 @@ class CudaBackend final : public Backend {
   // gathered for them (values[r * k + j] for the j-th index).
   template <class Find>
   void select_grains(Find&& find, int first_row, int rows, std::vector<std::int32_t>& index, std::vector<Real>& values);
-  DeviceBuffer<std::int32_t> select_index_;
+  DeviceBuffer<std::int32_t> select_index_, relocate_index_;  // relocate_grains' indices and spots
+  DeviceBuffer<Real> relocate_position_;
   DeviceBuffer<int> select_count_;
   DeviceBuffer<Real> select_values_;
   DeviceBuffer<double> partial_, totals_out_, levels_;

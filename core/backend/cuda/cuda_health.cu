@@ -30,7 +30,7 @@ std::vector<HealthReport> CudaBackend<Real>::segment_health(const SegmentTable& 
   }
   health_params_.upload(params, stream_);
   const std::size_t chunks = static_cast<std::size_t>(std::max(table.chunks, 1));
-  partial_.resize(4 * chunks);
+  partial_.fit(4 * chunks);
   health_keys_.resize(chunks);
   health_scratch_.resize(segments);
   health_result_.resize(segments);

@@ -21,7 +21,7 @@ void CudaBackend<Real>::select_grains(Find&& find, int first_row, int rows, std:
   index.assign(k, 0);
   values.assign(static_cast<std::size_t>(k) * rows, Real(0));
   if (k == 0) return;
-  select_values_.resize(static_cast<std::size_t>(k) * rows);
+  select_values_.fit(static_cast<std::size_t>(k) * rows);
   cuda::launch_gather(real(first_row), n_, select_values_.data(), k, select_index_.data(), rows, stream_);
   SG_CUDA(cudaMemcpyAsync(index.data(), select_index_.data(), k * sizeof(std::int32_t), cudaMemcpyDeviceToHost,
                           stream_));
@@ -84,7 +84,7 @@ std::vector<StateTotals> CudaBackend<Real>::segment_totals(const SegmentTable& t
                                                            const std::vector<double>& z_level) {
   const int segments = table.segments;
   levels_.upload(z_level, stream_);
-  partial_.resize(4 * static_cast<std::size_t>(std::max(table.chunks, 1)));
+  partial_.fit(4 * static_cast<std::size_t>(std::max(table.chunks, 1)));
   totals_out_.resize(4 * static_cast<std::size_t>(segments));
   cuda::launch_totals(grains(), table.view(), levels_.data(), partial_.data(), totals_out_.data(), stream_);
   std::vector<double> h(4 * static_cast<std::size_t>(segments));

@@ -1,6 +1,7 @@
 // An owning, typed device allocation (cudaMalloc / cudaFree), resizable, never copied implicitly.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <utility>
 #include <vector>
@@ -17,10 +18,11 @@ class DeviceBuffer {
   ~DeviceBuffer() { release(); }
   DeviceBuffer(const DeviceBuffer&) = delete;
   DeviceBuffer& operator=(const DeviceBuffer&) = delete;
-  DeviceBuffer(DeviceBuffer&& o) noexcept : ptr_(o.ptr_), size_(o.size_) { o.ptr_ = nullptr, o.size_ = 0; }
+  DeviceBuffer(DeviceBuffer&& o) noexcept : ptr_(o.ptr_), size_(o.size_), capacity_(o.capacity_) {
+    o.ptr_ = nullptr, o.size_ = 0, o.capacity_ = 0;
+  }
   DeviceBuffer& operator=(DeviceBuffer&& o) noexcept {
-    std::swap(ptr_, o.ptr_);
-    std::swap(size_, o.size_);
+    swap(o);
     return *this;
   }
 
@@ -29,7 +31,24 @@ class DeviceBuffer {
     if (n == size_) return;
     release();
     if (n) SG_CUDA(cudaMalloc(reinterpret_cast<void**>(&ptr_), n * sizeof(T)));
-    size_ = n;
+    size_ = capacity_ = n;
+  }
+  // n elements, reallocating only to grow (by at least half again): for scratch whose size changes at
+  // every use, since a cudaFree waits for the whole device. Contents are not preserved.
+  void fit(std::size_t n) {
+    if (n <= capacity_) {
+      size_ = n;
+      return;
+    }
+    const std::size_t capacity = std::max(n, capacity_ + capacity_ / 2);
+    release();
+    SG_CUDA(cudaMalloc(reinterpret_cast<void**>(&ptr_), capacity * sizeof(T)));
+    size_ = n, capacity_ = capacity;
+  }
+  // upload(host, s) into a buffer that fit()s the host's size.
+  void upload_fit(const std::vector<T>& host, cudaStream_t s) {
+    fit(host.size());
+    if (size_) SG_CUDA(cudaMemcpyAsync(ptr_, host.data(), size_ * sizeof(T), cudaMemcpyHostToDevice, s));
   }
   void upload(const std::vector<T>& host) {
     resize(host.size());
@@ -54,16 +73,17 @@ class DeviceBuffer {
   void swap(DeviceBuffer& o) noexcept {
     std::swap(ptr_, o.ptr_);
     std::swap(size_, o.size_);
+    std::swap(capacity_, o.capacity_);
   }
 
  private:
   void release() {
     if (ptr_) cudaFree(ptr_);
     ptr_ = nullptr;
-    size_ = 0;
+    size_ = capacity_ = 0;
   }
   T* ptr_ = nullptr;
-  std::size_t size_ = 0;
+  std::size_t size_ = 0, capacity_ = 0;  // elements in use, elements allocated
 };
 
 }  // namespace sg::cuda
