@@ -97,8 +97,10 @@ class Simulation {
   const FieldAccumulator* fields(int r = 0) const { return lanes_.at(r).fields.get(); }
   const HealthMonitor& health(int r = 0) const { return lanes_.at(r).health; }
   double health_seconds() const { return health_seconds_; }  // wall time of every stability check, s
-  double discharge_seconds() const { return discharge_seconds_; }  // wall time counting and recycling discharged grains, s
-  double sample_seconds() const { return sample_seconds_; }        // wall time of time-series rows and field snapshots, s
+  double discharge_seconds() const {
+    return discharge_seconds_;
+  }                                                          // wall time counting and recycling discharged grains, s
+  double sample_seconds() const { return sample_seconds_; }  // wall time of time-series rows and field snapshots, s
   // Replica r's grains now, or its last good state once stopped.
   ParticleView replica_view(int r);
   // Replica r's grains within a view of the whole backend (the snapshot hook's).

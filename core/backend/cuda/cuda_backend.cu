@@ -314,8 +314,8 @@ void CudaBackend<Real>::relocate_grains(const std::vector<std::size_t>& index, c
   relocate_index_.upload_fit(idx, stream_);
   relocate_position_.upload_fit(pos, stream_);
   cuda::launch_relocate(grains(), relocate_index_.data(), relocate_position_.data(), static_cast<int>(idx.size()),
-                        gravity_, wall_spring_.data(),
-                        n_walls_, replicas(), need_rebuild(), stream_);  // their replicas rebuild at the next step
+                        gravity_, wall_spring_.data(), n_walls_, replicas(), need_rebuild(),
+                        stream_);  // their replicas rebuild at the next step
   SG_CUDA(cudaStreamSynchronize(stream_));
   host_copy_step_ = ~0ULL;
 }
