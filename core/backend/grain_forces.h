@@ -10,6 +10,8 @@
 // A new contact term is added here, once.
 #pragma once
 
+#include <cstdint>
+
 #include "core/neighbor/neighbor_build.h"
 #include "core/physics/contact_law.h"
 #include "core/physics/material.h"
@@ -94,12 +96,28 @@ SG_HD bool listed_contact(const GrainArrays<Real>& g, const GrainAtContact<Real>
   return true;
 }
 
-// Adds the force and torque of each wall grain a touches; returns how many it touches.
+// Bit w (w < 32) set: wall w lies within `reach` (m) of the surface of a grain of radius r centred at
+// x. A grain that has moved less than `reach` since then can touch no other wall: its force loop may
+// skip them (their springs are 0 since the grain last left them).
+template <class Real>
+SG_HD std::uint32_t walls_within(const GrainForceModel<Real>& p, const Vec3<Real>& x, Real r, Real reach) {
+  std::uint32_t near = 0;
+  const Vec3<Real> still{0, 0, 0};
+  for (int w = 0; w < p.n_walls && w < 32; ++w) {
+    ContactPoint<Real> c;
+    if (grain_wall_contact<Real, false>(p.walls[w], x, still, still, r + reach, Real(1), c)) near |= 1u << w;
+  }
+  return near;
+}
+
+// Adds the force and torque of each wall grain a touches; returns how many it touches. `near`: the
+// walls (bit w) that can touch it (walls_within); walls from the 33rd on are always looked at.
 template <class Real, bool kFriction, bool kSpin>
 SG_HD int wall_contacts(const GrainAtContact<Real>& a, WallSprings<Real> walls, const GrainForceModel<Real>& p,
-                        Vec3<Real>& force, Vec3<Real>& torque) {
+                        Vec3<Real>& force, Vec3<Real>& torque, std::uint32_t near = ~0u) {
   int contacts = 0;
   for (int w = 0; w < p.n_walls; ++w) {
+    if (w < 32 && !((near >> w) & 1u)) continue;
     ContactPoint<Real> c;
     const bool touching = grain_wall_contact<Real, kSpin>(p.walls[w], a.x_wall, a.v, a.w, a.r, a.m, c);
     const PairMaterial<Real>& pm = p.wall_pairs[a.material * p.n_walls + w];

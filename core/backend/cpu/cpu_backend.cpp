@@ -97,7 +97,18 @@ void CpuBackend::rebuild(int r) {
   std::copy_n(g.x, rep.count, g.x_ref), std::copy_n(g.y, rep.count, g.y_ref), std::copy_n(g.z, rep.count, g.z_ref);
   std::fill_n(g.reset, rep.count, 0);
   rep.force_rebuild = false;
+  find_near_walls(r);
   ++counters_.neighbor_rebuilds;
+}
+
+void CpuBackend::find_near_walls(int r) {
+  Replica& rep = replicas_[r];
+  const GrainArrays<double> g = slice_of(grains(), rep.first, rep.count);
+  const GrainForceModel<double> model = force_model(rep);
+  rep.near_walls.resize(static_cast<std::size_t>(rep.count));
+#pragma omp parallel for schedule(static) num_threads(threads_)
+  for (int k = 0; k < rep.count; ++k)
+    rep.near_walls[k] = walls_within(model, Vec3d{g.x_ref[k], g.y_ref[k], g.z_ref[k]}, g.radius[k], rep.skin);
 }
 
 void CpuBackend::kick(double half_dt) {
@@ -158,6 +169,8 @@ void CpuBackend::set_slot_open(int wall, bool open) {
   // would advance every tangential spring a second time in this step.
   for (Replica& rep : replicas_)
     if (wall < static_cast<int>(rep.walls.size())) rep.walls[wall].slot_open = open;
+  // A closing slot puts its plate under the grains above it: the walls each grain can touch again.
+  for (int r = 0; r < replica_count(); ++r) find_near_walls(r);
 }
 
 void CpuBackend::relocate_grains(const std::vector<std::size_t>& index, const std::vector<Vec3d>& position) {

@@ -68,12 +68,15 @@ class CpuBackend final : public Backend {
     std::vector<Wall<double>> walls;
     std::vector<PairMaterial<double>> wall_pairs;  // [grain material * n_walls + wall]
     std::vector<Vec3d> wall_spring;                // tangential springs with walls, m  (count x n_walls)
-    double skin = 0;                               // absolute Verlet skin, m
-    double trigger = 0;                            // a displacement beyond this since the last rebuild rebuilds, m
-    double plane_y = 0;                            // the plane of a 2D scene (every grain's y), m
-    NeighborList list;                             // a half list, in the replica's own numbering (half_list.h)
-    GrainSlabs slabs;                              // its slabs
-    std::vector<ContactSums> sums;                 // each grain's sums in slab order (list.row_of), cpu_forces.cpp
+    // The walls each grain can touch before the next rebuild (walls_within of its reference position,
+    // reach = skin ≥ the trigger), so the force loop looks at those only. (count)
+    std::vector<std::uint32_t> near_walls;
+    double skin = 0;                // absolute Verlet skin, m
+    double trigger = 0;             // a displacement beyond this since the last rebuild rebuilds, m
+    double plane_y = 0;             // the plane of a 2D scene (every grain's y), m
+    NeighborList list;              // a half list, in the replica's own numbering (half_list.h)
+    GrainSlabs slabs;               // its slabs
+    std::vector<ContactSums> sums;  // each grain's sums in slab order (list.row_of), cpu_forces.cpp
     CellGrid grid;
     bool force_rebuild = true;
   };
@@ -84,6 +87,7 @@ class CpuBackend final : public Backend {
   GrainForceModel<double> force_model(const Replica& rep) const;
   void compute_forces();
   void rebuild(int r);
+  void find_near_walls(int r);  // Replica::near_walls from the reference positions and the walls now
   void kick(double half_dt);
   void drift_and_max_displacement2(std::vector<double>& max_d2);
   void add_replica(const Scene& scene, int first);

@@ -82,6 +82,7 @@ void CpuBackend::restore_state(ByteReader& in, bool grains_only) {
     }
   }
   in.expect(next_first, n, "grains in the replicas");
+  for (int r = 0; r < replica_count(); ++r) find_near_walls(r);
   for (std::size_t i = 0; i < n; ++i)
     if (replica_of_[i] < 0 || replica_of_[i] >= static_cast<std::int32_t>(replicas_.size()) ||
         static_cast<int>(i) < replicas_[replica_of_[i]].first ||

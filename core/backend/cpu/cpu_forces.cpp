@@ -49,7 +49,7 @@ void CpuBackend::compute_forces() {
       const std::size_t nw = rep.walls.size();
       sums.contacts =
           wall_contacts<double, kFriction, kSpin>(a, {rep.wall_spring.data() + static_cast<std::size_t>(k) * nw, 1},
-                                                  models[r], sums.force, sums.torque);
+                                                  models[r], sums.force, sums.torque, rep.near_walls[k]);
     }
     // The pairs, slab by slab.
     for (const std::vector<std::pair<int, int>>& slabs : phase) {

@@ -164,6 +164,38 @@ TEST(GrainMotion, TwoHalfKicksAreTwoAdditionsAndTheDriftReportsTheDisplacementSi
   EXPECT_EQ(d2, (1e-3 * 0.1) * (1e-3 * 0.1));
 }
 
+// walls_within marks the walls within reach of a grain's surface; wall_contacts looking at those only
+// gives the force, torque, contact count and springs of looking at every wall, to the bit.
+TEST(GrainForces, WallsWithinReachAreAllThatAGrainCanTouch) {
+  ThreeGrains s;
+  Model m;
+  Wall<double> side;  // the plane x = 0.02, normal −x: 9 mm from grain 2's surface
+  side.origin = {0.02, 0, 0}, side.normal = {-1, 0, 0};
+  m.walls.push_back(side);
+  m.pairs.push_back(m.pairs[0]);  // [material 0 x 2 walls]
+  GrainForceModel<double> model = m.model();
+  model.n_walls = 2, model.walls = m.walls.data(), model.wall_pairs = m.pairs.data();
+  const Vec3<double> x2{s.x[2], s.y[2], s.z[2]};
+  EXPECT_EQ(walls_within(model, x2, s.radius[2], 0.001), 1u) << "the floor it touches only";
+  EXPECT_EQ(walls_within(model, x2, s.radius[2], 0.0095), 3u) << "and the side within 9.5 mm";
+  EXPECT_EQ(walls_within(model, Vec3<double>{0.01, 0, 0.01}, 0.001, 0.001), 0u) << "grain 0 is far from both";
+  const GrainArrays<double> g = s.arrays();
+  const GrainAtContact<double> a = grain_at_contact<double, true, false>(g, 2, model);
+  for (double reach : {0.001, 0.0095}) {
+    std::vector<Vec3<double>> all_walls(2, Vec3<double>{1e-7, 0, 0}), near_walls = all_walls;
+    all_walls[1] = near_walls[1] = Vec3<double>{0, 0, 0};  // no history with the side it does not touch
+    Vec3<double> f_all{0, 0, 0}, t_all{0, 0, 0}, f_near{0, 0, 0}, t_near{0, 0, 0};
+    const int c_all = wall_contacts<double, true, true>(a, {all_walls.data(), 1}, model, f_all, t_all);
+    const int c_near = wall_contacts<double, true, true>(a, {near_walls.data(), 1}, model, f_near, t_near,
+                                                         walls_within(model, x2, s.radius[2], reach));
+    EXPECT_EQ(c_all, 1);
+    EXPECT_EQ(c_near, c_all);
+    EXPECT_EQ(f_near, f_all);
+    EXPECT_EQ(t_near, t_all);
+    EXPECT_EQ(near_walls, all_walls);
+  }
+}
+
 TEST(GrainMotion, ARelocatedGrainIsAtRestFeelsOnlyGravityAndLosesItsHistory) {
   ThreeGrains s;
   s.fx[1] = 5, s.tz[1] = 7, s.contacts[1] = 4;

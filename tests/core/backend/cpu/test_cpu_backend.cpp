@@ -1,14 +1,17 @@
 // CPU backend: energy and momentum conservation, determinism across thread counts.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <random>
+#include <string>
 
 #include "core/backend/cpu/cpu_backend.h"
 #include "core/physics/timestep.h"
 #include "support/impact_harness.h"
+#include "support/scene_samples.h"
 
 namespace sg {
 namespace {
@@ -88,8 +91,15 @@ TEST(CpuBackend, CollisionsConserveLinearMomentum) {
 bool same_state(const ParticleView& a, const ParticleView& b) {
   if (a.count != b.count) return false;
   const std::size_t bytes = a.count * sizeof(double);
-  for (auto [pa, pb] : {std::pair{a.x, b.x}, {a.y, b.y}, {a.z, b.z}, {a.vx, b.vx}, {a.vy, b.vy}, {a.vz, b.vz},
-                        {a.wx, b.wx}, {a.wy, b.wy}, {a.wz, b.wz}})
+  for (auto [pa, pb] : {std::pair{a.x, b.x},
+                        {a.y, b.y},
+                        {a.z, b.z},
+                        {a.vx, b.vx},
+                        {a.vy, b.vy},
+                        {a.vz, b.vz},
+                        {a.wx, b.wx},
+                        {a.wy, b.wy},
+                        {a.wz, b.wz}})
     if (std::memcmp(pa, pb, bytes) != 0) return false;
   return true;
 }
@@ -145,6 +155,31 @@ TEST(CpuBackend, RebuildTriggerSetsHowOftenTheListIsRebuilt) {
   std::printf("rebuilds in 2000 steps at trigger 0.25 / 0.5 / 1 skin: %llu / %llu / %llu\n",
               static_cast<unsigned long long>(rebuilds[0]), static_cast<unsigned long long>(rebuilds[1]),
               static_cast<unsigned long long>(rebuilds[2]));
+}
+
+// The force loop looks only at the walls each grain could reach at its last rebuild; closing a slot puts
+// a plate under grains that could not reach the open slot's edges, so it must look again. A grain let
+// go 0.1 skin above the middle of the open outlet, which is then shut, lands on the plate (it would
+// fall through it until its next rebuild, half a skin further down).
+TEST(CpuBackend, AGrainAboveAClosingSlotLandsOnThePlate) {
+  std::string text = test::edited(test::kUnnamedHopper, "count = 60", "count = 1");
+  const Scene s = test::load(text);
+  BackendOptions one;
+  one.threads = 1;
+  CpuBackend b(s, one);
+  const double r = s.grains[0].radius, skin = s.neighbor_skin * 2 * r;  // one grain size
+  b.set_slot_open(s.outlet_wall, true);
+  b.relocate_grains({0}, {Vec3d{0.0, 0.006, r + 0.1 * skin}});
+  b.advance(1);
+  b.set_slot_open(s.outlet_wall, false);
+  double lowest = 1;
+  for (int k = 0; k < 150; ++k) {  // 1,500 steps, about 12 ms: it lands after 5 ms
+    b.advance(10);
+    lowest = std::min(lowest, b.host_view().z[0]);
+  }
+  std::printf("lowest centre %.4g mm above the plate (radius %.3g mm)\n", 1e3 * lowest, 1e3 * r);
+  EXPECT_GT(lowest, 0.9 * r);
+  EXPECT_LT(b.host_view().z[0], r + 0.1 * skin) << "it fell onto the plate";
 }
 
 }  // namespace
