@@ -300,6 +300,7 @@ int run_command(const RunArgs& given) {
   RunOutput output(out, sim, a.snapshots, 0, rs.resume);
   if (rs.resume) start_from_checkpoint(rs, sim, {&output});
   RunCheckpoints checkpoints(rs, sim, {&output});
+  const std::uint64_t first_step = sim.steps();  // a resumed or continued run starts past 0
   print_start(rs, sim, checkpoints);
   std::fflush(stdout);
   const InterruptGuard interrupts;
@@ -323,8 +324,8 @@ int run_command(const RunArgs& given) {
   RunSummary summary = summarize_run(sim, checkpoints.wall_seconds(), opt.threads, rs.loaded.warnings);
   if (rs.resume) summary.resumed_from = rs.checkpoint->recipe.time;
   output.write_final(summary);
-  std::printf("done         %llu steps in %.2f s wall (%.3g particle-steps/s), %llu neighbour rebuilds\n",
-              static_cast<unsigned long long>(summary.steps), summary.wall_seconds, summary.particle_steps_per_second,
+  std::printf("done         %s in %.2f s wall (%.3g particle-steps/s), %llu neighbour rebuilds\n",
+              steps_run(first_step, summary.steps).c_str(), summary.wall_seconds, summary.particle_steps_per_second,
               static_cast<unsigned long long>(summary.neighbor_rebuilds));
   std::printf("discharged   %lld grains, %.5g kg\n", static_cast<long long>(summary.discharged_grains),
               summary.discharged_mass);

@@ -62,6 +62,7 @@ int run_replicas(const RunStart& rs, const BackendOptions& opt) {
   if (rs.resume) start_from_checkpoint(rs, sim, output.outputs());
   const std::vector<RunOutput*> each = output.outputs();
   RunCheckpoints checkpoints(rs, sim, std::vector<const RunOutput*>(each.begin(), each.end()));
+  const std::uint64_t first_step = sim.steps();  // a resumed or continued run starts past 0
   print_start(rs, sim, checkpoints);
   std::fflush(stdout);
   const InterruptGuard interrupts;
@@ -84,9 +85,9 @@ int run_replicas(const RunStart& rs, const BackendOptions& opt) {
   }
   output.write_final(summaries);
   const RunSummary& run = summaries[0];
-  std::printf("done         %llu steps in %.2f s wall (%.3g particle-steps/s over all replicas), %llu neighbour "
+  std::printf("done         %s in %.2f s wall (%.3g particle-steps/s over all replicas), %llu neighbour "
               "rebuilds\n",
-              static_cast<unsigned long long>(run.steps), run.wall_seconds, run.particle_steps_per_second,
+              steps_run(first_step, run.steps).c_str(), run.wall_seconds, run.particle_steps_per_second,
               static_cast<unsigned long long>(run.neighbor_rebuilds));
   int unstable = 0;
   for (const RunSummary& s : summaries) {

@@ -1,5 +1,7 @@
 #include "apps/sandglass/run_checkpoints.h"
 
+#include <algorithm>
+
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -263,6 +265,13 @@ void print_start(const RunStart& rs, Simulation& sim, const RunCheckpoints& chec
     std::printf("started      from the state of %s at t = %.6g s (its grains and springs; this run's walls)\n",
                 rs.checkpoint->path.c_str(), now);
   std::printf("checkpoint   %s, %s\n", checkpoints.path().c_str(), checkpoints.cadence().c_str());
+}
+
+std::string steps_run(std::uint64_t first_step, std::uint64_t last_step) {
+  const unsigned long long run = last_step - std::min(first_step, last_step);
+  std::string text = std::to_string(run) + " steps";
+  if (first_step > 0) text += " (steps " + std::to_string(first_step) + " to " + std::to_string(last_step) + ")";
+  return text;
 }
 
 RunCheckpoints::RunCheckpoints(const RunStart& start, Simulation& sim, std::vector<const RunOutput*> outputs)

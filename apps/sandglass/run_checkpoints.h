@@ -6,6 +6,8 @@
 //                  (the recycling's draws; the fill is the saved one), --time, --backend, --out.
 #pragma once
 
+#include <cstdint>
+
 #include <chrono>
 #include <optional>
 #include <string>
@@ -42,6 +44,8 @@ void start_from_checkpoint(const RunStart& start, Simulation& sim, const std::ve
 class RunCheckpoints;
 // The lines of a run's start that --resume and --from add, and where its checkpoints go.
 void print_start(const RunStart& rs, Simulation& sim, const RunCheckpoints& checkpoints);
+// The `done` line's steps: "N steps", or "N steps (steps A to B)" for a run that started at step A > 0.
+std::string steps_run(std::uint64_t first_step, std::uint64_t last_step);
 
 class RunCheckpoints {
  public:

@@ -158,6 +158,14 @@ TEST_F(CliCheckpoint, FromASavedFillANewRunTakesItsOwnOutletAndSeed) {
   const test::CliResult n = test::run_sandglass("run --from " + fill + "/checkpoint.sgc --outlet 4d --time 0.3 --out " +
                                                 narrow);
   ASSERT_EQ(n.code, 0) << n.output;
+  // The done line counts this run's steps, from the fill's step on.
+  const nlohmann::json jf = nlohmann::json::parse(test::read_text(fill + "/summary.json"));
+  const long long fill_steps = jf["steps"].get<long long>(),
+                  all_steps = nlohmann::json::parse(test::read_text(wide + "/summary.json"))["steps"].get<long long>();
+  EXPECT_NE(w.output.find("done         " + std::to_string(all_steps - fill_steps) + " steps (steps " +
+                          std::to_string(fill_steps) + " to " + std::to_string(all_steps) + ") in "),
+            std::string::npos)
+      << w.output;
   const nlohmann::json jw = nlohmann::json::parse(test::read_text(wide + "/summary.json"));
   const nlohmann::json jn = nlohmann::json::parse(test::read_text(narrow + "/summary.json"));
   EXPECT_EQ(jw["seed"], 5);
