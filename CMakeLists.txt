@@ -5,6 +5,7 @@ project(Sandglass VERSION 0.1.0 LANGUAGES CXX)
 option(SANDGLASS_TESTS "Build the GoogleTest suite" ON)
 option(SANDGLASS_CUDA "Build the CUDA backend when nvcc is found" ON)
 option(SANDGLASS_OSMESA "Offer OSMesa as a fallback OpenGL platform of the renderer (libosmesa6-dev)" ON)
+option(SANDGLASS_NATIVE "Compile the C++ for this machine's CPU (-march=native): wider SIMD lanes in the CPU pair loop" ON)
 set(SANDGLASS_CUDA_ARCHITECTURES "90" CACHE STRING "CUDA architectures to build for (90 = H100/H200)")
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -18,6 +19,21 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 # Math functions never set errno here: without this, every sqrt() of the contact law carries a NaN
 # check and a library call for errno, and two equal square roots cannot be merged.
 add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-fno-math-errno>)
+# Multiplies and adds are never fused into one rounding: a lane of the CPU pair loop then gives the
+# scalar law's bits, with SANDGLASS_NATIVE or without.
+add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-ffp-contract=off>)
+# SANDGLASS_NATIVE: the CPU backend's loops (core/backend/cpu, and the tests of its lanes) compile for
+# this machine's instruction set, so that the contact law runs in AVX-512 or AVX2 lanes
+# (core/backend/cpu/cpu_pair_lanes.h); the rest of the code stays generic. A binary for another machine
+# is built with it OFF.
+set(SANDGLASS_NATIVE_OPTIONS "")
+if(SANDGLASS_NATIVE)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native SANDGLASS_HAVE_MARCH_NATIVE)
+  if(SANDGLASS_HAVE_MARCH_NATIVE)
+    set(SANDGLASS_NATIVE_OPTIONS -march=native)
+  endif()
+endif()
 
 # ---- dependencies (Debian 12 packages; tools/bootstrap.sh installs them) --------------------------
 find_package(tomlplusplus REQUIRED)          # libtomlplusplus-dev

@@ -28,6 +28,9 @@ target_link_libraries(sandglass_core
   PUBLIC glm::glm OpenMP::OpenMP_CXX
   PRIVATE tomlplusplus::tomlplusplus Eigen3::Eigen nlohmann_json::nlohmann_json)
 target_compile_options(sandglass_core PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic>)
+# The CPU backend for this machine's SIMD (SANDGLASS_NATIVE, top-level CMakeLists.txt).
+file(GLOB SANDGLASS_CPU_BACKEND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/backend/cpu/*.cpp)
+set_source_files_properties(${SANDGLASS_CPU_BACKEND_SOURCES} PROPERTIES COMPILE_OPTIONS "${SANDGLASS_NATIVE_OPTIONS}")
 
 # CUDA backend: the same physics headers, compiled by nvcc into kernels.
 if(SANDGLASS_HAVE_CUDA)

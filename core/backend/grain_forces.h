@@ -60,39 +60,53 @@ SG_HD GrainAtContact<Real> grain_at_contact(const GrainArrays<Real>& g, int i, c
   return a;
 }
 
+// The force of a pair that touches, from a's side, given its contact point c (touching_grains), with
+// its tangential spring `spring` (a's side) advanced: `force` acts on a (−force on j), torque_a and
+// torque_j (with spin) on each; rj is j's radius. The per-pair physics of both backends' force loops,
+// for a scalar Real and for the CPU's Lanes (core/physics/lanes.h) alike.
+template <class Real, bool kFriction, bool kSpin>
+SG_HD void touching_pair(const ContactPoint<Real>& c, const PairMaterial<Real>& pm, Real rj, Real dt, bool clamp_normal,
+                         Vec3<Real>& spring, Vec3<Real>& force, Vec3<Real>& torque_a, Vec3<Real>& torque_j) {
+  if constexpr (!kFriction) {
+    force = hertz_normal_force(c, pm, clamp_normal) * c.normal;
+  } else {
+    const auto f = hertz_mindlin(c, pm, spring, dt, clamp_normal);
+    force = f.force;
+    if constexpr (kSpin) {
+      torque_a = f.torque;
+      // j's side: its normal is −n and its tangential force −F_t, so (−r_j(−n)) × (−F_t) = (−r_j n) × F_t.
+      torque_j = glm::cross(-rj * c.normal, f.tangential_force);
+    }
+  }
+}
+
 // The contact of grain a with its listed partner j, whose entry holds the tangential spring `spring`
 // (a's side; reset to 0 when the grains part). Returns false when they do not touch; else `force` is
-// the force on a (−force acts on j) and, with spin, torque_a and torque_j the torques on each. The
-// per-pair physics of both backends' force loops.
+// the force on a (−force acts on j) and, with spin, torque_a and torque_j the torques on each.
 template <class Real, bool kFriction, bool kSpin, bool kPlanar>
 SG_HD bool listed_contact(const GrainArrays<Real>& g, const GrainAtContact<Real>& a, int j, Vec3<Real>* spring,
                           const GrainForceModel<Real>& p, Vec3<Real>& force, Vec3<Real>& torque_a,
                           Vec3<Real>& torque_j) {
   // read the partner (MEM: 11 words; no spin 8, 2D 6 or 7; mostly from cache: partners are near in
-  // memory once the CUDA backend has sorted the grains by cell)
-  ContactPoint<Real> c;
-  const bool touching = grain_grain_contact<Real, kSpin>(a.x, a.v, a.w, a.r, a.m, position_of<kPlanar>(g, j),
-                                                         velocity_of<kPlanar>(g, j), spin_of<kSpin, kPlanar>(g, j),
-                                                         g.radius[j], g.mass[j], c);
+  // memory once the CUDA backend has sorted the grains by cell), all of it before the test: on the GPU
+  // the loads then wait once, not twice (measured: the forces kernel took 16 % longer with the
+  // velocities, spins and pair material read after the test)
+  const Vec3<Real> d = a.x - position_of<kPlanar>(g, j);
+  const Vec3<Real> vj = velocity_of<kPlanar>(g, j), wj = spin_of<kSpin, kPlanar>(g, j);
+  const Real rj = g.radius[j], mj = g.mass[j];
   const PairMaterial<Real>& pm = p.grain_pairs[a.material * p.n_materials + g.material[j]];
-  if constexpr (!kFriction) {
-    if (touching) force = hertz_normal_force(c, pm, p.clamp_normal) * c.normal;
-    return touching;
-  }
-  if (!touching) {
-    *spring = Vec3<Real>{0, 0, 0};  // the contact opened: its history is dropped
+  const Real dist2 = glm::dot(d, d);
+  if (!spheres_touch(dist2, a.r + rj)) {
+    if constexpr (kFriction) *spring = Vec3<Real>{0, 0, 0};  // the contact opened: its history is dropped
     return false;
   }
+  ContactPoint<Real> c;
+  touching_grains<Real, kSpin>(d, dist2, a.v, a.w, a.r, a.m, vj, wj, rj, mj, c);
   // read and write the spring (MEM: 6 words)
-  Vec3<Real> s = *spring;
-  const auto f = hertz_mindlin(c, pm, s, p.dt, p.clamp_normal);
-  *spring = s;
-  force = f.force;
-  if constexpr (kSpin) {
-    torque_a = f.torque;
-    // j's side: its normal is −n and its tangential force −F_t, so (−r_j(−n)) × (−F_t) = (−r_j n) × F_t.
-    torque_j = glm::cross(-g.radius[j] * c.normal, f.tangential_force);
-  }
+  Vec3<Real> s{0, 0, 0};
+  if constexpr (kFriction) s = *spring;
+  touching_pair<Real, kFriction, kSpin>(c, pm, rj, p.dt, p.clamp_normal, s, force, torque_a, torque_j);
+  if constexpr (kFriction) *spring = s;
   return true;
 }
 

@@ -22,6 +22,7 @@
 #include <cmath>
 
 #include "core/physics/hd.h"
+#include "core/physics/lanes.h"
 #include "core/physics/material.h"
 
 namespace sg {
@@ -69,7 +70,7 @@ SG_HD Real hertz_normal_force(const ContactPoint<Real>& c, const PairMaterial<Re
                               Real v_n, bool clamp_normal) {
   // (4/3)E*√R* δ^{3/2} = (4/3)E* √(R*δ) δ
   Real f_n = Real(4) / Real(3) * m.effective_youngs * r.radius_overlap * c.overlap - m.normal_damping * r.damping * v_n;
-  if (clamp_normal && f_n < Real(0)) f_n = Real(0);
+  if (clamp_normal) f_n = select(f_n < Real(0), Real(0), f_n);
   return f_n;
 }
 
@@ -95,16 +96,18 @@ SG_HD ContactForce<Real> hertz_mindlin(const ContactPoint<Real>& c, const PairMa
   const Real old_len2 = glm::dot(spring, spring);
   spring -= glm::dot(spring, c.normal) * c.normal;
   const Real new_len2 = glm::dot(spring, spring);
-  if (new_len2 > Real(0)) spring *= sqrt(old_len2 / new_len2);
+  const auto turned = new_len2 > Real(0);
+  if (any(turned)) spring *= select(turned, sqrt(old_len2 / new_len2), Real(1));
   spring += v_t * dt;
 
   Vec3<Real> f_t = -stiff_t * spring - damp_t * v_t;
   const Real f_t_max = m.friction * fabs(f_n);
   const Real f_t_len2 = glm::dot(f_t, f_t);
-  if (f_t_len2 > f_t_max * f_t_max) {
+  const auto sliding = f_t_len2 > f_t_max * f_t_max;
+  if (any(sliding)) {
     // Sliding: F_t on the Coulomb cap along the trial direction, spring carries it alone.
-    f_t *= f_t_max / sqrt(f_t_len2);
-    spring = f_t * (Real(-1) / stiff_t);
+    f_t *= select(sliding, f_t_max / sqrt(f_t_len2), Real(1));
+    spring = select(sliding, f_t * (Real(-1) / stiff_t), spring);
   }
 
   ContactForce<Real> out;
@@ -115,19 +118,23 @@ SG_HD ContactForce<Real> hertz_mindlin(const ContactPoint<Real>& c, const PairMa
   return out;
 }
 
-// Contact between grain i and grain j, from i's side. Returns false (and leaves `out` untouched) when
-// the spheres do not overlap. Written so that swapping i and j negates every vector exactly, which
-// keeps Newton's third law to the last bit although each side evaluates the pair itself.
-// kSpin = false: the grains do not spin (physics.rotation = false); wi and wj are not read, and the
-// relative velocity is that of the centres — what the general form gives for ω = 0.
+// Grains at distance² dist2 (m²) whose radii add up to `reach` (m) touch (NaN positions touch, so
+// that a blow-up spreads to the stability check instead of hiding).
+template <class Real>
+SG_HD bool spheres_touch(Real dist2, Real reach) {
+  return !(dist2 >= reach * reach || dist2 == Real(0));
+}
+
+// The contact point of grains i and j that touch (spheres_touch), from i's side, for d = xi − xj.
+// Written so that swapping i and j negates every vector exactly, which keeps Newton's third law to the
+// last bit although each side evaluates the pair itself. kSpin = false: the grains do not spin
+// (physics.rotation = false); wi and wj are not read, and the relative velocity is that of the centres
+// — what the general form gives for ω = 0.
 template <class Real, bool kSpin = true>
-SG_HD bool grain_grain_contact(const Vec3<Real>& xi, const Vec3<Real>& vi, const Vec3<Real>& wi, Real ri, Real mi,
-                               const Vec3<Real>& xj, const Vec3<Real>& vj, const Vec3<Real>& wj, Real rj, Real mj,
-                               ContactPoint<Real>& out) {
-  const Vec3<Real> d = xi - xj;
-  const Real dist2 = glm::dot(d, d);
+SG_HD void touching_grains(const Vec3<Real>& d, Real dist2, const Vec3<Real>& vi, const Vec3<Real>& wi, Real ri,
+                           Real mi, const Vec3<Real>& vj, const Vec3<Real>& wj, Real rj, Real mj,
+                           ContactPoint<Real>& out) {
   const Real reach = ri + rj;
-  if (dist2 >= reach * reach || dist2 == Real(0)) return false;
   const Real dist = sqrt(dist2);
   out.normal = d * (Real(1) / dist);  // one division, not three
   out.overlap = reach - dist;
@@ -145,6 +152,18 @@ SG_HD bool grain_grain_contact(const Vec3<Real>& xi, const Vec3<Real>& vi, const
   out.effective_radius = ri * rj * mass_sum * inv;
   out.effective_mass = mi * mj * reach * inv;
   out.lever_arm = ri;
+}
+
+// Contact between grain i and grain j, from i's side. Returns false (and leaves `out` untouched) when
+// the spheres do not overlap.
+template <class Real, bool kSpin = true>
+SG_HD bool grain_grain_contact(const Vec3<Real>& xi, const Vec3<Real>& vi, const Vec3<Real>& wi, Real ri, Real mi,
+                               const Vec3<Real>& xj, const Vec3<Real>& vj, const Vec3<Real>& wj, Real rj, Real mj,
+                               ContactPoint<Real>& out) {
+  const Vec3<Real> d = xi - xj;
+  const Real dist2 = glm::dot(d, d);
+  if (!spheres_touch(dist2, ri + rj)) return false;
+  touching_grains<Real, kSpin>(d, dist2, vi, wi, ri, mi, vj, wj, rj, mj, out);
   return true;
 }
 

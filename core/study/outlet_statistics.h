@@ -92,6 +92,9 @@ struct OutletStudy {
   std::vector<CenterlineSample> centerline;
 };
 
+// "6 d" and so on: the outlet's width in grain diameters, as the study's tables name it.
+inline std::string outlet_label(const OutletStudy& o) { return outlet_label(o.geometry.outlet_width, o.diameter); }
+
 // The outlet's statistics from its seeds' runs, all of `scene`'s geometry (one of the outlet's replica
 // scenes). `profile_heights` are in units of D0 above the outlet.
 OutletStudy summarize_outlet(const OutletGeometry& geometry, const Scene& scene, const std::vector<SeedRun>& runs,

@@ -6,23 +6,22 @@ namespace sg {
 
 namespace {
 
-std::string label(const OutletStudy& o) { return outlet_label(o.geometry.outlet_width, o.diameter); }
-
 // The outlets' mean rates with their weights; notes for outlets left out or weighted by a block error.
 std::vector<OutletRate> rates_of(const std::vector<OutletStudy>& outlets, std::vector<std::string>& notes) {
   std::vector<OutletRate> out;
   for (const OutletStudy& o : outlets) {
     if (o.rate.n == 0 || !(o.rate.mean > 0)) {
-      notes.push_back("Beverloo fits: " + label(o) + " left out (no steady seed with a positive rate)");
+      notes.push_back("Beverloo fits: " + outlet_label(o) + " left out (no steady seed with a positive rate)");
       continue;
     }
     double sigma = o.rate.error;
     if (o.rate.n < 2 || !(sigma > 0)) {
       sigma = o.mean_block_error;
-      notes.push_back("Beverloo fits: " + label(o) + " weighted by its run's block error (fewer than 2 steady seeds)");
+      notes.push_back("Beverloo fits: " + outlet_label(o) +
+                      " weighted by its run's block error (fewer than 2 steady seeds)");
     }
     if (sigma > 0) out.push_back({o.geometry.outlet_width, o.rate.mean, sigma});
-    else notes.push_back("Beverloo fits: " + label(o) + " left out (no uncertainty of its rate)");
+    else notes.push_back("Beverloo fits: " + outlet_label(o) + " left out (no uncertainty of its rate)");
   }
   return out;
 }

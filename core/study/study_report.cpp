@@ -24,8 +24,6 @@ std::string percent(const EnsembleMean& m) {
   return printf_string("%+.1f", 100 * m.mean) + (m.n >= 2 ? printf_string(" ± %.2g", 100 * m.error) : "") + " %";
 }
 
-std::string label(const OutletStudy& o) { return outlet_label(o.geometry.outlet_width, o.diameter); }
-
 std::string results_table(const StudyReport& r) {
   std::string t = "| outlet | D0/d | W (kg/s) | ρ_b (kg/m³) | h/D0 free-fall | h/D0 contact-number | h/D0 velocity | "
                   "statistical free-fall arch h/D0 | flux check (W_fields/W − 1) | steady seeds |\n"
@@ -33,7 +31,7 @@ std::string results_table(const StudyReport& r) {
   for (const OutletStudy& o : r.outlets) {
     const double d0 = o.geometry.outlet_width;
     const double ens = o.ensemble_arches.empty() ? std::nan("") : o.ensemble_arches[0].height / d0;
-    t += "| " + label(o) + " | " + num(d0 / o.diameter, "%.3g") + " | " + pm(o.rate) + " | " +
+    t += "| " + outlet_label(o) + " | " + num(d0 / o.diameter, "%.3g") + " | " + pm(o.rate) + " | " +
          pm(o.bulk_density, 1.0, "%.5g");
     for (int a = 0; a < kArchDefinitions; ++a) t += " | " + pm(o.arch_height[a], 1 / d0, "%.3f");
     t += " | " + num(ens, "%.3f") + " | " + percent(o.flux_difference) + " | " + std::to_string(o.used) + "/" +
@@ -83,8 +81,9 @@ std::string geometry_section(const StudyReport& r) {
     const OutletGeometry& g = o.geometry;
     std::string changed = g.widened ? "widened" : "";
     if (g.grains_added) changed += std::string(changed.empty() ? "" : ", ") + "grains added";
-    s += "| " + label(o) + " | " + num(g.width) + " | " + num(g.height) + " | " + std::to_string(g.grains) + " | " +
-         num(g.bed_depth) + " | " + pm(o.bed_depth) + " | " + (changed.empty() ? "as the scene" : changed) + " |\n";
+    s += "| " + outlet_label(o) + " | " + num(g.width) + " | " + num(g.height) + " | " + std::to_string(g.grains) +
+         " | " + num(g.bed_depth) + " | " + pm(o.bed_depth) + " | " + (changed.empty() ? "as the scene" : changed) +
+         " |\n";
   }
   return s + "\n";
 }
@@ -96,7 +95,7 @@ std::string notes_section(const StudyReport& r) {
     for (const SeedResult& seed : o.seeds) {
       if (seed.status == SeedStatus::Steady && seed.note.empty()) continue;
       const bool left_out = seed.status != SeedStatus::Steady;
-      s += "- " + label(o) + ", seed " + std::to_string(seed.seed) + ": " +
+      s += "- " + outlet_label(o) + ", seed " + std::to_string(seed.seed) + ": " +
            (left_out ? std::string(seed_status_name(seed.status)) + ", left out of the means: " : std::string()) +
            seed.note + "\n";
       ++n;

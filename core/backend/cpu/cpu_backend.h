@@ -9,6 +9,7 @@
 #pragma once
 
 #include "core/backend/backend.h"
+#include "core/backend/cpu/cpu_pair_lanes.h"
 #include "core/backend/grain_forces.h"
 #include "core/neighbor/half_list.h"
 #include "core/physics/material.h"
@@ -86,6 +87,7 @@ class CpuBackend final : public Backend {
   GrainArrays<double> grains();
   GrainForceModel<double> force_model(const Replica& rep) const;
   void compute_forces();
+  void sum_pairs(Replica& rep, PairBatch& batch);  // cpu_forces.cpp
   void rebuild(int r);
   void find_near_walls(int r);  // Replica::near_walls from the reference positions and the walls now
   void kick(double half_dt);
@@ -107,6 +109,7 @@ class CpuBackend final : public Backend {
   std::vector<double> x_ref_, y_ref_, z_ref_;  // positions at the last rebuild of their replica, m  (n each)
   std::vector<std::uint8_t> reset_;            // grains whose history must not be carried (teleported)  (n)
   BackendCounters counters_;
+  std::vector<PairBatch> batches_;  // each thread's pairs between gathering and summing (cpu_forces.cpp)
 };
 
 }  // namespace sg

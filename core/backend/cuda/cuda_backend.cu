@@ -78,6 +78,12 @@ CudaBackend<Real>::CudaBackend(const std::vector<Scene>& replicas, const Backend
   use_graph_ = opt.cuda_graph && !profile_ && !cuda::debug_sync_enabled() && !(graph && std::string(graph) == "0");
   const char* policy = std::getenv("SANDGLASS_CUDA_REBUILD");
   rebuild_all_ = policy && std::string(policy) == "all";
+  const char* sort = std::getenv("SANDGLASS_CUDA_SORT");
+  if (sort && *sort && std::string(sort) != "segmented" && std::string(sort) != "global")
+    throw std::invalid_argument("SANDGLASS_CUDA_SORT = \"" + std::string(sort) +
+                                "\": allowed are \"segmented\" (the default: each rebuilt replica sorted on its own) "
+                                "and \"global\" (one sort of all grains)");
+  segmented_sort_ = !(sort && std::string(sort) == "global");
   tight_list_ = opt.tight_list;
   // Pinned mirrors of the control words and the staged step count of the graph.
   SG_CUDA(cudaMallocHost(reinterpret_cast<void**>(&host_control_), sizeof(ControlWords)));

@@ -180,6 +180,10 @@ class CudaBackend final : public Backend {
   DeviceBuffer<unsigned char> sort_temp_;
   std::size_t sort_temp_bytes_ = 0;
   int key_bits_ = 1, max_cells_ = 0;
+  // The flagged replicas' segments of the sort, and the bits of a replica's local cell keys.
+  bool segmented_sort_ = true;  // SANDGLASS_CUDA_SORT=global: the one sort of all grains instead
+  DeviceBuffer<int> segment_begin_, segment_end_;
+  int local_key_bits_ = 1;
   DeviceBuffer<GridGeometry> grid_;          // each replica's grid  (replicas)
   DeviceBuffer<unsigned long long> bounds_;  // each replica's bounding box as ordered keys  (6 x replicas)
 
@@ -251,10 +255,14 @@ class CudaBackend final : public Backend {
   std::chrono::steady_clock::time_point phase_start_;
   void phase_done(int phase);
   // Sampling (cuda_sampling.cu): selections, reductions, field sums kept on the device.
-  // Indices of the grains `find` selects, sorted, with `rows` consecutive per-grain rows from `first_row`
-  // gathered for them (values[r * k + j] for the j-th index).
-  template <class Find>
-  void select_grains(Find&& find, int first_row, int rows, std::vector<std::int32_t>& index, std::vector<Real>& values);
+  // Indices of the grains that `flag` flags (it writes the flags and 0 … n − 1), in ascending order, with
+  // the per-grain rows of each (first, count) range of `row_ranges` gathered for them, one after
+  // another (values[r * k + j] for the j-th index and the r-th row gathered).
+  template <class Flag>
+  void select_grains(Flag&& flag, const std::vector<std::pair<int, int>>& row_ranges, std::vector<std::int32_t>& index,
+                     std::vector<Real>& values);
+  DeviceBuffer<std::uint8_t> select_flags_, select_temp_;
+  DeviceBuffer<std::int32_t> select_iota_;
   DeviceBuffer<std::int32_t> select_index_, relocate_index_;  // relocate_grains' indices and spots
   DeviceBuffer<Real> relocate_position_;
   DeviceBuffer<int> select_count_;

@@ -44,9 +44,19 @@ void CudaBackend<Real>::size_scratch() {
   while ((1LL << key_bits_) < max_cells_) ++key_bits_;
   grid_.resize(replicas_);
   bounds_.resize(6 * static_cast<std::size_t>(replicas_));
-  // CUB's temporary storage for this n (the size depends only on n and the key bits).
-  cuda::sort_by_cell(keys_.data(), keys_sorted_.data(), order_.data(), order_sorted_.data(), n_, key_bits_, nullptr,
-                     sort_temp_bytes_, stream_);
+  // The local keys of a replica's grid: at most max_grid_cells of its grains.
+  local_key_bits_ = 1;
+  for (int r = 0; r < replicas_; ++r)
+    while ((1LL << local_key_bits_) < max_grid_cells(static_cast<int>(first_[r + 1] - first_[r]))) ++local_key_bits_;
+  segment_begin_.resize(std::max(replicas_, 1)), segment_end_.resize(std::max(replicas_, 1));
+  // CUB's temporary storage for this n (the size depends only on n, the segments and the key bits).
+  if (segmented_sort_)
+    cuda::sort_flagged_by_cell(keys_.data(), keys_sorted_.data(), order_.data(), order_sorted_.data(), n_, replicas_,
+                               segment_begin_.data(), segment_end_.data(), local_key_bits_, nullptr, sort_temp_bytes_,
+                               stream_);
+  else
+    cuda::sort_by_cell(keys_.data(), keys_sorted_.data(), order_.data(), order_sorted_.data(), n_, key_bits_, nullptr,
+                       sort_temp_bytes_, stream_);
   sort_temp_.resize(std::max<std::size_t>(sort_temp_bytes_, 1));
   ++layout_;
 }
@@ -57,20 +67,30 @@ const std::int32_t* CudaBackend<Real>::rebuild_device(const std::int32_t* pre_ma
   const cuda::Grains<Real> g = grains();
   const cuda::Replicas<Real> rep = replicas();
   if (rebuild_all_) cuda::launch_flag_all(rep.rebuild, replicas_, s);
-  // 1. Each flagged replica's grid from its bounding box, cell keys, sort by cell (the replicas' cells
-  // are numbered one after another, so each replica's grains stay in its slice).
+  // 1. Each flagged replica's grid from its bounding box, cell keys, sort by cell: each flagged
+  // replica's segment on its own (SANDGLASS_CUDA_SORT=global: all grains at once, the replicas' cells
+  // numbered one after another, so each replica's grains stay in its slice).
   cuda::launch_bounds(g, replica_chunks_.view(), rep, bounds_.data(), s);
   cuda::launch_grid_geometry(bounds_.data(), rep, grid_.data(), s);
-  cuda::launch_cell_keys(g, grid_.data(), rep, keys_.data(), order_.data(), s);
   std::size_t bytes = sort_temp_bytes_;
-  cuda::sort_by_cell(keys_.data(), keys_sorted_.data(), order_.data(), order_sorted_.data(), n_, key_bits_,
-                     sort_temp_.data(), bytes, s);
+  if (segmented_sort_) {
+    cuda::launch_local_cell_keys(g, grid_.data(), rep, keys_.data(), order_.data(), keys_sorted_.data(),
+                                 order_sorted_.data(), segment_begin_.data(), segment_end_.data(), s);
+    cuda::sort_flagged_by_cell(keys_.data(), keys_sorted_.data(), order_.data(), order_sorted_.data(), n_, replicas_,
+                               segment_begin_.data(), segment_end_.data(), local_key_bits_, sort_temp_.data(), bytes,
+                               s);
+  } else {
+    cuda::launch_cell_keys(g, grid_.data(), rep, keys_.data(), order_.data(), s);
+    cuda::sort_by_cell(keys_.data(), keys_sorted_.data(), order_.data(), order_sorted_.data(), n_, key_bits_,
+                       sort_temp_.data(), bytes, s);
+  }
   // 2. The flagged replicas' per-grain arrays into cell order (locality for the force loop).
   const std::int32_t* order = order_sorted_.data();
-  cuda::launch_reorder_flagged(reals_.data(), scratch_real_.data(), n_, kReals, order, rep, s);
-  cuda::launch_reorder_flagged(ints_.data(), scratch_int_.data(), n_, kInts, order, rep, s);
-  cuda::launch_reorder_flagged(reset_.data(), scratch_u8_.data(), n_, 1, order, rep, s);
-  cuda::launch_reorder_flagged(wall_spring_.data(), scratch_wall_.data(), n_, n_walls_, order, rep, s);
+  const cuda::ReorderBuffers<Real> buffers{{reals_.data(), scratch_real_.data(), kReals},
+                                           {ints_.data(), scratch_int_.data(), kInts},
+                                           {reset_.data(), scratch_u8_.data(), 1},
+                                           {wall_spring_.data(), scratch_wall_.data(), n_walls_}};
+  cuda::launch_reorder_flagged(buffers, n_, order, rep, s);
   // The row of list_ that each grain had: the sort's order, composed with a removal's if there was one.
   const std::int32_t* map = have_list_ ? order : nullptr;
   if (pre_map) {
@@ -80,7 +100,8 @@ const std::int32_t* CudaBackend<Real>::rebuild_device(const std::int32_t* pre_ma
   // 3. Cell ranges and the list.
   SG_CUDA(cudaMemsetAsync(cell_start_.data(), 0xff, sizeof(std::int32_t) * max_cells_, s));
   SG_CUDA(cudaMemsetAsync(cell_end_.data(), 0, sizeof(std::int32_t) * max_cells_, s));
-  cuda::launch_cell_ranges(keys_sorted_.data(), n_, cell_start_.data(), cell_end_.data(), s);
+  cuda::launch_cell_ranges(keys_sorted_.data(), n_, cell_start_.data(), cell_end_.data(),
+                           segmented_sort_ ? grid_.data() : nullptr, segmented_sort_ ? rep.of : nullptr, s);
   SG_CUDA(cudaMemsetAsync(max_count(), 0, sizeof(int), s));
   cuda::launch_build_list(g, grid_.data(), cell_start_.data(), cell_end_.data(), rep, list_.view(), old_n, map,
                           copy == cuda::kNoCopy, next_list_.view(), max_count(), s);

@@ -10,44 +10,45 @@
 namespace sg::cuda_detail {
 
 template <class Real>
-template <class Find>
-void CudaBackend<Real>::select_grains(Find&& find, int first_row, int rows, std::vector<std::int32_t>& index,
-                                      std::vector<Real>& values) {
-  select_index_.resize(std::max(n_, 1));
-  select_count_.resize(1);
-  select_count_.zero(stream_);
-  find(select_index_.data(), select_count_.data());
+template <class Flag>
+void CudaBackend<Real>::select_grains(Flag&& flag, const std::vector<std::pair<int, int>>& row_ranges,
+                                      std::vector<std::int32_t>& index, std::vector<Real>& values) {
+  const std::size_t n1 = std::max(n_, 1);
+  select_flags_.fit(n1), select_iota_.fit(n1), select_index_.fit(n1), select_count_.fit(1);
+  flag(select_flags_.data(), select_iota_.data());
+  std::size_t bytes = 0;
+  cuda::select_flagged(select_iota_.data(), select_flags_.data(), select_index_.data(), select_count_.data(), n_,
+                       nullptr, bytes, stream_);
+  select_temp_.fit(std::max<std::size_t>(bytes, 1));
+  cuda::select_flagged(select_iota_.data(), select_flags_.data(), select_index_.data(), select_count_.data(), n_,
+                       select_temp_.data(), bytes, stream_);
   const int k = read_flag(select_count_.data());
+  int rows = 0;
+  for (const auto& range : row_ranges) rows += range.second;
   index.assign(k, 0);
   values.assign(static_cast<std::size_t>(k) * rows, Real(0));
   if (k == 0) return;
   select_values_.fit(static_cast<std::size_t>(k) * rows);
-  cuda::launch_gather(real(first_row), n_, select_values_.data(), k, select_index_.data(), rows, stream_);
+  int at = 0;
+  for (const auto& [first, count] : row_ranges) {
+    cuda::launch_gather(real(first), n_, select_values_.data() + static_cast<std::size_t>(at) * k, k,
+                        select_index_.data(), count, stream_);
+    at += count;
+  }
   SG_CUDA(cudaMemcpyAsync(index.data(), select_index_.data(), k * sizeof(std::int32_t), cudaMemcpyDeviceToHost,
                           stream_));
   SG_CUDA(cudaMemcpyAsync(values.data(), select_values_.data(), values.size() * sizeof(Real), cudaMemcpyDeviceToHost,
                           stream_));
   SG_CUDA(cudaStreamSynchronize(stream_));
-  // The device found them in no particular order: sort by index, so that callers see backend order.
-  std::vector<int> by(k);
-  std::iota(by.begin(), by.end(), 0);
-  std::sort(by.begin(), by.end(), [&](int a, int b) { return index[a] < index[b]; });
-  std::vector<std::int32_t> si(k);
-  std::vector<Real> sv(values.size());
-  for (int j = 0; j < k; ++j) {
-    si[j] = index[by[j]];
-    for (int r = 0; r < rows; ++r)
-      sv[static_cast<std::size_t>(r) * k + j] = values[static_cast<std::size_t>(r) * k + by[j]];
-  }
-  index.swap(si), values.swap(sv);
 }
 
 template <class Real>
 GrainSelection CudaBackend<Real>::grains_below(double z) {
   std::vector<std::int32_t> idx;
   std::vector<Real> rows;  // the state rows 0..16: x y z, v, ω, F, T, radius, mass
-  select_grains([&](std::int32_t* out, int* count) { cuda::launch_find_below(grains(), Real(z), out, count, stream_); },
-                0, kStateReals, idx, rows);
+  select_grains([&](std::uint8_t* flags,
+                    std::int32_t* iota) { cuda::launch_flag_below(grains(), Real(z), flags, iota, stream_); },
+                {{0, kStateReals}}, idx, rows);
   const std::size_t k = idx.size();
   auto at = [&](int row, std::size_t j) { return double(rows[row * k + j]); };
   GrainSelection s;
@@ -67,14 +68,16 @@ TopLayer CudaBackend<Real>::top_layer(double level) {
   TopLayer t;
   if (n_ == 0) return t;
   std::vector<std::int32_t> idx;
-  std::vector<Real> rows;  // rows 0..15: x y z, v, ω, F, T, radius (one selection: only the top layer crosses)
-  select_grains([&](std::int32_t* out, int* count) { cuda::launch_find_top(grains(), level, out, count, stream_); }, 0,
-                16, idx, rows);
+  std::vector<Real> rows;  // x y z and the radius (state rows 0..2 and 15) of the top layer alone
+  select_grains([&](std::uint8_t* flags,
+                    std::int32_t* iota) { cuda::launch_flag_top(grains(), level, flags, iota, stream_); },
+                {{0, 3}, {15, 1}}, idx, rows);
   const std::size_t k = idx.size();
+  t.index.resize(k), t.centre.resize(k), t.radius.resize(k);
   for (std::size_t j = 0; j < k; ++j) {
-    t.index.push_back(static_cast<std::size_t>(idx[j]));
-    t.centre.push_back({double(rows[j]), double(rows[k + j]), double(rows[2 * k + j])});
-    t.radius.push_back(double(rows[15 * k + j]));
+    t.index[j] = static_cast<std::size_t>(idx[j]);
+    t.centre[j] = {double(rows[j]), double(rows[k + j]), double(rows[2 * k + j])};
+    t.radius[j] = double(rows[3 * k + j]);
   }
   return t;
 }

@@ -127,8 +127,22 @@ void launch_cell_keys(const Grains<Real>& g, const GridGeometry* grids, const Re
                       std::int32_t* order, cudaStream_t s);
 void sort_by_cell(std::uint32_t* keys_in, std::uint32_t* keys_out, std::int32_t* order_in, std::int32_t* order_out,
                   int n, int key_bits, void* temp, std::size_t& temp_bytes, cudaStream_t s);
+// The same for the flagged replicas alone (the default, SortByCell::Segmented): each replica's grains
+// sorted on their own by their cell in its grid less its first cell (local keys: fewer bits), CUB's
+// stable segmented radix sort over segment [begin[r], end[r]) of each flagged replica and none of the
+// others, whose sorted keys (0) and order (i) the key kernel writes itself. The permutation is that of
+// the global stable sort, with a sort's work for the flagged grains only.
+template <class Real>
+void launch_local_cell_keys(const Grains<Real>& g, const GridGeometry* grids, const Replicas<Real>& rep,
+                            std::uint32_t* keys, std::int32_t* order, std::uint32_t* keys_sorted,
+                            std::int32_t* order_sorted, int* segment_begin, int* segment_end, cudaStream_t s);
+void sort_flagged_by_cell(std::uint32_t* keys_in, std::uint32_t* keys_out, std::int32_t* order_in,
+                          std::int32_t* order_out, int n, int segments, const int* segment_begin,
+                          const int* segment_end, int key_bits, void* temp, std::size_t& temp_bytes, cudaStream_t s);
+// The first and end slot of each cell of the sorted keys; with `grids` and `replica_of`, the keys are
+// local (the replica's first cell is added).
 void launch_cell_ranges(const std::uint32_t* sorted_keys, int n, std::int32_t* cell_start, std::int32_t* cell_end,
-                        cudaStream_t s);
+                        const GridGeometry* grids, const std::int32_t* replica_of, cudaStream_t s);
 // Build the rows of the flagged replicas' grains, already in cell order, into `out`, on their replica's
 // grid; springs are copied from `old` by partner id. *max_count gets the largest partner count when it
 // exceeds the capacity. `order[i]` is the row grain i had in `old` (old_n grains then); null: no old
@@ -144,11 +158,26 @@ void launch_build_list(const Grains<Real>& g, const GridGeometry* grids, const s
 // rows x n is at r * n).
 template <class T>
 void launch_gather(const T* in, int in_n, T* out, int out_n, const std::int32_t* order, int rows, cudaStream_t s);
-// The reorder of a rebuild in place: buf[r * n + i] = buf[r * n + order[i]] for the grains of flagged
-// replicas (through `scratch`, rows x n; a flagged replica's order stays within it), so that the
-// buffer keeps its address and the grains of the other replicas are not touched.
-template <class T, class Real>
-void launch_reorder_flagged(T* buf, T* scratch, int n, int rows, const std::int32_t* order, const Replicas<Real>& rep,
+// The per-grain buffers that a rebuild reorders, each rows x n, with a scratch buffer of its size.
+template <class T>
+struct ReorderRows {
+  T* buf;
+  T* scratch;
+  int rows;
+};
+template <class Real>
+struct ReorderBuffers {
+  ReorderRows<Real> reals;
+  ReorderRows<std::int32_t> ints;
+  ReorderRows<std::uint8_t> bytes;
+  ReorderRows<Vec3<Real>> springs;
+};
+// The reorder of a rebuild in place, every buffer in one pair of launches: buf[r * n + i] =
+// buf[r * n + order[i]] for the grains of flagged replicas (through the scratch buffers; a flagged
+// replica's order stays within it), so that the buffers keep their addresses and the grains of the
+// other replicas are not touched.
+template <class Real>
+void launch_reorder_flagged(const ReorderBuffers<Real>& b, int n, const std::int32_t* order, const Replicas<Real>& rep,
                             cudaStream_t s);
 inline constexpr int kNoCopy = 0, kCopyList = 1;
 // Close a rebuild: if *max_count (the largest overflowing partner count) exceeds built.capacity, set
@@ -164,9 +193,16 @@ void launch_finish_rebuild(const Grains<Real>& g, const Neighbors<Real>& built, 
 }  // namespace sg::cuda
 
 namespace sg::cuda {
-// Indices of the grains with z < z_cut, appended at *count (any order).
+// Selections in ascending order of index: flags[i] = 1 for a grain with z < z_cut (flag_below) or
+// z + r >= min_top (flag_top), iota[i] = i; then select_flagged() compacts the flagged indices into out
+// (CUB's order-keeping selection) and writes their number at *count. temp == nullptr: temp_bytes is set
+// to what it needs.
 template <class Real>
-void launch_find_below(const Grains<Real>& g, Real z_cut, std::int32_t* index, int* count, cudaStream_t s);
+void launch_flag_below(const Grains<Real>& g, Real z_cut, std::uint8_t* flags, std::int32_t* iota, cudaStream_t s);
+template <class Real>
+void launch_flag_top(const Grains<Real>& g, double min_top, std::uint8_t* flags, std::int32_t* iota, cudaStream_t s);
+void select_flagged(const std::int32_t* iota, const std::uint8_t* flags, std::int32_t* out, int* count, int n,
+                    void* temp, std::size_t& temp_bytes, cudaStream_t s);
 // Put grains idx[0..k) at rest at (px, py, pz), feeling only gravity, history to be dropped; their
 // replicas' rebuild flags and *need_rebuild are raised.
 template <class Real>
@@ -197,9 +233,6 @@ void launch_pack_instances(const Grains<Real>& g, GrainInstance* dst, Vec3<doubl
 template <class Real>
 void launch_totals(const Grains<Real>& g, const Segments& seg, const double* z_level, double* partial, double* out,
                    cudaStream_t s);
-// Indices of the grains with z + r >= min_top, appended at *count (any order).
-template <class Real>
-void launch_find_top(const Grains<Real>& g, double min_top, std::int32_t* index, int* count, cudaStream_t s);
 // The field grids of a sample, one per replica (device arrays): replica r's cells are numbered from
 // first_cell[r] in the concatenated sums.
 struct FieldGrids {

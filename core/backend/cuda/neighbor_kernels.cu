@@ -102,12 +102,39 @@ __global__ void cell_keys_kernel(Grains<Real> g, const GridGeometry* grids, Repl
   order[i] = i;
 }
 
-__global__ void cell_ranges_kernel(const std::uint32_t* keys, int n, std::int32_t* start, std::int32_t* end) {
+template <class Real>
+__global__ void local_cell_keys_kernel(Grains<Real> g, const GridGeometry* grids, Replicas<Real> rep,
+                                       std::uint32_t* keys, std::int32_t* order, std::uint32_t* keys_sorted,
+                                       std::int32_t* order_sorted, int* segment_begin, int* segment_end) {
+  const int i = blockIdx.x * blockDim.x + threadIdx.x;
+  for (int r = i; r < rep.count; r += gridDim.x * blockDim.x) {
+    segment_begin[r] = rep.first[r];
+    segment_end[r] = rep.rebuild[r] ? rep.first[r + 1] : rep.first[r];
+  }
+  if (i >= g.n) return;
+  const int r = rep.of[i];
+  if (rep.rebuild[r]) {
+    const GridGeometry& grid = grids[r];
+    keys[i] = static_cast<std::uint32_t>(grid_cell_of(grid, g.x[i], g.y[i], g.z[i]) - grid.first_cell);
+    order[i] = i;
+  } else {
+    keys_sorted[i] = 0, order_sorted[i] = i;
+  }
+}
+
+// A sorted grain's global cell: its key, plus its replica's first cell where the keys are local.
+__device__ std::uint32_t global_cell(const std::uint32_t* keys, int i, const GridGeometry* grids,
+                                     const std::int32_t* replica_of) {
+  return keys[i] + (grids ? static_cast<std::uint32_t>(grids[replica_of[i]].first_cell) : 0u);
+}
+
+__global__ void cell_ranges_kernel(const std::uint32_t* keys, int n, std::int32_t* start, std::int32_t* end,
+                                   const GridGeometry* grids, const std::int32_t* replica_of) {
   const int i = blockIdx.x * blockDim.x + threadIdx.x;
   if (i >= n) return;
-  const std::uint32_t k = keys[i];
-  if (i == 0 || keys[i - 1] != k) start[k] = i;
-  if (i == n - 1 || keys[i + 1] != k) end[k] = i + 1;
+  const std::uint32_t k = global_cell(keys, i, grids, replica_of);
+  if (i == 0 || global_cell(keys, i - 1, grids, replica_of) != k) start[k] = i;
+  if (i == n - 1 || global_cell(keys, i + 1, grids, replica_of) != k) end[k] = i + 1;
 }
 
 // The cells of grains sorted by cell: slots [start, end) of a cell are the grains themselves (an empty
@@ -192,10 +219,27 @@ void sort_by_cell(std::uint32_t* keys_in, std::uint32_t* keys_out, std::int32_t*
   SG_CUDA(cub::DeviceRadixSort::SortPairs(temp, temp_bytes, keys_in, keys_out, order_in, order_out, n, 0, key_bits, s));
 }
 
+template <class Real>
+void launch_local_cell_keys(const Grains<Real>& g, const GridGeometry* grids, const Replicas<Real>& rep,
+                            std::uint32_t* keys, std::int32_t* order, std::uint32_t* keys_sorted,
+                            std::int32_t* order_sorted, int* segment_begin, int* segment_end, cudaStream_t s) {
+  const int threads = g.n > rep.count ? g.n : rep.count;
+  local_cell_keys_kernel<<<blocks_for(threads), kBlock, 0, s>>>(g, grids, rep, keys, order, keys_sorted, order_sorted,
+                                                                segment_begin, segment_end);
+  SG_CUDA_LAUNCHED("local_cell_keys_kernel");
+}
+
+void sort_flagged_by_cell(std::uint32_t* keys_in, std::uint32_t* keys_out, std::int32_t* order_in,
+                          std::int32_t* order_out, int n, int segments, const int* segment_begin,
+                          const int* segment_end, int key_bits, void* temp, std::size_t& temp_bytes, cudaStream_t s) {
+  SG_CUDA(cub::DeviceSegmentedRadixSort::SortPairs(temp, temp_bytes, keys_in, keys_out, order_in, order_out, n,
+                                                   segments, segment_begin, segment_end, 0, key_bits, s));
+}
+
 void launch_cell_ranges(const std::uint32_t* sorted_keys, int n, std::int32_t* cell_start, std::int32_t* cell_end,
-                        cudaStream_t s) {
+                        const GridGeometry* grids, const std::int32_t* replica_of, cudaStream_t s) {
   if (n == 0) return;
-  cell_ranges_kernel<<<blocks_for(n), kBlock, 0, s>>>(sorted_keys, n, cell_start, cell_end);
+  cell_ranges_kernel<<<blocks_for(n), kBlock, 0, s>>>(sorted_keys, n, cell_start, cell_end, grids, replica_of);
   SG_CUDA_LAUNCHED("cell_ranges_kernel");
 }
 
@@ -216,6 +260,8 @@ void launch_build_list(const Grains<Real>& g, const GridGeometry* grids, const s
   template void launch_grid_geometry<R>(const unsigned long long*, const Replicas<R>&, GridGeometry*, cudaStream_t);  \
   template void launch_cell_keys<R>(const Grains<R>&, const GridGeometry*, const Replicas<R>&, std::uint32_t*,        \
                                     std::int32_t*, cudaStream_t);                                                     \
+  template void launch_local_cell_keys<R>(const Grains<R>&, const GridGeometry*, const Replicas<R>&, std::uint32_t*,  \
+                                          std::int32_t*, std::uint32_t*, std::int32_t*, int*, int*, cudaStream_t);    \
   template void launch_build_list<R>(const Grains<R>&, const GridGeometry*, const std::int32_t*, const std::int32_t*, \
                                      const Replicas<R>&, const Neighbors<R>&, int, const std::int32_t*, bool,         \
                                      const Neighbors<R>&, int*, cudaStream_t);

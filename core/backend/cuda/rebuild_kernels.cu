@@ -21,21 +21,29 @@ __global__ void gather_kernel(const T* in, int in_n, T* out, int out_n, const st
 // The reorder of the flagged replicas' grains: into scratch, then back. The replica of slot i is the
 // same before and after (a flagged replica's order permutes its own slots), so reading it from a
 // buffer being reordered (the ints' replica row) is safe.
-template <class T, class Real>
-__global__ void gather_flagged_kernel(const T* buf, T* scratch, int n, int rows, const std::int32_t* order,
-                                      Replicas<Real> rep) {
+template <class T>
+__device__ void gather_rows(const ReorderRows<T>& b, int n, int i, int src) {
+  for (int r = 0; r < b.rows; ++r)
+    b.scratch[static_cast<std::size_t>(r) * n + i] = b.buf[static_cast<std::size_t>(r) * n + src];
+}
+template <class T>
+__device__ void copy_rows(const ReorderRows<T>& b, int n, int i) {
+  for (int r = 0; r < b.rows; ++r)
+    b.buf[static_cast<std::size_t>(r) * n + i] = b.scratch[static_cast<std::size_t>(r) * n + i];
+}
+template <class Real>
+__global__ void gather_flagged_kernel(ReorderBuffers<Real> b, int n, const std::int32_t* order, Replicas<Real> rep) {
   const int i = blockIdx.x * blockDim.x + threadIdx.x;
   if (i >= n || !rep.rebuild[rep.of[i]]) return;
   const int src = order[i];
-  for (int r = 0; r < rows; ++r)
-    scratch[static_cast<std::size_t>(r) * n + i] = buf[static_cast<std::size_t>(r) * n + src];
+  gather_rows(b.reals, n, i, src), gather_rows(b.ints, n, i, src), gather_rows(b.bytes, n, i, src);
+  gather_rows(b.springs, n, i, src);
 }
-template <class T, class Real>
-__global__ void copy_flagged_kernel(T* buf, const T* scratch, int n, int rows, Replicas<Real> rep) {
+template <class Real>
+__global__ void copy_flagged_kernel(ReorderBuffers<Real> b, int n, Replicas<Real> rep) {
   const int i = blockIdx.x * blockDim.x + threadIdx.x;
   if (i >= n || !rep.rebuild[rep.of[i]]) return;
-  for (int r = 0; r < rows; ++r)
-    buf[static_cast<std::size_t>(r) * n + i] = scratch[static_cast<std::size_t>(r) * n + i];
+  copy_rows(b.reals, n, i), copy_rows(b.ints, n, i), copy_rows(b.bytes, n, i), copy_rows(b.springs, n, i);
 }
 
 // One thread per grain of a flagged replica (column-major list: a warp reads and writes consecutive
@@ -90,26 +98,19 @@ SG_GATHER(Vec3<float>)
 SG_GATHER(Vec3<double>)
 #undef SG_GATHER
 
-template <class T, class Real>
-void launch_reorder_flagged(T* buf, T* scratch, int n, int rows, const std::int32_t* order, const Replicas<Real>& rep,
+template <class Real>
+void launch_reorder_flagged(const ReorderBuffers<Real>& b, int n, const std::int32_t* order, const Replicas<Real>& rep,
                             cudaStream_t s) {
-  if (n == 0 || rows == 0) return;
-  gather_flagged_kernel<<<blocks_for(n), kBlock, 0, s>>>(buf, scratch, n, rows, order, rep);
+  if (n == 0) return;
+  gather_flagged_kernel<<<blocks_for(n), kBlock, 0, s>>>(b, n, order, rep);
   SG_CUDA_LAUNCHED("gather_flagged_kernel");
-  copy_flagged_kernel<<<blocks_for(n), kBlock, 0, s>>>(buf, scratch, n, rows, rep);
+  copy_flagged_kernel<<<blocks_for(n), kBlock, 0, s>>>(b, n, rep);
   SG_CUDA_LAUNCHED("copy_flagged_kernel");
 }
-#define SG_REORDER(T, R) \
-  template void launch_reorder_flagged<T, R>(T*, T*, int, int, const std::int32_t*, const Replicas<R>&, cudaStream_t);
-SG_REORDER(float, float)
-SG_REORDER(double, double)
-SG_REORDER(std::int32_t, float)
-SG_REORDER(std::int32_t, double)
-SG_REORDER(std::uint8_t, float)
-SG_REORDER(std::uint8_t, double)
-SG_REORDER(Vec3<float>, float)
-SG_REORDER(Vec3<double>, double)
-#undef SG_REORDER
+template void launch_reorder_flagged<float>(const ReorderBuffers<float>&, int, const std::int32_t*,
+                                            const Replicas<float>&, cudaStream_t);
+template void launch_reorder_flagged<double>(const ReorderBuffers<double>&, int, const std::int32_t*,
+                                             const Replicas<double>&, cudaStream_t);
 
 template <class Real>
 void launch_finish_rebuild(const Grains<Real>& g, const Neighbors<Real>& built, const Neighbors<Real>& list, int copy,

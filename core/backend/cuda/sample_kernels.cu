@@ -69,12 +69,6 @@ __global__ void totals_final_kernel(const double* partial, Segments seg, double*
   for (int q = 0; q < kTotals; ++q) out[s * kTotals + q] = v[q];
 }
 
-template <class Real>
-__global__ void find_top_kernel(Grains<Real> g, double min_top, std::int32_t* index, int* count) {
-  const int i = blockIdx.x * blockDim.x + threadIdx.x;
-  if (i < g.n && double(g.z[i]) + double(g.radius[i]) >= min_top) index[atomicAdd(count, 1)] = i;
-}
-
 // Each grain's field cell as a sort key: its replica's first cell plus k * nu + i of its replica's grid
 // (outside the grid: `cells`, the total, which sorts last).
 template <class Real>
@@ -158,13 +152,6 @@ void launch_totals(const Grains<Real>& g, const Segments& seg, const double* z_l
 }
 
 template <class Real>
-void launch_find_top(const Grains<Real>& g, double min_top, std::int32_t* index, int* count, cudaStream_t s) {
-  if (g.n == 0) return;
-  find_top_kernel<<<blocks_for(g.n), kBlock, 0, s>>>(g, min_top, index, count);
-  SG_CUDA_LAUNCHED("find_top_kernel");
-}
-
-template <class Real>
 void launch_sample_fields(const Grains<Real>& g, const FieldGrids& grids, int cells, Vec3<double> gravity,
                           const double* eps, int n_eps, double* sums, FieldSortBuffers b, cudaStream_t s) {
   if (g.n == 0) return;
@@ -188,7 +175,6 @@ std::size_t field_sort_temp_bytes(int n) {
 #define SG_SAMPLING(R)                                                                                              \
   template void launch_pack_instances<R>(const Grains<R>&, GrainInstance*, Vec3<double>, cudaStream_t);             \
   template void launch_totals<R>(const Grains<R>&, const Segments&, const double*, double*, double*, cudaStream_t); \
-  template void launch_find_top<R>(const Grains<R>&, double, std::int32_t*, int*, cudaStream_t);                    \
   template void launch_sample_fields<R>(const Grains<R>&, const FieldGrids&, int, Vec3<double>, const double*, int, \
                                         double*, FieldSortBuffers, cudaStream_t);
 SG_SAMPLING(float)

@@ -1,5 +1,7 @@
 // Integrator and force kernels: one thread per grain, each a call of the per-grain routine that the
 // CPU backend's OpenMP loops call too (core/backend/grain_motion.h, grain_forces.h).
+#include <cub/cub.cuh>
+
 #include "core/backend/cuda/kernels.cuh"
 #include "core/backend/grain_forces.h"
 #include "core/backend/grain_motion.h"
@@ -106,18 +108,37 @@ template void launch_relocate<double>(const Grains<double>&, const std::int32_t*
 namespace sg::cuda {
 namespace {
 template <class Real>
-__global__ void find_below_kernel(Grains<Real> g, Real z_cut, std::int32_t* index, int* count) {
+__global__ void flag_below_kernel(Grains<Real> g, Real z_cut, std::uint8_t* flags, std::int32_t* iota) {
   const int i = blockIdx.x * blockDim.x + threadIdx.x;
-  if (i < g.n && g.z[i] < z_cut) index[atomicAdd(count, 1)] = i;
+  if (i < g.n) flags[i] = g.z[i] < z_cut, iota[i] = i;
+}
+template <class Real>
+__global__ void flag_top_kernel(Grains<Real> g, double min_top, std::uint8_t* flags, std::int32_t* iota) {
+  const int i = blockIdx.x * blockDim.x + threadIdx.x;
+  if (i < g.n) flags[i] = double(g.z[i]) + double(g.radius[i]) >= min_top, iota[i] = i;
 }
 }  // namespace
 
 template <class Real>
-void launch_find_below(const Grains<Real>& g, Real z_cut, std::int32_t* index, int* count, cudaStream_t s) {
+void launch_flag_below(const Grains<Real>& g, Real z_cut, std::uint8_t* flags, std::int32_t* iota, cudaStream_t s) {
   if (g.n == 0) return;
-  find_below_kernel<<<(g.n + 255) / 256, 256, 0, s>>>(g, z_cut, index, count);
-  SG_CUDA_LAUNCHED("find_below_kernel");
+  flag_below_kernel<<<(g.n + 255) / 256, 256, 0, s>>>(g, z_cut, flags, iota);
+  SG_CUDA_LAUNCHED("flag_below_kernel");
 }
-template void launch_find_below<float>(const Grains<float>&, float, std::int32_t*, int*, cudaStream_t);
-template void launch_find_below<double>(const Grains<double>&, double, std::int32_t*, int*, cudaStream_t);
+template <class Real>
+void launch_flag_top(const Grains<Real>& g, double min_top, std::uint8_t* flags, std::int32_t* iota, cudaStream_t s) {
+  if (g.n == 0) return;
+  flag_top_kernel<<<(g.n + 255) / 256, 256, 0, s>>>(g, min_top, flags, iota);
+  SG_CUDA_LAUNCHED("flag_top_kernel");
+}
+void select_flagged(const std::int32_t* iota, const std::uint8_t* flags, std::int32_t* out, int* count, int n,
+                    void* temp, std::size_t& temp_bytes, cudaStream_t s) {
+  SG_CUDA(cub::DeviceSelect::Flagged(temp, temp_bytes, iota, flags, out, count, n, s));
+}
+#define SG_FLAGS(R)                                                                                    \
+  template void launch_flag_below<R>(const Grains<R>&, R, std::uint8_t*, std::int32_t*, cudaStream_t); \
+  template void launch_flag_top<R>(const Grains<R>&, double, std::uint8_t*, std::int32_t*, cudaStream_t);
+SG_FLAGS(float)
+SG_FLAGS(double)
+#undef SG_FLAGS
 }  // namespace sg::cuda
