@@ -127,8 +127,9 @@ void launch_cell_keys(const Grains<Real>& g, const GridGeometry* grids, const Re
                       std::int32_t* order, cudaStream_t s);
 void sort_by_cell(std::uint32_t* keys_in, std::uint32_t* keys_out, std::int32_t* order_in, std::int32_t* order_out,
                   int n, int key_bits, void* temp, std::size_t& temp_bytes, cudaStream_t s);
-// The same for the flagged replicas alone (the default, SortByCell::Segmented): each replica's grains
-// sorted on their own by their cell in its grid less its first cell (local keys: fewer bits), CUB's
+// The same for the flagged replicas alone (the default; SANDGLASS_CUDA_SORT=global sorts all grains
+// with sort_by_cell instead): each replica's grains sorted on their own by their cell in its grid
+// less its first cell (local keys: fewer bits), CUB's
 // stable segmented radix sort over segment [begin[r], end[r]) of each flagged replica and none of the
 // others, whose sorted keys (0) and order (i) the key kernel writes itself. The permutation is that of
 // the global stable sort, with a sort's work for the flagged grains only.
