@@ -15,7 +15,7 @@ find_library(STB_LIBRARY stb)
 add_executable(sandglass_tests ${SANDGLASS_TEST_SOURCES})
 # The lanes' tests for the width the CPU backend has (SANDGLASS_NATIVE, top-level CMakeLists.txt).
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/core/backend/cpu/test_cpu_pair_lanes.cpp
-  PROPERTIES COMPILE_OPTIONS "${SANDGLASS_NATIVE_OPTIONS}")
+  ${CMAKE_CURRENT_SOURCE_DIR}/core/backend/cpu/test_cpu_wall_lanes.cpp PROPERTIES COMPILE_OPTIONS "${SANDGLASS_NATIVE_OPTIONS}")
 target_include_directories(sandglass_tests PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sandglass_tests PRIVATE sandglass_core sandglass_render sandglass_gui_logic GTest::gtest GTest::gtest_main
   tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)

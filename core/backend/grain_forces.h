@@ -124,6 +124,28 @@ SG_HD std::uint32_t walls_within(const GrainForceModel<Real>& p, const Vec3<Real
   return near;
 }
 
+// Whether grain a touches wall w of the model, and then its contact point c (the geometry of a wall
+// contact for both backends' loops: wall_contacts here, the CPU's walls in lanes).
+template <class Real, bool kSpin>
+SG_HD bool touches_wall(const GrainAtContact<Real>& a, const GrainForceModel<Real>& p, int w, ContactPoint<Real>& c) {
+  return grain_wall_contact<Real, kSpin>(p.walls[w], a.x_wall, a.v, a.w, a.r, a.m, c);
+}
+
+// The force of a grain–wall contact that touches (touches_wall) with its tangential spring
+// `spring` advanced: `force` on the grain and, with spin, `torque`. The per-contact physics of the
+// walls for both backends, for a scalar Real and for the CPU's Lanes alike.
+template <class Real, bool kFriction, bool kSpin>
+SG_HD void touching_wall(const ContactPoint<Real>& c, const PairMaterial<Real>& pm, Real dt, bool clamp_normal,
+                         Vec3<Real>& spring, Vec3<Real>& force, Vec3<Real>& torque) {
+  if constexpr (!kFriction) {
+    force = hertz_normal_force(c, pm, clamp_normal) * c.normal;
+  } else {
+    const auto f = hertz_mindlin(c, pm, spring, dt, clamp_normal);
+    force = f.force;
+    if constexpr (kSpin) torque = f.torque;
+  }
+}
+
 // Adds the force and torque of each wall grain a touches; returns how many it touches. `near`: the
 // walls (bit w) that can touch it (walls_within); walls from the 33rd on are always looked at.
 template <class Real, bool kFriction, bool kSpin>
@@ -133,22 +155,18 @@ SG_HD int wall_contacts(const GrainAtContact<Real>& a, WallSprings<Real> walls, 
   for (int w = 0; w < p.n_walls; ++w) {
     if (w < 32 && !((near >> w) & 1u)) continue;
     ContactPoint<Real> c;
-    const bool touching = grain_wall_contact<Real, kSpin>(p.walls[w], a.x_wall, a.v, a.w, a.r, a.m, c);
+    const bool touching = touches_wall<Real, kSpin>(a, p, w, c);
     const PairMaterial<Real>& pm = p.wall_pairs[a.material * p.n_walls + w];
-    if constexpr (!kFriction) {
-      if (touching) force += hertz_normal_force(c, pm, p.clamp_normal) * c.normal, ++contacts;
-      continue;
-    }
-    Vec3<Real>& spring_slot = walls.spring[w * walls.stride];
     if (!touching) {
-      spring_slot = Vec3<Real>{0, 0, 0};
+      if constexpr (kFriction) walls.spring[w * walls.stride] = Vec3<Real>{0, 0, 0};
       continue;
     }
-    Vec3<Real> spring = spring_slot;
-    const auto f = hertz_mindlin(c, pm, spring, p.dt, p.clamp_normal);
-    spring_slot = spring;
-    force += f.force, ++contacts;
-    if constexpr (kSpin) torque += f.torque;
+    Vec3<Real> spring{0, 0, 0}, f, t{0, 0, 0};
+    if constexpr (kFriction) spring = walls.spring[w * walls.stride];
+    touching_wall<Real, kFriction, kSpin>(c, pm, p.dt, p.clamp_normal, spring, f, t);
+    if constexpr (kFriction) walls.spring[w * walls.stride] = spring;
+    force += f, ++contacts;
+    if constexpr (kSpin) torque += t;
   }
   return contacts;
 }

@@ -247,12 +247,14 @@ void Simulation::run(double end, const std::function<void(const Progress&)>& pro
   auto last = start;
   std::uint64_t last_step = step_;
   const double dt = base().dt;
-  // Advance in slices of simulated time small enough to report about every report_seconds.
+  // Advance in slices of simulated time small enough to report about every report_seconds. A thread
+  // tuner starts on the shortest slice it judges, so that its first probe comes early.
   double slice = std::max(dt, std::min(end / 100.0, 200.0 * dt));
+  if (tuner_) slice = std::min(slice, static_cast<double>(ThreadTuner::kShortSliceSteps) * dt);
   while (static_cast<double>(step_) * dt < end - 0.5 * dt && !all_stopped()) {
     if (stop_requested()) return;
     const bool probe = tuner_ && tuner_->probing();
-    const double length = probe ? ThreadTuner::kProbeLength * slice : slice;
+    const double length = probe ? std::min(slice, ThreadTuner::kShortSliceSteps * dt) : slice;
     const double target = std::min(end, static_cast<double>(step_) * dt + std::max(dt, length));
     const std::uint64_t slice_first = step_;
     const auto slice_start = Clock::now();

@@ -17,7 +17,10 @@ int ThreadTuner::after_slice(std::uint64_t steps, double seconds) {
   if (max_ == 1) return current_;
   // Slices too short to judge add up with the next ones at the same count.
   pending_steps_ += steps, pending_seconds_ += seconds;
-  if (pending_steps_ < kMinSteps || pending_seconds_ < kMinSeconds) return probing_ ? probing_ : current_;
+  // Enough steps, or a few that took long enough to measure (a start beside busy cores: 40 ms a step).
+  const bool judged = (pending_steps_ >= kMinSteps && pending_seconds_ >= kMinSeconds) ||
+                      pending_seconds_ >= kLongSeconds;
+  if (!judged) return probing_ ? probing_ : current_;
   const double cost = pending_seconds_ / static_cast<double>(pending_steps_);
   pending_steps_ = 0, pending_seconds_ = 0;
   if (probing_) {

@@ -121,19 +121,25 @@ void CpuBackend::kick(double half_dt) {
   });
 }
 
-// Drifts every grain; max_d2[r] gets the largest squared displacement since replica r's last rebuild.
-void CpuBackend::drift_and_max_displacement2(std::vector<double>& max_d2) {
+// Kicks every grain `half_kicks` half kicks (the closing one of the step before, where it is 2, and
+// the opening one of this step) and drifts it; max_d2[r] gets the largest squared displacement since
+// replica r's last rebuild. One pass over the grains where a kick loop and a drift loop took two, with
+// the same bits (kick_grain keeps two half kicks two additions).
+void CpuBackend::kick_drift(double half_dt, int half_kicks, std::vector<double>& max_d2) {
   const GrainArrays<double> g = grains();
   const int replicas = replica_count();
+  const bool rotation = variant_.rotation;
+  const double dt = dt_;
   max_d2.assign(replicas, 0.0);
-  with_motion_variant(variant_, [&](auto, auto planar) {
-    constexpr bool kPlanar = decltype(planar)::value;
+  with_motion_variant(variant_, [&](auto spin, auto planar) {
+    constexpr bool kSpin = decltype(spin)::value, kPlanar = decltype(planar)::value;
 #pragma omp parallel num_threads(threads_)
     {
       std::vector<double> mine(replicas, 0.0);
 #pragma omp for schedule(static)
       for (int i = 0; i < g.n; ++i) {
-        const double d2 = drift_grain<double, kPlanar>(g, i, velocity_of<kPlanar>(g, i), dt_);
+        const Vec3d v = kick_grain<double, kSpin, kPlanar>(g, i, half_dt, half_kicks, rotation);
+        const double d2 = drift_grain<double, kPlanar>(g, i, v, dt);
         double& m = mine[replica_of_[i]];
         m = std::max(m, d2);
       }
@@ -147,8 +153,8 @@ void CpuBackend::advance(std::uint64_t steps) {
   const double half_dt = 0.5 * dt_;
   std::vector<double> max_d2;
   for (std::uint64_t k = 0; k < steps; ++k) {
-    kick(half_dt);
-    drift_and_max_displacement2(max_d2);
+    // The closing half kick of step k − 1 (with the forces of its end) joins the opening one of step k.
+    kick_drift(half_dt, k == 0 ? 1 : 2, max_d2);
     // A replica rebuilds once any of its grains has moved more than its trigger (half the skin by
     // default: until then no pair can have come into contact unlisted).
     for (int r = 0; r < replica_count(); ++r) {
@@ -156,10 +162,10 @@ void CpuBackend::advance(std::uint64_t steps) {
       if (rep.force_rebuild || max_d2[r] > rep.trigger * rep.trigger) rebuild(r);
     }
     compute_forces();
-    kick(half_dt);
     time_ += dt_;
     ++counters_.steps;
   }
+  if (steps > 0) kick(half_dt);  // the last step's closing half kick
 }
 
 void CpuBackend::set_slot_open(int wall, bool open) {

@@ -8,8 +8,10 @@
 // run alone.
 #pragma once
 
+#include <memory>
+
 #include "core/backend/backend.h"
-#include "core/backend/cpu/cpu_pair_lanes.h"
+#include "core/backend/cpu/contact_sums.h"
 #include "core/backend/grain_forces.h"
 #include "core/neighbor/half_list.h"
 #include "core/physics/material.h"
@@ -56,12 +58,6 @@ class CpuBackend final : public Backend {
   void save_state(ByteWriter& out) override;
   void restore_state(ByteReader& in, bool grains_only) override;
 
-  // A grain's force (N), torque (N m) and contacts while the force loop sums them.
-  struct ContactSums {
-    Vec3d force{0, 0, 0}, torque{0, 0, 0};
-    int contacts = 0;
-  };
-
  private:
   // One replica's own part of the run: its slice of the arrays, walls, list and rebuild state.
   struct Replica {
@@ -87,11 +83,10 @@ class CpuBackend final : public Backend {
   GrainArrays<double> grains();
   GrainForceModel<double> force_model(const Replica& rep) const;
   void compute_forces();
-  void sum_pairs(Replica& rep, PairBatch& batch);  // cpu_forces.cpp
   void rebuild(int r);
   void find_near_walls(int r);  // Replica::near_walls from the reference positions and the walls now
   void kick(double half_dt);
-  void drift_and_max_displacement2(std::vector<double>& max_d2);
+  void kick_drift(double half_dt, int half_kicks, std::vector<double>& max_d2);
   void add_replica(const Scene& scene, int first);
 
   ParticleState state_;
@@ -109,7 +104,11 @@ class CpuBackend final : public Backend {
   std::vector<double> x_ref_, y_ref_, z_ref_;  // positions at the last rebuild of their replica, m  (n each)
   std::vector<std::uint8_t> reset_;            // grains whose history must not be carried (teleported)  (n)
   BackendCounters counters_;
-  std::vector<PairBatch> batches_;  // each thread's pairs between gathering and summing (cpu_forces.cpp)
+  // Each thread's pairs and wall contacts between gathering and summing (cpu_forces.cpp). Defined
+  // where the force loop is, since their lanes are as wide as that file's instruction set allows
+  // (SANDGLASS_NATIVE), which other files that include this one need not share.
+  struct ForceScratch;
+  std::unique_ptr<ForceScratch, void (*)(ForceScratch*)> scratch_{nullptr, nullptr};
 };
 
 }  // namespace sg

@@ -11,15 +11,11 @@
 
 #include "core/backend/cpu/cpu_backend.h"
 #include "core/backend/cpu/cpu_pair_lanes.h"
+#include "core/backend/cpu/cpu_wall_lanes.h"
 
 namespace sg {
 
 namespace {
-
-// Adds f, t and contacts to a grain's sums.
-void add_contact(CpuBackend::ContactSums& sums, const Vec3d& f, const Vec3d& t, int contacts = 1) {
-  sums.force += f, sums.torque += t, sums.contacts += contacts;
-}
 
 // Touching pairs gathered before they are evaluated together: enough for the lanes to run full, few
 // enough for the batch to stay in the L1 cache.
@@ -27,23 +23,10 @@ constexpr int kBatchPairs = 64;
 
 }  // namespace
 
-// The evaluated pairs of `batch` into the sums, row by row in the order the scalar loop had them.
-void CpuBackend::sum_pairs(Replica& rep, PairBatch& batch) {
-  const double *fx = batch.column(PairBatch::kFx), *fy = batch.column(PairBatch::kFy),
-               *fz = batch.column(PairBatch::kFz);
-  const double *tix = batch.column(PairBatch::kTix), *tiy = batch.column(PairBatch::kTiy);
-  const double *tiz = batch.column(PairBatch::kTiz), *tjx = batch.column(PairBatch::kTjx);
-  const double *tjy = batch.column(PairBatch::kTjy), *tjz = batch.column(PairBatch::kTjz);
-  for (const PairBatch::Row& row : batch.rows) {
-    Vec3d force{0, 0, 0}, torque{0, 0, 0};  // the row's own sum, added to its owner at its end
-    for (int k = row.begin; k < row.end; ++k) {
-      const Vec3d f{fx[k], fy[k], fz[k]};
-      force += f, torque += Vec3d{tix[k], tiy[k], tiz[k]};
-      add_contact(rep.sums[rep.list.row_of[batch.j[k]]], -f, Vec3d{tjx[k], tjy[k], tjz[k]});
-    }
-    if (row.end > row.begin) add_contact(rep.sums[row.q], force, torque, row.end - row.begin);
-  }
-}
+struct CpuBackend::ForceScratch {
+  std::vector<PairBatch> pairs;  // one per thread
+  std::vector<WallBatch> walls;
+};
 
 void CpuBackend::compute_forces() {
   const GrainArrays<double> all = grains();
@@ -55,26 +38,34 @@ void CpuBackend::compute_forces() {
   }
   // The slabs of each phase, of every replica.
   std::vector<std::pair<int, int>> phase[2];
-  batches_.resize(std::max(threads_, 1));
+  if (!scratch_) scratch_ = decltype(scratch_)(new ForceScratch, [](ForceScratch* s) { delete s; });
+  scratch_->pairs.resize(std::max(threads_, 1)), scratch_->walls.resize(std::max(threads_, 1));
   for (int r = 0; r < replica_count(); ++r)
     for (int s = 0; s < replicas_[r].slabs.count(); ++s) phase[s % 2].push_back({r, s});
 
   with_force_variant(variant_, [&](auto friction, auto spin, auto planar) {
     constexpr bool kFriction = decltype(friction)::value, kSpin = decltype(spin)::value;
     constexpr bool kPlanar = decltype(planar)::value;
-    // Gravity and the walls, every grain on its own.
-#pragma omp parallel for schedule(static) num_threads(threads_)
-    for (int i = 0; i < all.n; ++i) {
-      const int r = replica_of_[i];
-      Replica& rep = replicas_[r];
-      const int k = i - rep.first;
-      const GrainAtContact<double> a = grain_at_contact<double, kSpin, kPlanar>(slices[r], k, models[r]);
-      ContactSums& sums = rep.sums[rep.list.row_of[k]];
-      sums.force = a.m * models[r].gravity, sums.torque = Vec3d{0, 0, 0};
-      const std::size_t nw = rep.walls.size();
-      sums.contacts =
-          wall_contacts<double, kFriction, kSpin>(a, {rep.wall_spring.data() + static_cast<std::size_t>(k) * nw, 1},
-                                                  models[r], sums.force, sums.torque, rep.near_walls[k]);
+    // Gravity and the walls, every grain on its own: its touching walls gathered, then evaluated in
+    // lanes and summed after its weight in wall order (cpu_wall_lanes.h).
+#pragma omp parallel num_threads(threads_)
+    {
+      WallBatch& walls = scratch_->walls[omp_get_thread_num()];
+#pragma omp for schedule(static) nowait
+      for (int i = 0; i < all.n; ++i) {
+        const int r = replica_of_[i];
+        Replica& rep = replicas_[r];
+        const int k = i - rep.first;
+        ContactSums& sums = rep.sums[rep.list.row_of[k]];
+        sums.force = slices[r].mass[k] * models[r].gravity, sums.torque = Vec3d{0, 0, 0}, sums.contacts = 0;
+        const std::size_t nw = rep.walls.size();
+        if (rep.near_walls[k] == 0 && nw <= 32) continue;  // most grains: no wall within reach
+        const GrainAtContact<double> a = grain_at_contact<double, kSpin, kPlanar>(slices[r], k, models[r]);
+        gather_walls<kFriction, kSpin>(a, {rep.wall_spring.data() + static_cast<std::size_t>(k) * nw, 1}, models[r],
+                                       rep.near_walls[k], &sums, walls);
+        if (walls.n >= kBatchPairs) evaluate_and_sum_walls<kFriction, kSpin>(dt_, clamp_normal_, walls), walls.clear();
+      }
+      evaluate_and_sum_walls<kFriction, kSpin>(dt_, clamp_normal_, walls), walls.clear();
     }
     // The pairs, slab by slab: each row's touching pairs gathered (the others' springs dropped), then
     // evaluated in lanes and summed in the pair-by-pair order (cpu_pair_lanes.h).
@@ -83,10 +74,10 @@ void CpuBackend::compute_forces() {
       for (std::size_t t = 0; t < slabs.size(); ++t) {
         const auto [r, s] = slabs[t];
         Replica& rep = replicas_[r];
-        PairBatch& batch = batches_[omp_get_thread_num()];
+        PairBatch& batch = scratch_->pairs[omp_get_thread_num()];
         auto sum_batch = [&] {
           evaluate_pairs<kFriction, kSpin>(slices[r], models[r], batch);
-          sum_pairs(rep, batch);
+          sum_pairs(batch, rep.sums.data(), rep.list.row_of.data());
           batch.clear();
         };
         for (int q = rep.slabs.start[s]; q < rep.slabs.start[s + 1]; ++q) {

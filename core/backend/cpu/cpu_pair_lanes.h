@@ -1,15 +1,19 @@
 // The CPU force loop's pairs in lanes. The touching pairs of a run of half-list rows are gathered into
-// columns (one array per input of the law), the shared per-pair physics (touching_grains and
-// touching_pair, grain_forces.h) evaluates kPairLanes of them side by side as Lanes
-// (core/physics/lanes.h), and their forces are then summed into the grains exactly in the order of a
-// pair-by-pair loop: row by row, each row's pairs in list order, its owner's sum at the row's end. A
-// lane computes the scalar law's IEEE operations, so the forces, the springs and the order of every
-// sum are those of the pair-by-pair loop: the same bits, for any thread count and any lane width.
+// columns (one per input of the law), the shared per-pair physics (touching_grains and touching_pair,
+// grain_forces.h) evaluates kPairLanes of them side by side as Lanes (core/physics/lanes.h), and their
+// forces are then summed into the grains exactly in the order of a pair-by-pair loop: row by row, each
+// row's pairs in list order, its owner's sum at the row's end. A lane computes the scalar law's IEEE
+// operations, so the forces, the springs and the order of every sum are those of the pair-by-pair
+// loop: the same bits, for any thread count and any lane width.
+//
+// Only the force loop (cpu_forces.cpp) and the tests of its lanes include this file: kPairLanes
+// follows the instruction set the file is compiled for (SANDGLASS_NATIVE).
 #pragma once
 
 #include <cstdint>
 #include <vector>
 
+#include "core/backend/cpu/contact_sums.h"
 #include "core/backend/grain_forces.h"
 #include "core/physics/lanes.h"
 
@@ -27,9 +31,79 @@ inline constexpr int kPairLanes = 2;
 #endif
 using PairLanes = Lanes<kPairLanes>;
 
-// One thread's touching pairs of the rows it has gathered but not yet summed, in columns.
-struct PairBatch {
-  // The law's inputs (m, m/s, 1/s, kg; d = x_i − x_j) and outputs (N, N m), one column each.
+// Contacts gathered for the lanes, n of them, in blocks of kPairLanes: a block holds each column's
+// kPairLanes values side by side, so that a lane load is one contiguous load, and a contact's columns
+// are at fixed offsets from one address (at(k)[c * kPairLanes]), so that gathering it needs one
+// pointer, not one per column.
+template <int kColumns>
+struct LaneColumns {
+  static constexpr int kStride = kPairLanes;  // doubles between a contact's columns
+  std::vector<double> data;
+  int n = 0, capacity = 0;
+
+  // Contact k's column 0; its column c is at [c * kStride].
+  double* at(int k) {
+    return data.data() + static_cast<std::size_t>(k / kPairLanes) * (kColumns * kPairLanes) + k % kPairLanes;
+  }
+  // Room for `more` contacts past n, the ones gathered so far kept (blocks only append); returns true
+  // where it grew.
+  bool grow(int more) {
+    if (n + more <= capacity) return false;
+    capacity = (2 * (n + more) + kPairLanes - 1) / kPairLanes * kPairLanes;
+    data.resize(static_cast<std::size_t>(capacity) * kColumns);
+    return true;
+  }
+  // The last block's contacts past n get contact 0's columns [0, last), so its idle lanes compute on
+  // numbers (their results are dropped).
+  void pad(int last) {
+    for (int k = n; k % kPairLanes != 0; ++k)
+      for (int c = 0; c < last; ++c) at(k)[c * kStride] = at(0)[c * kStride];
+  }
+};
+
+namespace pair_lanes_detail {
+// Lanes of column c of the block of contacts [k, k + kPairLanes), k a multiple of kPairLanes.
+template <class Batch>
+inline PairLanes lanes_of(Batch& b, int c, int k) {
+  return load_lanes<PairLanes>(b.at(k) + c * Batch::kStride);
+}
+template <class Batch>
+inline Vec3<PairLanes> lanes3_of(Batch& b, int c, int k) {
+  return {lanes_of(b, c, k), lanes_of(b, c + 1, k), lanes_of(b, c + 2, k)};
+}
+template <class Batch>
+inline void store3(Batch& b, int c, int k, const Vec3<PairLanes>& v) {
+  double* p = b.at(k) + c * Batch::kStride;
+  store_lanes(p, v.x), store_lanes(p + Batch::kStride, v.y), store_lanes(p + 2 * Batch::kStride, v.z);
+}
+// Columns c, c + 1, c + 2 of a contact (p = at(k)) set to v.
+inline void put3(double* p, int c, const Vec3<double>& v) {
+  constexpr int s = kPairLanes;
+  p[c * s] = v.x, p[(c + 1) * s] = v.y, p[(c + 2) * s] = v.z;
+}
+inline Vec3<double> get3(const double* p, int c) {
+  constexpr int s = kPairLanes;
+  return {p[c * s], p[(c + 1) * s], p[(c + 2) * s]};
+}
+// Readies a batch's n contacts for the lanes: room for a whole last block, padded (its outputs start
+// at column kFx). False where there are none.
+template <class Batch>
+inline bool ready_for_lanes(Batch& b) {
+  if (b.n == 0) return false;
+  b.reserve(kPairLanes);
+  b.pad(Batch::kFx);
+  return true;
+}
+// Lane l of `pm` set to the pair p.
+inline void set_lane(PairMaterial<PairLanes>& pm, int l, const PairMaterial<double>& p) {
+  pm.effective_youngs[l] = p.effective_youngs, pm.effective_shear[l] = p.effective_shear;
+  pm.damping_beta[l] = p.damping_beta, pm.friction[l] = p.friction;
+  pm.normal_damping[l] = p.normal_damping, pm.tangential_damping[l] = p.tangential_damping;
+}
+}  // namespace pair_lanes_detail
+
+// The pair law's inputs (m, m/s, 1/s, kg; d = x_i − x_j) and outputs (N, N m), one column each.
+struct PairColumns {
   // clang-format off
   enum Column {
     kDx, kDy, kDz, kDist2, kVix, kViy, kViz, kWix, kWiy, kWiz, kRi, kMi,
@@ -37,6 +111,10 @@ struct PairBatch {
     kFx, kFy, kFz, kTix, kTiy, kTiz, kTjx, kTjy, kTjz, kColumns
   };
   // clang-format on
+};
+
+// One thread's touching pairs of the rows it has gathered but not yet summed, in columns.
+struct PairBatch : PairColumns, LaneColumns<PairColumns::kColumns> {
   struct Row {
     int q;           // the owner's row (its place in the slab order, the sums' index)
     int begin, end;  // its touching pairs [begin, end)
@@ -44,44 +122,19 @@ struct PairBatch {
   std::vector<Row> rows;
   std::vector<std::int32_t> i, j, entry;  // each pair's grains and its entry of its row
   std::vector<Vec3<double>*> spring;      // its spring in the list
-  std::vector<double> columns;            // column c of pair k at [c * capacity + k]
-  int n = 0, capacity = 0;
 
-  double* column(int c) { return columns.data() + static_cast<std::size_t>(c) * capacity; }
   // Room for `more` pairs past n; the pairs gathered so far are kept.
   void reserve(int more) {
-    if (n + more <= capacity) return;
-    const int grown = 2 * (n + more);
-    std::vector<double> wider(static_cast<std::size_t>(kColumns) * grown);
-    for (int c = 0; c < kColumns; ++c)
-      for (int k = 0; k < n; ++k) wider[static_cast<std::size_t>(c) * grown + k] = column(c)[k];
-    columns.swap(wider);
-    capacity = grown;
-    i.resize(grown), j.resize(grown), entry.resize(grown), spring.resize(grown);
+    if (grow(more)) i.resize(capacity), j.resize(capacity), entry.resize(capacity), spring.resize(capacity);
   }
   void clear() { rows.clear(), n = 0; }
 };
-
-namespace pair_lanes_detail {
-template <class V>
-inline void put(double* const* col, int k, const V& v) {
-  col[0][k] = v.x, col[1][k] = v.y, col[2][k] = v.z;
-}
-template <class L>
-inline Vec3<L> load3(PairBatch& b, int c, int k) {
-  return {load_lanes<L>(b.column(c) + k), load_lanes<L>(b.column(c + 1) + k), load_lanes<L>(b.column(c + 2) + k)};
-}
-template <class L>
-inline void store3(PairBatch& b, int c, int k, const Vec3<L>& v) {
-  store_lanes(b.column(c) + k, v.x), store_lanes(b.column(c + 1) + k, v.y), store_lanes(b.column(c + 2) + k, v.z);
-}
-}  // namespace pair_lanes_detail
 
 // Row q (grain i) of `list`: its touching pairs into the batch's columns; the others' springs are
 // dropped (the contact opened).
 template <bool kFriction, bool kSpin, bool kPlanar>
 void gather_touching(const GrainArrays<double>& g, int i, int q, const NeighborRow<double>& row, PairBatch& b) {
-  using pair_lanes_detail::put;
+  using pair_lanes_detail::put3;
   b.reserve(row.count);
   const Vec3<double> x = position_of<kPlanar>(g, i);
   const double r = g.radius[i];
@@ -98,82 +151,98 @@ void gather_touching(const GrainArrays<double>& g, int i, int q, const NeighborR
     const Vec3<double> d{x.x - gx[j], kPlanar ? 0.0 : x.y - gy[j], x.z - gz[j]};
     const double dist2 = glm::dot(d, d);
     const double reach = r + gr[j];
-    // spheres_touch() without its branches: | and & of the comparisons, the spring kept or zeroed by
-    // a mask of its bits.
+    // spheres_touch() without its branches.
     const bool touch = !((dist2 >= reach * reach) | (dist2 == 0.0));
     entry[n] = e;
     n += touch;
     if constexpr (kFriction) {
-      const std::uint64_t keep = 0 - static_cast<std::uint64_t>(touch);
-      std::uint64_t bits[3];
-      __builtin_memcpy(bits, &spring[e], sizeof bits);
-      bits[0] &= keep, bits[1] &= keep, bits[2] &= keep;
-      __builtin_memcpy(&spring[e], bits, sizeof bits);
+      // A contact that opened drops its spring. That is rare in a step, so the branch is nearly
+      // always predicted, and springs already zero are not written again (bits, not values: −0
+      // becomes +0 as the scalar loop's store makes it).
+      std::uint64_t sx, sy, sz;
+      __builtin_memcpy(&sx, &spring[e].x, 8), __builtin_memcpy(&sy, &spring[e].y, 8);
+      __builtin_memcpy(&sz, &spring[e].z, 8);
+      // One branch on one word that holds both conditions: a branch on "is the spring zero" alone
+      // would follow whether the pair touches, and mispredict as often.
+      const std::uint64_t touching = 0 - static_cast<std::uint64_t>(touch);  // all ones where it touches
+      if (__builtin_expect(((sx | sy | sz) & ~touching) != 0, 0)) spring[e] = Vec3<double>{0, 0, 0};
     }
   }
   // Their inputs, column by column.
-  double* dcol[3] = {b.column(PairBatch::kDx), b.column(PairBatch::kDy), b.column(PairBatch::kDz)};
-  double* vi[3] = {b.column(PairBatch::kVix), b.column(PairBatch::kViy), b.column(PairBatch::kViz)};
-  double* wi[3] = {b.column(PairBatch::kWix), b.column(PairBatch::kWiy), b.column(PairBatch::kWiz)};
-  double* vj[3] = {b.column(PairBatch::kVjx), b.column(PairBatch::kVjy), b.column(PairBatch::kVjz)};
-  double* wj[3] = {b.column(PairBatch::kWjx), b.column(PairBatch::kWjy), b.column(PairBatch::kWjz)};
-  double* sp[3] = {b.column(PairBatch::kSx), b.column(PairBatch::kSy), b.column(PairBatch::kSz)};
   const Vec3<double> v_i = velocity_of<kPlanar>(g, i), w_i = spin_of<kSpin, kPlanar>(g, i);
+  const double m_i = g.mass[i];
   for (int k = begin; k < n; ++k) {
-    const int e = b.entry[k], j = row.partner[e];
-    b.i[k] = i, b.j[k] = j, b.spring[k] = row.spring + e;
+    const int e = entry[k], j = partner[e];
+    b.i[k] = i, b.j[k] = j, b.spring[k] = spring + e;
+    double* p = b.at(k);
     const Vec3<double> d = x - position_of<kPlanar>(g, j);
-    put(dcol, k, d);
-    b.column(PairBatch::kDist2)[k] = glm::dot(d, d);
-    put(vi, k, v_i), put(wi, k, w_i), put(vj, k, velocity_of<kPlanar>(g, j)), put(wj, k, spin_of<kSpin, kPlanar>(g, j));
-    b.column(PairBatch::kRi)[k] = r, b.column(PairBatch::kMi)[k] = g.mass[i];
-    b.column(PairBatch::kRj)[k] = g.radius[j], b.column(PairBatch::kMj)[k] = g.mass[j];
-    put(sp, k, row.spring[e]);
+    put3(p, PairBatch::kDx, d);
+    p[PairBatch::kDist2 * kPairLanes] = glm::dot(d, d);
+    put3(p, PairBatch::kVix, v_i), put3(p, PairBatch::kWix, w_i);
+    put3(p, PairBatch::kVjx, velocity_of<kPlanar>(g, j)), put3(p, PairBatch::kWjx, spin_of<kSpin, kPlanar>(g, j));
+    p[PairBatch::kRi * kPairLanes] = r, p[PairBatch::kMi * kPairLanes] = m_i;
+    p[PairBatch::kRj * kPairLanes] = gr[j], p[PairBatch::kMj * kPairLanes] = g.mass[j];
+    put3(p, PairBatch::kSx, kFriction ? spring[e] : Vec3<double>{0, 0, 0});
   }
   b.n = n;
   b.rows.push_back({q, begin, n});
 }
 
 // Evaluates pairs [0, n) of `b`, kPairLanes at a time, and writes their springs back into the list.
-// The columns are padded past n with copies of pair 0, whose results are dropped.
+// The last block is padded with copies of pair 0, whose results are dropped.
 template <bool kFriction, bool kSpin>
 void evaluate_pairs(const GrainArrays<double>& g, const GrainForceModel<double>& model, PairBatch& b) {
   using L = PairLanes;
-  using pair_lanes_detail::load3;
+  using pair_lanes_detail::lanes3_of;
+  using pair_lanes_detail::lanes_of;
   using pair_lanes_detail::store3;
+  if (!pair_lanes_detail::ready_for_lanes(b)) return;
   const int n = b.n;
-  if (n == 0) return;
-  b.reserve(kPairLanes);
-  for (int c = 0; c < PairBatch::kFx; ++c)
-    for (int k = n; k < n + kPairLanes - 1 && k < b.capacity; ++k) b.column(c)[k] = b.column(c)[0];
   const bool one_material = model.n_materials == 1;
   PairMaterial<L> pm;
-  auto set_material = [&](int l, const PairMaterial<double>& p) {
-    pm.effective_youngs[l] = p.effective_youngs, pm.effective_shear[l] = p.effective_shear;
-    pm.damping_beta[l] = p.damping_beta, pm.friction[l] = p.friction;
-    pm.normal_damping[l] = p.normal_damping, pm.tangential_damping[l] = p.tangential_damping;
-  };
   if (one_material)
-    for (int l = 0; l < kPairLanes; ++l) set_material(l, model.grain_pairs[0]);
+    for (int l = 0; l < kPairLanes; ++l) pair_lanes_detail::set_lane(pm, l, model.grain_pairs[0]);
   for (int k = 0; k < n; k += kPairLanes) {
     if (!one_material)
       for (int l = 0; l < kPairLanes; ++l) {
         const int p = k + l < n ? k + l : 0;
-        set_material(l, model.grain_pairs[g.material[b.i[p]] * model.n_materials + g.material[b.j[p]]]);
+        pair_lanes_detail::set_lane(pm, l,
+                                    model.grain_pairs[g.material[b.i[p]] * model.n_materials + g.material[b.j[p]]]);
       }
-    const L ri = load_lanes<L>(b.column(PairBatch::kRi) + k), mi = load_lanes<L>(b.column(PairBatch::kMi) + k);
-    const L rj = load_lanes<L>(b.column(PairBatch::kRj) + k), mj = load_lanes<L>(b.column(PairBatch::kMj) + k);
+    const L ri = lanes_of(b, PairBatch::kRi, k), mi = lanes_of(b, PairBatch::kMi, k);
+    const L rj = lanes_of(b, PairBatch::kRj, k), mj = lanes_of(b, PairBatch::kMj, k);
     ContactPoint<L> c;
-    touching_grains<L, kSpin>(load3<L>(b, PairBatch::kDx, k), load_lanes<L>(b.column(PairBatch::kDist2) + k),
-                              load3<L>(b, PairBatch::kVix, k), load3<L>(b, PairBatch::kWix, k), ri, mi,
-                              load3<L>(b, PairBatch::kVjx, k), load3<L>(b, PairBatch::kWjx, k), rj, mj, c);
-    Vec3<L> spring = load3<L>(b, PairBatch::kSx, k), force, torque_i{0, 0, 0}, torque_j{0, 0, 0};
+    touching_grains<L, kSpin>(lanes3_of(b, PairBatch::kDx, k), lanes_of(b, PairBatch::kDist2, k),
+                              lanes3_of(b, PairBatch::kVix, k), lanes3_of(b, PairBatch::kWix, k), ri, mi,
+                              lanes3_of(b, PairBatch::kVjx, k), lanes3_of(b, PairBatch::kWjx, k), rj, mj, c);
+    Vec3<L> spring = lanes3_of(b, PairBatch::kSx, k), force, torque_i{0, 0, 0}, torque_j{0, 0, 0};
     touching_pair<L, kFriction, kSpin>(c, pm, rj, L(model.dt), model.clamp_normal, spring, force, torque_i, torque_j);
     store3(b, PairBatch::kFx, k, force), store3(b, PairBatch::kTix, k, torque_i),
         store3(b, PairBatch::kTjx, k, torque_j);
     if constexpr (kFriction)
       for (int l = 0; l < kPairLanes && k + l < n; ++l)
         *b.spring[k + l] = Vec3<double>{spring.x[l], spring.y[l], spring.z[l]};
+  }
+}
+
+// The evaluated pairs of `b` into the sums (indexed by row_of[grain]), row by row in the order the
+// scalar loop had them: each pair's −F and torque on its partner at once, the row's own sum added to
+// its owner at the row's end.
+inline void sum_pairs(PairBatch& b, ContactSums* sums, const std::int32_t* row_of) {
+  using pair_lanes_detail::get3;
+  for (const PairBatch::Row& row : b.rows) {
+    Vec3<double> force{0, 0, 0}, torque{0, 0, 0};
+    for (int k = row.begin; k < row.end; ++k) {
+      const double* p = b.at(k);
+      const Vec3<double> f = get3(p, PairBatch::kFx);
+      force += f, torque += get3(p, PairBatch::kTix);
+      ContactSums& s = sums[row_of[b.j[k]]];
+      s.force += -f, s.torque += get3(p, PairBatch::kTjx), s.contacts += 1;
+    }
+    if (row.end > row.begin) {
+      ContactSums& s = sums[row.q];
+      s.force += force, s.torque += torque, s.contacts += row.end - row.begin;
+    }
   }
 }
 

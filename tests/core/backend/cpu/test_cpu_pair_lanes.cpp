@@ -96,11 +96,11 @@ void expect_lanes_equal_the_scalar_law(bool clamp_normal, std::uint32_t seed) {
       sliding += kFriction && glm::dot(before, before) > 1e-9;
       ASSERT_LT(k, batch.n);
       EXPECT_EQ(batch.j[k], partner[b + e]);
-      const Vec3d lf{batch.column(PairBatch::kFx)[k], batch.column(PairBatch::kFy)[k], batch.column(PairBatch::kFz)[k]};
-      const Vec3d lti{batch.column(PairBatch::kTix)[k], batch.column(PairBatch::kTiy)[k],
-                      batch.column(PairBatch::kTiz)[k]};
-      const Vec3d ltj{batch.column(PairBatch::kTjx)[k], batch.column(PairBatch::kTjy)[k],
-                      batch.column(PairBatch::kTjz)[k]};
+      const double* out = batch.at(k);
+      const auto column3 = [&](int c) {
+        return Vec3d{out[c * PairBatch::kStride], out[(c + 1) * PairBatch::kStride], out[(c + 2) * PairBatch::kStride]};
+      };
+      const Vec3d lf = column3(PairBatch::kFx), lti = column3(PairBatch::kTix), ltj = column3(PairBatch::kTjx);
       EXPECT_TRUE(same_bits(lf, f)) << "pair " << i << "–" << partner[b + e];
       EXPECT_TRUE(same_bits(lti, t_i) && same_bits(ltj, t_j)) << "pair " << i << "–" << partner[b + e];
       EXPECT_TRUE(same_bits(spring_lanes[b + e], spring_scalar[b + e])) << "pair " << i << "–" << partner[b + e];
