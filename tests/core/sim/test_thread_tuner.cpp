@@ -67,3 +67,21 @@ TEST(ThreadTuner, ShortSlicesAndOneThreadAreNotJudged) {
 
 }  // namespace
 }  // namespace sg
+
+namespace sg {
+namespace {
+
+// A run that starts beside busy cores: its first short slice is slow enough to measure on its own, so
+// it is judged at once and the other count probed next, not after many more such slices.
+TEST(ThreadTuner, AFewStepsThatTookLongAreJudgedAtOnce) {
+  ThreadTuner t(2);
+  EXPECT_EQ(t.after_slice(ThreadTuner::kShortSliceSteps, 4 * ThreadTuner::kLongSeconds), 1);
+  EXPECT_EQ(t.probes(), 1);
+  // The same few steps in less than kLongSeconds (and under kMinSteps) wait for more.
+  ThreadTuner quick(2);
+  EXPECT_EQ(quick.after_slice(ThreadTuner::kShortSliceSteps, 0.5 * ThreadTuner::kLongSeconds), 2);
+  EXPECT_EQ(quick.probes(), 0);
+}
+
+}  // namespace
+}  // namespace sg
