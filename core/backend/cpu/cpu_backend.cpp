@@ -93,12 +93,39 @@ void CpuBackend::rebuild(int r) {
   Replica& rep = replicas_[r];
   const GrainArrays<double> g = slice_of(grains(), rep.first, rep.count);
   rebuild_half_list(g, rep.skin, rep.list, rep.slabs, rep.grid, threads_);
+  rep.rows.index(rep.list);
   rep.sums.resize(static_cast<std::size_t>(rep.count));
   std::copy_n(g.x, rep.count, g.x_ref), std::copy_n(g.y, rep.count, g.y_ref), std::copy_n(g.z, rep.count, g.z_ref);
   std::fill_n(g.reset, rep.count, 0);
   rep.force_rebuild = false;
   find_near_walls(r);
+  blocks_stale_ = true;
   ++counters_.neighbor_rebuilds;
+}
+
+void CpuBackend::assign_blocks() {
+  slab_order_.clear();
+  // A slab's work: its grains (kicks, walls, stores) and its list entries (the pair loop), about alike.
+  std::vector<std::int64_t> work_before{0};
+  for (int r = 0; r < replica_count(); ++r) {
+    const Replica& rep = replicas_[r];
+    for (int s = 0; s < rep.slabs.count(); ++s) {
+      const int q0 = rep.slabs.start[s], q1 = rep.slabs.start[s + 1];
+      slab_order_.push_back({r, s});
+      work_before.push_back(work_before.back() + (q1 - q0) + (rep.list.offset[q1] - rep.list.offset[q0]));
+    }
+  }
+  const int blocks = std::max(threads_, 1);
+  block_start_.assign(static_cast<std::size_t>(blocks) + 1, 0);
+  const std::int64_t total = work_before.back();
+  for (int b = 1; b <= blocks; ++b) {  // run b ends at the first slab whose end reaches b/blocks of the work
+    const std::int64_t goal = total * b / blocks;
+    block_start_[b] = static_cast<int>(std::lower_bound(work_before.begin(), work_before.end(), goal) -
+                                       work_before.begin());
+    block_start_[b] = std::max(block_start_[b], block_start_[b - 1]);
+  }
+  block_start_[blocks] = static_cast<int>(slab_order_.size());
+  blocks_stale_ = false;
 }
 
 void CpuBackend::find_near_walls(int r) {
@@ -114,10 +141,13 @@ void CpuBackend::find_near_walls(int r) {
 void CpuBackend::kick(double half_dt) {
   const GrainArrays<double> g = grains();
   const bool rotation = variant_.rotation;
+  if (blocks_stale_) assign_blocks();
   with_motion_variant(variant_, [&](auto spin, auto planar) {
-#pragma omp parallel for schedule(static) num_threads(threads_)
-    for (int i = 0; i < g.n; ++i)
-      kick_grain<double, decltype(spin)::value, decltype(planar)::value>(g, i, half_dt, 1, rotation);
+#pragma omp parallel num_threads(threads_)
+    for (int b = omp_get_thread_num(); b < threads_; b += omp_get_num_threads())
+      for_grains_of_block(b, [&](int i, Replica&, int, int) {
+        kick_grain<double, decltype(spin)::value, decltype(planar)::value>(g, i, half_dt, 1, rotation);
+      });
   });
 }
 
@@ -131,18 +161,25 @@ void CpuBackend::kick_drift(double half_dt, int half_kicks, std::vector<double>&
   const bool rotation = variant_.rotation;
   const double dt = dt_;
   max_d2.assign(replicas, 0.0);
+  if (blocks_stale_) assign_blocks();
   with_motion_variant(variant_, [&](auto spin, auto planar) {
     constexpr bool kSpin = decltype(spin)::value, kPlanar = decltype(planar)::value;
 #pragma omp parallel num_threads(threads_)
     {
+      // This thread's largest displacement of each replica (a run of slabs is replica after replica),
+      // in a local until the replica changes: a shared line written at every grain would move
+      // between the cores at every grain.
       std::vector<double> mine(replicas, 0.0);
-#pragma omp for schedule(static)
-      for (int i = 0; i < g.n; ++i) {
-        const Vec3d v = kick_grain<double, kSpin, kPlanar>(g, i, half_dt, half_kicks, rotation);
-        const double d2 = drift_grain<double, kPlanar>(g, i, v, dt);
-        double& m = mine[replica_of_[i]];
-        m = std::max(m, d2);
-      }
+      int r_now = 0;
+      double m = 0;
+      for (int b = omp_get_thread_num(); b < threads_; b += omp_get_num_threads())
+        for_grains_of_block(b, [&](int i, Replica&, int, int) {
+          const Vec3d v = kick_grain<double, kSpin, kPlanar>(g, i, half_dt, half_kicks, rotation);
+          const double d2 = drift_grain<double, kPlanar>(g, i, v, dt);
+          if (replica_of_[i] != r_now) mine[r_now] = std::max(mine[r_now], m), r_now = replica_of_[i], m = 0;
+          m = std::max(m, d2);
+        });
+      if (replicas > 0) mine[r_now] = std::max(mine[r_now], m);
 #pragma omp critical(sg_cpu_drift_max)
       for (int r = 0; r < replicas; ++r) max_d2[r] = std::max(max_d2[r], mine[r]);
     }

@@ -12,6 +12,7 @@
 
 #include "core/backend/backend.h"
 #include "core/backend/cpu/contact_sums.h"
+#include "core/backend/cpu/grain_rows.h"
 #include "core/backend/grain_forces.h"
 #include "core/neighbor/half_list.h"
 #include "core/physics/material.h"
@@ -52,7 +53,7 @@ class CpuBackend final : public Backend {
   // backend steps on bit for bit.
   bool writes_checkpoints() const override { return true; }
   bool set_threads(int n) override {
-    threads_ = n > 0 ? n : threads_;
+    if (n > 0 && n != threads_) threads_ = n, blocks_stale_ = true;
     return true;
   }
   void save_state(ByteWriter& out) override;
@@ -74,6 +75,7 @@ class CpuBackend final : public Backend {
     NeighborList list;              // a half list, in the replica's own numbering (half_list.h)
     GrainSlabs slabs;               // its slabs
     std::vector<ContactSums> sums;  // each grain's sums in slab order (list.row_of), cpu_forces.cpp
+    GrainRows rows;                 // the grains and the list's partners in slab order (grain_rows.h)
     CellGrid grid;
     bool force_rebuild = true;
   };
@@ -88,6 +90,20 @@ class CpuBackend final : public Backend {
   void kick(double half_dt);
   void kick_drift(double half_dt, int half_kicks, std::vector<double>& max_d2);
   void add_replica(const Scene& scene, int first);
+  // Calls f(i, rep, k, q) for the grains of thread block b (every grain i, replica rep's grain k in
+  // its row q), slab by slab.
+  template <class F>
+  void for_grains_of_block(int b, F&& f) {
+    for (int t = block_start_[b]; t < block_start_[b + 1]; ++t) {
+      Replica& rep = replicas_[slab_order_[t].r];
+      const int s = slab_order_[t].s;
+      for (int q = rep.slabs.start[s]; q < rep.slabs.start[s + 1]; ++q) {
+        const int k = rep.slabs.grains[q];
+        f(rep.first + k, rep, k, q);
+      }
+    }
+  }
+  void assign_blocks();  // slab_order_ and block_start_ for the lists and thread count now
 
   ParticleState state_;
   std::vector<Replica> replicas_;
@@ -99,6 +115,16 @@ class CpuBackend final : public Backend {
   bool clamp_normal_ = false;
   StepVariant variant_;  // the compiled variant of the loops the scene runs
   int threads_ = 1;
+  // Every replica's slabs, replica after replica, cut into threads_ runs of about equal work: thread t
+  // takes run t in every loop of a step (the kicks, the walls, its slabs' pairs, the stores), so that it
+  // finds its grains, records and sums in its own cache from step to step, not in the other core's
+  // (on a 2-core EPYC a line between cores takes about 0.2 µs). The cut moves only at rebuilds.
+  struct SlabRef {
+    int r, s;  // replica, slab
+  };
+  std::vector<SlabRef> slab_order_;
+  std::vector<int> block_start_;  // run b: slab_order_[block_start_[b] … block_start_[b + 1])  (threads_ + 1)
+  bool blocks_stale_ = true;      // a list or the thread count changed since assign_blocks()
   double time_ = 0;
 
   std::vector<double> x_ref_, y_ref_, z_ref_;  // positions at the last rebuild of their replica, m  (n each)

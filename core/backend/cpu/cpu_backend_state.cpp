@@ -80,6 +80,8 @@ void CpuBackend::restore_state(ByteReader& in, bool grains_only) {
       const std::int32_t i = rep.slabs.grains[q];
       if (i < 0 || i >= rep.count || rep.list.row_of[i] != q) in.fail("a slab names a grain outside its replica");
     }
+    rep.rows.index(rep.list);
+    blocks_stale_ = true;
   }
   in.expect(next_first, n, "grains in the replicas");
   for (int r = 0; r < replica_count(); ++r) find_near_walls(r);

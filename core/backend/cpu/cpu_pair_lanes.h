@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "core/backend/cpu/contact_sums.h"
+#include "core/backend/cpu/grain_rows.h"
 #include "core/backend/grain_forces.h"
 #include "core/physics/lanes.h"
 
@@ -120,69 +121,68 @@ struct PairBatch : PairColumns, LaneColumns<PairColumns::kColumns> {
     int begin, end;  // its touching pairs [begin, end)
   };
   std::vector<Row> rows;
-  std::vector<std::int32_t> i, j, entry;  // each pair's grains and its entry of its row
-  std::vector<Vec3<double>*> spring;      // its spring in the list
+  std::vector<std::int32_t> owner, partner, entry;  // each pair's rows (grain_rows.h) and its entry of its row
+  std::vector<Vec3<double>*> spring;                // its spring in the list
 
   // Room for `more` pairs past n; the pairs gathered so far are kept.
   void reserve(int more) {
-    if (grow(more)) i.resize(capacity), j.resize(capacity), entry.resize(capacity), spring.resize(capacity);
+    if (grow(more)) owner.resize(capacity), partner.resize(capacity), entry.resize(capacity), spring.resize(capacity);
   }
   void clear() { rows.clear(), n = 0; }
 };
 
-// Row q (grain i) of `list`: its touching pairs into the batch's columns; the others' springs are
+// Row q of `list` (its grain's and its partners' records in `rows`): its touching pairs into the
+// batch's columns; the springs of pairs that touched at the last evaluation and no longer do are
 // dropped (the contact opened).
 template <bool kFriction, bool kSpin, bool kPlanar>
-void gather_touching(const GrainArrays<double>& g, int i, int q, const NeighborRow<double>& row, PairBatch& b) {
+void gather_touching(GrainRows& rows, NeighborList& list, int q, PairBatch& b) {
   using pair_lanes_detail::put3;
-  b.reserve(row.count);
-  const Vec3<double> x = position_of<kPlanar>(g, i);
-  const double r = g.radius[i];
+  const std::int64_t first = list.offset[q];
+  const int count = static_cast<int>(list.offset[q + 1] - first);
+  b.reserve(count);
+  const RowPlace own = rows.place[q];
   const int begin = b.n;
   // The touching entries, without a branch on each (they touch or not at random). The arrays in
   // locals: the stores below cannot then make the compiler read them again.
-  const double* __restrict gx = g.x, * __restrict gy = g.y, * __restrict gz = g.z, * __restrict gr = g.radius;
-  const std::int32_t* __restrict partner = row.partner;
+  const RowPlace* __restrict place = rows.place.data();
+  const std::int32_t* __restrict partner = rows.partner_row.data() + first;
+  std::uint8_t* __restrict touched = rows.touched.data() + first;
   std::int32_t* __restrict entry = b.entry.data();
-  Vec3<double>* __restrict spring = row.spring;
+  Vec3<double>* __restrict spring = list.spring.data() + first;
   int n = begin;
-  for (int e = 0; e < row.count; ++e) {
-    const int j = partner[e];
-    const Vec3<double> d{x.x - gx[j], kPlanar ? 0.0 : x.y - gy[j], x.z - gz[j]};
+  for (int e = 0; e < count; ++e) {
+    const RowPlace& p = place[partner[e]];
+    const Vec3<double> d{own.x.x - p.x.x, kPlanar ? 0.0 : own.x.y - p.x.y, own.x.z - p.x.z};
     const double dist2 = glm::dot(d, d);
-    const double reach = r + gr[j];
+    const double reach = own.radius + p.radius;
     // spheres_touch() without its branches.
     const bool touch = !((dist2 >= reach * reach) | (dist2 == 0.0));
     entry[n] = e;
     n += touch;
     if constexpr (kFriction) {
-      // A contact that opened drops its spring. That is rare in a step, so the branch is nearly
-      // always predicted, and springs already zero are not written again (bits, not values: −0
-      // becomes +0 as the scalar loop's store makes it).
-      std::uint64_t sx, sy, sz;
-      __builtin_memcpy(&sx, &spring[e].x, 8), __builtin_memcpy(&sy, &spring[e].y, 8);
-      __builtin_memcpy(&sz, &spring[e].z, 8);
-      // One branch on one word that holds both conditions: a branch on "is the spring zero" alone
-      // would follow whether the pair touches, and mispredict as often.
-      const std::uint64_t touching = 0 - static_cast<std::uint64_t>(touch);  // all ones where it touches
-      if (__builtin_expect(((sx | sy | sz) & ~touching) != 0, 0)) spring[e] = Vec3<double>{0, 0, 0};
+      // A contact that opened drops its spring (−0 becomes +0, as the scalar loop's store makes it).
+      // That is rare in a step, so the branch is nearly always predicted; a pair that did not touch
+      // before has a zero spring already (GrainRows::touched).
+      if (__builtin_expect(touched[e] > touch, 0)) spring[e] = Vec3<double>{0, 0, 0};
+      touched[e] = touch;
     }
   }
   // Their inputs, column by column.
-  const Vec3<double> v_i = velocity_of<kPlanar>(g, i), w_i = spin_of<kSpin, kPlanar>(g, i);
-  const double m_i = g.mass[i];
+  const RowMotion& mine = rows.motion[q];
   for (int k = begin; k < n; ++k) {
     const int e = entry[k], j = partner[e];
-    b.i[k] = i, b.j[k] = j, b.spring[k] = spring + e;
-    double* p = b.at(k);
-    const Vec3<double> d = x - position_of<kPlanar>(g, j);
-    put3(p, PairBatch::kDx, d);
-    p[PairBatch::kDist2 * kPairLanes] = glm::dot(d, d);
-    put3(p, PairBatch::kVix, v_i), put3(p, PairBatch::kWix, w_i);
-    put3(p, PairBatch::kVjx, velocity_of<kPlanar>(g, j)), put3(p, PairBatch::kWjx, spin_of<kSpin, kPlanar>(g, j));
-    p[PairBatch::kRi * kPairLanes] = r, p[PairBatch::kMi * kPairLanes] = m_i;
-    p[PairBatch::kRj * kPairLanes] = gr[j], p[PairBatch::kMj * kPairLanes] = g.mass[j];
-    put3(p, PairBatch::kSx, kFriction ? spring[e] : Vec3<double>{0, 0, 0});
+    const RowPlace& pj = place[j];
+    const RowMotion& mj = rows.motion[j];
+    b.owner[k] = q, b.partner[k] = j, b.spring[k] = spring + e;
+    double* c = b.at(k);
+    const Vec3<double> d = own.x - pj.x;
+    put3(c, PairBatch::kDx, d);
+    c[PairBatch::kDist2 * kPairLanes] = glm::dot(d, d);
+    put3(c, PairBatch::kVix, mine.v), put3(c, PairBatch::kWix, mine.w);
+    put3(c, PairBatch::kVjx, mj.v), put3(c, PairBatch::kWjx, mj.w);
+    c[PairBatch::kRi * kPairLanes] = own.radius, c[PairBatch::kMi * kPairLanes] = mine.mass;
+    c[PairBatch::kRj * kPairLanes] = pj.radius, c[PairBatch::kMj * kPairLanes] = mj.mass;
+    put3(c, PairBatch::kSx, kFriction ? spring[e] : Vec3<double>{0, 0, 0});
   }
   b.n = n;
   b.rows.push_back({q, begin, n});
@@ -191,7 +191,7 @@ void gather_touching(const GrainArrays<double>& g, int i, int q, const NeighborR
 // Evaluates pairs [0, n) of `b`, kPairLanes at a time, and writes their springs back into the list.
 // The last block is padded with copies of pair 0, whose results are dropped.
 template <bool kFriction, bool kSpin>
-void evaluate_pairs(const GrainArrays<double>& g, const GrainForceModel<double>& model, PairBatch& b) {
+void evaluate_pairs(const GrainRows& rows, const GrainForceModel<double>& model, PairBatch& b) {
   using L = PairLanes;
   using pair_lanes_detail::lanes3_of;
   using pair_lanes_detail::lanes_of;
@@ -206,8 +206,8 @@ void evaluate_pairs(const GrainArrays<double>& g, const GrainForceModel<double>&
     if (!one_material)
       for (int l = 0; l < kPairLanes; ++l) {
         const int p = k + l < n ? k + l : 0;
-        pair_lanes_detail::set_lane(pm, l,
-                                    model.grain_pairs[g.material[b.i[p]] * model.n_materials + g.material[b.j[p]]]);
+        const int mi = rows.motion[b.owner[p]].material, mj = rows.motion[b.partner[p]].material;
+        pair_lanes_detail::set_lane(pm, l, model.grain_pairs[mi * model.n_materials + mj]);
       }
     const L ri = lanes_of(b, PairBatch::kRi, k), mi = lanes_of(b, PairBatch::kMi, k);
     const L rj = lanes_of(b, PairBatch::kRj, k), mj = lanes_of(b, PairBatch::kMj, k);
@@ -225,10 +225,10 @@ void evaluate_pairs(const GrainArrays<double>& g, const GrainForceModel<double>&
   }
 }
 
-// The evaluated pairs of `b` into the sums (indexed by row_of[grain]), row by row in the order the
+// The evaluated pairs of `b` into the sums (indexed by row), row by row in the order the
 // scalar loop had them: each pair's −F and torque on its partner at once, the row's own sum added to
 // its owner at the row's end.
-inline void sum_pairs(PairBatch& b, ContactSums* sums, const std::int32_t* row_of) {
+inline void sum_pairs(PairBatch& b, ContactSums* sums) {
   using pair_lanes_detail::get3;
   for (const PairBatch::Row& row : b.rows) {
     Vec3<double> force{0, 0, 0}, torque{0, 0, 0};
@@ -236,7 +236,7 @@ inline void sum_pairs(PairBatch& b, ContactSums* sums, const std::int32_t* row_o
       const double* p = b.at(k);
       const Vec3<double> f = get3(p, PairBatch::kFx);
       force += f, torque += get3(p, PairBatch::kTix);
-      ContactSums& s = sums[row_of[b.j[k]]];
+      ContactSums& s = sums[b.partner[k]];
       s.force += -f, s.torque += get3(p, PairBatch::kTjx), s.contacts += 1;
     }
     if (row.end > row.begin) {

@@ -50,6 +50,9 @@ std::vector<PairMaterial<double>> two_materials() {
   return p;
 }
 
+// Two evaluations of the same list, the grains moved apart between them so that some contacts open:
+// the second finds the springs of those that touched at the first by the rows' flags
+// (GrainRows::touched), and drops them.
 template <bool kFriction, bool kSpin, bool kPlanar>
 void expect_lanes_equal_the_scalar_law(bool clamp_normal, std::uint32_t seed) {
   std::mt19937 rng(seed);
@@ -58,60 +61,73 @@ void expect_lanes_equal_the_scalar_law(bool clamp_normal, std::uint32_t seed) {
   const std::vector<PairMaterial<double>> pairs = two_materials();
   GrainForceModel<double> model;
   model.dt = 4e-6, model.clamp_normal = clamp_normal, model.n_materials = 2, model.grain_pairs = pairs.data();
-  // Every grain lists every later grain (a row of a half list), with a spring of each kind.
-  std::vector<std::int32_t> partner;
-  std::vector<Vec3d> spring_lanes, spring_scalar;
-  std::vector<std::int64_t> offset{0};
+  // Every grain lists every later grain (a row of a half list), with a spring of each kind; row q is
+  // grain q.
+  NeighborList list;
+  list.offset.push_back(0);
   for (int i = 0; i < c.g.n; ++i) {
     for (int j = i + 1; j < c.g.n; ++j) {
-      partner.push_back(j);
+      list.partner.push_back(j);
       const int kind = static_cast<int>(rng() % 3);
       const double size = kind == 0 ? 0.0 : (kind == 1 ? 1e-7 : 1e-4);  // none, sticking, sliding (m)
-      spring_lanes.push_back(Vec3d{u(rng), u(rng), u(rng)} * size);
+      list.spring.push_back(Vec3d{u(rng), u(rng), u(rng)} * size);
     }
-    offset.push_back(static_cast<std::int64_t>(partner.size()));
+    list.offset.push_back(static_cast<std::int64_t>(list.partner.size()));
+    list.row_of.push_back(i);
   }
-  spring_scalar = spring_lanes;
+  std::vector<Vec3d> spring_scalar = list.spring;
+  GrainRows rows;
+  rows.index(list);
   PairBatch batch;
-  int touching = 0, sliding = 0;
-  for (int i = 0; i < c.g.n; ++i) {
-    const std::int64_t b = offset[i];
-    const int count = static_cast<int>(offset[i + 1] - b);
-    const NeighborRow<double> row{partner.data() + b, nullptr, spring_lanes.data() + b, 1, count};
-    batch.clear();
-    gather_touching<kFriction, kSpin, kPlanar>(c.g, i, i, row, batch);
-    evaluate_pairs<kFriction, kSpin>(c.g, model, batch);
-    // The scalar law, pair by pair.
-    const GrainAtContact<double> a = grain_at_contact<double, kSpin, kPlanar>(c.g, i, model);
-    int k = 0;
-    for (int e = 0; e < count; ++e) {
-      Vec3d f, t_i{0, 0, 0}, t_j{0, 0, 0};
-      const Vec3d before = spring_scalar[b + e];
-      if (!listed_contact<double, kFriction, kSpin, kPlanar>(c.g, a, partner[b + e], &spring_scalar[b + e], model, f,
-                                                             t_i, t_j)) {
-        EXPECT_TRUE(same_bits(spring_lanes[b + e], spring_scalar[b + e])) << "an opened contact's spring";
-        continue;
+  int touching = 0, sliding = 0, opened = 0;
+  for (int pass = 0; pass < 2; ++pass) {
+    if (pass == 1)
+      for (int i = 0; i < c.g.n; ++i) c.x[i] *= 1.03, c.z[i] *= 1.03;  // 0.12 mm further apart per 4 mm
+    for (int i = 0; i < c.g.n; ++i) rows.put<kSpin, kPlanar>(c.g, i, i);
+    for (int i = 0; i < c.g.n; ++i) {
+      const std::int64_t b = list.offset[i];
+      const int count = static_cast<int>(list.offset[i + 1] - b);
+      batch.clear();
+      gather_touching<kFriction, kSpin, kPlanar>(rows, list, i, batch);
+      evaluate_pairs<kFriction, kSpin>(rows, model, batch);
+      // The scalar law, pair by pair.
+      const GrainAtContact<double> a = grain_at_contact<double, kSpin, kPlanar>(c.g, i, model);
+      int k = 0;
+      for (int e = 0; e < count; ++e) {
+        Vec3d f, t_i{0, 0, 0}, t_j{0, 0, 0};
+        const Vec3d before = spring_scalar[b + e];
+        const int j = list.partner[b + e];
+        if (!listed_contact<double, kFriction, kSpin, kPlanar>(c.g, a, j, &spring_scalar[b + e], model, f, t_i, t_j)) {
+          EXPECT_TRUE(same_bits(list.spring[b + e], spring_scalar[b + e])) << "an opened contact's spring";
+          opened += pass == 1 && glm::dot(before, before) > 0;
+          continue;
+        }
+        touching += pass == 0;
+        sliding += pass == 0 && kFriction && glm::dot(before, before) > 1e-9;
+        ASSERT_LT(k, batch.n);
+        EXPECT_EQ(batch.partner[k], j);
+        const double* out = batch.at(k);
+        const auto column3 = [&](int c) {
+          return Vec3d{out[c * PairBatch::kStride], out[(c + 1) * PairBatch::kStride],
+                       out[(c + 2) * PairBatch::kStride]};
+        };
+        const Vec3d lf = column3(PairBatch::kFx), lti = column3(PairBatch::kTix), ltj = column3(PairBatch::kTjx);
+        EXPECT_TRUE(same_bits(lf, f)) << "pass " << pass << ", pair " << i << "–" << j;
+        EXPECT_TRUE(same_bits(lti, t_i) && same_bits(ltj, t_j)) << "pass " << pass << ", pair " << i << "–" << j;
+        EXPECT_TRUE(same_bits(list.spring[b + e], spring_scalar[b + e]))
+            << "pass " << pass << ", pair " << i << "–" << j;
+        ++k;
       }
-      ++touching;
-      sliding += kFriction && glm::dot(before, before) > 1e-9;
-      ASSERT_LT(k, batch.n);
-      EXPECT_EQ(batch.j[k], partner[b + e]);
-      const double* out = batch.at(k);
-      const auto column3 = [&](int c) {
-        return Vec3d{out[c * PairBatch::kStride], out[(c + 1) * PairBatch::kStride], out[(c + 2) * PairBatch::kStride]};
-      };
-      const Vec3d lf = column3(PairBatch::kFx), lti = column3(PairBatch::kTix), ltj = column3(PairBatch::kTjx);
-      EXPECT_TRUE(same_bits(lf, f)) << "pair " << i << "–" << partner[b + e];
-      EXPECT_TRUE(same_bits(lti, t_i) && same_bits(ltj, t_j)) << "pair " << i << "–" << partner[b + e];
-      EXPECT_TRUE(same_bits(spring_lanes[b + e], spring_scalar[b + e])) << "pair " << i << "–" << partner[b + e];
-      ++k;
+      EXPECT_EQ(k, batch.n);
     }
-    EXPECT_EQ(k, batch.n);
   }
-  // The cluster exercises what it should: many touching pairs, some of them sliding, and rows whose
-  // touching pairs are not a multiple of the lanes.
+  // The cluster exercises what it should: many touching pairs, some of them sliding, contacts that
+  // opened between the passes, and rows whose touching pairs are not a multiple of the lanes.
   EXPECT_GT(touching, 50);
-  if (kFriction) EXPECT_GT(sliding, 10);
+  if (kFriction) {
+    EXPECT_GT(sliding, 10);
+    EXPECT_GT(opened, 5);
+  }
 }
 
 TEST(CpuPairLanes, EveryLaneGivesTheScalarLawsBits) {

@@ -1,0 +1,61 @@
+// What the CPU pair loop reads of each grain, copied once a step into the half list's row order (its
+// slab order, half_list.h) and packed: a grain's place in one 32-byte record, its motion in one 64-byte
+// record, so that a partner costs one or two cache lines where the grain arrays spread it over eleven,
+// and the rows of a slab, which are neighbours in space, are neighbours in memory. Each list entry
+// also names its partner by row, and says whether the pair touched at the last evaluation, so that
+// the loop reads the springs of touching pairs only.
+#pragma once
+
+#include <cstdint>
+#include <cstring>
+#include <vector>
+
+#include "core/neighbor/neighbor_list.h"
+#include "core/state/grain_arrays.h"
+
+namespace sg {
+
+// A grain's centre (position_of: y is 0 in a plane), m, and radius, m.
+struct alignas(32) RowPlace {
+  Vec3<double> x;
+  double radius;
+};
+// Its velocity (velocity_of), m/s, mass, kg, spin (spin_of), rad/s, and material.
+struct alignas(64) RowMotion {
+  Vec3<double> v;
+  double mass;
+  Vec3<double> w;
+  std::int32_t material;
+};
+static_assert(sizeof(RowPlace) == 32 && sizeof(RowMotion) == 64, "a record is one aligned block");
+
+struct GrainRows {
+  std::vector<RowPlace> place;    // (rows)
+  std::vector<RowMotion> motion;  // (rows)
+  // Each entry's partner, by row, and 1 where its pair touched at the last evaluation; 0 says that its
+  // spring is zero (all bits), which the force loop keeps true.  (entries each)
+  std::vector<std::int32_t> partner_row;
+  std::vector<std::uint8_t> touched;
+
+  // Sets the entries' rows and flags from `list` (a half list with its rows in slab order), after it
+  // is built or restored: a pair touched where its spring is not zero.
+  void index(const NeighborList& list) {
+    const std::size_t n = list.row_of.size(), entries = list.entries();
+    place.resize(n), motion.resize(n);
+    partner_row.resize(entries), touched.resize(entries);
+    for (std::size_t e = 0; e < entries; ++e) {
+      partner_row[e] = list.row_of[list.partner[e]];
+      std::uint64_t s[3];
+      std::memcpy(s, &list.spring[e], sizeof s);
+      touched[e] = (s[0] | s[1] | s[2]) != 0;
+    }
+  }
+  // Grain i of `g` into row q: its vectors as the step variant reads them.
+  template <bool kSpin, bool kPlanar>
+  void put(const GrainArrays<double>& g, int i, int q) {
+    place[q] = RowPlace{position_of<kPlanar>(g, i), g.radius[i]};
+    motion[q] = RowMotion{velocity_of<kPlanar>(g, i), g.mass[i], spin_of<kSpin, kPlanar>(g, i), g.material[i]};
+  }
+};
+
+}  // namespace sg
