@@ -10,19 +10,21 @@
 
 namespace sg {
 
-// `half_kicks` (1 or 2) kicks v += half_dt F/m, ω += half_dt T/I of grain i, stored; returns the new
+// `half_kicks` (1 or 2) kicks v += half_dt F/m, ω += half_dt T/I of grain i under the force F and
+// torque T given (N, N m; the components the variant reads), stored; returns the new
 // velocity as the variant sees it (v_y = 0 in a plane). Two half kicks stay two additions: one kick by
 // dt would round otherwise (the CUDA backend fuses the closing half kick of a step with the opening
 // one of the next; the trajectory must not depend on where a run of steps begins and ends).
 // kSpin = false leaves ω as it is (rotation off, or no torques: μ = 0); kPlanar changes only v_x, v_z
 // and ω_y. `rotation` = false (physics.rotation) integrates ω with 1/I = 0 in every variant.
 template <class Real, bool kSpin, bool kPlanar>
-SG_HD_LOOP_BODY Vec3<Real> kick_grain(const GrainArrays<Real>& g, int i, Real half_dt, int half_kicks, bool rotation) {
-  // read velocity, force, mass (MEM: 7 words; 2D 5) and spin, torque, radius (7 words; 2D 3)
+SG_HD_LOOP_BODY Vec3<Real> kick_grain(const GrainArrays<Real>& g, int i, const Vec3<Real>& force_in,
+                                      const Vec3<Real>& torque_in, Real half_dt, int half_kicks, bool rotation) {
+  // read velocity, mass (MEM: 4 words; 2D 3) and spin, radius (4 words; 2D 2)
   Vec3<Real> v = velocity_of<kPlanar>(g, i), w = spin_of<kSpin, kPlanar>(g, i);
-  const Vec3<Real> force{g.fx[i], kPlanar ? Real(0) : g.fy[i], g.fz[i]};
+  const Vec3<Real> force{force_in.x, kPlanar ? Real(0) : force_in.y, force_in.z};
   Vec3<Real> torque{0, 0, 0};
-  if constexpr (kSpin) torque = kPlanar ? Vec3<Real>{0, g.ty[i], 0} : Vec3<Real>{g.tx[i], g.ty[i], g.tz[i]};
+  if constexpr (kSpin) torque = kPlanar ? Vec3<Real>{0, torque_in.y, 0} : torque_in;
   const Real m = g.mass[i];
   const Real inv_inertia = kSpin && rotation ? Real(1) / sphere_inertia(m, g.radius[i]) : Real(0);
   const Real inv_m = Real(1) / m;
@@ -35,6 +37,15 @@ SG_HD_LOOP_BODY Vec3<Real> kick_grain(const GrainArrays<Real>& g, int i, Real ha
     if constexpr (!kPlanar) g.wx[i] = w.x, g.wz[i] = w.z;
   }
   return v;
+}
+// The same with the force and torque of the grain's arrays (as store_force left them).
+template <class Real, bool kSpin, bool kPlanar>
+SG_HD_LOOP_BODY Vec3<Real> kick_grain(const GrainArrays<Real>& g, int i, Real half_dt, int half_kicks, bool rotation) {
+  // read the force (MEM: 3 words; 2D 2) and torque (3 words; 2D 1)
+  const Vec3<Real> force{g.fx[i], kPlanar ? Real(0) : g.fy[i], g.fz[i]};
+  Vec3<Real> torque{0, 0, 0};
+  if constexpr (kSpin) torque = kPlanar ? Vec3<Real>{0, g.ty[i], 0} : Vec3<Real>{g.tx[i], g.ty[i], g.tz[i]};
+  return kick_grain<Real, kSpin, kPlanar>(g, i, force, torque, half_dt, half_kicks, rotation);
 }
 
 // x += dt v for grain i (v as kick_grain returns it), stored; returns the squared distance from the

@@ -24,8 +24,9 @@ namespace fs = std::filesystem;
 std::string scene() { return test::source_dir() + "/tests/data/scenes/small_hopper.toml"; }
 
 // The run's flags: 0.3 s of the 500-grain hopper (opens at 0.15 s), a checkpoint every 0.02 s.
-std::string run_flags(const std::string& out, int threads, const std::string& backend = "cpu") {
-  return "run " + scene() + " --backend " + backend + " --time 0.3 --checkpoint-every 0.02 --threads " +
+std::string run_flags(const std::string& out, int threads, const std::string& backend = "cpu",
+                      const std::string& time = "0.3") {
+  return "run " + scene() + " --backend " + backend + " --time " + time + " --checkpoint-every 0.02 --threads " +
          std::to_string(threads) + " --out " + out;
 }
 
@@ -79,6 +80,10 @@ test::CliResult run_and_signal(const std::string& args, const std::string& out, 
 
 class CliCheckpoint : public test::TempDirTest {};
 
+// Simulated seconds of a run that is still running 0.2 s after its first checkpoint, which comes with
+// its first progress report (about 0.6 s in): the 0.3 s run lasts under a second on one core.
+const char* const kLongRun = "1.0";
+
 TEST_F(CliCheckpoint, ARunKilledAtSeveralMomentsAndResumedWritesTheUninterruptedFiles) {
   const std::string whole = path("whole");
   const test::CliResult r = test::run_sandglass(run_flags(whole, 2));
@@ -119,27 +124,27 @@ TEST_F(CliCheckpoint, OnTheGpuARunKilledAndResumedWritesTheUninterruptedFiles) {
 
 TEST_F(CliCheckpoint, CtrlCWritesACheckpointAndTheOutputsSoFarAndExits130) {
   const std::string out = path("interrupted");
-  const test::CliResult r = run_and_signal(run_flags(out, 1), out, 0.2, "-INT");
+  const test::CliResult r = run_and_signal(run_flags(out, 1, "cpu", kLongRun), out, 0.2, "-INT");
   EXPECT_NE(r.output.find("exit=130"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("interrupted  at t = "), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("continue with: sandglass run --resume " + out), std::string::npos) << r.output;
   const nlohmann::json j = nlohmann::json::parse(test::read_text(out + "/summary.json"));
   EXPECT_EQ(j["status"], "interrupted");
-  EXPECT_LT(j["simulated_time_s"].get<double>(), 0.3);
+  EXPECT_LT(j["simulated_time_s"].get<double>(), 1.0);
   EXPECT_TRUE(fs::exists(out + "/particles_final.csv"));
   EXPECT_TRUE(fs::exists(out + "/timeseries.csv"));
   EXPECT_TRUE(temporaries(out).empty());
   const test::CliResult resumed = test::run_sandglass("run --resume " + out + " --threads 2");
   ASSERT_EQ(resumed.code, 0) << resumed.output;
   const std::string whole = path("whole");
-  ASSERT_EQ(test::run_sandglass(run_flags(whole, 2)).code, 0);
+  ASSERT_EQ(test::run_sandglass(run_flags(whole, 2, "cpu", kLongRun)).code, 0);
   expect_same_outputs(whole, out);
   EXPECT_FALSE(comparable_summary(out).contains("status"));
 }
 
 TEST_F(CliCheckpoint, ASecondSignalExitsAtOnce) {
   const std::string out = path("twice");
-  const test::CliResult r = run_and_signal(run_flags(out, 1), out, 0.1, "-INT -TERM");
+  const test::CliResult r = run_and_signal(run_flags(out, 1, "cpu", kLongRun), out, 0.1, "-INT -TERM");
   // 128 + the signal handled first (both may be pending at once; the kernel picks the order).
   EXPECT_TRUE(r.output.find("exit=130") != std::string::npos || r.output.find("exit=143") != std::string::npos)
       << r.output;
@@ -216,7 +221,7 @@ TEST_F(CliCheckpoint, WrongUsesAreRefusedWithWhatToDo) {
 
 TEST_F(CliCheckpoint, AFolderInUseOrNotWritableIsRefusedBeforeAnyStep) {
   const std::string out = path("busy");
-  const test::CliResult r = test::run_shell("(" + test::cli_path() + " " + run_flags(out, 1) +
+  const test::CliResult r = test::run_shell("(" + test::cli_path() + " " + run_flags(out, 1, "cpu", kLongRun) +
                                             " > /dev/null 2>&1 & pid=$!; for i in $(seq 1 2000); do [ -f " + out +
                                             "/checkpoint.sgc ] && break; sleep 0.005; done; " + test::cli_path() + " " +
                                             run_flags(out, 1) + "; echo exit=$?; kill -9 $pid)");

@@ -155,7 +155,7 @@ void CpuBackend::kick(double half_dt) {
 // the opening one of this step) and drifts it; max_d2[r] gets the largest squared displacement since
 // replica r's last rebuild. One pass over the grains where a kick loop and a drift loop took two, with
 // the same bits (kick_grain keeps two half kicks two additions).
-void CpuBackend::kick_drift(double half_dt, int half_kicks, std::vector<double>& max_d2) {
+void CpuBackend::kick_drift(double half_dt, int half_kicks, bool from_sums, std::vector<double>& max_d2) {
   const GrainArrays<double> g = grains();
   const int replicas = replica_count();
   const bool rotation = variant_.rotation;
@@ -173,8 +173,10 @@ void CpuBackend::kick_drift(double half_dt, int half_kicks, std::vector<double>&
       int r_now = 0;
       double m = 0;
       for (int b = omp_get_thread_num(); b < threads_; b += omp_get_num_threads())
-        for_grains_of_block(b, [&](int i, Replica&, int, int) {
-          const Vec3d v = kick_grain<double, kSpin, kPlanar>(g, i, half_dt, half_kicks, rotation);
+        for_grains_of_block(b, [&](int i, Replica& rep, int, int q) {
+          const Vec3d v = from_sums ? kick_grain<double, kSpin, kPlanar>(g, i, rep.sums[q].force, rep.sums[q].torque,
+                                                                         half_dt, half_kicks, rotation)
+                                    : kick_grain<double, kSpin, kPlanar>(g, i, half_dt, half_kicks, rotation);
           const double d2 = drift_grain<double, kPlanar>(g, i, v, dt);
           if (replica_of_[i] != r_now) mine[r_now] = std::max(mine[r_now], m), r_now = replica_of_[i], m = 0;
           m = std::max(m, d2);
@@ -191,14 +193,15 @@ void CpuBackend::advance(std::uint64_t steps) {
   std::vector<double> max_d2;
   for (std::uint64_t k = 0; k < steps; ++k) {
     // The closing half kick of step k − 1 (with the forces of its end) joins the opening one of step k.
-    kick_drift(half_dt, k == 0 ? 1 : 2, max_d2);
+    // Its forces are in the sums (compute_forces below stores them in the arrays only at the end).
+    kick_drift(half_dt, k == 0 ? 1 : 2, k > 0, max_d2);
     // A replica rebuilds once any of its grains has moved more than its trigger (half the skin by
     // default: until then no pair can have come into contact unlisted).
     for (int r = 0; r < replica_count(); ++r) {
       const Replica& rep = replicas_[r];
       if (rep.force_rebuild || max_d2[r] > rep.trigger * rep.trigger) rebuild(r);
     }
-    compute_forces();
+    compute_forces(k + 1 == steps);
     time_ += dt_;
     ++counters_.steps;
   }

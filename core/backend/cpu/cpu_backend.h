@@ -84,11 +84,13 @@ class CpuBackend final : public Backend {
   // variant chosen for the scene (step_variant.h), over the grains of every replica.
   GrainArrays<double> grains();
   GrainForceModel<double> force_model(const Replica& rep) const;
-  void compute_forces();
+  // The forces of every grain into the replicas' sums; into the grains' arrays too where `store`
+  // (the last evaluation of an advance: within it, the kicks read the sums).
+  void compute_forces(bool store = true);
   void rebuild(int r);
   void find_near_walls(int r);  // Replica::near_walls from the reference positions and the walls now
   void kick(double half_dt);
-  void kick_drift(double half_dt, int half_kicks, std::vector<double>& max_d2);
+  void kick_drift(double half_dt, int half_kicks, bool from_sums, std::vector<double>& max_d2);
   void add_replica(const Scene& scene, int first);
   // Calls f(i, rep, k, q) for the grains of thread block b (every grain i, replica rep's grain k in
   // its row q), slab by slab.

@@ -34,7 +34,7 @@ struct CpuBackend::ForceScratch {
   std::vector<GrainForceModel<double>> models;
 };
 
-void CpuBackend::compute_forces() {
+void CpuBackend::compute_forces(bool store) {
   const GrainArrays<double> all = grains();
   if (blocks_stale_) assign_blocks();
   if (!scratch_) scratch_ = decltype(scratch_)(new ForceScratch, [](ForceScratch* s) { delete s; });
@@ -97,9 +97,11 @@ void CpuBackend::compute_forces() {
             sum_batch();
           }
       }
+      if (store) {
 #pragma omp barrier
+      }
       // The sums into the grains' arrays.
-      for (int b = me; b < threads_; b += team)
+      for (int b = me; store && b < threads_; b += team)
         for_grains_of_block(b, [&](int, Replica& rep, int k, int q) {
           const GrainArrays<double>& g = slices[&rep - replicas_.data()];
           const ContactSums& sums = rep.sums[q];

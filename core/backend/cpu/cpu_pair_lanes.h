@@ -1,6 +1,7 @@
-// The CPU force loop's pairs in lanes. The touching pairs of a run of half-list rows are gathered into
-// columns (one per input of the law), the shared per-pair physics (touching_grains and touching_pair,
-// grain_forces.h) evaluates kPairLanes of them side by side as Lanes (core/physics/lanes.h), and their
+// The CPU force loop's pairs in lanes. The touching pairs of a run of half-list rows are gathered (their
+// rows and springs), their grains' records (grain_rows.h) are turned into lanes in registers, the
+// shared per-pair physics (touching_grains and touching_pair, grain_forces.h) evaluates kPairLanes of
+// them side by side as Lanes (core/physics/lanes.h), and their
 // forces are then summed into the grains exactly in the order of a pair-by-pair loop: row by row, each
 // row's pairs in list order, its owner's sum at the row's end. A lane computes the scalar law's IEEE
 // operations, so the forces, the springs and the order of every sum are those of the pair-by-pair
@@ -95,6 +96,42 @@ inline bool ready_for_lanes(Batch& b) {
   b.pad(Batch::kFx);
   return true;
 }
+// Rounds h, h/2 … 1 of a W × W transpose in registers: rows i and i + h (i without bit h) become
+// their h-blocks interleaved (two-source shuffles); after the round h = 1, row c holds column c.
+template <int W, int h>
+inline void shuffle_round(PairLanes::Vector* v) {
+  using V = PairLanes::Vector;
+  using Index = typename LaneMask<W>::Bits;
+  Index lo, hi;
+#pragma GCC unroll 8
+  for (int l = 0; l < W; ++l) lo[l] = (l & h) ? W + l - h : l, hi[l] = (l & h) ? W + l : l + h;
+#pragma GCC unroll 8
+  for (int i = 0; i < W; ++i)
+    if ((i & h) == 0) {
+      const V a = v[i], b = v[i + h];
+      v[i] = __builtin_shuffle(a, b, lo), v[i + h] = __builtin_shuffle(a, b, hi);
+    }
+  if constexpr (h > 1) shuffle_round<W, h / 2>(v);
+}
+// Words [0, kWords) of the kPairLanes records rec[0 …) (RowGrain, 64-byte aligned) as lanes, out[c][l]
+// = rec[l][c] (out: 16): a block of kPairLanes words of each record is one load, the blocks are
+// transposed in registers. Copying word by word into columns took a load and a store per word: the
+// force loop took 10 % longer (docs/benchmarks.md). Inlined, so that every shuffle's pattern is a
+// constant.
+template <int kWords>
+__attribute__((always_inline)) inline void records_to_lanes(const double* const* rec, PairLanes* out) {
+  constexpr int W = kPairLanes;
+  using V = PairLanes::Vector;
+#pragma GCC unroll 8
+  for (int g = 0; g * W < kWords; ++g) {
+    V v[W];
+#pragma GCC unroll 8
+    for (int l = 0; l < W; ++l) __builtin_memcpy(&v[l], rec[l] + g * W, sizeof(V));
+    if constexpr (W > 1) shuffle_round<W, W / 2>(v);
+#pragma GCC unroll 8
+    for (int c = 0; c < W; ++c) out[g * W + c] = PairLanes(v[c]);
+  }
+}
 // Lane l of `pm` set to the pair p.
 inline void set_lane(PairMaterial<PairLanes>& pm, int l, const PairMaterial<double>& p) {
   pm.effective_youngs[l] = p.effective_youngs, pm.effective_shear[l] = p.effective_shear;
@@ -103,15 +140,10 @@ inline void set_lane(PairMaterial<PairLanes>& pm, int l, const PairMaterial<doub
 }
 }  // namespace pair_lanes_detail
 
-// The pair law's inputs (m, m/s, 1/s, kg; d = x_i − x_j) and outputs (N, N m), one column each.
+// The pair law's springs (m) and outputs (N, N m), one column each; its other inputs come from the
+// grains' records (grain_rows.h), straight into lanes.
 struct PairColumns {
-  // clang-format off
-  enum Column {
-    kDx, kDy, kDz, kDist2, kVix, kViy, kViz, kWix, kWiy, kWiz, kRi, kMi,
-    kVjx, kVjy, kVjz, kWjx, kWjy, kWjz, kRj, kMj, kSx, kSy, kSz,
-    kFx, kFy, kFz, kTix, kTiy, kTiz, kTjx, kTjy, kTjz, kColumns
-  };
-  // clang-format on
+  enum Column { kSx, kSy, kSz, kFx, kFy, kFz, kTix, kTiy, kTiz, kTjx, kTjy, kTjz, kColumns };
 };
 
 // One thread's touching pairs of the rows it has gathered but not yet summed, in columns.
@@ -140,18 +172,18 @@ void gather_touching(GrainRows& rows, NeighborList& list, int q, PairBatch& b) {
   const std::int64_t first = list.offset[q];
   const int count = static_cast<int>(list.offset[q + 1] - first);
   b.reserve(count);
-  const RowPlace own = rows.place[q];
+  const RowGrain& own = rows.grain[q];
   const int begin = b.n;
   // The touching entries, without a branch on each (they touch or not at random). The arrays in
   // locals: the stores below cannot then make the compiler read them again.
-  const RowPlace* __restrict place = rows.place.data();
+  const RowGrain* __restrict grain = rows.grain.data();
   const std::int32_t* __restrict partner = rows.partner_row.data() + first;
   std::uint8_t* __restrict touched = rows.touched.data() + first;
   std::int32_t* __restrict entry = b.entry.data();
   Vec3<double>* __restrict spring = list.spring.data() + first;
   int n = begin;
   for (int e = 0; e < count; ++e) {
-    const RowPlace& p = place[partner[e]];
+    const RowGrain& p = grain[partner[e]];
     const Vec3<double> d{own.x.x - p.x.x, kPlanar ? 0.0 : own.x.y - p.x.y, own.x.z - p.x.z};
     const double dist2 = glm::dot(d, d);
     const double reach = own.radius + p.radius;
@@ -167,22 +199,11 @@ void gather_touching(GrainRows& rows, NeighborList& list, int q, PairBatch& b) {
       touched[e] = touch;
     }
   }
-  // Their inputs, column by column.
-  const RowMotion& mine = rows.motion[q];
+  // Their rows and springs.
   for (int k = begin; k < n; ++k) {
-    const int e = entry[k], j = partner[e];
-    const RowPlace& pj = place[j];
-    const RowMotion& mj = rows.motion[j];
-    b.owner[k] = q, b.partner[k] = j, b.spring[k] = spring + e;
-    double* c = b.at(k);
-    const Vec3<double> d = own.x - pj.x;
-    put3(c, PairBatch::kDx, d);
-    c[PairBatch::kDist2 * kPairLanes] = glm::dot(d, d);
-    put3(c, PairBatch::kVix, mine.v), put3(c, PairBatch::kWix, mine.w);
-    put3(c, PairBatch::kVjx, mj.v), put3(c, PairBatch::kWjx, mj.w);
-    c[PairBatch::kRi * kPairLanes] = own.radius, c[PairBatch::kMi * kPairLanes] = mine.mass;
-    c[PairBatch::kRj * kPairLanes] = pj.radius, c[PairBatch::kMj * kPairLanes] = mj.mass;
-    put3(c, PairBatch::kSx, kFriction ? spring[e] : Vec3<double>{0, 0, 0});
+    const int e = entry[k];
+    b.owner[k] = q, b.partner[k] = partner[e], b.spring[k] = spring + e;
+    put3(b.at(k), PairBatch::kSx, kFriction ? spring[e] : Vec3<double>{0, 0, 0});
   }
   b.n = n;
   b.rows.push_back({q, begin, n});
@@ -194,27 +215,37 @@ template <bool kFriction, bool kSpin>
 void evaluate_pairs(const GrainRows& rows, const GrainForceModel<double>& model, PairBatch& b) {
   using L = PairLanes;
   using pair_lanes_detail::lanes3_of;
-  using pair_lanes_detail::lanes_of;
   using pair_lanes_detail::store3;
   if (!pair_lanes_detail::ready_for_lanes(b)) return;
   const int n = b.n;
   const bool one_material = model.n_materials == 1;
+  // The record words each side needs: centre, radius, velocity, mass, and the spin where it is read.
+  constexpr int kWords = kSpin ? 11 : 8;
   PairMaterial<L> pm;
   if (one_material)
     for (int l = 0; l < kPairLanes; ++l) pair_lanes_detail::set_lane(pm, l, model.grain_pairs[0]);
   for (int k = 0; k < n; k += kPairLanes) {
+    const double* own[kPairLanes];
+    const double* par[kPairLanes];
+    for (int l = 0; l < kPairLanes; ++l) {
+      const int p = k + l < n ? k + l : 0;
+      own[l] = &rows.grain[b.owner[p]].x.x, par[l] = &rows.grain[b.partner[p]].x.x;
+    }
+    L gi[16], gj[16];
+    pair_lanes_detail::records_to_lanes<kWords>(own, gi);
+    pair_lanes_detail::records_to_lanes<kWords>(par, gj);
     if (!one_material)
       for (int l = 0; l < kPairLanes; ++l) {
-        const int p = k + l < n ? k + l : 0;
-        const int mi = rows.motion[b.owner[p]].material, mj = rows.motion[b.partner[p]].material;
+        const int mi = static_cast<int>(own[l][11]), mj = static_cast<int>(par[l][11]);
         pair_lanes_detail::set_lane(pm, l, model.grain_pairs[mi * model.n_materials + mj]);
       }
-    const L ri = lanes_of(b, PairBatch::kRi, k), mi = lanes_of(b, PairBatch::kMi, k);
-    const L rj = lanes_of(b, PairBatch::kRj, k), mj = lanes_of(b, PairBatch::kMj, k);
+    const Vec3<L> d{gi[0] - gj[0], gi[1] - gj[1], gi[2] - gj[2]};
+    const L ri = gi[3], mi = gi[7], rj = gj[3], mj = gj[7];
+    const Vec3<L> vi{gi[4], gi[5], gi[6]}, vj{gj[4], gj[5], gj[6]};
+    Vec3<L> wi{0, 0, 0}, wj{0, 0, 0};
+    if constexpr (kSpin) wi = Vec3<L>{gi[8], gi[9], gi[10]}, wj = Vec3<L>{gj[8], gj[9], gj[10]};
     ContactPoint<L> c;
-    touching_grains<L, kSpin>(lanes3_of(b, PairBatch::kDx, k), lanes_of(b, PairBatch::kDist2, k),
-                              lanes3_of(b, PairBatch::kVix, k), lanes3_of(b, PairBatch::kWix, k), ri, mi,
-                              lanes3_of(b, PairBatch::kVjx, k), lanes3_of(b, PairBatch::kWjx, k), rj, mj, c);
+    touching_grains<L, kSpin>(d, glm::dot(d, d), vi, wi, ri, mi, vj, wj, rj, mj, c);
     Vec3<L> spring = lanes3_of(b, PairBatch::kSx, k), force, torque_i{0, 0, 0}, torque_j{0, 0, 0};
     touching_pair<L, kFriction, kSpin>(c, pm, rj, L(model.dt), model.clamp_normal, spring, force, torque_i, torque_j);
     store3(b, PairBatch::kFx, k, force), store3(b, PairBatch::kTix, k, torque_i),

@@ -1,7 +1,7 @@
 // What the CPU pair loop reads of each grain, copied once a step into the half list's row order (its
-// slab order, half_list.h) and packed: a grain's place in one 32-byte record, its motion in one 64-byte
-// record, so that a partner costs one or two cache lines where the grain arrays spread it over eleven,
-// and the rows of a slab, which are neighbours in space, are neighbours in memory. Each list entry
+// slab order, half_list.h) and packed in one record, so that a partner costs one or two cache lines
+// where the grain arrays spread it over eleven, and the rows of a slab, which are neighbours in space,
+// are neighbours in memory. Each list entry
 // also names its partner by row, and says whether the pair touched at the last evaluation, so that
 // the loop reads the springs of touching pairs only.
 #pragma once
@@ -15,23 +15,24 @@
 
 namespace sg {
 
-// A grain's centre (position_of: y is 0 in a plane), m, and radius, m.
-struct alignas(32) RowPlace {
+// A grain as the pair loop reads it: centre (position_of: y is 0 in a plane), m, radius, m, velocity
+// (velocity_of), m/s, mass, kg, spin (spin_of), rad/s, and material (an index, exact in a double).
+// 16 words, so that kPairLanes records are a whole number of kPairLanes × kPairLanes blocks for any
+// lane width (cpu_pair_lanes.h turns them into lanes); the contact test reads words 0–3 alone, one
+// cache line.
+struct alignas(64) RowGrain {
   Vec3<double> x;
   double radius;
-};
-// Its velocity (velocity_of), m/s, mass, kg, spin (spin_of), rad/s, and material.
-struct alignas(64) RowMotion {
   Vec3<double> v;
   double mass;
   Vec3<double> w;
-  std::int32_t material;
+  double material;
+  double unused[4];
 };
-static_assert(sizeof(RowPlace) == 32 && sizeof(RowMotion) == 64, "a record is one aligned block");
+static_assert(sizeof(RowGrain) == 128, "a record is two aligned lines");
 
 struct GrainRows {
-  std::vector<RowPlace> place;    // (rows)
-  std::vector<RowMotion> motion;  // (rows)
+  std::vector<RowGrain> grain;  // (rows)
   // Each entry's partner, by row, and 1 where its pair touched at the last evaluation; 0 says that its
   // spring is zero (all bits), which the force loop keeps true.  (entries each)
   std::vector<std::int32_t> partner_row;
@@ -41,7 +42,7 @@ struct GrainRows {
   // is built or restored: a pair touched where its spring is not zero.
   void index(const NeighborList& list) {
     const std::size_t n = list.row_of.size(), entries = list.entries();
-    place.resize(n), motion.resize(n);
+    grain.resize(n);
     partner_row.resize(entries), touched.resize(entries);
     for (std::size_t e = 0; e < entries; ++e) {
       partner_row[e] = list.row_of[list.partner[e]];
@@ -53,8 +54,10 @@ struct GrainRows {
   // Grain i of `g` into row q: its vectors as the step variant reads them.
   template <bool kSpin, bool kPlanar>
   void put(const GrainArrays<double>& g, int i, int q) {
-    place[q] = RowPlace{position_of<kPlanar>(g, i), g.radius[i]};
-    motion[q] = RowMotion{velocity_of<kPlanar>(g, i), g.mass[i], spin_of<kSpin, kPlanar>(g, i), g.material[i]};
+    RowGrain& r = grain[q];
+    r.x = position_of<kPlanar>(g, i), r.radius = g.radius[i];
+    r.v = velocity_of<kPlanar>(g, i), r.mass = g.mass[i];
+    r.w = spin_of<kSpin, kPlanar>(g, i), r.material = g.material[i];
   }
 };
 
