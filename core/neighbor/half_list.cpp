@@ -22,6 +22,23 @@ Vec3<double> carried_half_spring(NeighborList& old, bool have_old, const GrainAr
 
 }  // namespace
 
+int slab_axis(const GrainArrays<double>& g, const GridGeometry& geo) {
+  const int longest = geo.dims[0] >= geo.dims[1] && geo.dims[0] >= geo.dims[2] ? 0
+                                                                               : (geo.dims[1] >= geo.dims[2] ? 1 : 2);
+  const double* along[3] = {g.x, g.y, g.z};
+  int best = longest;
+  double best_share = 0.5;  // an axis must do at least twice as well as grains in no order
+  for (int a = 0; a < 3; ++a) {
+    if (a == longest || 2 * geo.dims[a] < geo.dims[longest] || geo.dims[a] < 2) continue;
+    // Consecutive grains in different layers, against 1 − 1/layers for grains in no order.
+    std::int64_t changes = 0;
+    for (int i = 1; i < g.n; ++i) changes += grid_coord(geo, a, along[a][i]) != grid_coord(geo, a, along[a][i - 1]);
+    const double share = static_cast<double>(changes) / std::max(1, g.n - 1) / (1.0 - 1.0 / geo.dims[a]);
+    if (share < best_share) best = a, best_share = share;
+  }
+  return best;
+}
+
 void rebuild_half_list(const GrainArrays<double>& g, double skin, NeighborList& list, GrainSlabs& slabs, CellGrid& grid,
                        int threads) {
   const int n = g.n;
@@ -29,9 +46,9 @@ void rebuild_half_list(const GrainArrays<double>& g, double skin, NeighborList& 
   for (int i = 0; i < n; ++i) rmax = std::max(rmax, g.radius[i]);
   build_cell_grid(g, 2.0 * rmax + skin, grid);  // a cell is at least one cut-off wide
 
-  // Slab of each grain: its cell layer across the grid's longest axis.
+  // Slab of each grain: its cell layer across the axis slab_axis() picks.
   const GridGeometry& geo = grid.geometry;
-  const int axis = geo.dims[0] >= geo.dims[1] && geo.dims[0] >= geo.dims[2] ? 0 : (geo.dims[1] >= geo.dims[2] ? 1 : 2);
+  const int axis = slab_axis(g, geo);
   const double* along = axis == 0 ? g.x : (axis == 1 ? g.y : g.z);
   std::vector<std::int32_t> slab(n);
   for (int i = 0; i < n; ++i) slab[i] = grid_coord(geo, axis, along[i]);

@@ -1,5 +1,5 @@
 // The CPU backend's Verlet list: each pair once (a half list), in the row of the grain that owns it,
-// with the grains grouped in slabs — the cell grid's layers across its longest axis — so that the
+// with the grains grouped in slabs — the cell grid's layers across one axis (slab_axis) — so that the
 // force loop can write both grains of a pair without races and in an order that no thread count
 // changes (cpu_forces.cpp):
 //  * the owner of a pair is the grain of the lower slab, or of the lower index in one slab, so a row
@@ -26,6 +26,13 @@ struct GrainSlabs {
   std::vector<std::int32_t> grains;  // (n)
   int count() const { return start.empty() ? 0 : static_cast<int>(start.size()) - 1; }
 };
+
+// The axis across which the slabs are cut: the grid's longest, unless another at least half as long
+// has the grains more in its order — consecutive grains in different layers at most half as often as
+// for grains in no order (a filled bed numbered layer by layer). Then a run of slabs is a run of grain
+// indices, and the threads that keep runs of slabs (cpu_backend.h) write apart in the grains' arrays,
+// not into the same cache lines. It depends on the grains alone, never on the thread count.
+int slab_axis(const GrainArrays<double>& g, const GridGeometry& geo);
 
 // Rebuilds `list` as the half list of the grains `g` points at (read: x, y, z, radius, id, reset) and
 // `slabs` with it. A pair's tangential spring is carried over from `list` (the previous half list of

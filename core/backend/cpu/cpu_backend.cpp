@@ -94,6 +94,10 @@ void CpuBackend::rebuild(int r) {
   const GrainArrays<double> g = slice_of(grains(), rep.first, rep.count);
   rebuild_half_list(g, rep.skin, rep.list, rep.slabs, rep.grid, threads_);
   rep.rows.index(rep.list);
+  with_motion_variant(variant_, [&](auto spin, auto planar) {
+    for (int k = 0; k < rep.count; ++k)
+      rep.rows.put<decltype(spin)::value, decltype(planar)::value>(g, k, rep.list.row_of[k]);
+  });
   rep.sums.resize(static_cast<std::size_t>(rep.count));
   std::copy_n(g.x, rep.count, g.x_ref), std::copy_n(g.y, rep.count, g.y_ref), std::copy_n(g.z, rep.count, g.z_ref);
   std::fill_n(g.reset, rep.count, 0);
@@ -178,6 +182,7 @@ void CpuBackend::kick_drift(double half_dt, int half_kicks, bool from_sums, std:
                                                                          half_dt, half_kicks, rotation)
                                     : kick_grain<double, kSpin, kPlanar>(g, i, half_dt, half_kicks, rotation);
           const double d2 = drift_grain<double, kPlanar>(g, i, v, dt);
+          rep.rows.put<kSpin, kPlanar>(g, i, q);  // for the pair loop, unless a rebuild reorders the rows
           if (replica_of_[i] != r_now) mine[r_now] = std::max(mine[r_now], m), r_now = replica_of_[i], m = 0;
           m = std::max(m, d2);
         });

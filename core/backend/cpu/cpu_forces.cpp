@@ -57,13 +57,12 @@ void CpuBackend::compute_forces(bool store) {
       const int me = omp_get_thread_num(), team = omp_get_num_threads();
       WallBatch& walls = scratch_->threads[me].walls;
       PairBatch& batch = scratch_->threads[me].pairs;
-      // Gravity and the walls, every grain on its own: its records for the pairs written, its touching
-      // walls gathered, then evaluated in lanes and summed after its weight in wall order
-      // (cpu_wall_lanes.h).
+      // Gravity and the walls, every grain on its own: its touching walls gathered, then evaluated in
+      // lanes and summed after its weight in wall order (cpu_wall_lanes.h). Its record for the pairs
+      // (grain_rows.h) was written by the kick and drift, or by the rebuild.
       for (int b = me; b < threads_; b += team)
         for_grains_of_block(b, [&](int, Replica& rep, int k, int q) {
           const int r = static_cast<int>(&rep - replicas_.data());
-          rep.rows.put<kSpin, kPlanar>(slices[r], k, q);  // read by the pairs below
           ContactSums& sums = rep.sums[q];
           sums.force = slices[r].mass[k] * models[r].gravity, sums.torque = Vec3d{0, 0, 0}, sums.contacts = 0;
           const std::size_t nw = rep.walls.size();

@@ -4,6 +4,7 @@
 // grains.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 #include <random>
 #include <utility>
@@ -121,6 +122,46 @@ TEST(HalfList, SpringsFollowTheirPairToItsNewOwnerTurnedAndResetGrainsLoseThem) 
     }
   EXPECT_GT(kept, 50);
   EXPECT_GT(turned, 50);
+}
+
+// A bed numbered layer by layer from the bottom, a little wider than tall: its slabs are its layers
+// (z), not the longest axis (x), so that a run of slabs is a run of indices. Shuffled, the same grains
+// are cut across x; a thin axis is never taken.
+TEST(HalfList, SlabsAreCutAcrossTheAxisTheGrainsAreNumberedAlongWhereItIsNearlyTheLongest) {
+  Grains s;
+  for (int layer = 0; layer < 30; ++layer)
+    for (int k = 0; k < 36; ++k)
+      for (int w = 0; w < 3; ++w) {
+        s.x.push_back(0.0021 * k + 0.0002 * (layer % 2)), s.y.push_back(0.0021 * w), s.z.push_back(0.0020 * layer);
+        s.radius.push_back(0.001), s.id.push_back(static_cast<std::int32_t>(s.id.size())), s.reset.push_back(0);
+      }
+  CellGrid grid;
+  build_cell_grid(s.arrays(), 0.0025, grid);
+  const GridGeometry& geo = grid.geometry;
+  ASSERT_GT(geo.dims[0], geo.dims[2]) << "x is the longest";
+  EXPECT_EQ(slab_axis(s.arrays(), geo), 2);
+  NeighborList list;
+  GrainSlabs slabs;
+  rebuild_half_list(s.arrays(), kSkin, list, slabs, grid, 1);
+  EXPECT_EQ(slabs.count(), geo.dims[2]);
+  for (int q = 1; q < s.arrays().n; ++q) EXPECT_LT(slabs.grains[q - 1], slabs.grains[q]) << "rows in index order";
+  // Shuffled: no axis has the grains in its order.
+  std::mt19937 rng(5);
+  std::vector<int> order(s.x.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  std::shuffle(order.begin(), order.end(), rng);
+  Grains t = s;
+  for (std::size_t i = 0; i < order.size(); ++i) t.x[i] = s.x[order[i]], t.y[i] = s.y[order[i]], t.z[i] = s.z[order[i]];
+  EXPECT_EQ(slab_axis(t.arrays(), geo), 0);
+  // Numbered plane by plane across y (3 grains deep), each plane column by column: only x and y have
+  // the grains in order, and y is too thin to be cut.
+  Grains u = s;
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    return std::make_pair(s.y[a], std::make_pair(s.x[a], s.z[a])) <
+           std::make_pair(s.y[b], std::make_pair(s.x[b], s.z[b]));
+  });
+  for (std::size_t i = 0; i < order.size(); ++i) u.x[i] = s.x[order[i]], u.y[i] = s.y[order[i]], u.z[i] = s.z[order[i]];
+  EXPECT_EQ(slab_axis(u.arrays(), geo), 0);
 }
 
 }  // namespace
