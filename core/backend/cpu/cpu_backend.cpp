@@ -93,11 +93,7 @@ void CpuBackend::rebuild(int r) {
   Replica& rep = replicas_[r];
   const GrainArrays<double> g = slice_of(grains(), rep.first, rep.count);
   rebuild_half_list(g, rep.skin, rep.list, rep.slabs, rep.grid, threads_);
-  rep.rows.index(rep.list);
-  with_motion_variant(variant_, [&](auto spin, auto planar) {
-    for (int k = 0; k < rep.count; ++k)
-      rep.rows.put<decltype(spin)::value, decltype(planar)::value>(g, k, rep.list.row_of[k]);
-  });
+  put_records(r);
   rep.sums.resize(static_cast<std::size_t>(rep.count));
   std::copy_n(g.x, rep.count, g.x_ref), std::copy_n(g.y, rep.count, g.y_ref), std::copy_n(g.z, rep.count, g.z_ref);
   std::fill_n(g.reset, rep.count, 0);
@@ -105,6 +101,17 @@ void CpuBackend::rebuild(int r) {
   find_near_walls(r);
   blocks_stale_ = true;
   ++counters_.neighbor_rebuilds;
+}
+
+void CpuBackend::put_records(int r) {
+  Replica& rep = replicas_[r];
+  const GrainArrays<double> g = slice_of(grains(), rep.first, rep.count);
+  rep.rows.index(rep.list);
+  with_motion_variant(variant_, [&](auto spin, auto planar) {
+    for (int k = 0; k < rep.count; ++k)
+      rep.rows.put<decltype(spin)::value, decltype(planar)::value>(g, k, rep.list.row_of[k], variant_.rotation);
+  });
+  blocks_stale_ = true;
 }
 
 void CpuBackend::assign_blocks() {
@@ -162,7 +169,6 @@ void CpuBackend::kick(double half_dt) {
 void CpuBackend::kick_drift(double half_dt, int half_kicks, bool from_sums, std::vector<double>& max_d2) {
   const GrainArrays<double> g = grains();
   const int replicas = replica_count();
-  const bool rotation = variant_.rotation;
   const double dt = dt_;
   max_d2.assign(replicas, 0.0);
   if (blocks_stale_) assign_blocks();
@@ -178,11 +184,15 @@ void CpuBackend::kick_drift(double half_dt, int half_kicks, bool from_sums, std:
       double m = 0;
       for (int b = omp_get_thread_num(); b < threads_; b += omp_get_num_threads())
         for_grains_of_block(b, [&](int i, Replica& rep, int, int q) {
-          const Vec3d v = from_sums ? kick_grain<double, kSpin, kPlanar>(g, i, rep.sums[q].force, rep.sums[q].torque,
-                                                                         half_dt, half_kicks, rotation)
-                                    : kick_grain<double, kSpin, kPlanar>(g, i, half_dt, half_kicks, rotation);
+          // The forces of the sums, or of the arrays (the first step of an advance: a command may have
+          // changed them), and the inverse mass kept in the grain's record.
+          const RowGrain& rec = rep.rows.grain[q];
+          const InverseMass<double> inv{rec.inverse_mass, rec.inverse_inertia};
+          const Vec3d f = from_sums ? rep.sums[q].force : Vec3d{g.fx[i], g.fy[i], g.fz[i]};
+          const Vec3d t = from_sums ? rep.sums[q].torque : Vec3d{g.tx[i], g.ty[i], g.tz[i]};
+          const Vec3d v = kick_grain<double, kSpin, kPlanar>(g, i, f, t, inv, half_dt, half_kicks);
           const double d2 = drift_grain<double, kPlanar>(g, i, v, dt);
-          rep.rows.put<kSpin, kPlanar>(g, i, q);  // for the pair loop, unless a rebuild reorders the rows
+          rep.rows.put_motion<kSpin, kPlanar>(g, i, q);  // for the pair loop, unless a rebuild reorders the rows
           if (replica_of_[i] != r_now) mine[r_now] = std::max(mine[r_now], m), r_now = replica_of_[i], m = 0;
           m = std::max(m, d2);
         });

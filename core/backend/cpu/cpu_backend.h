@@ -105,7 +105,8 @@ class CpuBackend final : public Backend {
       }
     }
   }
-  void assign_blocks();  // slab_order_ and block_start_ for the lists and thread count now
+  void assign_blocks();     // slab_order_ and block_start_ for the lists and thread count now
+  void put_records(int r);  // replica r's GrainRows, whole, for its list now
 
   ParticleState state_;
   std::vector<Replica> replicas_;

@@ -80,8 +80,6 @@ void CpuBackend::restore_state(ByteReader& in, bool grains_only) {
       const std::int32_t i = rep.slabs.grains[q];
       if (i < 0 || i >= rep.count || rep.list.row_of[i] != q) in.fail("a slab names a grain outside its replica");
     }
-    rep.rows.index(rep.list);
-    blocks_stale_ = true;
   }
   in.expect(next_first, n, "grains in the replicas");
   for (int r = 0; r < replica_count(); ++r) find_near_walls(r);
@@ -90,6 +88,7 @@ void CpuBackend::restore_state(ByteReader& in, bool grains_only) {
         static_cast<int>(i) < replicas_[replica_of_[i]].first ||
         static_cast<int>(i) >= replicas_[replica_of_[i]].first + replicas_[replica_of_[i]].count)
       in.fail("a grain's replica does not hold it");
+  for (int r = 0; r < replica_count(); ++r) put_records(r);
   ParticleState kept;
   get_state(in, kept);
   if (!grains_only) checkpoint_ = std::move(kept);

@@ -10,6 +10,7 @@
 #include <cstring>
 #include <vector>
 
+#include "core/backend/grain_motion.h"
 #include "core/neighbor/neighbor_list.h"
 #include "core/state/grain_arrays.h"
 
@@ -27,7 +28,8 @@ struct alignas(64) RowGrain {
   double mass;
   Vec3<double> w;
   double material;
-  double unused[4];
+  double inverse_mass, inverse_inertia;  // as the kicks use them (inverse_mass, grain_motion.h)
+  double unused[2];
 };
 static_assert(sizeof(RowGrain) == 128, "a record is two aligned lines");
 
@@ -51,13 +53,21 @@ struct GrainRows {
       touched[e] = (s[0] | s[1] | s[2]) != 0;
     }
   }
-  // Grain i of `g` into row q: its vectors as the step variant reads them.
+  // Grain i of `g` into row q, after the rows are indexed: its vectors as the step variant reads them,
+  // and what does not change between rebuilds.
   template <bool kSpin, bool kPlanar>
-  void put(const GrainArrays<double>& g, int i, int q) {
+  void put(const GrainArrays<double>& g, int i, int q, bool rotation) {
     RowGrain& r = grain[q];
-    r.x = position_of<kPlanar>(g, i), r.radius = g.radius[i];
-    r.v = velocity_of<kPlanar>(g, i), r.mass = g.mass[i];
-    r.w = spin_of<kSpin, kPlanar>(g, i), r.material = g.material[i];
+    r.radius = g.radius[i], r.mass = g.mass[i], r.material = g.material[i];
+    const InverseMass<double> inv = inverse_mass<double, kSpin>(g.mass[i], g.radius[i], rotation);
+    r.inverse_mass = inv.mass, r.inverse_inertia = inv.inertia;
+    put_motion<kSpin, kPlanar>(g, i, q);
+  }
+  // Its centre, velocity and spin only: at every step.
+  template <bool kSpin, bool kPlanar>
+  void put_motion(const GrainArrays<double>& g, int i, int q) {
+    RowGrain& r = grain[q];
+    r.x = position_of<kPlanar>(g, i), r.v = velocity_of<kPlanar>(g, i), r.w = spin_of<kSpin, kPlanar>(g, i);
   }
 };
 

@@ -83,7 +83,7 @@ void expect_lanes_equal_the_scalar_law(bool clamp_normal, std::uint32_t seed) {
   for (int pass = 0; pass < 2; ++pass) {
     if (pass == 1)
       for (int i = 0; i < c.g.n; ++i) c.x[i] *= 1.03, c.z[i] *= 1.03;  // 0.12 mm further apart per 4 mm
-    for (int i = 0; i < c.g.n; ++i) rows.put<kSpin, kPlanar>(c.g, i, i);
+    for (int i = 0; i < c.g.n; ++i) rows.put<kSpin, kPlanar>(c.g, i, i, true);
     for (int i = 0; i < c.g.n; ++i) {
       const std::int64_t b = list.offset[i];
       const int count = static_cast<int>(list.offset[i + 1] - b);
