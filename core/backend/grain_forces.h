@@ -50,14 +50,23 @@ struct GrainAtContact {
   int material;
 };
 
+// From the grain's vectors as position_of, velocity_of and spin_of give them (w is read only with
+// spin), radius, mass and material: a loop that keeps them elsewhere (the CPU's GrainRows).
+template <class Real, bool kSpin, bool kPlanar>
+SG_HD GrainAtContact<Real> grain_at_contact(const Vec3<Real>& x, const Vec3<Real>& v, const Vec3<Real>& w, Real r,
+                                            Real m, int material, const GrainForceModel<Real>& p) {
+  GrainAtContact<Real> a;
+  a.x = x, a.v = v, a.w = kSpin ? w : Vec3<Real>{0, 0, 0};
+  a.x_wall = kPlanar ? Vec3<Real>{a.x.x, p.plane_y, a.x.z} : a.x;
+  a.r = r, a.m = m, a.material = material;
+  return a;
+}
 template <class Real, bool kSpin, bool kPlanar>
 SG_HD GrainAtContact<Real> grain_at_contact(const GrainArrays<Real>& g, int i, const GrainForceModel<Real>& p) {
   // read the grain (MEM: 11 words; no spin 8, 2D 6)
-  GrainAtContact<Real> a;
-  a.x = position_of<kPlanar>(g, i), a.v = velocity_of<kPlanar>(g, i), a.w = spin_of<kSpin, kPlanar>(g, i);
-  a.x_wall = kPlanar ? Vec3<Real>{a.x.x, p.plane_y, a.x.z} : a.x;
-  a.r = g.radius[i], a.m = g.mass[i], a.material = g.material[i];
-  return a;
+  return grain_at_contact<Real, kSpin, kPlanar>(position_of<kPlanar>(g, i), velocity_of<kPlanar>(g, i),
+                                                spin_of<kSpin, kPlanar>(g, i), g.radius[i], g.mass[i], g.material[i],
+                                                p);
 }
 
 // The force of a pair that touches, from a's side, given its contact point c (touching_grains), with

@@ -114,28 +114,50 @@ void CpuBackend::put_records(int r) {
   blocks_stale_ = true;
 }
 
+namespace {
+
+// Cuts the runs [0, work_before.size() − 1) into `blocks` runs of about equal work (work_before[t]: the
+// work of runs before t), each at the boundary nearest its share; start gets blocks + 1 entries.
+void cut_by_work(const std::vector<std::int64_t>& work_before, int blocks, std::vector<int>& start) {
+  start.assign(static_cast<std::size_t>(blocks) + 1, 0);
+  const std::int64_t total = work_before.back();
+  for (int b = 1; b < blocks; ++b) {
+    const std::int64_t goal = total * b / blocks;
+    std::size_t t = std::lower_bound(work_before.begin(), work_before.end(), goal) - work_before.begin();
+    if (t > 0 && (t == work_before.size() || goal - work_before[t - 1] < work_before[t] - goal)) --t;
+    start[b] = std::max(static_cast<int>(t), start[b - 1]);
+  }
+  start[blocks] = static_cast<int>(work_before.size()) - 1;
+}
+
+}  // namespace
+
 void CpuBackend::assign_blocks() {
   slab_order_.clear();
-  // A slab's work: its grains (kicks, walls, stores) and its list entries (the pair loop), about alike.
-  std::vector<std::int64_t> work_before{0};
+  // A slab's work, in about 3.4 ns units of one core of the 2-core EPYC (perf of the dense bed): a grain
+  // (kicks, gravity, walls) 6, a list entry (the contact test) 1, a pair that touched at the last
+  // evaluation (the law and the sums) 4 more.
+  std::vector<std::int64_t> work_before{0}, pair_work_before[2] = {{0}, {0}};
+  for (int p = 0; p < 2; ++p) phase_slabs_[p].clear();
   for (int r = 0; r < replica_count(); ++r) {
     const Replica& rep = replicas_[r];
     for (int s = 0; s < rep.slabs.count(); ++s) {
       const int q0 = rep.slabs.start[s], q1 = rep.slabs.start[s + 1];
+      const std::int64_t e0 = rep.list.offset[q0], e1 = rep.list.offset[q1];
+      std::int64_t touched = 0;
+      for (std::int64_t e = e0; e < e1; ++e) touched += rep.rows.touched[e];
+      const std::int64_t pairs = (e1 - e0) + 4 * touched;
+      phase_slabs_[s % 2].push_back(static_cast<int>(slab_order_.size()));
+      pair_work_before[s % 2].push_back(pair_work_before[s % 2].back() + pairs);
       slab_order_.push_back({r, s});
-      work_before.push_back(work_before.back() + (q1 - q0) + (rep.list.offset[q1] - rep.list.offset[q0]));
+      work_before.push_back(work_before.back() + 6 * (q1 - q0) + pairs);
     }
   }
+  // The grain loops follow one cut; each half of the pair loop its own, so that both halves, which
+  // the team waits between, are shared evenly (the cuts lie a slab or two apart).
   const int blocks = std::max(threads_, 1);
-  block_start_.assign(static_cast<std::size_t>(blocks) + 1, 0);
-  const std::int64_t total = work_before.back();
-  for (int b = 1; b <= blocks; ++b) {  // run b ends at the first slab whose end reaches b/blocks of the work
-    const std::int64_t goal = total * b / blocks;
-    block_start_[b] = static_cast<int>(std::lower_bound(work_before.begin(), work_before.end(), goal) -
-                                       work_before.begin());
-    block_start_[b] = std::max(block_start_[b], block_start_[b - 1]);
-  }
-  block_start_[blocks] = static_cast<int>(slab_order_.size());
+  cut_by_work(work_before, blocks, block_start_);
+  for (int p = 0; p < 2; ++p) cut_by_work(pair_work_before[p], blocks, phase_start_[p]);
   blocks_stale_ = false;
 }
 

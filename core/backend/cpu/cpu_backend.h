@@ -127,7 +127,10 @@ class CpuBackend final : public Backend {
   };
   std::vector<SlabRef> slab_order_;
   std::vector<int> block_start_;  // run b: slab_order_[block_start_[b] … block_start_[b + 1])  (threads_ + 1)
-  bool blocks_stale_ = true;      // a list or the thread count changed since assign_blocks()
+  // The pair loop's halves: the slabs of even, then odd index (indices into slab_order_), and their
+  // runs (phase_slabs_[p][phase_start_[p][b] …), cut by the pairs' work alone.
+  std::vector<int> phase_slabs_[2], phase_start_[2];
+  bool blocks_stale_ = true;  // a list or the thread count changed since assign_blocks()
   double time_ = 0;
 
   std::vector<double> x_ref_, y_ref_, z_ref_;  // positions at the last rebuild of their replica, m  (n each)

@@ -58,8 +58,8 @@ void CpuBackend::compute_forces(bool store) {
       WallBatch& walls = scratch_->threads[me].walls;
       PairBatch& batch = scratch_->threads[me].pairs;
       // Gravity and the walls, every grain on its own: its touching walls gathered, then evaluated in
-      // lanes and summed after its weight in wall order (cpu_wall_lanes.h). Its record for the pairs
-      // (grain_rows.h) was written by the kick and drift, or by the rebuild.
+      // lanes and summed after its weight in wall order (cpu_wall_lanes.h); the grain read from its
+      // record (grain_rows.h), which the kick and drift (or the rebuild) just wrote.
       for (int b = me; b < threads_; b += team)
         for_grains_of_block(b, [&](int, Replica& rep, int k, int q) {
           const int r = static_cast<int>(&rep - replicas_.data());
@@ -67,7 +67,11 @@ void CpuBackend::compute_forces(bool store) {
           sums.force = slices[r].mass[k] * models[r].gravity, sums.torque = Vec3d{0, 0, 0}, sums.contacts = 0;
           const std::size_t nw = rep.walls.size();
           if (rep.near_walls[k] == 0 && nw <= 32) return;  // most grains: no wall within reach
-          const GrainAtContact<double> a = grain_at_contact<double, kSpin, kPlanar>(slices[r], k, models[r]);
+          const RowGrain& rec = rep.rows.grain[q];
+          const GrainAtContact<double> a = grain_at_contact<double, kSpin, kPlanar>(rec.x, rec.v, rec.w, rec.radius,
+                                                                                    rec.mass,
+                                                                                    static_cast<int>(rec.material),
+                                                                                    models[r]);
           gather_walls<kFriction, kSpin>(a, {rep.wall_spring.data() + static_cast<std::size_t>(k) * nw, 1}, models[r],
                                          rep.near_walls[k], &sums, walls);
           if (walls.n >= kBatchPairs)
@@ -80,9 +84,9 @@ void CpuBackend::compute_forces(bool store) {
       for (int phase = 0; phase < 2; ++phase) {
 #pragma omp barrier
         for (int b = me; b < threads_; b += team)
-          for (int t = block_start_[b]; t < block_start_[b + 1]; ++t) {
-            const int r = slab_order_[t].r, s = slab_order_[t].s;
-            if (s % 2 != phase) continue;
+          for (int u = phase_start_[phase][b]; u < phase_start_[phase][b + 1]; ++u) {
+            const SlabRef slab = slab_order_[phase_slabs_[phase][u]];
+            const int r = slab.r, s = slab.s;
             Replica& rep = replicas_[r];
             auto sum_batch = [&] {
               evaluate_pairs<kFriction, kSpin>(rep.rows, models[r], batch);
