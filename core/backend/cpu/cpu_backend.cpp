@@ -106,8 +106,9 @@ void CpuBackend::rebuild(int r) {
 void CpuBackend::put_records(int r) {
   Replica& rep = replicas_[r];
   const GrainArrays<double> g = slice_of(grains(), rep.first, rep.count);
-  rep.rows.index(rep.list);
+  rep.rows.index(rep.list, threads_);
   with_motion_variant(variant_, [&](auto spin, auto planar) {
+#pragma omp parallel for schedule(static) num_threads(threads_)
     for (int k = 0; k < rep.count; ++k)
       rep.rows.put<decltype(spin)::value, decltype(planar)::value>(g, k, rep.list.row_of[k], variant_.rotation);
   });

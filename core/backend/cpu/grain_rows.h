@@ -42,11 +42,13 @@ struct GrainRows {
 
   // Sets the entries' rows and flags from `list` (a half list with its rows in slab order), after it
   // is built or restored: a pair touched where its spring is not zero.
-  void index(const NeighborList& list) {
-    const std::size_t n = list.row_of.size(), entries = list.entries();
+  void index(const NeighborList& list, int threads) {
+    const std::size_t n = list.row_of.size();
+    const std::int64_t entries = static_cast<std::int64_t>(list.entries());
     grain.resize(n);
     partner_row.resize(entries), touched.resize(entries);
-    for (std::size_t e = 0; e < entries; ++e) {
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (std::int64_t e = 0; e < entries; ++e) {
       partner_row[e] = list.row_of[list.partner[e]];
       std::uint64_t s[3];
       std::memcpy(s, &list.spring[e], sizeof s);

@@ -77,7 +77,7 @@ void expect_lanes_equal_the_scalar_law(bool clamp_normal, std::uint32_t seed) {
   }
   std::vector<Vec3d> spring_scalar = list.spring;
   GrainRows rows;
-  rows.index(list);
+  rows.index(list, 1);
   PairBatch batch;
   int touching = 0, sliding = 0, opened = 0;
   for (int pass = 0; pass < 2; ++pass) {
