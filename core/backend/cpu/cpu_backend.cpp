@@ -99,7 +99,6 @@ void CpuBackend::rebuild(int r) {
   std::fill_n(g.reset, rep.count, 0);
   rep.force_rebuild = false;
   find_near_walls(r);
-  blocks_stale_ = true;
   ++counters_.neighbor_rebuilds;
 }
 
