@@ -29,9 +29,11 @@ if(STB_INCLUDE_DIR AND STB_LIBRARY)
 else()
   message(STATUS "Sandglass tests: libstb-dev not found, the PNG plot tests will skip")
 endif()
-target_compile_definitions(sandglass_tests PRIVATE
-  SANDGLASS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  SANDGLASS_CLI="$<TARGET_FILE:sandglass>")
+# The checkout's paths go into support/paths.cpp alone: the other objects stay the same wherever the
+# checkout is (a compiler cache shares them between checkouts).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/support/paths.cpp PROPERTIES COMPILE_DEFINITIONS
+  "SANDGLASS_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\";SANDGLASS_CLI=\"$<TARGET_FILE:sandglass>\"")
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/support/paths.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 if(SANDGLASS_CLI_MPI)
   target_compile_definitions(sandglass_tests PRIVATE SANDGLASS_CLI_MPI=1)
 endif()

@@ -12,6 +12,7 @@
 
 #include "core/backend/grain_forces.h"
 #include "core/backend/grain_motion.h"
+#include "support/paths.h"
 
 namespace sg {
 namespace {
@@ -224,7 +225,7 @@ namespace {
 // The loops are written once: no backend source calls the contact law or the wall contact itself, they
 // all go through grain_forces(). (A source that did would be a second copy of the force loop.)
 TEST(GrainForces, NoBackendSourceCallsTheContactLawDirectly) {
-  const std::filesystem::path root = std::filesystem::path(SANDGLASS_SOURCE_DIR) / "core/backend";
+  const std::filesystem::path root = std::filesystem::path(sg::test::source_dir()) / "core/backend";
   int sources = 0;
   for (const auto& entry : std::filesystem::recursive_directory_iterator(root)) {
     const std::string ext = entry.path().extension().string();

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "core/scene/scene_loader.h"
+#include "support/paths.h"
 #include "support/scene_samples.h"
 
 namespace sg {
@@ -251,7 +252,7 @@ TEST(SceneErrors, EveryErrorOfAFileIsReportedTogether) {
 
 TEST(SceneErrors, EveryShippedSceneLoads) {
   namespace fs = std::filesystem;
-  const fs::path root = fs::path(SANDGLASS_SOURCE_DIR) / "assets" / "scenes";
+  const fs::path root = fs::path(sg::test::source_dir()) / "assets" / "scenes";
   std::vector<fs::path> files;
   for (const auto& entry : fs::recursive_directory_iterator(root))
     if (entry.is_regular_file() && entry.path().extension() == ".toml") files.push_back(entry.path());
@@ -274,7 +275,7 @@ TEST(SceneErrors, EveryShippedSceneLoads) {
 }
 
 TEST(SceneErrors, MissingFileNamesThePath) {
-  const std::string path = std::string(SANDGLASS_SOURCE_DIR) + "/assets/scenes/no_such_scene.toml";
+  const std::string path = sg::test::source_dir() + "/assets/scenes/no_such_scene.toml";
   try {
     load_scene_file(path);
     FAIL() << "loaded a file that does not exist";

@@ -14,6 +14,7 @@
 
 #include "core/scene/embedded_scene.h"
 #include "core/scene/scene_loader.h"
+#include "support/paths.h"
 #include "support/scene_samples.h"
 
 namespace sg {
@@ -103,7 +104,7 @@ TEST(SceneLoader, NormalForceNonAttractiveCanBeNamed) {
 }
 
 TEST(SceneLoader, FileAndStringGiveTheSameScene) {
-  const std::string path = std::string(SANDGLASS_SOURCE_DIR) + "/assets/scenes/hopper_default.toml";
+  const std::string path = sg::test::source_dir() + "/assets/scenes/hopper_default.toml";
   const LoadedScene from_file = load_scene_file(path);
   EXPECT_EQ(from_file.scene.source_path, path);
   EXPECT_EQ(from_file.scene.name, "hopper_default");
@@ -209,7 +210,7 @@ friction = 0.1
 
 TEST(SceneLoader, DefaultSceneGlassPerspexPairIsOverridden) {
   const Scene s =
-      load_scene_file(std::string(SANDGLASS_SOURCE_DIR) + "/assets/scenes/hopper_default.toml").scene;
+      load_scene_file(sg::test::source_dir() + "/assets/scenes/hopper_default.toml").scene;
   ASSERT_EQ(s.materials.size(), 2u);
   EXPECT_DOUBLE_EQ(s.pair_e(0, 1), 0.5);
   EXPECT_DOUBLE_EQ(s.pair_mu(0, 1), 0.3);    // the mean would be 0.4
@@ -277,7 +278,7 @@ material = "a"
 
 // The ```toml blocks of the scene reference that start with [scene] (complete scenes).
 std::vector<std::string> doc_examples() {
-  std::ifstream in(std::string(SANDGLASS_SOURCE_DIR) + "/docs/scenes.md");
+  std::ifstream in(sg::test::source_dir() + "/docs/scenes.md");
   std::vector<std::string> blocks;
   std::string line, block;
   bool inside = false;

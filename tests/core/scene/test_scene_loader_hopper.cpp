@@ -11,6 +11,7 @@
 #include <string>
 
 #include "core/scene/scene_loader.h"
+#include "support/paths.h"
 #include "support/scene_samples.h"
 
 namespace sg {
@@ -169,7 +170,7 @@ TEST(SceneLoader, RainIsDeterministicForASeed) {
 
 TEST(SceneLoader, RainOfTheDefaultSceneIsInsideAndApart) {
   const Scene s =
-      load_scene_file(std::string(SANDGLASS_SOURCE_DIR) + "/assets/scenes/hopper_default.toml").scene;
+      load_scene_file(sg::test::source_dir() + "/assets/scenes/hopper_default.toml").scene;
   ASSERT_EQ(s.grains.size(), 3000u);
   expect_inside_and_apart(s);
 }
