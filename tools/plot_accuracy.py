@@ -7,14 +7,22 @@ One panel per case, log-log: |relative error| against wall seconds, one marker p
 precision, the Pareto front (no configuration both faster and more accurate) joined by a line.
 Hollow markers: the error is within its statistical uncertainty, so the point says nothing; the bar
 above a point reaches |error| + uncertainty. Points with zero error (the reference run) are left out.
-The PNG is written to a temporary file beside the target and renamed (atomic).
+The PNG is written to a temporary file beside the target and renamed (atomic). Without matplotlib it
+names the Debian package to install (python3-matplotlib) and exits 2.
 """
 import csv
 import math
 import os
 import sys
 
-import matplotlib
+# Without matplotlib, name the Debian package and exit 2 (this file runs alone beside accuracy.csv, so it
+# does not share tools/plot_statistics.py's check).
+try:
+    import matplotlib
+except ImportError as e:
+    sys.stderr.write(f"plot_accuracy: error: {sys.executable} cannot import matplotlib ({e}): it comes with "
+                     "Debian's python3-matplotlib (sudo apt-get install python3-matplotlib)\n")
+    sys.exit(2)
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402

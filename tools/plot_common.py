@@ -1,6 +1,8 @@
-# Shared by tools/plot_statistics.py and tools/plot_study.py: reading Sandglass's CSV and JSON outputs
-# with errors that name the file, the arch styles, and writing a PNG atomically at an exact pixel size.
+# Shared by the plots of tools/plot_statistics.py: reading Sandglass's CSV and JSON outputs with errors
+# that name the file, the arch and error-bar styles, the scene's name for titles, and writing a PNG
+# atomically at an exact pixel size (optionally printing its titles and legend for a reader or a test).
 import csv
+import glob
 import json
 import os
 
@@ -15,8 +17,19 @@ ARCH_STYLE = {  # definition in arch.csv -> (label, colour, line style)
     "free_fall": ("free-fall fraction arch", "white", "-"),
     "contact_number": ("contact-number arch", "magenta", "--"),
     "velocity": ("velocity (acceleration) arch", "cyan", "-."),
-    "ideal_semicircle": ("ideal semicircle D0/2", "black", ":"),
+    "ideal_semicircle": ("ideal semicircle $D_0/2$", "black", ":"),
 }
+ON_WHITE = {"white": "black", "cyan": "darkcyan"}  # the arch colours of the heat maps, on a white plot
+
+
+def on_white(colour):
+    return ON_WHITE.get(colour, colour)
+
+
+# Measured points with error bars: small hollow markers under the bars, with caps, so that a bar shorter
+# than the marker still shows.
+POINTS = dict(fmt="o", ms=5, mfc="none", mew=1.2, capsize=3, elinewidth=1.2, barsabove=True)
+print_text = False  # set by plot_statistics.py --legends: print each PNG's titles and legend entries
 
 
 class InputError(Exception):
@@ -79,10 +92,38 @@ def read_arches(path):
     return arches, 2.0 * arches["ideal_semicircle"][0]
 
 
+def scene_name(folder):
+    """The scene's name for a title: from the folder's summary.json or study.json, else from the
+    summary.json of its first outlet_*/ (a sweep), else the folder's own name."""
+    candidates = [os.path.join(folder, f) for f in ("summary.json", "study.json")]
+    candidates += sorted(glob.glob(os.path.join(folder, "outlet_*", "summary.json")))
+    for path in candidates:
+        try:
+            with open(path) as f:
+                name = json.load(f).get("scene")
+            if isinstance(name, str) and name:
+                return name
+        except (OSError, ValueError, AttributeError):
+            continue
+    return os.path.basename(os.path.abspath(folder))
+
+
+def figure_text(fig):
+    """The titles and legend entries of `fig`, one string each, newlines as ' / '."""
+    lines = [f"title: {fig._suptitle.get_text()}"] if fig._suptitle is not None else []
+    for ax in fig.axes:
+        lines += [f"title: {t}" for t in (ax.get_title(),) if t]
+        legend = ax.get_legend()
+        if legend is not None:
+            lines += [f"legend: {t.get_text()}" for t in legend.get_texts()]
+    return [line.replace("\n", " / ") for line in lines]
+
+
 def save_png(fig, path, size_px):
     """Write `fig` at exactly size_px pixels to `path` atomically (temporary name, then rename)."""
     fig.set_size_inches(size_px[0] / DPI, size_px[1] / DPI)
     tmp = os.path.join(os.path.dirname(path) or ".", f".{os.path.basename(path)}.tmp-{os.getpid()}.png")
+    text = figure_text(fig) if print_text else []
     try:
         fig.savefig(tmp, dpi=DPI, format="png")
         os.replace(tmp, path)
@@ -91,6 +132,8 @@ def save_png(fig, path, size_px):
             os.remove(tmp)
         plt.close(fig)
     print(f"wrote {path} ({size_px[0]}x{size_px[1]} px)")
+    for line in text:
+        print(f"  {line}")
 
 
 def label_axes(ax, xlabel, ylabel, title=None, legend=True):

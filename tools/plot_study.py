@@ -1,8 +1,10 @@
 # The plots of a study folder (`sandglass study`), called by tools/plot_statistics.py STUDY_DIR:
-#   study_beverloo.png      W against D0/d (mean ± standard error over seeds) with each Beverloo fit,
-#                           and the residuals in units of the fit's weights
+#   study_beverloo.png      W against D0/d (mean ± standard error over seeds) with each Beverloo fit and
+#                           its free-exponent fit, their χ²/dof, p-value and verdict (plot_fits.py), and
+#                           the residuals in units of the rates' errors (plot_beverloo.py)
 #   study_arch_heights.png  h/D0 of the three arch definitions (± se) and of the statistical arch, the
-#                           fitted lines h = a + b D0, the ideal semicircle's 1/2
+#                           fitted lines h = a + b D0 with a, b, R², χ²/dof (a line rejected by its χ²
+#                           is not drawn; the legend says so), the ideal semicircle's 1/2
 #   study_arches.png        the statistical free-fall arch of every outlet in x/D0, z/D0 with the band
 #                           of the seeds' arches (mean ± sd) and the ideal semicircle
 #   study_profiles.png      the horizontal profiles (v_z/√(g D0), packing, free-fall share, contacts) at
@@ -14,7 +16,10 @@
 import math
 import os
 
-from plot_common import ARCH_STYLE, InputError, label_axes, read_json, read_table, save_png, plt, np
+import plot_fits
+from plot_beverloo import draw_beverloo as plot_beverloo_panels, law_text
+from plot_common import (ARCH_STYLE, POINTS, InputError, label_axes, on_white, read_json, read_table, save_png,
+                         scene_name, plt, np)
 
 BEVERLOO_PX = (1200, 900)
 HEIGHTS_PX = (1000, 650)
@@ -36,6 +41,11 @@ def colour(i):
     return plt.get_cmap("tab10")(i % 10)
 
 
+def seeds_text(study):
+    seeds = study.get("seeds")
+    return f"mean ± se over {len(seeds)} seeds" if isinstance(seeds, list) else "mean ± se over seeds"
+
+
 def outlet_means(study, path):
     try:
         return [(o["label"], o["outlet_over_d"], o) for o in study["outlets"]]
@@ -43,57 +53,24 @@ def outlet_means(study, path):
         raise InputError(f"{path}: missing key {e}")
 
 
-def beverloo_rate(entry, x):
-    """The fitted law of one study.json fits.beverloo entry at D0/d = x (array), kg/s; and its free fit."""
-    law, inputs, fit, free = entry["law"], entry["inputs"], entry["fit"], entry["free_exponent_fit"]
-    d, rho, g = inputs["grain_diameter_m"], inputs["bulk_density_kg_per_m3"], inputs["gravity_m_per_s2"]
-    form, n = law["form"], law["exponent"]
-    thickness = inputs["thickness_m"] or 0.0
-
-    def rate(C, k, b):
-        u = np.where(x > k, (x - k) * d, np.nan)
-        if form == "slot":
-            return C * rho * math.sqrt(g) * max(thickness - k * d, 0.0) * u ** b
-        return C * rho * math.sqrt(g) * (thickness if form == "2d" else 1.0) * u ** b
-
-    fixed = rate(fit["C"], fit["k"], n)
-    loose = rate(free["C"], free["k"], free["b"]) if free.get("b") is not None else None
-    return fixed, loose
-
-
 def plot_beverloo(folder, study, path):
-    rows = [(x, o) for _, x, o in outlet_means(study, path) if o["flow_rate_kg_per_s"]["mean"] is not None]
     fig, (top, bottom) = plt.subplots(2, 1, sharex=True, height_ratios=[3, 1], constrained_layout=True)
-    x = np.array([r[0] for r in rows])
-    w = np.array([value(r[1]["flow_rate_kg_per_s"]["mean"]) for r in rows])
-    se = np.array([value(r[1]["flow_rate_kg_per_s"]["standard_error"]) for r in rows])
-    top.errorbar(x, w, yerr=np.nan_to_num(se), fmt="o", color="k", capsize=4, label="mean ± se over seeds")
-    grid = np.linspace(0.5 * x.min() if len(x) else 1.0, 1.1 * x.max() if len(x) else 2.0, 300)
-    titles = []
-    for i, entry in enumerate(study["fits"]["beverloo"]):
-        form = entry["law"]["form"]
-        if not entry.get("fitted"):
-            titles.append(f"{form}: not fitted")
-            continue
-        fixed, loose = beverloo_rate(entry, grid)
-        f = entry["fit"]
-        top.plot(grid, fixed, "-", color=colour(i), label=f"{form}: C = {f['C']:.3f} ± {f['C_err']:.3f}, "
-                                                          f"k = {f['k']:.2f} ± {f['k_err']:.2f}")
-        if loose is not None:
-            b = entry["free_exponent_fit"]
-            top.plot(grid, loose, "--", color=colour(i), label=f"{form}, free exponent b = {b['b']:.2f}")
-        data = entry["inputs"]["outlets"]
-        xd = np.array([o["outlet_width_m"] for o in data]) / entry["inputs"]["grain_diameter_m"]
-        fitted, _ = beverloo_rate(entry, xd)
-        residual = (np.array([o["rate_kg_per_s"] for o in data]) - fitted) / \
-            np.array([o["uncertainty_kg_per_s"] for o in data])
-        bottom.plot(xd + 0.05 * (i - 0.5), residual, "o", color=colour(i), label=form)
-        titles.append(f"{form}: {entry['law']['equation']}")
-    top.set_title(f"{folder}: " + "; ".join(titles), fontsize=9)
-    label_axes(top, "", "mass flow rate W (kg/s)")
-    bottom.axhline(0.0, color="grey")
-    label_axes(bottom, "outlet width D0 / d", "residual / σ", legend=False)
+    entries = study["fits"]["beverloo"]
+    plot_beverloo_panels(top, bottom, entries, "mean ± se over seeds")
+    top.set_title(f"{scene_name(folder)}: flow rate against outlet width, {seeds_text(study)}\n" +
+                  ";   ".join(law_text(e) for e in entries), fontsize=10)
     save_png(fig, os.path.join(folder, "study_beverloo.png"), BEVERLOO_PX)
+
+
+def line_label(line, name):
+    """The legend text of one fitted line h = a + b D0, and whether it is drawn (not rejected by χ²)."""
+    a, a_err = 1e3 * line["intercept_m"], 1e3 * line["intercept_err_m"]
+    fit = (f"a = {a:.2f} ± {a_err:.2f} mm, b = {line['slope']:.3f} ± {line['slope_err']:.3f}, "
+           f"$R^2$ = {line['r2']:.3f}")
+    verdict = plot_fits.chi2_verdict(line["chi2"], line["dof"])
+    if plot_fits.rejected(line["chi2"], line["dof"]):
+        return f"{name}: line $h = a + b\\,D_0$ not drawn,\n{verdict}\n({fit})", False
+    return f"{name}: $h = a + b\\,D_0$, {fit}\n{verdict}", True
 
 
 def plot_heights(folder, study, path):
@@ -103,19 +80,36 @@ def plot_heights(folder, study, path):
     d = study.get("grain_diameter_m")
     for name in ("free_fall", "contact_number", "velocity"):
         label, c, style = ARCH_STYLE[name]
-        c = "k" if c == "white" else c
+        c = on_white(c)
         h = np.array([value(o[2]["arch_height_over_D0"][name]["mean"]) for o in outlets])
         e = np.array([value(o[2]["arch_height_over_D0"][name]["standard_error"]) for o in outlets])
-        ax.errorbar(x, h, yerr=np.nan_to_num(e), fmt="o", color=c, capsize=4, label=f"{label} (mean ± se)")
+        ax.errorbar(x, h, yerr=np.nan_to_num(e), color=c, zorder=3, label=f"{label} (mean ± se)", **POINTS)
         for line in study["fits"]["arch_height_lines"]:
-            if line["definition"] == name and line["fitted"] and d and len(x):
+            if line["definition"] != name:
+                continue
+            if not line["fitted"]:
+                ax.plot([], [], " ", label=f"{label}: no line fitted ({line.get('note', '')})")
+                continue
+            text, drawn = line_label(line, label)
+            if drawn and d and len(x):
                 grid = np.linspace(x.min(), x.max(), 100)
-                ax.plot(grid, line["slope"] + line["intercept_m"] / (grid * d), style, color=c,
-                        label=f"h = a + b D0: b = {line['slope']:.3f}, a = {1e3 * line['intercept_m']:.2f} mm")
+                ax.plot(grid, line["slope"] + line["intercept_m"] / (grid * d), style, color=c, label=text)
+            else:
+                ax.plot([], [], " ", label=text)
     ens = np.array([value(o[2]["ensemble_arch_height_m"]["free_fall"]) / o[2]["outlet_width_m"] for o in outlets])
-    ax.plot(x, ens, "s", mfc="none", color="k", ms=9, label="statistical (ensemble-averaged) free-fall arch")
-    ax.axhline(0.5, color="grey", ls=":", label="ideal semicircle, h = D0/2")
-    label_axes(ax, "outlet width D0 / d", "arch height h / D0", f"{folder}: arch heights over seeds")
+    ax.plot(x, ens, "s", mfc="none", color="grey", ms=10, label="statistical (ensemble-averaged) free-fall arch")
+    ax.axhline(0.5, color="grey", ls=":", label="ideal semicircle, $h = D_0/2$")
+    label_axes(ax, "outlet width $D_0/d$", "arch height $h/D_0$",
+               f"{scene_name(folder)}: arch heights, {seeds_text(study)}", legend=False)
+    # Each definition's points, then what became of its line; then the rest.
+    handles, labels = ax.get_legend_handles_labels()
+    rank = {name: i for i, name in enumerate(ARCH_STYLE)}
+
+    def key(label):
+        return next((rank[n] for n, style in ARCH_STYLE.items() if label.startswith(style[0])), len(rank)), \
+            "(mean ± se)" not in label
+    pairs = sorted(zip(handles, labels), key=lambda hl: key(hl[1]))
+    ax.legend([h for h, _ in pairs], [lb for _, lb in pairs], fontsize=7, loc="lower left")
     save_png(fig, os.path.join(folder, "study_arch_heights.png"), HEIGHTS_PX)
 
 
@@ -131,7 +125,7 @@ def plot_arches(folder, study, path):
         sel = arch["definition"] == "free_fall"
         xa, za = arch["x_m"][sel].astype(float) / d0, arch["z_m"][sel].astype(float) / d0
         found = "statistical arch" if np.isfinite(xa).any() else "no statistical arch found"
-        ax.plot(xa, za, "-", color=colour(i), lw=2, label=f"{label}, {found}")
+        ax.plot(xa, za, "-", color=colour(i), lw=2, label=f"$D_0$ = {o['outlet_over_d']:g} d, {found}")
         b = band["definition"] == "free_fall"
         xb, mean, sd = (band[c][b].astype(float) for c in ("x_m", "seeds_mean_z_m", "seeds_std_z_m"))
         ok = np.isfinite(mean) & np.isfinite(sd)
@@ -142,7 +136,8 @@ def plot_arches(folder, study, path):
     ax.axhline(0.0, color="grey", lw=0.8)
     ax.set_xlim(-0.8, 0.8)
     ax.set_aspect("equal")
-    label_axes(ax, "x / D0", "z / D0", f"{folder}: free-fall arches (shaded: seeds' mean ± sd)")
+    label_axes(ax, "$x/D_0$", "$z/D_0$",
+               f"{scene_name(folder)}: statistical free-fall arches (shaded: seeds' mean ± sd)")
     save_png(fig, os.path.join(folder, "study_arches.png"), ARCHES_PX)
 
 
@@ -157,18 +152,19 @@ def plot_profiles(folder):
             for k, o in enumerate(outlets):
                 sel = (t["z_over_D0"] == z) & (t["outlet_over_d"] == o)
                 x, y, e = t["x_over_D0"][sel], t[column][sel], np.nan_to_num(t[column + "_se"][sel])
-                ax.plot(x, y, "-o", ms=2, color=colour(k), label=f"D0 = {o:g} d")
+                ax.plot(x, y, "-o", ms=2, color=colour(k), label=f"$D_0$ = {o:g} d")
                 ax.fill_between(x, y - e, y + e, color=colour(k), alpha=0.2, lw=0)
             ax.set_xlim(-1.5, 1.5)
             ax.grid(alpha=0.3)
             if i == 0:
-                ax.set_title(f"z = {z:g} D0")
+                ax.set_title(f"$z$ = {z:g} $D_0$")
             if j == 0:
                 ax.set_ylabel(name)
             if i == len(PROFILE_COLUMNS) - 1:
-                ax.set_xlabel("x / D0")
+                ax.set_xlabel("$x/D_0$")
     axes[0][0].legend(fontsize=8)
-    fig.suptitle(f"{folder}: horizontal profiles, mean ± se over seeds")
+    fig.suptitle(f"{scene_name(folder)}: horizontal profiles at heights $z$ above the outlet, mean ± se over seeds "
+                 "(shaded)")
     save_png(fig, os.path.join(folder, "study_profiles.png"), PROFILES_PX)
 
 
@@ -179,11 +175,12 @@ def plot_centerline(folder):
     for k, o in enumerate(np.unique(t["outlet_over_d"])):
         sel = (t["outlet_over_d"] == o) & (t["z_over_D0"] <= CENTERLINE_TOP_OVER_D0)
         z = t["z_over_D0"][sel]
-        ax.errorbar(t["vz_over_sqrt_gD0"][sel], z, xerr=np.nan_to_num(t["vz_over_sqrt_gD0_se"][sel]), fmt="o", ms=3,
-                    color=colour(k), label=f"D0 = {o:g} d")
+        ax.errorbar(t["vz_over_sqrt_gD0"][sel], z, xerr=np.nan_to_num(t["vz_over_sqrt_gD0_se"][sel]), color=colour(k),
+                    label=f"$D_0$ = {o:g} d (mean ± se)", **dict(POINTS, ms=4))
         ax.plot(t["free_fall_prediction_over_sqrt_gD0"][sel], z, "-", color=colour(k))
-    label_axes(ax, r"$v_z / \sqrt{g D_0}$ (lines: free fall from rest at the arch, $-\sqrt{2 (h - z) / D_0}$)",
-               "z / D0", f"{folder}: centre line")
+    ax.plot([], [], "-", color="grey", label=r"free fall from rest at the arch, $-\sqrt{2\,(h - z)/D_0}$")
+    label_axes(ax, r"$v_z / \sqrt{g\,D_0}$", "$z/D_0$",
+               f"{scene_name(folder)}: centre line, measured $v_z$ and free fall from the arch")
     save_png(fig, os.path.join(folder, "study_centerline.png"), CENTERLINE_PX)
 
 
@@ -196,14 +193,14 @@ def plot_flux(folder, study, path):
     field, counted, diff = (np.array(get[i::3]) for i in range(3))
     fig, (left, right) = plt.subplots(1, 2, constrained_layout=True)
     left.errorbar(counted[:, 0], field[:, 0], xerr=np.nan_to_num(counted[:, 1]), yerr=np.nan_to_num(field[:, 1]),
-                  fmt="o", capsize=4)
+                  color="C0", label="outlets (mean ± se)", **POINTS)
     top = np.nanmax(np.concatenate([counted[:, 0], field[:, 0], [1e-12]]))
     left.plot([0, 1.1 * top], [0, 1.1 * top], ":", color="grey", label="equal")
-    label_axes(left, "counted W (kg/s)", "W from the fields at the outlet plane (kg/s)")
-    right.errorbar(x, 100 * diff[:, 0], yerr=100 * np.nan_to_num(diff[:, 1]), fmt="o", capsize=4)
+    label_axes(left, "counted $W$ (kg/s)", "$W_{fields}$ through the outlet plane (kg/s)")
+    right.errorbar(x, 100 * diff[:, 0], yerr=100 * np.nan_to_num(diff[:, 1]), color="C0", **POINTS)
     right.axhline(0.0, color="grey")
-    label_axes(right, "outlet width D0 / d", "W_fields / W − 1 (%)", legend=False)
-    fig.suptitle(f"{folder}: mass-flux cross-check")
+    label_axes(right, "outlet width $D_0/d$", "$W_{fields}/W - 1$ (%)", legend=False)
+    fig.suptitle(f"{scene_name(folder)}: mass-flux cross-check, fields against counted flow rate, {seeds_text(study)}")
     save_png(fig, os.path.join(folder, "study_flux.png"), FLUX_PX)
 
 

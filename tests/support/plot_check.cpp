@@ -1,10 +1,14 @@
 #include "support/plot_check.h"
 
+#include <filesystem>
+#include <fstream>
+
 #ifdef SANDGLASS_HAVE_STB
 #include <stb_image.h>
 #endif
 
 #include "support/cli.h"
+#include "support/paths.h"
 
 namespace sg::test {
 
@@ -29,6 +33,15 @@ std::pair<int, int> png_size(const std::string& path) {
   (void)path;
   return {0, 0};
 #endif
+}
+
+std::string plot_statistics_script() { return source_dir() + "/tools/plot_statistics.py"; }
+
+std::string hide_python_module(const std::string& dir, const std::string& module) {
+  std::filesystem::create_directories(dir + "/" + module);
+  std::ofstream(dir + "/" + module + "/__init__.py")
+      << "raise ModuleNotFoundError(\"No module named '" << module << "'\", name='" << module << "')\n";
+  return dir;
 }
 
 }  // namespace sg::test

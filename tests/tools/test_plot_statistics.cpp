@@ -1,6 +1,7 @@
 // tools/plot_statistics.py on the outputs of a short real sweep (three outlets of the small hopper, each
-// a run folder too): every PNG exists and decodes (stb_image) to the size the script states, no
-// temporary file is left, and missing or broken inputs get a clear error naming the file.
+// a run folder too): every PNG exists and decodes (stb_image) to the size the script states, the titles
+// name the scene (not a folder), each run's discharge plot gives its measured rate, no temporary file is
+// left, and missing or broken inputs get a clear error naming the file.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -17,8 +18,6 @@ namespace sg {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string script() { return test::source_dir() + "/tools/plot_statistics.py"; }
 
 class PlotStatistics : public ::testing::Test {
  protected:
@@ -47,14 +46,19 @@ std::string* PlotStatistics::sweep_ = nullptr;
 bool PlotStatistics::sweep_ok_ = false;
 
 TEST_F(PlotStatistics, SweepAndRunPlotsDecodeToTheirStatedSize) {
-  const test::CliResult r = test::run_shell(script() + " " + *sweep_);
+  const test::CliResult r = test::run_shell(test::plot_statistics_script() + " --legends " + *sweep_);
   ASSERT_EQ(r.code, 0) << r.output;
   const struct {
     std::string file;
     int w, h;
-  } expected[] = {{"beverloo.png", 1200, 900},         {"arch_heights.png", 900, 600},
-                  {"outlet_4d/fields.png", 1800, 640}, {"outlet_4d/centerline.png", 1200, 600},
-                  {"outlet_6d/fields.png", 1800, 640}, {"outlet_6d/centerline.png", 1200, 600}};
+  } expected[] = {{"beverloo.png", 1200, 900},
+                  {"arch_heights.png", 900, 600},
+                  {"outlet_4d/fields.png", 1800, 640},
+                  {"outlet_4d/centerline.png", 1200, 600},
+                  {"outlet_6d/fields.png", 1800, 640},
+                  {"outlet_6d/centerline.png", 1200, 600},
+                  {"outlet_4d/discharge.png", 1100, 800},
+                  {"outlet_6d/discharge.png", 1100, 800}};
   for (const auto& e : expected) {
     const std::string path = *sweep_ + "/" + e.file;
     EXPECT_EQ(test::png_size(path), std::make_pair(e.w, e.h)) << path;
@@ -65,6 +69,17 @@ TEST_F(PlotStatistics, SweepAndRunPlotsDecodeToTheirStatedSize) {
   }
   for (const auto& entry : fs::recursive_directory_iterator(*sweep_))
     EXPECT_EQ(entry.path().filename().string().find(".tmp-"), std::string::npos) << "left behind: " << entry.path();
+  // Titles name the scene and what is plotted; the fits carry their χ² test; each run's measured rate.
+  EXPECT_EQ(r.output.find("title: " + *sweep_), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("title: small_hopper: flow rate against outlet width"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("title: small_hopper: arch heights"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("title: small_hopper: discharged mass and flow rate against time"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("title: small_hopper: time-averaged fields near the outlet"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("legend: Beverloo, exponent 3/2: / C = "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("χ²/dof = "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("legend: measured $W$ = "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(*sweep_ + "/outlet_5d: W = "), std::string::npos) << r.output;
 }
 
 TEST_F(PlotStatistics, MissingOrBrokenInputsAreNamed) {
@@ -72,13 +87,14 @@ TEST_F(PlotStatistics, MissingOrBrokenInputsAreNamed) {
   fs::copy(*sweep_ + "/outlet_5d", run, fs::copy_options::recursive);
   fs::remove(run + "/fields.png");  // plotted by the other test, if it ran first
   fs::remove(run + "/centerline.png");
+  const std::string script = test::plot_statistics_script();
   // No such folder, a folder with neither a run's nor a sweep's files.
-  test::CliResult r = test::run_shell(script() + " " + run + "/nowhere");
+  test::CliResult r = test::run_shell(script + " " + run + "/nowhere");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("nowhere: not a folder"), std::string::npos) << r.output;
   // A missing arch.csv.
   fs::rename(run + "/arch.csv", run + "/arch.csv.away");
-  r = test::run_shell(script() + " " + run);
+  r = test::run_shell(script + " " + run);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find(run + "/arch.csv: missing"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(run + "/fields.png"));
@@ -88,19 +104,19 @@ TEST_F(PlotStatistics, MissingOrBrokenInputsAreNamed) {
   const std::size_t row2 = fields.find('\n', fields.find('\n') + 1) + 1;
   fields.replace(row2, fields.find(',', row2) - row2, "abc");
   { std::ofstream(run + "/fields.csv", std::ios::binary) << fields; }
-  r = test::run_shell(script() + " " + run);
+  r = test::run_shell(script + " " + run);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find(run + "/fields.csv:3: column x_m: 'abc' is not a number"), std::string::npos) << r.output;
   // A fields.csv without the contact column.
   { std::ofstream(run + "/fields.csv", std::ios::binary) << "x_m,z_m,samples,mean_vz_m_s\n0,0,1,0\n"; }
-  r = test::run_shell(script() + " " + run);
+  r = test::run_shell(script + " " + run);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("fields.csv: no column contacts_per_grain"), std::string::npos) << r.output;
   // A folder that holds neither a run nor a sweep.
   fs::create_directories(run + "/empty");
-  r = test::run_shell(script() + " " + run + "/empty");
+  r = test::run_shell(script + " " + run + "/empty");
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.output.find("neither study.json (a study), sweep.csv (a sweep) nor fields.csv (a run)"),
+  EXPECT_NE(r.output.find("neither study.json (a study), sweep.csv (a sweep) nor timeseries.csv or fields.csv (a run)"),
             std::string::npos)
       << r.output;
 }
