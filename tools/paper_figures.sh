@@ -10,9 +10,9 @@
 # the GPU machine, --backend cuda); `plot` needs only /usr/bin/python3 with python3-matplotlib and
 # reads what `simulate` wrote into DIR (copy DIR across in between). `all` (the default) runs both.
 #   DIR/run/     sandglass run of the default scene: fields.csv, arch.csv, centerline.csv, summary.json,
-#                then fields.png, centerline.png
+#                then discharge.png, fields.png, centerline.png
 #   DIR/sweep/   sandglass sweep --outlet LIST: sweep.csv, beverloo.csv, beverloo.json, outlet_*/,
-#                then beverloo.png, arch_heights.png and each outlet's fields.png, centerline.png
+#                then beverloo.png, arch_heights.png and each outlet's discharge.png, fields.png, centerline.png
 #
 # Default outlets 4d,5d,6d,8d,10d: the default hopper is L = 40 d wide and its 3,000 grains fill it
 # about 22 d deep. Beverloo's law holds while the bed stays deeper than about two outlet widths and the
