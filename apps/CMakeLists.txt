@@ -34,6 +34,7 @@ add_executable(sandglass
   sandglass/accuracy_options.cpp
   sandglass/render_args.cpp
   sandglass/render_command.cpp
+  sandglass/snapshot_drawing.cpp
   sandglass/gui_command.cpp
   sandglass/ensemble_command.cpp
   sandglass/child_runs.cpp

@@ -17,6 +17,17 @@ std::string field_title(FieldKind kind) {
   return "?";
 }
 
+std::vector<std::uint8_t> bed_cells(const Grid2D& contacts) {
+  std::vector<std::uint8_t> shown(std::size_t(contacts.nx) * contacts.nz, 0);
+  for (int i = 0; i < contacts.nx; ++i) {
+    int top = -2;  // the column's highest cell of the bed
+    for (int k = 0; k < contacts.nz; ++k)
+      if (contacts.is_valid(i, k) && contacts.at(i, k) >= kBedContacts) top = k;
+    for (int k = 0; k <= std::min(top + 1, contacts.nz - 1); ++k) shown[std::size_t(k) * contacts.nx + i] = 1;
+  }
+  return shown;
+}
+
 render::ColourRange field_range(FieldKind kind, const Scene& scene) {
   // Speeds on the scale of the grains' colours: √(2 |g| D0), rounded up.
   const double v =
@@ -47,9 +58,9 @@ render::FrameInfo frame_info_of(const Simulation& sim, const FrameOverlays& o) {
   }
   const FieldAccumulator* fields = sim.fields();
   const Scene& scene = sim.scene();
-  f.arch_name = o.arch_contact_number ? "contact-number arch" : "free-fall arch";
+  f.arch_definition = o.arch_contact_number ? "contact-number" : "free-fall";
   if (o.arch && scene.hopper && scene.statistics.enabled && (!fields || fields->snapshots() == 0))
-    f.arch_note = printf_string("arch: from %.3g s after opening", scene.steady_after);
+    f.arch_note = printf_string("%s arch: from %.3g s after opening", f.arch_definition.c_str(), scene.steady_after);
   if (!fields || fields->snapshots() == 0 || !scene.hopper) return f;
   StatisticsSpec spec = scene.statistics;
   if (o.arch_level >= 0) (o.arch_contact_number ? spec.contact_level : spec.level) = o.arch_level;
@@ -64,13 +75,15 @@ render::FrameInfo frame_info_of(const Simulation& sim, const FrameOverlays& o) {
                                                                : a.definition,
                             *a.arch});
     }
-    if (!f.arch) f.arch_note = printf_string("arch: none yet (%zu samples)", fields->snapshots());
+    if (!f.arch)
+      f.arch_note = printf_string("%s arch: none yet (%zu samples)", f.arch_definition.c_str(), fields->snapshots());
   }
   if (o.heat_map) {
     int eps = 0;
     for (std::size_t k = 0; k < spec.epsilons.size(); ++k)
       if (spec.epsilons[k] == spec.epsilon) eps = int(k);
     f.heat_map = field_grid(*fields, o.heat_field, eps, spec.min_samples);
+    f.heat_map_shown = bed_cells(field_grid(*fields, FieldKind::Contacts, eps, spec.min_samples));
     f.heat_map_title = field_title(o.heat_field);
     f.heat_map_range = field_range(o.heat_field, scene);
   }

@@ -4,7 +4,9 @@
 // and the field. No OpenGL here.
 #pragma once
 
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "core/sim/simulation.h"
 #include "core/stats/arch.h"
@@ -20,6 +22,14 @@ struct FrameOverlays {
   bool heat_map = false;             // a field behind the grains
   FieldKind heat_field = FieldKind::FreeFall;
 };
+
+// Where the heat map shows a field: the cells of the bed and of what flows out of it below. In each
+// column of the contacts-per-grain grid, the cells up to one cell above the highest (valid) cell whose
+// grains touch kBedContacts others on average; above them the fields measure the recycled grains'
+// rain onto the bed (grains without contacts), no part of the discharge. One flag per cell
+// (FrameInfo::heat_map_shown).
+constexpr double kBedContacts = 1.0;
+std::vector<std::uint8_t> bed_cells(const Grid2D& contacts);
 
 // The heat map bar's title: the field's name, and its unit where it has one ("v_z, m/s").
 std::string field_title(FieldKind kind);

@@ -87,6 +87,11 @@ void GuiApp::view_panel() {
   ImGui::SetNextItemWidth(140 * float(ui_scale_));
   if (ImGui::Combo("##definition", &definition, "free fall\0contact number\0"))
     view_.overlays.arch_contact_number = definition == 1;
+  // The definition's colour, as the view draws its arch (render::arch_colour).
+  const render::Rgba8 arch = render::arch_colour(definition == 1 ? "contact-number" : "free-fall");
+  ImGui::SameLine();
+  ImGui::ColorButton("##arch colour", ImVec4(arch.r / 255.0f, arch.g / 255.0f, arch.b / 255.0f, 1.0f),
+                     ImGuiColorEditFlags_NoTooltip | ImGuiColorEditFlags_NoPicker);
   const Scene& scene = runner_.simulation().scene();
   double level = view_.overlays.arch_level >= 0       ? view_.overlays.arch_level
                  : view_.overlays.arch_contact_number ? scene.statistics.contact_level

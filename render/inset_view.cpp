@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "render/frame_annotations.h"
 #include "render/overlay_geometry.h"
 
 namespace sg::render {
@@ -56,30 +57,34 @@ void add_inset(const SceneGeometry& g, const ViewOptions& o, const PixelRect& re
   };
   const double magnification = (c.to_pixel({d0, y, z0}).x - c.to_pixel({0, y, z0}).x) /
                                std::max(rs.camera.to_pixel({d0, y, z0}).x - rs.camera.to_pixel({0, y, z0}).x, 1e-9);
-  std::vector<std::pair<std::string, Rgba8>> legend{{printf_label("outlet region, x%.1f", magnification), edge}};
+  // The legend names what the inset draws: the region, the semicircle, and each arch with a part inside.
+  std::vector<std::string> legend{printf_label("outlet region, x%.1f", magnification)};
+  std::vector<Rgba8> colours{edge};
+  const auto draw = [&](const Polyline& line, double width, Rgba8 colour) {
+    const std::vector<std::vector<PixelPoint>> parts = clip_polyline(project(line), rect);
+    for (const auto& part : parts) append_thick_polyline(part, width, false, colour, rs.overlay_triangles);
+    return !parts.empty();
+  };
   Polyline semicircle;
   for (int k = 0; k <= 32; ++k) {
     const double a = 3.14159265358979 * k / 32;
     semicircle.points.push_back({0.5 * d0 * std::cos(a), z0 + 0.5 * d0 * std::sin(a)});
   }
-  append_thick_polyline(project(semicircle), 1.5, false, {160, 160, 170, 255}, rs.overlay_triangles);
-  legend.push_back({"semicircle  h = 0.50 D0", {160, 160, 170, 255}});
-  const Rgba8 colours[3] = {{255, 255, 255, 255}, {90, 220, 255, 255}, {255, 170, 60, 255}};
-  for (std::size_t k = 0; k < f.arches.size(); ++k) {
-    const Polyline& a = f.arches[k].second;
-    if (a.points.size() < 2) continue;
-    const Rgba8 colour = colours[k % 3];
-    append_thick_polyline(project(a), 2.5, a.closed, colour, rs.overlay_triangles);
-    double top = a.points[0].z;
-    for (const auto& p : a.points) top = std::max(top, p.z);
-    legend.push_back({f.arches[k].first + "  h = " + tick_label((top - z0) / d0, 0.01) + " D0", colour});
+  const Rgba8 grey = arch_colour("semicircle");
+  draw(semicircle, 1.5, grey);
+  legend.push_back("semicircle  h = 0.50 D0"), colours.push_back(grey);
+  for (const auto& [definition, arch] : f.arches) {
+    if (arch.points.size() < 2) continue;
+    Polyline line = arch;
+    if (line.closed) line.points.push_back(line.points.front());
+    const Rgba8 colour = arch_colour(definition);
+    if (!draw(line, 2.5, colour)) continue;
+    double top = arch.points[0].z;
+    for (const auto& p : arch.points) top = std::max(top, p.z);
+    legend.push_back(definition + "  h = " + tick_label((top - z0) / d0, 0.01) + " D0"), colours.push_back(colour);
   }
-  const float small = float(0.8 * font);
-  append_rect({rect.x, rect.y, 0.5 * small * 24, 1.25 * small * legend.size() + 0.4 * small}, {0, 0, 0, 150},
-              rs.overlay_triangles);
-  for (std::size_t k = 0; k < legend.size(); ++k)
-    rs.labels.push_back({TextLabel::Anchor::Left, float(rect.x + 0.4 * small),
-                         float(rect.y + 0.2 * small + 1.25 * small * k), small, legend[k].second, legend[k].first});
+  const double small = 0.8 * font;
+  add_text_block(rect.x, rect.y, small, 1.25 * small, legend, colours, rs);
 }
 
 }  // namespace sg::render

@@ -1,5 +1,6 @@
 #include "render/overlay_geometry.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace sg::render {
@@ -77,6 +78,39 @@ void append_thick_polyline(const std::vector<PixelPoint>& pts, double width, boo
     append_tri(a, b, c, colour, colour, colour, out);
     append_tri(a, c, d, colour, colour, colour, out);
   }
+}
+
+std::vector<std::vector<PixelPoint>> clip_polyline(const std::vector<PixelPoint>& points, const PixelRect& r) {
+  std::vector<std::vector<PixelPoint>> runs;
+  bool open_run = false;  // the last run ends at the last segment's end, inside
+  for (std::size_t k = 0; k + 1 < points.size(); ++k) {
+    const PixelPoint a = points[k], b = points[k + 1];
+    const double dx = b.x - a.x, dy = b.y - a.y;
+    double t0 = 0, t1 = 1;
+    bool inside = true;
+    // Each edge: p t ≤ q keeps the part of the segment on the rectangle's side.
+    const double p[4] = {-dx, dx, -dy, dy};
+    const double q[4] = {a.x - r.x, r.x + r.width - a.x, a.y - r.y, r.y + r.height - a.y};
+    for (int e = 0; e < 4 && inside; ++e) {
+      if (p[e] == 0) {
+        inside = q[e] >= 0;
+      } else {
+        const double t = q[e] / p[e];
+        if (p[e] < 0) t0 = std::max(t0, t);
+        else t1 = std::min(t1, t);
+        inside = t0 <= t1;
+      }
+    }
+    if (!inside) {
+      open_run = false;
+      continue;
+    }
+    const PixelPoint from{a.x + t0 * dx, a.y + t0 * dy}, to{a.x + t1 * dx, a.y + t1 * dy};
+    if (!open_run || t0 > 0) runs.push_back({from});
+    runs.back().push_back(to);
+    open_run = t1 >= 1;
+  }
+  return runs;
 }
 
 }  // namespace sg::render

@@ -28,4 +28,8 @@ void append_horizontal_colour_bar(const PixelRect& r, ColourMap map, int segment
 void append_thick_polyline(const std::vector<PixelPoint>& points, double width, bool closed, Rgba8 colour,
                            std::vector<OverlayVertex>& out);
 
+// The parts of an open polyline inside `r` (Liang–Barsky, segment by segment): one polyline per run of
+// the line that stays inside, in order; none if it never enters.
+std::vector<std::vector<PixelPoint>> clip_polyline(const std::vector<PixelPoint>& points, const PixelRect& r);
+
 }  // namespace sg::render

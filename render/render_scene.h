@@ -32,6 +32,13 @@ struct OverlayVertex {
   Rgba8 colour;
 };
 
+// A translucent box behind text (the HUD, an arch's label, the inset's legend), as wide as its text
+// measures (text_metrics.h) plus padding.
+struct TextPanel {
+  PixelRect rect;  // px
+  Rgba8 colour{0, 0, 0, 150};
+};
+
 struct TextLabel {
   enum class Anchor { Left, Right, Centre } anchor = Anchor::Left;  // which side of the text x is
   float x = 0, y = 0;                                               // anchor point: the top of the text, px
@@ -77,6 +84,7 @@ struct RenderScene {
   std::vector<MeshVertex> wall_triangles;  // 3 per triangle
   std::optional<HeatMapLayer> heat_map;
   std::vector<OverlayVertex> overlay_triangles;  // 3 per triangle, drawn over everything in order
+  std::vector<TextPanel> panels;                 // drawn over the overlay triangles, under the labels
   std::vector<TextLabel> labels;                 // drawn last
   // Magnified views drawn over the main one before the overlays: the walls, grains and heat map again
   // through their own camera, which frames their part of the scene into `rect`.

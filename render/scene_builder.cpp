@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 
+#include "render/frame_annotations.h"
 #include "render/inset_view.h"
 #include "render/overlay_geometry.h"
 #include "render/wall_mesh.h"
@@ -123,77 +125,6 @@ PixelRect colour_bar_rect(const ViewOptions& o) {
 
 namespace {
 
-const Rgba8 kText{235, 235, 240, 255};
-const Rgba8 kArch{255, 255, 255, 255};
-
-// `over`: some grains are faster than the range (or may be: not known), drawn in its top colour; a
-// triangle on top of the bar says so, as matplotlib's "extend" does.
-void add_colour_bar(const ViewOptions& o, const GrainStyle& style, bool over, RenderScene& rs) {
-  const PixelRect bar = colour_bar_rect(o);
-  const float font = float(overlay_font(o));
-  append_colour_bar(bar, style.colour_map, 64, rs.overlay_triangles);
-  const double cap = over ? 0.9 * font : 0.0;  // px
-  if (over) {
-    const Rgba8 top = to_rgba8(sample_colour_map(style.colour_map, 1.0f));
-    rs.overlay_triangles.push_back({float(bar.x), float(bar.y), top});
-    rs.overlay_triangles.push_back({float(bar.x + bar.width), float(bar.y), top});
-    rs.overlay_triangles.push_back({float(bar.x + 0.5 * bar.width), float(bar.y - cap), top});
-  }
-  rs.labels.push_back({TextLabel::Anchor::Left, float(bar.x), float(bar.y - cap - 2.6 * font), font, kText, "speed"});
-  rs.labels.push_back({TextLabel::Anchor::Left, float(bar.x), float(bar.y - cap - 1.4 * font), font, kText, "m/s"});
-  const ColourRange r = style.speed_range;
-  const std::vector<double> ticks = colour_bar_ticks(r, 5);
-  const double step = ticks.size() > 1 ? ticks[1] - ticks[0] : 1.0;
-  const double tick_len = 0.4 * bar.width;
-  for (double v : ticks) {
-    const double y = bar.y + bar.height * (1 - (v - r.min) / (r.max - r.min));
-    append_rect({bar.x + bar.width, y - 1, tick_len, 2}, kText, rs.overlay_triangles);
-    rs.labels.push_back({TextLabel::Anchor::Left, float(bar.x + bar.width + 1.5 * tick_len), float(y - 0.5 * font),
-                         font, kText, tick_label(v, step)});
-  }
-  if (style.highlight_free_fall) {
-    const double y = bar.y + bar.height + 1.5 * font;
-    append_rect({bar.x, y, bar.width, font}, to_rgba8(style.highlight), rs.overlay_triangles);
-    char text[64];
-    std::snprintf(text, sizeof text, "ε = %g", style.free_fall_epsilon);
-    rs.labels.push_back({TextLabel::Anchor::Left, float(bar.x + bar.width + 0.5 * tick_len), float(y), font, kText,
-                         "free fall"});
-    rs.labels.push_back({TextLabel::Anchor::Left, float(bar.x + bar.width + 0.5 * tick_len), float(y + 1.2 * font),
-                         font, kText, text});
-  }
-}
-
-std::vector<std::string> hud_lines(const SceneGeometry& g, const FrameInfo& f) {
-  std::vector<std::string> lines{g.name};
-  char buf[96];
-  std::snprintf(buf, sizeof buf, "t = %.3f s", f.time);
-  lines.push_back(buf);
-  if (f.grains_in_hopper) {
-    std::snprintf(buf, sizeof buf, "grains in hopper %lld", *f.grains_in_hopper);
-    lines.push_back(buf);
-  }
-  if (f.flow_rate) {
-    std::snprintf(buf, sizeof buf, "flow rate %.4f kg/s", *f.flow_rate);
-    lines.push_back(buf);
-  }
-  if (!f.arch && !f.arch_note.empty()) lines.push_back(f.arch_note);  // why there is no arch
-  return lines;
-}
-
-// The HUD's panel in the top-left corner, px.
-PixelRect hud_rect(const ViewOptions& o, std::size_t lines) {
-  const double font = 1.05 * overlay_font(o), pad = 0.5 * font, line = 1.25 * font;
-  return {pad, pad, 12.5 * font, 2 * pad + line * double(lines)};
-}
-
-void add_hud(const ViewOptions& o, const std::vector<std::string>& lines, RenderScene& rs) {
-  const float font = float(1.05 * overlay_font(o));
-  const double pad = 0.5 * font, line = 1.25 * font;
-  append_rect(hud_rect(o, lines.size()), {0, 0, 0, 150}, rs.overlay_triangles);
-  for (std::size_t i = 0; i < lines.size(); ++i)
-    rs.labels.push_back({TextLabel::Anchor::Left, float(2 * pad), float(2 * pad + line * i), font, kText, lines[i]});
-}
-
 // The pixel rectangle that the corners of `b` project to.
 PixelRect projected(const Camera& c, const Bounds3& b) {
   double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
@@ -211,8 +142,9 @@ bool overlap(const PixelRect& a, const PixelRect& b) {
 }
 
 // The field's texels through the colour map over `range`, translucent so that the grains show through;
-// masked cells (too few samples) marked for hatching.
-HeatMapLayer heat_map_layer(const Grid2D& grid, const Bounds3& bounds, ColourMap map, const ColourRange& range) {
+// masked cells (too few samples) marked for hatching, cells not `shown` left out.
+HeatMapLayer heat_map_layer(const Grid2D& grid, const std::vector<std::uint8_t>& shown, const Bounds3& bounds,
+                            ColourMap map, const ColourRange& range) {
   HeatMapLayer h;
   const float y = float(bounds.lo.y + 1e-3 * bounds.size().y);  // the front of the box
   h.origin = {float(grid.x0), y, float(grid.z0)};
@@ -220,6 +152,9 @@ HeatMapLayer heat_map_layer(const Grid2D& grid, const Bounds3& bounds, ColourMap
   h.edge_v = {0, 0, float(grid.nz * grid.cell)};
   h.nx = grid.nx, h.nz = grid.nz;
   h.texels.resize(std::size_t(grid.nx) * grid.nz * 4);
+  if (!shown.empty() && shown.size() != std::size_t(grid.nx) * grid.nz)
+    throw std::invalid_argument("FrameInfo::heat_map_shown: " + std::to_string(shown.size()) + " flags for " +
+                                std::to_string(grid.nx * grid.nz) + " cells");
   const double span = range.max > range.min ? range.max - range.min : 1.0;
   for (int k = 0; k < grid.nz; ++k)
     for (int i = 0; i < grid.nx; ++i) {
@@ -227,37 +162,13 @@ HeatMapLayer heat_map_layer(const Grid2D& grid, const Bounds3& bounds, ColourMap
       Rgba8 c = to_rgba8(sample_colour_map(map, ok ? std::clamp((grid.at(i, k) - range.min) / span, 0.0, 1.0) : 0),
                          0.62f);
       if (!ok) c.a = kHatchAlpha;
+      if (!shown.empty() && !shown[std::size_t(k) * grid.nx + i]) c.a = 0;
       std::uint8_t* t = &h.texels[(std::size_t(k) * grid.nx + i) * 4];
       t[0] = c.r, t[1] = c.g, t[2] = c.b, t[3] = c.a;
     }
   return h;
 }
 
-// The heat map's horizontal bar below the scene: its title above it, three ticks under it.
-PixelRect heat_bar_rect(const ViewOptions& o, const PixelRect& area) {
-  const double font = overlay_font(o);
-  return {area.x + 0.15 * area.width, o.height - 2.0 * font, 0.7 * area.width, 0.6 * font};
-}
-
-void add_heat_bar(const ViewOptions& o, const PixelRect& area, const FrameInfo& f, RenderScene& rs) {
-  const PixelRect bar = heat_bar_rect(o, area);
-  const float font = float(overlay_font(o)), small = 0.85f * font;
-  append_horizontal_colour_bar(bar, ColourMap::Turbo, 64, rs.overlay_triangles);
-  rs.labels.push_back({TextLabel::Anchor::Left, float(bar.x), float(bar.y - 1.15 * font), font, kText,
-                       f.heat_map_title});
-  const ColourRange r = f.heat_map_range;
-  const double step = 0.5 * (r.max - r.min);
-  for (int k = 0; k < 3; ++k) {
-    const double v = r.min + k * step;
-    const double x = bar.x + bar.width * k / 2.0;
-    append_rect({x - 1, bar.y + bar.height, 2, 0.25 * font}, kText, rs.overlay_triangles);
-    rs.labels.push_back({TextLabel::Anchor::Centre, float(x), float(bar.y + bar.height + 0.3 * font), small, kText,
-                         tick_label(v, std::abs(step) > 0 ? std::abs(step) / 5 : 0.1)});
-  }
-}
-
-// The inset of the outlet region: its camera and rectangle, a frame around it, every arch and the
-// ideal semicircle of radius D0/2, and a legend with h/D0 of each.
 }  // namespace
 
 RenderScene build_render_scene(const SceneGeometry& g, const ViewOptions& o, const FrameInfo& f, double max_speed_m_s) {
@@ -273,14 +184,15 @@ RenderScene build_render_scene(const SceneGeometry& g, const ViewOptions& o, con
     return orbit ? orbit_camera(framed, o.width, o.height, area, o.azimuth_deg, o.elevation_deg, o.fov_deg)
                  : front_view_camera(framed, o.width, o.height, area);
   };
-  if (f.heat_map) area.height -= 3.4 * overlay_font(o);  // the heat map's bar below the scene
+  if (f.heat_map) area.height -= heat_bar_room(o);  // the heat map's bar below the scene
   std::optional<PixelRect> inset;
   if (o.inset && g.outlet_width > 0) inset = inset_rect(g, o, area);
   rs.camera = frame();
   // Where the HUD would cover the scene (a portrait or small frame, a wide hopper), the scene is framed
-  // below it instead.
+  // below it instead. The decision takes the room of the HUD's widest lines, not this frame's, so that
+  // every frame of a run is framed alike.
   const std::vector<std::string> lines = hud_lines(g, f);
-  const PixelRect hud = hud_rect(o, lines.size());
+  const PixelRect hud = hud_layout_rect(o, g, f);
   if (o.hud && overlap(hud, projected(rs.camera, framed)) && area.height > 2 * (hud.y + hud.height)) {
     area.y = hud.y + hud.height, area.height -= area.y;
     rs.camera = frame();
@@ -323,31 +235,11 @@ RenderScene build_render_scene(const SceneGeometry& g, const ViewOptions& o, con
     append_wall_mesh(w, g.bounds, to_camera, WallStyle{}, rs.wall_triangles);
   }
 
-  if (f.heat_map) rs.heat_map = heat_map_layer(*f.heat_map, g.bounds, ColourMap::Turbo, f.heat_map_range);
+  if (f.heat_map)
+    rs.heat_map = heat_map_layer(*f.heat_map, f.heat_map_shown, g.bounds, ColourMap::Turbo, f.heat_map_range);
 
   // The arch in the x–z plane through the centre of the bounds (the axis of a silo).
-  if (f.arch && f.arch->points.size() > 1) {
-    std::vector<PixelPoint> px;
-    const double y = orbit ? 0.0 : g.bounds.centre().y;
-    for (const auto& p : f.arch->points) {
-      const glm::dvec3 q = rs.camera.to_pixel({p.x, y, p.z});
-      px.push_back({q.x, q.y});
-    }
-    const double width = o.contour_width_px > 0 ? o.contour_width_px : std::max(2.0, o.height / 240.0);
-    append_thick_polyline(px, width, f.arch->closed, kArch, rs.overlay_triangles);
-    // Its label above the apex: the name and h/D0 (the apex's height above the outlet).
-    std::size_t apex = 0;
-    for (std::size_t k = 1; k < f.arch->points.size(); ++k)
-      if (f.arch->points[k].z > f.arch->points[apex].z) apex = k;
-    std::string label = f.arch_name;
-    if (g.outlet_width > 0) label += " h = " + tick_label(f.arch->points[apex].z / g.outlet_width, 0.01) + " D0";
-    const float font = float(overlay_font(o));
-    const double lx = px[apex].x, ly = px[apex].y - 1.6 * font;
-    const double w = 0.55 * font * double(label.size()) * 0.9;  // the text's width, about (the label is ASCII)
-    append_rect({lx - 0.5 * w - 0.3 * font, ly - 0.15 * font, w + 0.6 * font, 1.3 * font}, {0, 0, 0, 140},
-                rs.overlay_triangles);  // a backing, so that it reads over the grains
-    rs.labels.push_back({TextLabel::Anchor::Centre, float(lx), float(ly), font, kArch, label});
-  }
+  add_arch(g, o, f, orbit ? 0.0 : g.bounds.centre().y, rs);
   if (inset) add_inset(g, o, *inset, f, rs);
   if (o.colour_bar)
     add_colour_bar(o, rs.grains, !(max_speed_m_s >= 0) || max_speed_m_s > rs.grains.speed_range.max, rs);

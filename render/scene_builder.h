@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -74,18 +75,25 @@ struct FrameInfo {
   double time = 0;           // s
   bool outlet_open = false;  // the run's outlet: its gate is drawn only while closed
   std::optional<long long> grains_in_hopper;
-  std::optional<double> flow_rate;           // kg/s
-  std::optional<Polyline> arch;              // statistical free-fall arch, x–z, m
-  std::string arch_name = "free-fall arch";  // its label, with its height h/D0
-  // Every arch definition found (name, contour), for the inset.
+  std::optional<double> flow_rate;            // kg/s
+  std::optional<Polyline> arch;               // a statistical arch, x–z, m
+  std::string arch_definition = "free-fall";  // its definition: its colour (arch_colour) and label with h/D0
+  // Every arch definition found (definition, contour), for the inset.
   std::vector<std::pair<std::string, Polyline>> arches;
   std::string arch_note;  // a HUD line where there is no arch: why there is none yet
   // A field drawn semi-transparent over the grains through the turbo map over heat_map_range, cells
   // with too few samples hatched, with a colour bar of its own titled heat_map_title (name and unit).
+  // heat_map_shown (one flag per cell, or empty: all) leaves out the cells outside the region that the
+  // field describes (above the bed: the recycled grains' rain).
   std::optional<Grid2D> heat_map;
+  std::vector<std::uint8_t> heat_map_shown;
   std::string heat_map_title;
   ColourRange heat_map_range{0, 1};
 };
+
+// The colour of an arch definition ("free-fall", "contact-number", "velocity"; another: grey), the same
+// in the frame, the inset and its legend.
+Rgba8 arch_colour(const std::string& definition);
 
 // The frame width, px, at which a front view of the framed part of `geometry` (the region, or all of
 // it) fills `options.height` with the colour bar's strip beside it: the "fit the scene" frame of

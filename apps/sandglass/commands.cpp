@@ -297,7 +297,8 @@ int run_command(const RunArgs& given) {
               sim.thread_tuner() ? " (fewer while other processes hold cores)" : "", out.c_str());
 
   if (!rs.resume) start_from_checkpoint(rs, sim, {});  // --from: before the first snapshot
-  RunOutput output(out, sim, a.snapshots, 0, rs.resume);
+  // The snapshots record the frames' colour range where one was given, so that render draws them alike.
+  RunOutput output(out, sim, a.snapshots, 0, rs.resume, frame_speed_range(a.view));
   if (rs.resume) start_from_checkpoint(rs, sim, {&output});
   RunCheckpoints checkpoints(rs, sim, {&output});
   const std::uint64_t first_step = sim.steps();  // a resumed or continued run starts past 0

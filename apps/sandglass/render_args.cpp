@@ -152,6 +152,12 @@ render::ViewOptions view_options(const RenderArgs& a) {
   return v;
 }
 
+std::optional<std::pair<double, double>> frame_speed_range(const RenderArgs& a) {
+  const std::optional<render::ColourRange> r = view_options(a).speed_range;
+  if (!r) return std::nullopt;
+  return std::pair{r->min, r->max};
+}
+
 RenderSession open_render_session(const RenderArgs& a, int cuda_device) {
   RenderSession s;
   render::GlContextRequest request;

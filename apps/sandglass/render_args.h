@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "core/sim/simulation.h"
 #include "render/gl/frame_readback.h"
@@ -46,6 +47,9 @@ void add_readback_option(CLI::App* cmd, RenderArgs& args);
 render::ViewOptions view_options(const RenderArgs& args);
 // The same, with an automatic width fitted to the scene (render::fitted_width).
 render::ViewOptions view_options(const RenderArgs& args, const render::SceneGeometry& geometry);
+// The --speed-range of the flags, m/s (none: the automatic range), for the snapshots of a run that draws
+// frames: they record it, so that `sandglass render` colours them as the frames.
+std::optional<std::pair<double, double>> frame_speed_range(const RenderArgs& args);
 // "1920x1080" → width, height; throws std::invalid_argument naming --size.
 void parse_size(const std::string& text, int& width, int& height);
 

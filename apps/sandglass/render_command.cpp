@@ -14,8 +14,9 @@
 #include <optional>
 #include <stdexcept>
 
+#include "apps/sandglass/snapshot_drawing.h"
 #include "core/io/vtu_writer.h"
-#include "core/scene/scene_loader.h"
+#include "core/state/drawn_free_fall.h"
 #include "core/stats/fields_file.h"
 #include "gui/frame_overlays.h"
 #include "render/synthetic_grains.h"
@@ -36,7 +37,9 @@ void add_render_command_options(CLI::App& cmd, RenderCommandArgs& a) {
             return ext == ".png" ? std::string() : "\"" + path + "\": render writes PNG only; name the file *.png";
           },
           "FILE.png"));
-  cmd.add_option("--scene", a.scene, "Scene file for the walls and framing (default: none, frame the grains)")
+  cmd.add_option(
+         "--scene", a.scene,
+         "The run's scene file (default: the scene the snapshot carries; needed only for a snapshot without one)")
       ->check(CLI::ExistingFile);
   add_render_options(&cmd, a.view, true);
   cmd.add_option("--fields", a.fields,
@@ -71,23 +74,23 @@ void check_drawable(const ParticleState& s, const std::string& path) {
 int render_command(const RenderCommandArgs& a) {
   view_options(a.view);  // the flags' mistakes before the snapshot is read
   double time = 0;
-  const ParticleState state = read_vtu(a.snapshot, &time);
+  SnapshotExtras extras;
+  const ParticleState state = read_vtu(a.snapshot, &time, &extras);
   check_drawable(state, a.snapshot);
+  SnapshotDrawing drawing = snapshot_drawing(a.snapshot, a.scene, state, extras);
+  for (const auto& w : drawing.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  const Scene& scene = drawing.scene;
   std::vector<GrainInstance> grains(state.size());
-  Scene scene;
-  if (!a.scene.empty()) {
-    LoadedScene ls = load_scene_file(a.scene);
-    for (const auto& w : ls.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-    scene = std::move(ls.scene);
-  } else {
-    scene.name = std::filesystem::path(a.snapshot).stem().string();  // the HUD's title
-  }
   pack_grain_instances(make_host_view(state), scene.gravity, grains.data());
-  const render::SceneGeometry geometry = render::scene_geometry(scene, grains.data(), grains.size());
+  // The run's free-fall flags (the rule of grain_instance.h, at the run's ε), where the snapshot has them.
+  for (std::size_t i = 0; i < extras.free_fall.size(); ++i)
+    grains[i].free_fall_deviation = extras.free_fall[i] ? 0.0f : float(kNotFalling);
+  // A hopper or silo is framed by its walls, as the run's frames are; other scenes by the grains too.
+  const render::SceneGeometry geometry = scene.hopper ? render::scene_geometry(scene)
+                                                      : render::scene_geometry(scene, grains.data(), grains.size());
   render::ViewOptions view = view_options(a.view, geometry);
-  // A snapshot carries no forces: no grain can be marked as free-falling, so no legend says so.
-  view.highlight_free_fall = std::any_of(grains.begin(), grains.end(),
-                                         [](const GrainInstance& q) { return std::isfinite(q.free_fall_deviation); });
+  if (!view.speed_range) view.speed_range = drawing.speed_range;  // the run's frames' --speed-range
+  view.highlight_free_fall = !extras.free_fall.empty();           // no flags: no grain can be marked
 
   RenderSession session = open_render_session(a.view);
   render::FrameInfo info;
@@ -105,11 +108,13 @@ int render_command(const RenderCommandArgs& a) {
                            : a.heat_field == "vx"     ? FieldKind::HorizontalVelocity
                                                       : FieldKind::FreeFall;
     info.heat_map = read_field_grid(fields, kind, scene.statistics.epsilon, scene.statistics.min_samples);
+    info.heat_map_shown = gui::bed_cells(read_field_grid(fields, FieldKind::Contacts, scene.statistics.epsilon,
+                                                         scene.statistics.min_samples));
     info.heat_map_title = gui::field_title(kind);
     info.heat_map_range = gui::field_range(kind, scene);
   }
-  // A snapshot does not record the outlet: the scene's schedule says whether it was open then.
-  info.outlet_open = scene.hopper && time >= scene.hopper->settle_time;
+  // The outlet as the snapshot records it, else as the scene's schedule has it.
+  info.outlet_open = drawing.outlet_open.value_or(scene.hopper && time >= scene.hopper->settle_time);
   session.renderer->upload_instances(grains.data(), grains.size());
   session.renderer->draw(render::build_render_scene(geometry, view, info,
                                                     render::max_speed(grains.data(), grains.size())),

@@ -6,6 +6,8 @@
 #include "core/io/byte_stream.h"
 #include "core/io/particles_csv.h"
 #include "core/sim/instability_output.h"
+#include "core/sim/snapshot_scene.h"
+#include "core/state/drawn_free_fall.h"
 #include "core/stats/arch.h"
 
 #include <cmath>
@@ -25,8 +27,9 @@ std::string timeseries_csv(const std::vector<TimeSeriesRow>& rows) {
   return out;
 }
 
-RunOutput::RunOutput(const std::string& dir, Simulation& sim, bool snapshots, int replica, bool resuming)
-    : dir_(dir), sim_(sim), replica_(replica) {
+RunOutput::RunOutput(const std::string& dir, Simulation& sim, bool snapshots, int replica, bool resuming,
+                     std::optional<std::pair<double, double>> frame_speed_range)
+    : dir_(dir), sim_(sim), replica_(replica), frame_speed_range_(frame_speed_range) {
   ensure_directory(dir_);
   if (!snapshots || sim.scene(replica).snapshot_every <= 0) return;
   ensure_directory(dir_ + "/snapshots");
@@ -62,7 +65,13 @@ void RunOutput::restore_state(ByteReader& in) {
 void RunOutput::write_snapshot(double time, const ParticleView& v) {
   char name[64];
   std::snprintf(name, sizeof name, "snapshot_%06d.vtu", snapshot_index_++);
-  write_vtu(dir_ + "/snapshots/" + name, v, time);
+  // What a picture of it needs: the grains drawn as free-falling, and the scene as it stands now.
+  const Scene& scene = sim_.scene(replica_);
+  SnapshotExtras extras;
+  extras.free_fall = drawn_free_fall_flags(v, {scene.gravity.x, scene.gravity.y, scene.gravity.z},
+                                           scene.statistics.epsilon);
+  add_snapshot_scene(snapshot_scene(scene, sim_.outlet_open(), frame_speed_range_), extras);
+  write_vtu(dir_ + "/snapshots/" + name, v, time, extras);
   pvd_.add(time, std::string("snapshots/") + name);
   last_snapshot_time_ = time;
   pvd_.write(dir_ + "/snapshots.pvd");

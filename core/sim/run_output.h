@@ -5,7 +5,9 @@
 // folder (core/sim/replica_output.h).
 #pragma once
 
+#include <optional>
 #include <string>
+#include <utility>
 
 #include "core/io/vtu_writer.h"
 #include "core/sim/run_summary.h"
@@ -17,8 +19,11 @@ class RunOutput {
  public:
   // Creates the folder, hooks snapshot writing into `sim` and, unless `resuming`, writes the snapshot
   // of replica `replica` as it is now (t = 0, or the time a run from a checkpoint starts at). A
-  // resuming output gets its snapshot list from restore_state() instead.
-  RunOutput(const std::string& dir, Simulation& sim, bool snapshots, int replica = 0, bool resuming = false);
+  // resuming output gets its snapshot list from restore_state() instead. Each snapshot carries the
+  // grains' free-fall flags and the scene (core/sim/snapshot_scene.h), with `frame_speed_range` (m/s),
+  // the colour range of the run's frames where it was given.
+  RunOutput(const std::string& dir, Simulation& sim, bool snapshots, int replica = 0, bool resuming = false,
+            std::optional<std::pair<double, double>> frame_speed_range = std::nullopt);
 
   // The snapshot list and count, for checkpoints: a resumed run appends to the same snapshots.pvd.
   void save_state(ByteWriter& out) const;
@@ -41,7 +46,8 @@ class RunOutput {
   PvdCollection pvd_;
   int snapshot_index_ = 0;
   bool snapshots_ = false;
-  double last_snapshot_time_ = -1;  // s
+  double last_snapshot_time_ = -1;                              // s
+  std::optional<std::pair<double, double>> frame_speed_range_;  // m/s
 };
 
 std::string timeseries_csv(const std::vector<TimeSeriesRow>& rows);

@@ -7,6 +7,7 @@
 #include "render/gl/gl_uniforms.h"
 #include "render/gl/shaders.h"
 #include "render/gl/text_pass.h"
+#include "render/overlay_geometry.h"
 
 namespace sg::render {
 
@@ -239,15 +240,19 @@ void GlRenderer::draw_overlay(const RenderScene& s) {
   gl_.UseProgram(overlay_program_);
   gl_.Uniform2f(uniform(gl_, overlay_program_, "u_size"), float(s.width), float(s.height));
   gl_.Uniform1i(uniform(gl_, overlay_program_, "u_textured"), 0);
-  if (!s.overlay_triangles.empty()) {
+  // The overlay's triangles, then the panels behind the text as two triangles each.
+  std::vector<OverlayVertex>& overlay = overlay_scratch_;
+  overlay.assign(s.overlay_triangles.begin(), s.overlay_triangles.end());
+  for (const TextPanel& p : s.panels) append_rect(p.rect, p.colour, overlay);
+  if (!overlay.empty()) {
     gl_.BindVertexArray(overlay_vao_);
-    if (!same_vertices(overlay_uploaded_, s.overlay_triangles)) {  // colour bar, HUD panel: mostly the same
+    if (!same_vertices(overlay_uploaded_, overlay)) {  // colour bar, HUD panel: mostly the same
       gl_.BindBuffer(GL_ARRAY_BUFFER, overlay_vbo_);
-      gl_.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(s.overlay_triangles.size() * sizeof(OverlayVertex)),
-                     s.overlay_triangles.data(), GL_DYNAMIC_DRAW);
-      overlay_uploaded_ = s.overlay_triangles;
+      gl_.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(overlay.size() * sizeof(OverlayVertex)), overlay.data(),
+                     GL_DYNAMIC_DRAW);
+      overlay_uploaded_ = overlay;
     }
-    gl_.DrawArrays(GL_TRIANGLES, 0, GLsizei(s.overlay_triangles.size()));
+    gl_.DrawArrays(GL_TRIANGLES, 0, GLsizei(overlay.size()));
   }
   text_->draw(s.labels, s.width, s.height, overlay_program_);
   gl_.Disable(GL_BLEND);

@@ -82,6 +82,7 @@ class GlRenderer {
   // What the wall and overlay buffers hold: uploaded again only when a frame's triangles differ.
   std::vector<MeshVertex> walls_uploaded_;
   std::vector<OverlayVertex> overlay_uploaded_;
+  std::vector<OverlayVertex> overlay_scratch_;  // this frame's overlay triangles and panels
   GLuint colour_map_texture_ = 0, heat_texture_ = 0;
   int colour_map_loaded_ = -1;  // ColourMap in the texture
   // Multisampled framebuffer drawn into, the single-sampled one it resolves to (for present()), and the

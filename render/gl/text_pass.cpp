@@ -1,5 +1,7 @@
 #include "render/gl/text_pass.h"
 
+#include "render/text_metrics.h"
+
 #include <imgui.h>
 
 #include <algorithm>
@@ -10,11 +12,6 @@
 #include <fstream>
 
 namespace sg::render {
-
-// Latin-1 (±, °, ², ³), Greek (ε, ρ, μ) and general punctuation (–, —, …, ′); 0-terminated pairs.
-const ImWchar kGlyphRanges[] = {0x0020, 0x00FF, 0x0370, 0x03FF, 0x2010, 0x2044, 0x2212, 0x2212, 0};
-
-const char* TextPass::font_path() { return "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf"; }
 
 TextPass::TextPass(const GlApi& gl) : gl_(gl) {
   imgui_ = ImGui::CreateContext();
@@ -44,20 +41,17 @@ TextPass::~TextPass() {
   ImGui::DestroyContext(imgui_);
 }
 
-void TextPass::bake_font(float pixels) {
+void TextPass::bake_fonts(const std::vector<float>& sizes) {
   ImGuiIO& io = ImGui::GetIO();
   io.Fonts->Clear();
-  ImFontConfig config;
-  config.OversampleH = 2;
-  if (std::ifstream(font_path()).good()) {
-    io.Fonts->AddFontFromFileTTF(font_path(), pixels, &config, kGlyphRanges);
-  } else {
+  if (!std::ifstream(font_path()).good()) {
     static bool warned = false;
-    if (!warned) std::fprintf(stderr, "warning: %s is missing (install fonts-dejavu-core); using ImGui's built-in font\n", font_path());
+    if (!warned)
+      std::fprintf(stderr, "warning: %s is missing (install fonts-dejavu-core); using ImGui's built-in font\n",
+                   font_path());
     warned = true;
-    config.SizePixels = pixels;
-    io.Fonts->AddFontDefault(&config);
   }
+  for (float px : sizes) add_renderer_font(*io.Fonts, px);
   unsigned char* texels = nullptr;
   int w = 0, h = 0;
   io.Fonts->GetTexDataAsRGBA32(&texels, &w, &h);
@@ -68,30 +62,34 @@ void TextPass::bake_font(float pixels) {
   gl_.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
   gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, texels);
   io.Fonts->SetTexID(reinterpret_cast<ImTextureID>(static_cast<std::uintptr_t>(font_texture_)));
-  baked_size_ = pixels;
+  baked_sizes_ = sizes;
 }
 
 void TextPass::draw(const std::vector<TextLabel>& labels, int width, int height, GLuint program) {
   if (labels.empty()) return;
   ImGui::SetCurrentContext(imgui_);
-  float largest = 0;
-  for (const auto& l : labels) largest = std::max(largest, l.size);
-  largest = std::round(largest);
-  if (largest != baked_size_) bake_font(largest);
+  // One font per size in whole pixels, so that small text is drawn from its own glyphs, not a larger
+  // font's scaled down (blurred); baked again only when the frame's sizes change.
+  std::vector<float> sizes;
+  for (const auto& l : labels) sizes.push_back(std::round(l.size));
+  std::sort(sizes.begin(), sizes.end());
+  sizes.erase(std::unique(sizes.begin(), sizes.end()), sizes.end());
+  if (sizes != baked_sizes_) bake_fonts(sizes);
 
   ImGuiIO& io = ImGui::GetIO();
   io.DisplaySize = ImVec2(float(width), float(height));
   io.DeltaTime = 1.0f / 60.0f;
   ImGui::NewFrame();
   ImDrawList* list = ImGui::GetForegroundDrawList();
-  ImFont* font = io.Fonts->Fonts[0];
   for (const auto& l : labels) {
+    const auto it = std::lower_bound(baked_sizes_.begin(), baked_sizes_.end(), std::round(l.size));
+    ImFont* font = io.Fonts->Fonts[int(it - baked_sizes_.begin())];
     const ImVec2 size = font->CalcTextSizeA(l.size, 1e9f, 0, l.text.c_str());
     float x = l.x;
     if (l.anchor == TextLabel::Anchor::Right) x -= size.x;
     if (l.anchor == TextLabel::Anchor::Centre) x -= 0.5f * size.x;
-    list->AddText(font, l.size, ImVec2(std::round(x), std::round(l.y)), IM_COL32(l.colour.r, l.colour.g, l.colour.b, l.colour.a),
-                  l.text.c_str());
+    list->AddText(font, l.size, ImVec2(std::round(x), std::round(l.y)),
+                  IM_COL32(l.colour.r, l.colour.g, l.colour.b, l.colour.a), l.text.c_str());
   }
   ImGui::Render();
   const ImDrawData* data = ImGui::GetDrawData();
@@ -106,7 +104,8 @@ void TextPass::draw(const std::vector<TextLabel>& labels, int width, int height,
   gl_.Enable(GL_SCISSOR_TEST);
   for (int n = 0; n < data->CmdListsCount; ++n) {
     const ImDrawList* cmds = data->CmdLists[n];
-    gl_.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(cmds->VtxBuffer.Size * sizeof(ImDrawVert)), cmds->VtxBuffer.Data, GL_STREAM_DRAW);
+    gl_.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(cmds->VtxBuffer.Size * sizeof(ImDrawVert)), cmds->VtxBuffer.Data,
+                   GL_STREAM_DRAW);
     gl_.BufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(cmds->IdxBuffer.Size * sizeof(ImDrawIdx)), cmds->IdxBuffer.Data,
                    GL_STREAM_DRAW);
     for (const ImDrawCmd& cmd : cmds->CmdBuffer) {
@@ -115,7 +114,8 @@ void TextPass::draw(const std::vector<TextLabel>& labels, int width, int height,
       if (x1 <= x0 || y1 <= y0) continue;
       gl_.Scissor(x0, height - y1, x1 - x0, y1 - y0);
       gl_.BindTexture(GL_TEXTURE_2D, GLuint(reinterpret_cast<std::uintptr_t>(cmd.GetTexID())));
-      gl_.DrawElements(GL_TRIANGLES, GLsizei(cmd.ElemCount), sizeof(ImDrawIdx) == 2 ? GL_UNSIGNED_SHORT : GL_UNSIGNED_INT,
+      gl_.DrawElements(GL_TRIANGLES, GLsizei(cmd.ElemCount),
+                       sizeof(ImDrawIdx) == 2 ? GL_UNSIGNED_SHORT : GL_UNSIGNED_INT,
                        reinterpret_cast<void*>(cmd.IdxOffset * sizeof(ImDrawIdx)));
     }
   }

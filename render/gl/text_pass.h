@@ -1,6 +1,6 @@
 // Text for the HUD and the colour bar: Dear ImGui lays out the glyphs (font atlas and draw lists)
 // and this pass draws its draw data with the overlay program. The font is DejaVu Sans from Debian's
-// fonts-dejavu-core, baked at the frame's label size.
+// fonts-dejavu-core (render/text_metrics.h), baked at each of the frame's label sizes.
 #pragma once
 
 #include <string>
@@ -21,15 +21,13 @@ class TextPass {
   // state; this pass sets u_textured itself) into a `width` × `height` framebuffer.
   void draw(const std::vector<TextLabel>& labels, int width, int height, GLuint program);
 
-  static const char* font_path();
-
  private:
-  void bake_font(float pixels);
+  void bake_fonts(const std::vector<float>& sizes);  // px, ascending
 
   const GlApi& gl_;
   ImGuiContext* imgui_ = nullptr;
   GLuint font_texture_ = 0, vao_ = 0, vbo_ = 0, ibo_ = 0;
-  float baked_size_ = 0;  // px
+  std::vector<float> baked_sizes_;  // px, ascending: io.Fonts->Fonts in this order
 };
 
 }  // namespace sg::render

@@ -11,6 +11,7 @@
 #include "render/image.h"
 #include "render/scene_builder.h"
 #include "support/cli.h"
+#include "support/image_compare.h"
 #include "support/paths.h"
 
 namespace sg {
@@ -120,6 +121,70 @@ TEST(RenderCli, TheColourRangeIsTheSameInEveryFrameOfARun) {
   for (int y = int(bar.y); y < 240; ++y)
     for (int x = int(bar.x) - 1; x < 320; ++x) differ += std::memcmp(first.at(x, y), last.at(x, y), 3) != 0;
   EXPECT_EQ(differ, 0) << "the colour bar changed between t = 0 and t = 0.3 s";
+}
+
+// A snapshot carries its scene, its outlet and the run's colours: drawn alone, it is the run's frame.
+TEST(RenderCli, ASnapshotIsDrawnAsTheRunsFrameOfThatTime) {
+  std::string why;
+  if (!gl_works(&why)) GTEST_SKIP() << "no OpenGL platform: " << why;
+  const std::string dir = test::fresh_temp_dir("render_cli_as_run");
+  const std::string scene = test::source_dir() + "/tests/data/scenes/small_hopper.toml";
+  const test::CliResult r = test::run_sandglass("run " + scene + " --time 0.02 --out " + dir + "/out --frames " + dir +
+                                                "/frames --every 0.02 --size 200x150 --no-hud --threads 1");
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (const auto& [snapshot, frame] :
+       {std::pair{"snapshot_000000", "frame_000000"}, {"snapshot_000001", "frame_000001"}}) {
+    const std::string png = dir + "/" + snapshot + ".png";
+    const test::CliResult s = test::run_sandglass("render " + dir + "/out/snapshots/" + snapshot + ".vtu -o " + png +
+                                                  " --size 200x150 --no-hud");
+    ASSERT_EQ(s.code, 0) << s.output;
+    EXPECT_EQ(s.output.find("warning"), std::string::npos) << s.output;
+    const test::ImageDifference d = test::compare_images(render::read_png(dir + "/frames/" + frame + ".png"),
+                                                         render::read_png(png), test::ImageTolerance{});
+    EXPECT_TRUE(d.within(test::ImageTolerance{})) << snapshot << " against the run's " << frame << ": " << d.describe();
+  }
+}
+
+// A scene that is not the snapshot's is refused, not drawn around its grains; a snapshot of an older
+// sandglass (no scene, no free-fall flags) is drawn with what there is, and says what it lacks.
+TEST(RenderCli, AnotherScenesWallsAreRefusedAndAnOlderSnapshotSaysWhatItLacks) {
+  std::string why;
+  if (!gl_works(&why)) GTEST_SKIP() << "no OpenGL platform: " << why;
+  const std::string dir = test::fresh_temp_dir("render_cli_scene_check");
+  const std::string hopper = test::source_dir() + "/tests/data/scenes/small_hopper.toml";
+  const std::string silo = test::source_dir() + "/tests/data/scenes/small_silo.toml";
+  ASSERT_EQ(test::run_sandglass("run " + hopper + " --time 0.001 --out " + dir + "/out --threads 1").code, 0);
+  const std::string snap = dir + "/out/snapshots/snapshot_000000.vtu";
+  const std::string render = "render " + snap + " --size 160x120 -o " + dir;
+  const test::CliResult wrong = test::run_sandglass(render + "/silo.png --scene " + silo);
+  EXPECT_EQ(wrong.code, 1) << wrong.output;
+  EXPECT_NE(wrong.output.find("--scene " + silo + " (a silo \"small_silo\""), std::string::npos) << wrong.output;
+  EXPECT_NE(wrong.output.find("is not the scene of " + snap + " (a quasi-2D hopper \"small_hopper\""),
+            std::string::npos)
+      << wrong.output;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/silo.png"));
+  EXPECT_EQ(test::run_sandglass(render + "/same.png --scene " + hopper).code, 0);  // its own scene is fine
+
+  // The same grains as an older sandglass wrote them: the grains alone.
+  SnapshotExtras extras;
+  const ParticleState grains = read_vtu(snap, nullptr, &extras);
+  EXPECT_EQ(extras.free_fall.size(), grains.size());
+  const std::string old = dir + "/old.vtu";
+  write_vtu(old, make_host_view(grains), 0.0);
+  const test::CliResult plain = test::run_sandglass("render " + old + " --size 160x120 -o " + dir + "/old.png");
+  EXPECT_EQ(plain.code, 0) << plain.output;
+  EXPECT_NE(plain.output.find("warning: " + old + " carries no scene (written by an older sandglass): no walls"),
+            std::string::npos)
+      << plain.output;
+  EXPECT_NE(plain.output.find("no grain is marked as free-falling"), std::string::npos) << plain.output;
+  const test::CliResult old_silo = test::run_sandglass("render " + old + " --size 160x120 -o " + dir +
+                                                       "/old_silo.png --scene " + silo);
+  EXPECT_EQ(old_silo.code, 1) << old_silo.output;
+  EXPECT_NE(old_silo.output.find("does not fit " + old), std::string::npos) << old_silo.output;
+  const test::CliResult old_hopper = test::run_sandglass("render " + old + " --size 160x120 -o " + dir +
+                                                         "/old_hopper.png --scene " + hopper);
+  EXPECT_EQ(old_hopper.code, 0) << old_hopper.output;
+  EXPECT_NE(old_hopper.output.find("drawn in the walls of " + hopper), std::string::npos) << old_hopper.output;
 }
 
 // Grains that cannot be drawn are refused by name before any OpenGL is set up (so this runs anywhere).

@@ -110,8 +110,9 @@ TEST(SceneBuilder, ArchIsProjectedOntoTheFrameAndTheColourBarUsesTheRange) {
   f.arch = arch;
   const RenderScene without = build_render_scene(g, o, FrameInfo{}, 0.8);
   const RenderScene with = build_render_scene(g, o, f, 0.8);
-  // The polyline (2 segments, 2 triangles each) and the backing of its label (2 triangles).
-  EXPECT_EQ(with.overlay_triangles.size() - without.overlay_triangles.size(), 2 * 2 * 3u + 6u);
+  // The polyline (2 segments, 2 triangles each) and the backing of its label (a panel).
+  EXPECT_EQ(with.overlay_triangles.size() - without.overlay_triangles.size(), 2 * 2 * 3u);
+  EXPECT_EQ(with.panels.size() - without.panels.size(), 1u);
   EXPECT_TRUE(with.camera.orthographic);
   // Auto: a round number above √(2 g D0) = 0.69 m/s, whatever the frame's fastest grain.
   EXPECT_DOUBLE_EQ(with.grains.speed_range.max, auto_range(std::sqrt(2 * 9.81 * 0.024)).max);

@@ -3,6 +3,7 @@
 // The per-grain formulas are those of core/stats/grain_sample.h, shared with the host accumulators.
 #include "core/backend/cuda/kernels.cuh"
 #include "core/physics/sphere.h"
+#include "core/state/drawn_free_fall.h"
 
 namespace sg::cuda {
 
@@ -24,9 +25,11 @@ __global__ void pack_instances_kernel(Grains<Real> g, GrainInstance* dst, Vec3<d
   if (i >= g.n) return;
   // read 11 words, write 8 floats (MEM: 32 bytes out)
   const GrainSample s = sample_of(g, i);
-  dst[i] = GrainInstance{
-      float(s.x),  float(s.y),  float(s.z),  float(s.radius),
-      float(s.vx), float(s.vy), float(s.vz), g_norm > 0 ? float(free_fall_deviation(s, gravity, g_norm)) : 0.0f};
+  const double speed2 = s.vx * s.vx + s.vy * s.vy + s.vz * s.vz;
+  const double drawn =
+      g_norm > 0 ? drawn_free_fall_deviation(free_fall_deviation(s, gravity, g_norm), speed2, s.radius, g_norm) : 0.0;
+  dst[i] = GrainInstance{float(s.x),  float(s.y),  float(s.z),  float(s.radius),
+                         float(s.vx), float(s.vy), float(s.vz), float(drawn)};
 }
 
 // Block c: chunk c of the segments, a tree reduction in shared memory: a fixed order, hence the same
