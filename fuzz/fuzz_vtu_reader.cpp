@@ -19,7 +19,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   try {
     double time = 0;
-    sg::read_vtu(path, &time);
+    sg::SnapshotExtras extras;  // the optional arrays too: free_fall and the field data
+    sg::read_vtu(path, &time, &extras);
   } catch (const std::runtime_error&) {
     // refused with its reason
   }

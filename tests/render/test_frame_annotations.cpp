@@ -195,6 +195,40 @@ TEST(FrameAnnotations, ClippingAPolylineKeepsThePartsInside) {
   EXPECT_TRUE(clip_polyline({{20, 20}, {30, 30}}, r).empty());
 }
 
+// A narrow portrait frame (the small hopper at --size auto:720 is 350 px wide): the heat map's bar
+// text at the overlay font, the smallest the frame uses, each label apart from the others and inside.
+TEST(FrameAnnotations, TheHeatMapBarIsReadableInANarrowFrame) {
+  const SceneGeometry g = default_hopper();
+  ViewOptions o;
+  o.width = 350, o.height = 720;
+  FrameInfo f;
+  Grid2D grid;
+  grid.x0 = -0.02, grid.z0 = 0, grid.cell = 0.01, grid.nx = 4, grid.nz = 2;
+  grid.value.assign(8, 0.5);
+  grid.valid.assign(8, 1);
+  f.heat_map = grid;
+  f.heat_map_title = "free-fall fraction";
+  const RenderScene rs = build_render_scene(g, o, f, 0.5);
+  std::vector<const TextLabel*> bar;
+  for (const TextLabel& l : rs.labels)
+    if (l.text == "free-fall fraction" || l.text == "0.0" || l.text == "0.5" || l.text == "1.0") bar.push_back(&l);
+  ASSERT_EQ(bar.size(), 4u);
+  for (std::size_t a = 0; a < bar.size(); ++a) {
+    const TextLabel& l = *bar[a];
+    EXPECT_GE(l.size, overlay_font(o) - 1e-6) << l.text;
+    const double w = text_width(l.text, l.size), x0 = l.anchor == TextLabel::Anchor::Centre ? l.x - 0.5 * w : l.x;
+    EXPECT_GE(x0, 0) << l.text;
+    EXPECT_LE(x0 + w, o.width) << l.text;
+    EXPECT_LE(l.y + l.size, o.height) << l.text;
+    for (std::size_t b = a + 1; b < bar.size(); ++b) {
+      const TextLabel& m = *bar[b];
+      const double v = text_width(m.text, m.size), y0 = m.anchor == TextLabel::Anchor::Centre ? m.x - 0.5 * v : m.x;
+      const bool apart = x0 + w <= y0 || y0 + v <= x0 || l.y + l.size <= m.y || m.y + m.size <= l.y;
+      EXPECT_TRUE(apart) << "\"" << l.text << "\" overlaps \"" << m.text << "\"";
+    }
+  }
+}
+
 TEST(FrameAnnotations, CellsOutsideTheShownRegionAreLeftOutOfTheHeatMap) {
   const SceneGeometry g = default_hopper();
   FrameInfo f;

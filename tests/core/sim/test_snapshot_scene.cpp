@@ -2,6 +2,8 @@
 // the run had it, absent from an older snapshot, refused where it is damaged.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "core/scene/hopper_builder.h"
 #include "core/sim/snapshot_scene.h"
 
@@ -60,7 +62,9 @@ TEST(SnapshotScene, AnOlderSnapshotCarriesNoneAndADamagedOneIsRefused) {
   add_snapshot_scene(snapshot_scene(hopper_scene(), false), full);
   for (const char* dropped : {"Gravity", "Statistics", "OutletWall", "SceneName"}) {
     SnapshotExtras e = full;
-    std::erase_if(e.field_data, [&](const VtuFieldArray& f) { return f.name == dropped; });
+    e.field_data.erase(std::remove_if(e.field_data.begin(), e.field_data.end(),
+                                      [&](const VtuFieldArray& f) { return f.name == dropped; }),
+                       e.field_data.end());
     try {
       snapshot_scene_from(e, "cut.vtu");
       ADD_FAILURE() << "no " << dropped << " was accepted";
