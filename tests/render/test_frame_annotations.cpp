@@ -88,15 +88,15 @@ TEST(FrameAnnotations, TheHudAndTheInsetLegendAreAsWideAsTheirText) {
 
 TEST(FrameAnnotations, EveryFrameOfARunIsFramedAlikeWhateverItsHudSays) {
   const SceneGeometry g = default_hopper();
-  // Before the statistics: no flow rate, a note on the arch; later: a flow rate and an arch.
+  // The discharge before the statistics have an arch: a note on it (5 lines); later the arch (4 lines).
   FrameInfo early;
-  early.time = 0.0, early.grains_in_hopper = 3000;
-  early.arch_note = "free-fall arch: from 0.3 s after opening";
+  early.time = 0.5, early.grains_in_hopper = 2990, early.flow_rate = 0.1;
+  early.arch_note = "free-fall arch: none yet (12 samples)";
   FrameInfo late;
   late.time = 1.8, late.grains_in_hopper = 2980, late.flow_rate = 0.0987;
   late.arch = semicircle_arch(g.outlet_width, 0.54);
   late.arches = {{"free-fall", *late.arch}};
-  for (const auto& [w, h] : {std::pair{1920, 1080}, {1280, 720}, {454, 720}, {800, 600}}) {
+  for (const auto& [w, h] : {std::pair{1920, 1080}, {1280, 720}, {454, 720}, {800, 600}, {1024, 768}, {640, 360}}) {
     ViewOptions o;
     o.width = w, o.height = h, o.inset = true;
     const RenderScene a = build_render_scene(g, o, early, 0.1), b = build_render_scene(g, o, late, 1.2);
