@@ -72,7 +72,7 @@ class GuiCli : public test::TempDirTest {};
 TEST_F(GuiCli, ScriptedSessionUnderXvfbPlaysTogglesPicksAndScreenshots) {
   if (test::run_shell("command -v xvfb-run && command -v Xvfb").code != 0) GTEST_SKIP() << "xvfb-run / Xvfb not installed (xvfb, xauth)";
   const std::string a = path("no_highlight.png"), b = path("highlight.png"), c = path("picked.png");
-  const std::string script = "speed 50; play 400; set free-fall off; frames 1; screenshot " + a +
+  const std::string script = "speed 50; play 1000; set free-fall off; frames 1; screenshot " + a +
                              "; toggle free-fall; frames 1; screenshot " + b + "; click-grain 0; frames 1; screenshot " + c +
                              "; quit";
   const test::CliResult r = test::run_shell("xvfb-run -a -s '-screen 0 1280x800x24' " + test::cli_path() + " gui " +
@@ -88,14 +88,16 @@ TEST_F(GuiCli, ScriptedSessionUnderXvfbPlaysTogglesPicksAndScreenshots) {
   EXPECT_EQ(on.height, 800);
   EXPECT_GT(distinct_colours(on), 100);
   EXPECT_EQ(magenta_pixels(off), 0);
-  EXPECT_GT(magenta_pixels(on), 5000);  // 500 grains raining in: all in free fall
+  // 500 grains raining in, 15 ms after their release: most fall freely, at 0.15 m/s, faster than the
+  // ½ √(|g| d) = 0.099 m/s from which a picture draws a falling grain as one.
+  EXPECT_GT(magenta_pixels(on), 5000);
   EXPECT_GT(white_pixels(picked), white_pixels(on) + 30) << "no ring around the picked grain";
 
   // The picked grain is the one drawn at grain 0's centre, and its state is the run's at that step.
   std::smatch at, grain;
   ASSERT_TRUE(std::regex_search(r.output, at, std::regex(R"(state at step (\d+) time (\S+) s)"))) << r.output;
   ASSERT_TRUE(std::regex_search(r.output, grain, std::regex(R"(picked grain (\d+) position (\S+) (\S+) (\S+) m velocity (\S+) (\S+) (\S+) m/s)"))) << r.output;
-  EXPECT_EQ(at[1].str(), "400");
+  EXPECT_EQ(at[1].str(), "1000");
   const test::CliResult run = test::run_sandglass("run " + test::source_dir() + kScene + " --backend cpu --threads 1 --no-snapshots --time " +
                                                   at[2].str() + " --out " + path("run"));
   ASSERT_EQ(run.code, 0) << run.output;
