@@ -15,14 +15,16 @@ struct GrainInstance {
   float radius;       // m
   float vx, vy, vz;   // velocity, m/s
   // |a − g| / |g| with a = F/m the grain's acceleration at the last force evaluation (F includes
-  // gravity). The statistics' free-fall test is free_fall_deviation < ε; 0 for a contact-free grain.
+  // gravity) of a grain that moves at least drawn_free_fall_speed, kNotFalling for a slower one
+  // (core/state/drawn_free_fall.h): a picture draws the grain as free-falling where this is < ε.
   float free_fall_deviation;
 };
 static_assert(sizeof(GrainInstance) == 32, "GrainInstance is uploaded as a 32-byte vertex attribute record");
 
-// Packs the grains of a host view into `dst` (view.count records); gravity in m/s². A grain of unknown
-// mass (a snapshot read back from a .vtu file carries no mass or force) gets free_fall_deviation = +∞:
-// never counted as free-falling. Throws std::runtime_error for a device view.
+// Packs the grains of a host view into `dst` (view.count records, the free fall by the rule of
+// drawn_free_fall.h); gravity in m/s². A grain of unknown mass (a snapshot read back from a .vtu file
+// carries no mass or force) gets free_fall_deviation = +∞: never drawn as free-falling. Throws
+// std::runtime_error for a device view.
 void pack_grain_instances(const ParticleView& view, const glm::dvec3& gravity, GrainInstance* dst);
 
 }  // namespace sg
