@@ -3,15 +3,25 @@ file(GLOB_RECURSE SANDGLASS_CORE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(FILTER SANDGLASS_CORE_SOURCES EXCLUDE REGEX "/backend/cuda/")
 
-# The default scene is compiled into the binary so that `sandglass run` works from any folder.
-set(SANDGLASS_DEFAULT_SCENE ${PROJECT_SOURCE_DIR}/assets/scenes/hopper_default.toml)
+# A text file compiled into the binary as `const char* sg::FUNCTION()` (declared in HEADER), generated
+# into OUT by tools/embed_text.cmake.
+function(sandglass_embed_text INPUT OUT FUNCTION HEADER)
+  add_custom_command(
+    OUTPUT ${OUT}
+    COMMAND ${CMAKE_COMMAND} -DINPUT=${INPUT} -DOUTPUT=${OUT} -DFUNCTION=${FUNCTION} -DHEADER=${HEADER}
+            -P ${PROJECT_SOURCE_DIR}/tools/embed_text.cmake
+    DEPENDS ${INPUT} ${PROJECT_SOURCE_DIR}/tools/embed_text.cmake
+    COMMENT "Embedding ${INPUT}")
+endfunction()
+# The default scene, so that `sandglass run` works from any folder.
 set(SANDGLASS_EMBED_OUT ${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_default_scene.cpp)
-add_custom_command(
-  OUTPUT ${SANDGLASS_EMBED_OUT}
-  COMMAND ${CMAKE_COMMAND} -DINPUT=${SANDGLASS_DEFAULT_SCENE} -DOUTPUT=${SANDGLASS_EMBED_OUT}
-          -P ${PROJECT_SOURCE_DIR}/tools/embed_text.cmake
-  DEPENDS ${SANDGLASS_DEFAULT_SCENE} ${PROJECT_SOURCE_DIR}/tools/embed_text.cmake
-  COMMENT "Embedding the default scene")
+sandglass_embed_text(${PROJECT_SOURCE_DIR}/assets/scenes/hopper_default.toml ${SANDGLASS_EMBED_OUT}
+  embedded_default_scene core/scene/embedded_scene.h)
+# docs/scenes.md, the scene file reference: its key tables give `sandglass default-scene --all`
+# (core/scene/scene_template.h).
+set(SANDGLASS_REFERENCE_EMBED_OUT ${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_scene_reference.cpp)
+sandglass_embed_text(${PROJECT_SOURCE_DIR}/docs/scenes.md ${SANDGLASS_REFERENCE_EMBED_OUT}
+  embedded_scene_reference core/scene/scene_reference.h)
 
 # The build's version (project version + git describe), refreshed at every build (tools/version_source.cmake).
 set(SANDGLASS_VERSION_OUT ${CMAKE_CURRENT_BINARY_DIR}/generated/sandglass_version.cpp)
@@ -21,7 +31,8 @@ add_custom_target(sandglass_version_source
   BYPRODUCTS ${SANDGLASS_VERSION_OUT}
   COMMENT "Stamping the build's version")
 
-add_library(sandglass_core STATIC ${SANDGLASS_CORE_SOURCES} ${SANDGLASS_EMBED_OUT} ${SANDGLASS_VERSION_OUT})
+add_library(sandglass_core STATIC ${SANDGLASS_CORE_SOURCES} ${SANDGLASS_EMBED_OUT} ${SANDGLASS_REFERENCE_EMBED_OUT}
+  ${SANDGLASS_VERSION_OUT})
 add_dependencies(sandglass_core sandglass_version_source)
 target_include_directories(sandglass_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sandglass_core

@@ -47,3 +47,9 @@ add_test(NAME CheckFormat.Script
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_check_format.sh ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/check_format_scratch)
 set_tests_properties(CheckFormat.Script PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60)
+# tools/bootstrap.sh's demo and test jobs configure one build folder in either order as each alone
+# (configures only, in throw-away folders; needs cmake and ninja, about a minute).
+add_test(NAME Bootstrap.JobsConfigureInEitherOrder
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_bootstrap_configure.sh ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/bootstrap_configure_scratch)
+set_tests_properties(Bootstrap.JobsConfigureInEitherOrder PROPERTIES TIMEOUT 300)

@@ -28,6 +28,7 @@
 #include "core/scene/replicas.h"
 #include "core/scene/run_limits.h"
 #include "core/scene/scene_loader.h"
+#include "core/scene/scene_template.h"
 #include "core/sim/health_monitor.h"
 #include "core/sim/instability_output.h"
 #include "core/sim/run_output.h"
@@ -215,8 +216,14 @@ int check_command(const CheckArgs& a) {
   return 0;
 }
 
-int print_default_scene() {
-  std::fputs(embedded_default_scene(), stdout);
+void add_default_scene_options(CLI::App& cmd, DefaultSceneArgs& args) {
+  cmd.add_flag("--all", args.all,
+               "Every key of a scene file, each with its unit, default and allowed values: the default scene "
+               "with the other keys at their defaults (docs/scenes.md)");
+}
+
+int default_scene_command(const DefaultSceneArgs& args) {
+  std::fputs(args.all ? scene_template().c_str() : embedded_default_scene(), stdout);
   return 0;
 }
 

@@ -37,10 +37,15 @@ struct CheckArgs {
   std::string scene;  // path; empty = the embedded default scene
 };
 
+struct DefaultSceneArgs {
+  bool all = false;  // --all: every key of a scene file, with its unit and default (scene_template.h)
+};
+
 void add_run_options(CLI::App& cmd, RunArgs& args);
 int run_command(const RunArgs& args);
 void add_check_options(CLI::App& cmd, CheckArgs& args);
 int check_command(const CheckArgs& args);
-int print_default_scene();
+void add_default_scene_options(CLI::App& cmd, DefaultSceneArgs& args);
+int default_scene_command(const DefaultSceneArgs& args);
 
 }  // namespace sg::app

@@ -17,7 +17,7 @@
 namespace sg {
 namespace {
 
-std::string run_flags(const std::string& out) {
+std::string threads_run_flags(const std::string& out) {
   return "run " + test::source_dir() + "/tests/data/scenes/small_hopper.toml --backend cpu --time 0.3 --no-snapshots" +
          " --out " + out;
 }
@@ -30,7 +30,7 @@ double step_seconds_beside_hogs(unsigned cores, const std::string& out, const st
                                 nlohmann::json& summary) {
   const test::CliResult r = test::run_shell("pids=; for i in $(seq " + std::to_string(cores) +
                                             "); do yes > /dev/null & pids=\"$pids $!\"; done; " + test::cli_path() +
-                                            " " + run_flags(out) + flags + "; rc=$?; kill $pids; exit $rc");
+                                            " " + threads_run_flags(out) + flags + "; rc=$?; kill $pids; exit $rc");
   EXPECT_EQ(r.code, 0) << r.output;
   if (r.code != 0) return 0;
   EXPECT_EQ(flags.empty(), r.output.find(std::to_string(cores) + " threads (fewer while other processes hold cores)") !=
@@ -57,7 +57,7 @@ TEST_F(CliThreads, BesideAHogOnEveryCoreARunGivenNoThreadCountIsNotMuchSlowerTha
 
 TEST_F(CliThreads, AGivenThreadCountIsKept) {
   const std::string out = path("given");
-  const test::CliResult r = test::run_sandglass(run_flags(out) + " --threads 2");
+  const test::CliResult r = test::run_sandglass(threads_run_flags(out) + " --threads 2");
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_EQ(r.output.find("fewer while"), std::string::npos) << r.output;
   const nlohmann::json j = nlohmann::json::parse(test::read_text(out + "/summary.json"));

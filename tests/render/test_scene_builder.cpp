@@ -11,7 +11,7 @@
 namespace sg::render {
 namespace {
 
-Scene small_hopper() {
+Scene small_hopper_scene() {
   Scene s;
   s.name = "small";
   HopperSpec h;
@@ -59,7 +59,7 @@ TEST(Camera, OrbitCameraKeepsTheBoundingSphereInsideTheArea) {
 }
 
 TEST(WallMesh, FrontViewLeavesOutTheFrontWallAndShowsTheClosedGate) {
-  const Scene s = small_hopper();
+  const Scene s = small_hopper_scene();
   const SceneGeometry g = scene_geometry(s);
   const glm::dvec3 to_camera(0, -1, 0);
   const WallStyle style;
@@ -100,7 +100,7 @@ TEST(OverlayGeometry, ThickPolylineIsTwoTrianglesPerSegmentOfTheGivenWidth) {
 }
 
 TEST(SceneBuilder, ArchIsProjectedOntoTheFrameAndTheColourBarUsesTheRange) {
-  const SceneGeometry g = scene_geometry(small_hopper());
+  const SceneGeometry g = scene_geometry(small_hopper_scene());
   ViewOptions o;
   o.width = 640, o.height = 360;
   FrameInfo f;
@@ -143,8 +143,8 @@ int gate_vertices(const RenderScene& rs) {
 }
 
 TEST(SceneBuilder, TheGateIsDrawnOnlyWhileTheOutletIsClosed) {
-  const SceneGeometry g = scene_geometry(small_hopper());
-  EXPECT_EQ(g.outlet_wall, small_hopper().outlet_wall);
+  const SceneGeometry g = scene_geometry(small_hopper_scene());
+  EXPECT_EQ(g.outlet_wall, small_hopper_scene().outlet_wall);
   ViewOptions o;
   FrameInfo f;
   f.outlet_open = false;
@@ -158,7 +158,7 @@ TEST(SceneBuilder, TheGateIsDrawnOnlyWhileTheOutletIsClosed) {
 }
 
 TEST(SceneBuilder, TheAutoSpeedRangeIsTheSameInEveryFrameAndFasterGrainsAreMarked) {
-  const SceneGeometry g = scene_geometry(small_hopper());
+  const SceneGeometry g = scene_geometry(small_hopper_scene());
   EXPECT_NEAR(g.speed_scale, std::sqrt(2 * 9.81 * 0.024), 1e-12);
   ViewOptions o;
   const RenderScene slow = build_render_scene(g, o, FrameInfo{}, 0.05);   // the settled bed
@@ -182,7 +182,7 @@ TEST(SceneBuilder, TheAutoSpeedRangeIsTheSameInEveryFrameAndFasterGrainsAreMarke
 }
 
 TEST(SceneBuilder, HudAndColourBarNeitherCoverTheHopperNorLeaveTheFrame) {
-  const SceneGeometry g = scene_geometry(small_hopper());
+  const SceneGeometry g = scene_geometry(small_hopper_scene());
   FrameInfo f;
   f.grains_in_hopper = 3000, f.flow_rate = 0.1;
   for (const auto& [w, h] : {std::pair{320, 180}, {600, 1000}, {1280, 720}, {1920, 1080}, {400, 400}}) {
@@ -213,7 +213,7 @@ TEST(SceneBuilder, HudAndColourBarNeitherCoverTheHopperNorLeaveTheFrame) {
 }
 
 TEST(SceneBuilder, TheHeatMapIsTranslucentOverTheGrainsWithItsOwnBarAndHatchedSparseCells) {
-  const SceneGeometry g = scene_geometry(small_hopper());
+  const SceneGeometry g = scene_geometry(small_hopper_scene());
   ViewOptions o;
   FrameInfo f;
   Grid2D grid;
@@ -241,7 +241,7 @@ TEST(SceneBuilder, TheHeatMapIsTranslucentOverTheGrainsWithItsOwnBarAndHatchedSp
 }
 
 TEST(SceneBuilder, ARegionIsFramedInsteadOfTheWholeScene) {
-  const SceneGeometry g = scene_geometry(small_hopper());
+  const SceneGeometry g = scene_geometry(small_hopper_scene());
   ViewOptions o;
   o.width = 800, o.height = 400, o.hud = false, o.colour_bar = false;
   o.region = ViewOptions::Region{-0.06, 0.06, -0.01, 0.05};  // 5 D0 × 2.5 D0 around the outlet
@@ -257,7 +257,7 @@ TEST(SceneBuilder, ARegionIsFramedInsteadOfTheWholeScene) {
 }
 
 TEST(SceneBuilder, AFittedFrameIsAsWideAsTheTallHopperNeeds) {
-  const SceneGeometry g = scene_geometry(small_hopper());  // 0.16 m × 0.312 m framed: a tall scene
+  const SceneGeometry g = scene_geometry(small_hopper_scene());  // 0.16 m × 0.312 m framed: a tall scene
   ViewOptions o;
   o.height = 720, o.hud = false;
   o.width = fitted_width(g, o);
@@ -272,7 +272,7 @@ TEST(SceneBuilder, AFittedFrameIsAsWideAsTheTallHopperNeeds) {
 }
 
 TEST(SceneBuilder, TheInsetMagnifiesTheOutletRegionBesideTheHopperWithEveryArchLabelled) {
-  const SceneGeometry g = scene_geometry(small_hopper());
+  const SceneGeometry g = scene_geometry(small_hopper_scene());
   ViewOptions o;
   o.height = 720, o.inset = true;
   o.width = fitted_width(g, o);  // room for the hopper and the inset beside it
@@ -303,7 +303,7 @@ TEST(SceneBuilder, TheInsetMagnifiesTheOutletRegionBesideTheHopperWithEveryArchL
 }
 
 TEST(SceneBuilder, ZoomScalesAboutTheImageCentreAndPanShiftsInPixels) {
-  const SceneGeometry g = scene_geometry(small_hopper());
+  const SceneGeometry g = scene_geometry(small_hopper_scene());
   ViewOptions o;
   o.width = 640, o.height = 360;
   const Camera plain = build_render_scene(g, o, FrameInfo{}, 0.8).camera;

@@ -18,7 +18,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string script() { return test::source_dir() + "/tools/plot_statistics.py"; }
+std::string plot_script() { return test::source_dir() + "/tools/plot_statistics.py"; }
 
 // A short real study: outlets 3 d and 4 d of the study test hopper, 2 seeds, 0.85 s (the slow part, run
 // once: ctest runs each test in a process of its own). Empty on failure, with the output printed.
@@ -36,7 +36,7 @@ TEST(PlotStudy, StudyPlotsDecodeToTheirStatedSizeAndBrokenStudiesAreNamed) {
   if (const std::string why = test::cannot_plot(); !why.empty()) GTEST_SKIP() << why;
   const std::string study = run_study(test::fresh_temp_dir("plot_study"));
   ASSERT_FALSE(study.empty()) << "the study that provides the inputs failed";
-  const test::CliResult r = test::run_shell(script() + " " + study);
+  const test::CliResult r = test::run_shell(plot_script() + " " + study);
   ASSERT_EQ(r.code, 0) << r.output;
   const struct {
     std::string file;
@@ -60,11 +60,11 @@ TEST(PlotStudy, StudyPlotsDecodeToTheirStatedSizeAndBrokenStudiesAreNamed) {
   const std::string copy = test::fresh_temp_dir("plot_study_broken");
   fs::copy(study, copy, fs::copy_options::recursive);
   fs::remove(copy + "/outlet_3d/arch_band.csv");
-  test::CliResult b = test::run_shell(script() + " " + copy);
+  test::CliResult b = test::run_shell(plot_script() + " " + copy);
   EXPECT_EQ(b.code, 2);
   EXPECT_NE(b.output.find(copy + "/outlet_3d/arch_band.csv: missing"), std::string::npos) << b.output;
   { std::ofstream(copy + "/study.json") << "{\"outlets\": []}"; }
-  b = test::run_shell(script() + " " + copy);
+  b = test::run_shell(plot_script() + " " + copy);
   EXPECT_EQ(b.code, 2);
   EXPECT_NE(b.output.find(copy + "/study.json: no outlets or no fits in it"), std::string::npos) << b.output;
 }

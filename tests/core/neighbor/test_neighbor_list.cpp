@@ -9,7 +9,7 @@
 namespace sg {
 namespace {
 
-ParticleState random_grains(int n, std::uint64_t seed, double spread) {
+ParticleState scattered_grains(int n, std::uint64_t seed, double spread) {
   ParticleState s;
   s.resize(n);
   std::mt19937_64 rng(seed);
@@ -23,7 +23,7 @@ ParticleState random_grains(int n, std::uint64_t seed, double spread) {
 }
 
 TEST(NeighborList, MatchesBruteForce) {
-  const ParticleState s = random_grains(800, 1, 0.03);
+  const ParticleState s = scattered_grains(800, 1, 0.03);
   const double skin = 0.0005;
   NeighborList list;
   CellGrid grid;
@@ -48,7 +48,7 @@ TEST(NeighborList, MatchesBruteForce) {
 }
 
 TEST(NeighborList, FarFlungGrainDoesNotExhaustTheGrid) {
-  ParticleState s = random_grains(100, 2, 0.01);
+  ParticleState s = scattered_grains(100, 2, 0.01);
   s.z[0] = 1e4;  // 10 km away
   NeighborList list;
   CellGrid grid;
@@ -58,7 +58,7 @@ TEST(NeighborList, FarFlungGrainDoesNotExhaustTheGrid) {
 }
 
 TEST(NeighborList, SpringsAreCarriedByPartnerIdAndDroppedForResetGrains) {
-  const ParticleState s = random_grains(300, 3, 0.012);
+  const ParticleState s = scattered_grains(300, 3, 0.012);
   NeighborList list;
   CellGrid grid;
   std::vector<std::uint8_t> reset(s.size(), 0);

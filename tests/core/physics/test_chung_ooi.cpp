@@ -22,7 +22,7 @@ std::vector<double> ref_list(const std::string& path) {
   return out;
 }
 
-Scene scene(const std::string& file) { return load_repo_scene("assets/scenes/validation/" + file); }
+Scene validation_scene(const std::string& file) { return load_repo_scene("assets/scenes/validation/" + file); }
 
 // Set e (or μ) of every material and pair of the scene.
 void set_restitution(Scene& s, double e) {
@@ -37,7 +37,7 @@ void set_restitution(Scene& s, double e) {
 class Test1 : public ::testing::TestWithParam<std::string> {};
 TEST_P(Test1, HertzPeakAndDurationAndElasticRebound) {
   const std::string mat = GetParam();
-  const ImpactRecord r = run_impact(scene("chung_ooi_1_" + mat + ".toml"));
+  const ImpactRecord r = run_impact(validation_scene("chung_ooi_1_" + mat + ".toml"));
   ASSERT_TRUE(r.separated);
   const double tol = expected("test1.tolerance_relative");
   EXPECT_REL(r.max_overlap * 1e6, expected("test1." + mat + ".delta_max_um"), tol);
@@ -52,7 +52,7 @@ INSTANTIATE_TEST_SUITE_P(ChungOoi, Test1, ::testing::Values("glass", "limestone"
 class Test2 : public ::testing::TestWithParam<std::string> {};
 TEST_P(Test2, HertzPeakAndDurationOnRigidPlane) {
   const std::string mat = GetParam();
-  const ImpactRecord r = run_impact(scene("chung_ooi_2_" + mat + ".toml"));
+  const ImpactRecord r = run_impact(validation_scene("chung_ooi_2_" + mat + ".toml"));
   ASSERT_TRUE(r.separated);
   const double tol = expected("test2.tolerance_relative");
   EXPECT_REL(r.max_overlap * 1e6, expected("test2." + mat + ".delta_max_um"), tol);
@@ -69,7 +69,7 @@ class Test3 : public ::testing::TestWithParam<Test3Case> {};
 TEST_P(Test3, ReboundRatioEqualsRestitutionForEveryE) {
   const double tol = expected("test3.tolerance_absolute");
   for (double e : ref_list("test3.restitution")) {
-    Scene s = scene("chung_ooi_3_" + GetParam().material + ".toml");
+    Scene s = validation_scene("chung_ooi_3_" + GetParam().material + ".toml");
     s.normal_model = GetParam().model;
     set_restitution(s, e);
     const ImpactRecord r = run_impact(s);
@@ -92,7 +92,7 @@ class Test5 : public ::testing::TestWithParam<std::string> {};
 TEST_P(Test5, GrossSlidingMatchesRigidBodyImpulseTheory) {
   const double mu = 0.3, vn = 5.0, e = 1.0, tol = expected("test5.tolerance_relative");
   for (double psi : ref_list("test5.psi")) {
-    Scene s = scene("chung_ooi_5_" + GetParam() + ".toml");
+    Scene s = validation_scene("chung_ooi_5_" + GetParam() + ".toml");
     s.grains[0].velocity = {psi * mu * vn, 0.0, -vn};
     const ImpactRecord r = run_impact(s);
     ASSERT_TRUE(r.separated) << "psi = " << psi;
@@ -110,7 +110,7 @@ class Test6 : public ::testing::TestWithParam<std::string> {};
 TEST_P(Test6, SpinTurnsIntoTangentialRebound) {
   const double tol = expected("test6.tolerance_relative");
   for (double w0 : ref_list("test6.omega0")) {
-    Scene s = scene("chung_ooi_6_" + GetParam() + ".toml");
+    Scene s = validation_scene("chung_ooi_6_" + GetParam() + ".toml");
     s.grains[0].angular_velocity = {0.0, w0, 0.0};
     const ImpactRecord r = run_impact(s);
     ASSERT_TRUE(r.separated) << "omega0 = " << w0;
@@ -123,7 +123,7 @@ TEST_P(Test6, SpinTurnsIntoTangentialRebound) {
 // With LIGGGHTS' attractive law the pull near separation still loads the friction cap μ|F_n|, so the
 // grain leaves faster than μ(1+e)v_n: the reason the non-attractive law is the default.
 TEST_P(Test6, AttractiveLawAddsFrictionImpulse) {
-  Scene s = scene("chung_ooi_6_" + GetParam() + ".toml");
+  Scene s = validation_scene("chung_ooi_6_" + GetParam() + ".toml");
   s.normal_model = NormalForceModel::Attractive;
   const ImpactRecord r = run_impact(s);
   ASSERT_TRUE(r.separated);
@@ -134,7 +134,7 @@ INSTANTIATE_TEST_SUITE_P(ChungOoi, Test6, ::testing::Values("al_alloy", "nylon")
 // ---- Test 7: two spinning spheres head-on -------------------------------------------------------
 class Test7 : public ::testing::TestWithParam<std::string> {};
 TEST_P(Test7, CounterSpinDoesNotSlip) {
-  Scene s = scene("chung_ooi_7_" + GetParam() + ".toml");
+  Scene s = validation_scene("chung_ooi_7_" + GetParam() + ".toml");
   const double w = 10.0;
   s.grains[0].angular_velocity = {0, 0, w};
   s.grains[1].angular_velocity = {0, 0, -w};
@@ -150,7 +150,7 @@ TEST_P(Test7, CounterSpinDoesNotSlip) {
 TEST_P(Test7, CoSpinSlidesApart) {
   const double tol = expected("test7.tolerance_relative");
   for (double w : ref_list("test7.omega")) {
-    Scene s = scene("chung_ooi_7_" + GetParam() + ".toml");
+    Scene s = validation_scene("chung_ooi_7_" + GetParam() + ".toml");
     s.grains[0].angular_velocity = {0, 0, w};
     s.grains[1].angular_velocity = {0, 0, w};
     const ImpactRecord r = run_impact(s);

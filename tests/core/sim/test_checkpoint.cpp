@@ -31,7 +31,7 @@ BackendOptions threads(int n) {
   return o;
 }
 
-CheckpointRecipe recipe() { return test::test_recipe("threads=2\n"); }
+CheckpointRecipe checkpoint_recipe() { return test::test_recipe("threads=2\n"); }
 
 class CheckpointTest : public test::TempDirTest {
  protected:
@@ -46,7 +46,7 @@ class CheckpointTest : public test::TempDirTest {
     {
       Simulation first(scenes, "cpu", threads(2));
       first.run_until(at);
-      write_checkpoint(file, recipe(), first, {});
+      write_checkpoint(file, checkpoint_recipe(), first, {});
     }
     const Checkpoint c = read_checkpoint(file);
     EXPECT_EQ(c.recipe.scene_text, "# test");
@@ -76,7 +76,7 @@ TEST_F(CheckpointTest, FilesOfAnotherBuildCutShortOrCorruptAreRefused) {
   Simulation sim(scenes_of(hopper("recycle", false)), "cpu", threads(1));
   sim.run_until(0.01);
   const std::string file = path("c.sgc");
-  CheckpointRecipe other = recipe();
+  CheckpointRecipe other = checkpoint_recipe();
   other.build = "0.0.1 (someone else's)";
   write_checkpoint(file, other, sim, {});
   auto refusal = [](const std::string& f) {
@@ -91,7 +91,7 @@ TEST_F(CheckpointTest, FilesOfAnotherBuildCutShortOrCorruptAreRefused) {
   EXPECT_NE(why.find("written by Sandglass 0.0.1 (someone else's)"), std::string::npos) << why;
   EXPECT_NE(why.find(sandglass_version()), std::string::npos) << why;
 
-  write_checkpoint(file, recipe(), sim, {});
+  write_checkpoint(file, checkpoint_recipe(), sim, {});
   std::string bytes;
   ASSERT_TRUE(read_whole_file(file, bytes));
   EXPECT_EQ(refusal(file), "accepted");
@@ -112,7 +112,7 @@ TEST_F(CheckpointTest, FilesOfAnotherBuildCutShortOrCorruptAreRefused) {
 TEST_F(CheckpointTest, AStateIsRefusedByARunItDoesNotFit) {
   Simulation one(scenes_of(hopper("recycle", false)), "cpu", threads(1));
   one.run_until(0.01);
-  write_checkpoint(path("one.sgc"), recipe(), one, {});
+  write_checkpoint(path("one.sgc"), checkpoint_recipe(), one, {});
   const Checkpoint c = read_checkpoint(path("one.sgc"));
   Simulation three(scenes_of(hopper("recycle", true)), "cpu", threads(1));
   try {
@@ -127,7 +127,7 @@ TEST_F(CheckpointTest, ANewRunFromASavedFillKeepsItsGrainsAndTakesItsOwnOutlet) 
   const Scene fill_scene = hopper("recycle", false);
   Simulation fill(scenes_of(fill_scene), "cpu", threads(2));
   fill.run_until(0.04);  // settled, the gate still shut
-  write_checkpoint(path("fill.sgc"), recipe(), fill, {});
+  write_checkpoint(path("fill.sgc"), checkpoint_recipe(), fill, {});
   const ParticleState saved = copy_of(fill.replica_view(0));
 
   Scene wider = fill_scene;

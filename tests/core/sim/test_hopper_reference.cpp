@@ -23,7 +23,7 @@ HopperReferenceKey key() {
   return k;
 }
 
-HopperAccuracyRun reference(int seeds) {
+HopperAccuracyRun reference_run(int seeds) {
   HopperAccuracyRun r;
   r.backend = "cuda-double";
   r.made_by = "0.1.0 (0123456789ab)";
@@ -45,7 +45,7 @@ std::string written(const std::string& name, const std::string& text) {
 
 TEST(HopperReference, WhatIsWrittenIsReadBack) {
   for (int seeds : {1, 3}) {
-    const HopperAccuracyRun r = reference(seeds);
+    const HopperAccuracyRun r = reference_run(seeds);
     const HopperAccuracyRun back =
         read_hopper_reference(written("ref" + std::to_string(seeds), hopper_reference_json(r, key())), key());
     EXPECT_EQ(back.backend, r.backend);
@@ -72,7 +72,7 @@ TEST(HopperReference, WhatIsWrittenIsReadBack) {
 
 // Files of the fourth session carry no version: read, with the maker unknown.
 TEST(HopperReference, AFileWithoutAVersionIsReadAsMadeByAnUnknownBuild) {
-  std::string text = hopper_reference_json(reference(1), key());
+  std::string text = hopper_reference_json(reference_run(1), key());
   const std::string field = "  \"sandglass_version\": \"0.1.0 (0123456789ab)\",\n";
   const auto at = text.find(field);
   ASSERT_NE(at, std::string::npos) << text;
@@ -81,7 +81,7 @@ TEST(HopperReference, AFileWithoutAVersionIsReadAsMadeByAnUnknownBuild) {
 }
 
 TEST(HopperReference, AnotherConfigurationIsRefusedNamingTheKey) {
-  const std::string path = written("ref_key", hopper_reference_json(reference(1), key()));
+  const std::string path = written("ref_key", hopper_reference_json(reference_run(1), key()));
   struct Case {
     void (*change)(HopperReferenceKey&);
     std::string says;
@@ -120,7 +120,7 @@ TEST(HopperReference, AFileThatIsNotAReferenceIsRefused) {
             std::string::npos);
   EXPECT_NE(message(written("ref_broken", "{ not json")).find("not a reference.json"), std::string::npos);
   // The right header, a field missing: the JSON library's reason, after the file's name.
-  std::string text = hopper_reference_json(reference(1), key());
+  std::string text = hopper_reference_json(reference_run(1), key());
   text.replace(text.find("\"skin_d\""), 8, "\"skin_x\"");
   const std::string m = message(written("ref_missing", text));
   EXPECT_NE(m.find("ref_missing.json: "), std::string::npos) << m;
@@ -129,7 +129,7 @@ TEST(HopperReference, AFileThatIsNotAReferenceIsRefused) {
 
 // A corrupt or hand-edited value must not pass as a reference: each is refused, naming the field.
 TEST(HopperReference, EveryFieldIsCheckedAndNamed) {
-  const std::string good = hopper_reference_json(reference(3), key());
+  const std::string good = hopper_reference_json(reference_run(3), key());
   struct Case {
     std::string from, to, says;
   };

@@ -227,7 +227,7 @@ TEST(Beverloo, RefusesWhenTheFitReachesDEqualsKd) {
   }
 }
 
-std::vector<std::string> split(const std::string& s, char sep) {
+std::vector<std::string> split_text(const std::string& s, char sep) {
   std::vector<std::string> out;
   std::string item;
   std::istringstream in(s);
@@ -239,13 +239,13 @@ TEST(Beverloo, CsvHasOneRowPerOutletWithResiduals) {
   const BeverlooLaw law = law_2d();
   const auto data = synthetic(law, 0.58, 1.4, 4, 16, 0.01, 0.01, 9);
   const BeverlooFit fit = fit_beverloo(data, law);
-  const auto lines = split(beverloo_csv(data, fit, law), '\n');
+  const auto lines = split_text(beverloo_csv(data, fit, law), '\n');
   ASSERT_EQ(lines.size(), data.size() + 1);
   EXPECT_EQ(lines[0], "outlet_width_m,outlet_over_diameter,rate_kg_per_s,uncertainty_kg_per_s,fitted_rate_kg_per_s,"
                       "residual_kg_per_s,normalised_residual");
   double chi2 = 0;
   for (std::size_t i = 0; i < data.size(); ++i) {
-    const auto cells = split(lines[i + 1], ',');
+    const auto cells = split_text(lines[i + 1], ',');
     ASSERT_EQ(cells.size(), 7u) << lines[i + 1];
     EXPECT_EQ(std::stod(cells[0]), data[i].outlet_width);  // 17 digits: round-trips exactly
     EXPECT_NEAR(std::stod(cells[1]), 4.0 + i, 1e-12);

@@ -15,7 +15,7 @@ using Point = Polyline::Point;
 using Field = std::function<double(double x, double z)>;
 using Mask = std::function<bool(double x, double z)>;
 
-const double kPi = std::acos(-1.0);
+const double kContourPi = std::acos(-1.0);
 
 // A grid of nx × nz cells of size `cell` from (x0, z0), sampled from f at the cell centres.
 Grid2D sample(double x0, double z0, double cell, int nx, int nz, const Field& f, const Mask& ok = nullptr) {
@@ -66,7 +66,7 @@ TEST(Contour, CircleIsOneClosedChainWithinHalfACell) {
   EXPECT_EQ(c.points.front().x, c.points.back().x);
   EXPECT_EQ(c.points.front().z, c.points.back().z);
   for (const Point& p : c.points) EXPECT_NEAR(dist(p, cx, cz), r, 0.5 * cell) << p.x << ", " << p.z;
-  EXPECT_NEAR(std::abs(area(c)), kPi * r * r, 0.02 * kPi * r * r);
+  EXPECT_NEAR(std::abs(area(c)), kContourPi * r * r, 0.02 * kContourPi * r * r);
   // The top of the circle, read at the centre line.
   EXPECT_NEAR(height_at_centre(c, cx), cz + r, 0.5 * cell);
 }

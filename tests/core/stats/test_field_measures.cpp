@@ -13,8 +13,8 @@
 namespace sg {
 namespace {
 
-constexpr double kCell = 1e-3;       // m
-constexpr double kThickness = 3e-3;  // m
+constexpr double kMeasureCell = 1e-3;  // m
+constexpr double kThickness = 3e-3;    // m
 
 // A 4 × 4 grid, x from −2 mm to 2 mm, z from −2 mm to 2 mm (rows centred at −1.5, −0.5, 0.5, 1.5 mm).
 FieldGrid grid(bool axisymmetric = false) {
@@ -22,7 +22,7 @@ FieldGrid grid(bool axisymmetric = false) {
   g.axisymmetric = axisymmetric;
   g.u0 = axisymmetric ? 0.0 : -2e-3;
   g.z0 = -2e-3;
-  g.cell = kCell;
+  g.cell = kMeasureCell;
   g.nu = 4, g.nz = 4;
   g.thickness = kThickness;
   return g;
@@ -45,7 +45,7 @@ TEST(FieldMeasures, HorizontalProfileAtARowCentreIsThatRow) {
   const std::vector<ProfilePoint> p = horizontal_profile(f, 0.5e-3, 1, 20);  // the centre of row 2
   ASSERT_EQ(p.size(), 4u);
   for (int i = 0; i < 4; ++i) {
-    EXPECT_DOUBLE_EQ(p[i].u, -1.5e-3 + i * kCell);
+    EXPECT_DOUBLE_EQ(p[i].u, -1.5e-3 + i * kMeasureCell);
     EXPECT_TRUE(p[i].valid);
     EXPECT_NEAR(p[i].packing, 0.3, 1e-12);
     EXPECT_NEAR(p[i].vz, -1.5 - i, 1e-12);
@@ -95,11 +95,11 @@ TEST(FieldMeasures, PlaneMassFluxSumsPhiRhoVzOverTheColumns) {
   const double rho = 2500;
   // Row 2 (z = 0.5 mm): Σ_i −ρ φ v_z Δx T with φ = 0.3, v_z = −1.5 − i.
   double expected = 0;
-  for (int i = 0; i < 4; ++i) expected += rho * 0.3 * (1.5 + i) * kCell * kThickness;
+  for (int i = 0; i < 4; ++i) expected += rho * 0.3 * (1.5 + i) * kMeasureCell * kThickness;
   EXPECT_NEAR(plane_mass_flux(f, 0.5e-3, rho), expected, 1e-12 * expected);
   // z = 0: the mean of rows 1 and 2 of φ v_z.
   double at_zero = 0;
-  for (int i = 0; i < 4; ++i) at_zero += rho * 0.5 * (0.2 * (1.0 + i) + 0.3 * (1.5 + i)) * kCell * kThickness;
+  for (int i = 0; i < 4; ++i) at_zero += rho * 0.5 * (0.2 * (1.0 + i) + 0.3 * (1.5 + i)) * kMeasureCell * kThickness;
   EXPECT_NEAR(plane_mass_flux(f, 0.0, rho), at_zero, 1e-12 * at_zero);
 }
 

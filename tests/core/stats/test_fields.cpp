@@ -9,7 +9,7 @@ namespace sg {
 namespace {
 
 // A state of n grains, all in one place, with given velocity, force and contacts.
-struct Grains {
+struct FieldGrains {
   ParticleState s;
   void add(double x, double y, double z, Vec3<double> v, Vec3<double> force, int contacts, double r = 0.002,
            double m = 1e-4) {
@@ -31,7 +31,7 @@ FieldGrid grid_2d() {
 TEST(Fields, AveragesAndFreeFallShareInACell) {
   const Vec3<double> gravity{0, 0, -9.81};
   FieldAccumulator f(grid_2d(), gravity, {0.05, 0.1, 0.5});
-  Grains g;
+  FieldGrains g;
   const double m = 1e-4;
   g.add(0.005, 0.006, 0.005, {0, 0, -1.0}, m * gravity, 0);                              // free fall
   g.add(0.006, 0.006, 0.006, {0, 0, -0.5}, m * gravity + Vec3<double>{0, 0, 0.3 * 9.81 * m}, 1);  // |a−g| = 0.3 g
@@ -60,7 +60,7 @@ TEST(Fields, AxisymmetricGridUsesRadiusAndAnnulusVolume) {
   FieldGrid g;
   g.axisymmetric = true, g.u0 = 0, g.z0 = 0, g.cell = 0.01, g.nu = 3, g.nz = 1;
   FieldAccumulator f(g, {0, 0, -9.81}, {0.1});
-  Grains s;
+  FieldGrains s;
   // Two grains at r = 0.015 on opposite sides, moving outwards at 1 m/s.
   s.add(0.015, 0.0, 0.005, {1, 0, 0}, {0, 0, 0}, 2);
   s.add(-0.015, 0.0, 0.005, {-1, 0, 0}, {0, 0, 0}, 2);

@@ -11,14 +11,14 @@ namespace sg {
 namespace {
 
 constexpr double kG = 9.81;        // m/s²
-constexpr double kCell = 0.002;    // m
+constexpr double kArchCell = 0.002;    // m
 constexpr double kHalf = 0.012;    // outlet half-width, m
 
-using Field = std::function<double(double x, double z)>;
+using ScalarField = std::function<double(double x, double z)>;
 
 // A hopper-like grid: x ∈ [−0.04, 0.04], z ∈ [−0.01, 0.05], sampled at the cell centres.
-Grid2D sample(const Field& f) {
-  Grid2D g{-0.04, -0.01, kCell, 40, 30, {}, {}};
+Grid2D sample_field(const ScalarField& f) {
+  Grid2D g{-0.04, -0.01, kArchCell, 40, 30, {}, {}};
   for (int k = 0; k < g.nz; ++k)
     for (int i = 0; i < g.nx; ++i) g.value.push_back(f(g.x_centre(i), g.z_centre(k)));
   return g;
@@ -28,8 +28,8 @@ TEST(VelocityArch, LinearFieldsGiveTheExactConvectiveAcceleration) {
   // v_x = U, v_z = −c x − s z: A = −(U (−c) + v_z (−s))/g = (U c + s v_z)/g, exact for central and
   // one-sided differences alike, so it must hold in every cell including the edges.
   const double U = 0.3, c = 4.0, s = 7.0;
-  const Grid2D vx = sample([&](double, double) { return U; });
-  const Grid2D vz = sample([&](double x, double z) { return -c * x - s * z; });
+  const Grid2D vx = sample_field([&](double, double) { return U; });
+  const Grid2D vz = sample_field([&](double x, double z) { return -c * x - s * z; });
   const Grid2D a = mean_flow_acceleration(vx, vz, kG);
   for (int k = 0; k < a.nz; ++k)
     for (int i = 0; i < a.nx; ++i) {
@@ -45,8 +45,8 @@ TEST(VelocityArch, FreeFallBelowASemicircleGivesAnArchAtItsHeight) {
   // outlet and cross the centre within a cell of R.
   for (double R : {kHalf, 1.5 * kHalf}) {
     const auto arch_top = [&](double x) { return std::sqrt(std::max(0.0, R * R - x * x)); };
-    const Grid2D vx = sample([](double, double) { return 0.0; });
-    const Grid2D vz = sample([&](double x, double z) {
+    const Grid2D vx = sample_field([](double, double) { return 0.0; });
+    const Grid2D vz = sample_field([&](double x, double z) {
       const double head = std::abs(x) < R ? arch_top(x) - z : (std::abs(x) < kHalf ? -z : 0.0);
       return head > 0 ? -std::sqrt(2 * kG * head) : 0.0;
     });
@@ -55,15 +55,15 @@ TEST(VelocityArch, FreeFallBelowASemicircleGivesAnArchAtItsHeight) {
     // the central difference of a square root.
     const int centre = 20, low = 8;  // x = +1 mm, z = 7 mm
     EXPECT_NEAR(a.at(centre, low), 1.0, 0.05);  // v ∂v/∂z of a square root: 2 % discretisation error
-    const auto arch = arch_spanning_outlet(iso_lines(a, 0.5), kHalf, 0.0, kCell);
+    const auto arch = arch_spanning_outlet(iso_lines(a, 0.5), kHalf, 0.0, kArchCell);
     ASSERT_TRUE(arch) << "R = " << R;
-    EXPECT_NEAR(height_at_centre(*arch), R, kCell) << "R = " << R;
+    EXPECT_NEAR(height_at_centre(*arch), R, kArchCell) << "R = " << R;
   }
 }
 
 TEST(VelocityArch, MaskedCellsAndMismatchedGrids) {
-  Grid2D vx = sample([](double, double) { return 0.0; });
-  Grid2D vz = sample([](double, double z) { return -z; });
+  Grid2D vx = sample_field([](double, double) { return 0.0; });
+  Grid2D vz = sample_field([](double, double z) { return -z; });
   vz.valid.assign(vz.value.size(), 1);
   // An isolated valid cell (every neighbour masked) has no derivative: it is invalid.
   vz.valid.assign(vz.value.size(), 0);

@@ -15,15 +15,15 @@
 namespace sg {
 namespace {
 
-constexpr double kCell = 1e-3;  // m
-constexpr double kD0 = 8e-3;    // m: the outlet (the test hopper's, edited), 8 cells
-constexpr double kG = 9.81;     // m/s²
+constexpr double kOutletCell = 1e-3;  // m
+constexpr double kD0 = 8e-3;          // m: the outlet (the test hopper's, edited), 8 cells
+constexpr double kGravity = 9.81;     // m/s²
 
 // x from −12 mm to 12 mm (the bed beside the outlet, |x| > D0, is where ρ_b is measured), z from −3 mm
 // to 9 mm, 12 mm thick (the test hopper's thickness).
-FieldGrid grid() {
+FieldGrid outlet_grid() {
   FieldGrid g;
-  g.u0 = -12e-3, g.z0 = -3e-3, g.cell = kCell, g.nu = 24, g.nz = 12, g.thickness = 0.012;
+  g.u0 = -12e-3, g.z0 = -3e-3, g.cell = kOutletCell, g.nu = 24, g.nz = 12, g.thickness = 0.012;
   return g;
 }
 
@@ -31,7 +31,7 @@ FieldGrid grid() {
 // centre, so that its arch is the semicircle of radius R; φ = 0.5 everywhere, v_z = −1 m/s over the
 // outlet's columns (|x| < D0/2) and 0 beside, 3 contacts per grain (no contact-number arch).
 FieldAccumulator seed_fields(double radius) {
-  const FieldGrid g = grid();
+  const FieldGrid g = outlet_grid();
   test::MadeUpFields m;
   m.grains = 200;
   m.phi = [](int, int) { return 0.5; };
@@ -136,7 +136,7 @@ TEST_F(OutletStatistics, ProfilesAreNormalisedByTheOutlet) {
   ASSERT_EQ(p.size(), 24u);
   // Column 12 is centred at x = 0.5 mm: x/D0 = 1/16; v_z = −1 m/s → −1/√(g D0).
   EXPECT_NEAR(p[12].x_over_d0, 0.0625, 1e-12);
-  EXPECT_NEAR(p[12].vz.mean, -1.0 / std::sqrt(kG * kD0), 1e-9);
+  EXPECT_NEAR(p[12].vz.mean, -1.0 / std::sqrt(kGravity * kD0), 1e-9);
   EXPECT_EQ(p[12].vz.n, 2);
   EXPECT_NEAR(p[12].vz.error, 0.0, 1e-12);
   EXPECT_NEAR(p[0].vz.mean, 0.0, 1e-12) << "beside the outlet nothing moves";
@@ -156,7 +156,7 @@ TEST_F(OutletStatistics, TheCentreLineAgainstTheFreeFallFromTheArch) {
   ASSERT_EQ(o.centerline.size(), 12u);
   const CenterlineSample& s = o.centerline[3];  // z = 0.5 mm
   EXPECT_NEAR(s.z_over_d0, 0.0625, 1e-12);
-  EXPECT_NEAR(s.vz.mean, -1.0 / std::sqrt(kG * kD0), 1e-9);
+  EXPECT_NEAR(s.vz.mean, -1.0 / std::sqrt(kGravity * kD0), 1e-9);
   // −√(2 (h − z)/D0) with h the ensemble arch's ≈ 4.5 mm.
   const double h = o.ensemble_arches[0].height;
   EXPECT_NEAR(s.free_fall_prediction, -std::sqrt(2 * (h - 0.5e-3) / kD0), 1e-12);

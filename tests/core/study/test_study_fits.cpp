@@ -10,13 +10,13 @@
 namespace sg {
 namespace {
 
-constexpr double kD = 1e-3;  // m
+constexpr double kFitD = 1e-3;  // m
 
 BeverlooLaw law() {
   BeverlooLaw l;
   l.bulk_density = 1500;
   l.thickness = 5e-3;
-  l.diameter = kD;
+  l.diameter = kFitD;
   l.gravity = 9.81;
   return l;
 }
@@ -27,15 +27,15 @@ std::vector<OutletStudy> outlets(const BeverlooLaw& l) {
   std::vector<OutletStudy> out;
   for (int ratio : {4, 6, 8, 10}) {
     OutletStudy o;
-    o.geometry.outlet_width = ratio * kD;
-    o.diameter = kD;
+    o.geometry.outlet_width = ratio * kFitD;
+    o.diameter = kFitD;
     o.gravity = l.gravity;
-    const double w = l.rate(0.6, 1.4, ratio * kD);
+    const double w = l.rate(0.6, 1.4, ratio * kFitD);
     o.rate = {w, 0.01 * w, 4};
     o.mean_block_error = 0.005 * w;
     o.bulk_density = {l.bulk_density, 1.0, 4};
-    o.arch_height[0] = {1e-3 + 0.5 * ratio * kD, 1e-4, 4};
-    o.arch_height[1] = {0.9 * ratio * kD, 1e-4, 4};
+    o.arch_height[0] = {1e-3 + 0.5 * ratio * kFitD, 1e-4, 4};
+    o.arch_height[1] = {0.9 * ratio * kFitD, 1e-4, 4};
     out.push_back(std::move(o));
   }
   return out;
@@ -51,7 +51,7 @@ TEST(StudyFits, RecoverTheLawAndTheLineFromExactMeans) {
   EXPECT_NEAR(b.fit.C, 0.6, 1e-8);
   EXPECT_NEAR(b.fit.k, 1.4, 1e-8);
   ASSERT_EQ(b.data.size(), 4u);
-  EXPECT_NEAR(b.data[1].uncertainty, 0.01 * law().rate(0.6, 1.4, 6 * kD), 1e-15) << "weights: the se over seeds";
+  EXPECT_NEAR(b.data[1].uncertainty, 0.01 * law().rate(0.6, 1.4, 6 * kFitD), 1e-15) << "weights: the se over seeds";
   EXPECT_EQ(f.beverloo[1].law.form(), "slot");
   EXPECT_TRUE(f.beverloo[1].ok) << f.beverloo[1].note;
   ASSERT_EQ(f.arch_lines.size(), 3u);
@@ -61,7 +61,7 @@ TEST(StudyFits, RecoverTheLawAndTheLineFromExactMeans) {
   EXPECT_NEAR(h.slope, 0.5, 1e-9);
   EXPECT_NEAR(h.intercept, 1e-3, 1e-12);
   EXPECT_NEAR(h.r2, 1.0, 1e-9);
-  EXPECT_NEAR(h.slope_err, 1e-4 / std::sqrt(20 * kD * kD), 1e-9) << "σ/√Σ(D0 − mean)²";
+  EXPECT_NEAR(h.slope_err, 1e-4 / std::sqrt(20 * kFitD * kFitD), 1e-9) << "σ/√Σ(D0 − mean)²";
   EXPECT_NEAR(f.arch_lines[1].fit.slope, 0.9, 1e-9);
   EXPECT_FALSE(f.arch_lines[2].fit.valid) << "no velocity arch anywhere";
   EXPECT_TRUE(f.notes.empty());

@@ -17,7 +17,7 @@
 namespace sg {
 namespace {
 
-constexpr double kD = 0.004;  // grain diameter of the test hopper, m
+constexpr double kGeometryD = 0.004;  // grain diameter of the test hopper, m
 
 // A number as the scene file gives it, to the last bit.
 std::string exact(double v) {
@@ -36,19 +36,19 @@ std::string hopper_text(int count, double height, double width = 0.04, double ou
 }
 
 // The bed depth of n grains of 4 mm at the nominal packing in a hopper `width` wide, 12 mm thick, m.
-double depth(int n, double width) { return n * sphere_volume(0.5 * kD) / (kNominalPacking * width * 0.012); }
+double depth(int n, double width) { return n * sphere_volume(0.5 * kGeometryD) / (kNominalPacking * width * 0.012); }
 
 TEST(StudyGeometry, ParsesOutletListsAndRefusesWhatIsNotOne) {
-  const std::vector<double> w = parse_outlet_widths("4d,0.02,2.5d", kD, "--outlet");
+  const std::vector<double> w = parse_outlet_widths("4d,0.02,2.5d", kGeometryD, "--outlet");
   ASSERT_EQ(w.size(), 3u);
-  EXPECT_DOUBLE_EQ(w[0], 4 * kD);
+  EXPECT_DOUBLE_EQ(w[0], 4 * kGeometryD);
   EXPECT_DOUBLE_EQ(w[1], 0.02);
-  EXPECT_DOUBLE_EQ(w[2], 2.5 * kD);
-  EXPECT_EQ(outlet_label(0.024, kD), "outlet_6d");
-  EXPECT_EQ(outlet_label(2.5 * kD, kD), "outlet_2.5d");
+  EXPECT_DOUBLE_EQ(w[2], 2.5 * kGeometryD);
+  EXPECT_EQ(outlet_label(0.024, kGeometryD), "outlet_6d");
+  EXPECT_EQ(outlet_label(2.5 * kGeometryD, kGeometryD), "outlet_2.5d");
   for (const char* bad : {"4x", "4d,,6d", "-2d", "d", "nan"}) {
     try {
-      parse_outlet_widths(bad, kD, "--outlet");
+      parse_outlet_widths(bad, kGeometryD, "--outlet");
       ADD_FAILURE() << bad << " was taken";
     } catch (const std::runtime_error& e) {
       EXPECT_NE(std::string(e.what()).find("--outlet: \""), std::string::npos) << e.what();
@@ -56,7 +56,7 @@ TEST(StudyGeometry, ParsesOutletListsAndRefusesWhatIsNotOne) {
     }
   }
   try {
-    parse_outlet_widths("6d,0.024", kD, "--outlet");
+    parse_outlet_widths("6d,0.024", kGeometryD, "--outlet");
     ADD_FAILURE() << "the same outlet twice was taken";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("outlet_6d a second time"), std::string::npos) << e.what();
@@ -66,21 +66,21 @@ TEST(StudyGeometry, ParsesOutletListsAndRefusesWhatIsNotOne) {
 TEST(StudyGeometry, KeepsAHopperThatIsWideAndDeepEnough) {
   const Scene base = test::load(hopper_text(600, 0.3));
   EXPECT_NEAR(estimated_bed_depth(base, 600, 0.04), depth(600, 0.04), 1e-12);
-  const OutletGeometry g = plan_outlet_geometry(base, 3 * kD);
+  const OutletGeometry g = plan_outlet_geometry(base, 3 * kGeometryD);
   EXPECT_DOUBLE_EQ(g.width, 0.04);
   EXPECT_DOUBLE_EQ(g.height, 0.3);
   EXPECT_EQ(g.grains, 600);
   EXPECT_FALSE(g.widened);
   EXPECT_FALSE(g.grains_added);
   EXPECT_NEAR(g.bed_depth, depth(600, 0.04), 1e-12);
-  EXPECT_GT(g.bed_depth, 2.5 * 3 * kD);
+  EXPECT_GT(g.bed_depth, 2.5 * 3 * kGeometryD);
   EXPECT_GT(g.fill_top, g.bed_depth);
   EXPECT_LE(g.fill_top, 0.3);
 }
 
 TEST(StudyGeometry, WidensANarrowHopperAndKeepsItsBedAsDeep) {
   const Scene base = test::load(hopper_text(600, 0.5));
-  const OutletGeometry g = plan_outlet_geometry(base, 6 * kD);  // 2.5 D0 = 60 mm > 40 mm
+  const OutletGeometry g = plan_outlet_geometry(base, 6 * kGeometryD);  // 2.5 D0 = 60 mm > 40 mm
   EXPECT_TRUE(g.widened);
   EXPECT_NEAR(g.width, 0.06, 1e-15);
   EXPECT_EQ(g.grains, 900) << "the grains follow the cross-section";
@@ -90,19 +90,19 @@ TEST(StudyGeometry, WidensANarrowHopperAndKeepsItsBedAsDeep) {
 
 TEST(StudyGeometry, AddsGrainsForABedShallowerThanTheRule) {
   const Scene base = test::load(test::kNamedHopper);  // 60 grains: about 7 mm deep
-  const OutletGeometry g = plan_outlet_geometry(base, 3 * kD);
+  const OutletGeometry g = plan_outlet_geometry(base, 3 * kGeometryD);
   EXPECT_TRUE(g.grains_added);
   EXPECT_FALSE(g.widened);
-  EXPECT_GE(g.bed_depth, 2.5 * 3 * kD);
-  EXPECT_LT(g.bed_depth, 2.5 * 3 * kD + depth(1, 0.04)) << "no more grains than the rule needs";
+  EXPECT_GE(g.bed_depth, 2.5 * 3 * kGeometryD);
+  EXPECT_LT(g.bed_depth, 2.5 * 3 * kGeometryD + depth(1, 0.04)) << "no more grains than the rule needs";
   // A factor of 0.5 asks for nothing more than the scene has.
-  EXPECT_EQ(plan_outlet_geometry(base, 3 * kD, 0.5).grains, 60);
+  EXPECT_EQ(plan_outlet_geometry(base, 3 * kGeometryD, 0.5).grains, 60);
 }
 
 TEST(StudyGeometry, RefusesAFillAboveTheWallsNamingWhatToChange) {
   const Scene base = test::load(test::kNamedHopper);  // H = 0.1 m
   try {
-    plan_outlet_geometry(base, 8 * kD);
+    plan_outlet_geometry(base, 8 * kGeometryD);
     FAIL() << "a fill above the walls was taken";
   } catch (const std::runtime_error& e) {
     const std::string m = e.what();
@@ -114,7 +114,7 @@ TEST(StudyGeometry, RefusesAFillAboveTheWallsNamingWhatToChange) {
 // What `sandglass run FILE --seed 5` gives for the scene file with the outlet's keys.
 TEST(StudyGeometry, AnOutletsSceneIsTheSceneFileWithItsKeys) {
   const Scene base = test::load(hopper_text(600, 0.5));
-  const OutletGeometry g = plan_outlet_geometry(base, 6 * kD);
+  const OutletGeometry g = plan_outlet_geometry(base, 6 * kGeometryD);
   const Scene s = outlet_scene(base, g, 5);
   Scene file = test::load(hopper_text(g.grains, 0.5, g.width, g.outlet_width));
   double top = 0;

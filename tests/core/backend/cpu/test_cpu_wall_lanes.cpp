@@ -15,7 +15,7 @@ namespace sg {
 namespace {
 
 template <class T>
-bool same_bits(const T& a, const T& b) {
+bool same_wall_bits(const T& a, const T& b) {
   return std::memcmp(&a, &b, sizeof a) == 0;
 }
 
@@ -86,10 +86,11 @@ void expect_lanes_equal_the_scalar_walls(bool clamp_normal, bool use_near, std::
                                                 model, force, torque, near[i]);
     touching += contacts;
     EXPECT_EQ(sums[i].contacts, contacts) << "grain " << i;
-    EXPECT_TRUE(same_bits(sums[i].force, force)) << "grain " << i;
-    EXPECT_TRUE(same_bits(sums[i].torque, torque)) << "grain " << i;
+    EXPECT_TRUE(same_wall_bits(sums[i].force, force)) << "grain " << i;
+    EXPECT_TRUE(same_wall_bits(sums[i].torque, torque)) << "grain " << i;
     for (int w = 0; w < nw; ++w)
-      EXPECT_TRUE(same_bits(springs_lanes[i * nw + w], springs_scalar[i * nw + w])) << "grain " << i << ", wall " << w;
+      EXPECT_TRUE(same_wall_bits(springs_lanes[i * nw + w], springs_scalar[i * nw + w]))
+          << "grain " << i << ", wall " << w;
   }
   // Enough touching contacts for many full and partial batches of lanes.
   EXPECT_GT(touching, 100);

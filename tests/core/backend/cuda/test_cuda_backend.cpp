@@ -147,7 +147,7 @@ TEST(CudaBackend, FloatPositionErrorAgainstDistanceFromOrigin) {
 }
 
 // Exact equality of two states grain by grain (same order: the same kernels ran in the same order).
-void expect_same_bits(const ParticleView& a, const ParticleView& b) {
+void expect_same_view_bits(const ParticleView& a, const ParticleView& b) {
   ASSERT_EQ(a.count, b.count);
   std::size_t differ = 0;
   for (std::size_t i = 0; i < a.count; ++i)
@@ -168,7 +168,7 @@ TEST(CudaBackend, StepGraphGivesTheStepwiseBits) {
     stepwise.cuda_graph = false;
     auto a = make_backend("cuda", s, graph), b = make_backend("cuda", s, stepwise);
     for (std::uint64_t n : {1u, 2u, 7u, 64u, 500u, 1426u}) a->advance(n), b->advance(n);
-    expect_same_bits(a->host_view(), b->host_view());
+    expect_same_view_bits(a->host_view(), b->host_view());
     EXPECT_EQ(a->counters().steps, 2000u);
     EXPECT_EQ(a->counters().neighbor_rebuilds, b->counters().neighbor_rebuilds);
     EXPECT_GT(a->counters().neighbor_rebuilds, 2u);
@@ -189,7 +189,7 @@ TEST(CudaBackend, HowARunIsCutIntoAdvanceCallsDoesNotChangeItsBits) {
     auto whole = backend("cuda", s, precision), cut = backend("cuda", s, precision);
     whole->advance(2000);
     for (std::uint64_t n : {1u, 2u, 7u, 64u, 500u, 1426u}) cut->advance(n);
-    expect_same_bits(whole->host_view(), cut->host_view());
+    expect_same_view_bits(whole->host_view(), cut->host_view());
     EXPECT_EQ(cut->counters().steps, 2000u);
   }
 }

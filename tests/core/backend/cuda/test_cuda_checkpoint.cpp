@@ -24,7 +24,9 @@ namespace {
 
 using test::scenes_of;
 
-Scene hopper(const std::string& discharge, bool replicas) { return test::checkpoint_hopper(discharge, replicas); }
+Scene gpu_checkpoint_hopper(const std::string& discharge, bool replicas) {
+  return test::checkpoint_hopper(discharge, replicas);
+}
 
 BackendOptions precision(const std::string& p) {
   BackendOptions o;
@@ -68,7 +70,7 @@ class CudaCheckpoint : public test::TempDirTest {
 
 TEST_F(CudaCheckpoint, ARunSavedAtAnyMomentContinuesBitForBit) {
   SKIP_WITHOUT_GPU();
-  const Scene recycling = hopper("recycle", false);
+  const Scene recycling = gpu_checkpoint_hopper("recycle", false);
   for (const char* p : {"float", "double"})
     for (double at : {0.0, 0.031, 0.0733}) {
       SCOPED_TRACE(std::string(p) + ", saved at t = " + std::to_string(at));
@@ -78,13 +80,13 @@ TEST_F(CudaCheckpoint, ARunSavedAtAnyMomentContinuesBitForBit) {
 
 TEST_F(CudaCheckpoint, ReplicasAndDeletedGrainsContinueBitForBit) {
   SKIP_WITHOUT_GPU();
-  expect_resumed_equals_uninterrupted(hopper("recycle", true), "float", 0.066, 0.11);
-  expect_resumed_equals_uninterrupted(hopper("delete", true), "float", 0.071, 0.12);
+  expect_resumed_equals_uninterrupted(gpu_checkpoint_hopper("recycle", true), "float", 0.066, 0.11);
+  expect_resumed_equals_uninterrupted(gpu_checkpoint_hopper("delete", true), "float", 0.071, 0.12);
 }
 
 TEST_F(CudaCheckpoint, AStateOfAnotherPrecisionOrBackendIsRefused) {
   SKIP_WITHOUT_GPU();
-  const std::vector<Scene> scenes = scenes_of(hopper("recycle", false));
+  const std::vector<Scene> scenes = scenes_of(gpu_checkpoint_hopper("recycle", false));
   Simulation f(scenes, "cuda", precision("float"));
   f.run_until(0.01);
   ByteWriter out;
@@ -103,7 +105,7 @@ TEST_F(CudaCheckpoint, AStateOfAnotherPrecisionOrBackendIsRefused) {
 
 TEST_F(CudaCheckpoint, ANewRunFromASavedFillKeepsItsGrainsAndTakesItsOwnOutlet) {
   SKIP_WITHOUT_GPU();
-  const Scene fill_scene = hopper("recycle", false);
+  const Scene fill_scene = gpu_checkpoint_hopper("recycle", false);
   Simulation fill(scenes_of(fill_scene), "cuda", precision("float"));
   fill.run_until(0.04);  // settled, the gate still shut
   ByteWriter saved_state;

@@ -26,7 +26,7 @@ using test::replica_view;
 using test::ReplicaRuns;
 using test::same_bits_by_id;
 
-BackendOptions double_precision() {
+BackendOptions double_options() {
   BackendOptions opt;
   opt.precision = "double";
   return opt;
@@ -40,7 +40,7 @@ std::vector<HealthLimits> limits_of(const std::vector<Scene>& scenes) {
 
 // The same report to the bit: the segmented reductions sum each replica's chunks in the order of the
 // reduction over that replica alone.
-void expect_same_report(const HealthReport& a, const HealthReport& b, int replica) {
+void expect_same_replica_report(const HealthReport& a, const HealthReport& b, int replica) {
   SCOPED_TRACE("replica " + std::to_string(replica));
   EXPECT_EQ(a.issue, b.issue);
   EXPECT_EQ(a.grain_id, b.grain_id);
@@ -63,7 +63,7 @@ void expect_same_totals(const StateTotals& a, const StateTotals& b, int replica)
 TEST(CudaReplicaSampling, TotalsAndHealthOfEachReplicaAreThoseOfItsSceneAlone) {
   SKIP_WITHOUT_GPU();
   const std::vector<Scene> scenes = test::three_hopper_replicas();
-  ReplicaRuns gpu("cuda", scenes, double_precision());
+  ReplicaRuns gpu("cuda", scenes, double_options());
   gpu.advance(700);
   const std::vector<double> levels{0.02, 0.03, 0.04};
   const std::vector<StateTotals> totals = gpu.batch->replica_totals(levels);
@@ -74,13 +74,13 @@ TEST(CudaReplicaSampling, TotalsAndHealthOfEachReplicaAreThoseOfItsSceneAlone) {
     expect_same_totals(totals[r], gpu.alone[r]->totals(levels[r]), r);
     EXPECT_GT(totals[r].contacts, 0);
     EXPECT_TRUE(health[r].ok()) << describe(health[r]);
-    expect_same_report(health[r], gpu.alone[r]->check_health(limits[r]), r);
+    expect_same_replica_report(health[r], gpu.alone[r]->check_health(limits[r]), r);
   }
   // Inactive replicas are not checked; the check of all grains has every replica's mass.
   const std::vector<HealthReport> some = gpu.batch->check_replica_health(limits, {0, 1, 0});
   EXPECT_EQ(some[0].total_mass, 0.0);
   EXPECT_EQ(some[0].fastest_id, -1);
-  expect_same_report(some[1], health[1], 1);
+  expect_same_replica_report(some[1], health[1], 1);
   const HealthReport all = gpu.batch->check_health(limits[0]);
   EXPECT_NEAR(all.total_mass, health[0].total_mass + health[1].total_mass + health[2].total_mass,
               1e-12 * all.total_mass);
@@ -93,7 +93,7 @@ TEST(CudaReplicaSampling, AReplicaWithAnOverlappingPairReportsItWhileTheOthersAr
   // the limit, and at most a tenth of a radius with grain 0's neighbours (a nearly touching lattice).
   std::vector<ExplicitGrain>& g = scenes[1].grains;
   g[1].position = g[0].position + Vec3d{0.1 * g[0].radius, 0, 0};
-  ReplicaRuns gpu("cuda", scenes, double_precision());
+  ReplicaRuns gpu("cuda", scenes, double_options());
   const std::vector<HealthLimits> limits = limits_of(scenes);
   const std::vector<HealthReport> health = gpu.batch->check_replica_health(limits, {1, 1, 1});
   EXPECT_TRUE(health[0].ok()) << describe(health[0]);
@@ -102,7 +102,7 @@ TEST(CudaReplicaSampling, AReplicaWithAnOverlappingPairReportsItWhileTheOthersAr
   EXPECT_TRUE((health[1].grain_id == 0 && health[1].other_id == 1) ||
               (health[1].grain_id == 1 && health[1].other_id == 0))
       << describe(health[1]);
-  for (int r = 0; r < 3; ++r) expect_same_report(health[r], gpu.alone[r]->check_health(limits[r]), r);
+  for (int r = 0; r < 3; ++r) expect_same_replica_report(health[r], gpu.alone[r]->check_health(limits[r]), r);
   EXPECT_TRUE(gpu.batch->check_replica_health(limits, {1, 0, 1})[1].ok()) << "replica 1 inactive";
   // Over all grains against one set of limits: the first failure is replica 1's.
   const HealthReport all = gpu.batch->check_health(limits[1]);
@@ -115,7 +115,7 @@ TEST(CudaReplicaSampling, AReplicaWithAnOverlappingPairReportsItWhileTheOthersAr
 TEST(CudaReplicaSampling, SelectionsAreEachReplicasOwnInBackendIndices) {
   SKIP_WITHOUT_GPU();
   const std::vector<Scene> scenes = test::three_hopper_replicas();
-  ReplicaRuns gpu("cuda", scenes, double_precision());
+  ReplicaRuns gpu("cuda", scenes, double_options());
   gpu.advance(1000);
   gpu.same([&](int, Backend& b) { b.set_slot_open(scenes[0].outlet_wall, true); });
   gpu.advance(2000);
@@ -136,7 +136,7 @@ TEST(CudaReplicaSampling, SelectionsAreEachReplicasOwnInBackendIndices) {
 TEST(CudaReplicaSampling, RemovingAWholeReplicaLeavesTheOthersGoing) {
   SKIP_WITHOUT_GPU();
   const std::vector<Scene> scenes = test::three_hopper_replicas();
-  ReplicaRuns gpu("cuda", scenes, double_precision());
+  ReplicaRuns gpu("cuda", scenes, double_options());
   gpu.advance(500);
   // Replica 1 loses every grain; replica 0 none; replica 2 its ids below 50 (and alone the same).
   {
@@ -174,7 +174,7 @@ TEST(CudaReplicaSampling, RemovingAWholeReplicaLeavesTheOthersGoing) {
   EXPECT_TRUE(h[1].ok());
   EXPECT_EQ(h[1].total_mass, 0.0);
   EXPECT_EQ(h[1].fastest_id, -1);
-  expect_same_report(h[0], gpu.alone[0]->check_health(limits[0]), 0);
+  expect_same_replica_report(h[0], gpu.alone[0]->check_health(limits[0]), 0);
   // A relocation in replica 0, then everything removed: the backend still steps.
   gpu.batch->relocate_grains({0}, {Vec3d{0.0, 0.006, 0.09}});
   gpu.alone[0]->relocate_grains({0}, {Vec3d{0.0, 0.006, 0.09}});

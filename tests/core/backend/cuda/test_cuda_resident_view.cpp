@@ -19,14 +19,14 @@
 namespace sg {
 namespace {
 
-Scene settling() {
+Scene settling_hopper() {
   return load_scene_file(test::source_dir() + "/tests/data/scenes/settling_2000.toml").scene;
 }
 
 TEST(ResidentView, OnTheCpuIsTheHostViewItself) {
   BackendOptions opt;
   opt.threads = 1;
-  auto cpu = make_backend("cpu", settling(), opt);
+  auto cpu = make_backend("cpu", settling_hopper(), opt);
   cpu->advance(20);
   const ParticleView h = cpu->host_view();
   const ResidentView r = cpu->resident_view();
@@ -53,7 +53,7 @@ template <class Real>
 void expect_device_view_holds_the_state(const char* precision) {
   BackendOptions opt;
   opt.precision = precision;
-  auto gpu = make_backend("cuda", settling(), opt);
+  auto gpu = make_backend("cuda", settling_hopper(), opt);
   gpu->advance(300);  // past a rebuild: the arrays are in cell order, not the scene's
   const std::uint64_t copies = gpu->counters().host_copies;
   const ResidentView r = gpu->resident_view();

@@ -23,7 +23,7 @@
 namespace sg {
 namespace {
 
-std::unique_ptr<Backend> settled_gpu(const std::string& precision = "double") {
+std::unique_ptr<Backend> settled_gpu_backend(const std::string& precision = "double") {
   const Scene s = load_scene_file(test::source_dir() + "/tests/data/scenes/settling_2000.toml").scene;
   BackendOptions opt;
   opt.precision = precision;
@@ -39,7 +39,7 @@ TEST(CudaSampling, TotalsMatchTheHostView) {
   for (const char* precision : {"double", "float"}) {
     SCOPED_TRACE(precision);
     const double rel = 1e-12;
-    auto b = settled_gpu(precision);
+    auto b = settled_gpu_backend(precision);
     const StateTotals d = b->totals(0.05), h = b->Backend::totals(0.05);
     EXPECT_NEAR(d.kinetic_translational, h.kinetic_translational, rel * h.kinetic_translational);
     EXPECT_NEAR(d.kinetic_rotational, h.kinetic_rotational, rel * h.kinetic_rotational);
@@ -53,7 +53,7 @@ TEST(CudaSampling, TotalsMatchTheHostView) {
 
 TEST(CudaSampling, TopLayerAndGrainsBelowMatchTheHostView) {
   SKIP_WITHOUT_GPU();
-  auto b = settled_gpu();
+  auto b = settled_gpu_backend();
   const double level = 0.06;
   const TopLayer d = b->top_layer(level), h = b->Backend::top_layer(level);
   ASSERT_EQ(d.index, h.index);
@@ -74,7 +74,7 @@ TEST(CudaSampling, TopLayerAndGrainsBelowMatchTheHostView) {
 
 TEST(CudaSampling, FieldSumsMatchTheHostAccumulator) {
   SKIP_WITHOUT_GPU();
-  auto b = settled_gpu();
+  auto b = settled_gpu_backend();
   FieldGrid grid;
   grid.u0 = -0.06, grid.z0 = 0, grid.cell = 0.004, grid.nu = 30, grid.nz = 20, grid.thickness = 0.012;
   const Vec3d g{0, 0, -9.81};
@@ -116,7 +116,7 @@ TEST(CudaSampling, FieldSumsAreTheSameBitsEveryTime) {
   const std::vector<double> eps{0.05, 0.1, 0.5};
   std::vector<double> sums[2];
   for (std::vector<double>& out : sums) {
-    auto b = settled_gpu("float");
+    auto b = settled_gpu_backend("float");
     for (int k = 0; k < 3; ++k) ASSERT_TRUE(b->sample_fields(grid.params(), g, eps)), b->advance(50);
     double snapshots = 0;
     ASSERT_TRUE(b->take_field_sums(out, snapshots));
@@ -127,7 +127,7 @@ TEST(CudaSampling, FieldSumsAreTheSameBitsEveryTime) {
 
 TEST(CudaSampling, RenderRecordsOnTheDeviceMatchTheHostPack) {
   SKIP_WITHOUT_GPU();
-  auto b = settled_gpu();
+  auto b = settled_gpu_backend();
   const std::size_t n = b->grain_count();
   std::vector<GrainInstance> host(n), from_device(n);
   b->Backend::pack_instances(host.data(), MemorySpace::Host, {0, 0, -9.81});

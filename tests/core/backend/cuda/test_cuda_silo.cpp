@@ -19,8 +19,8 @@
 namespace sg {
 namespace {
 
-constexpr std::uint64_t kBlock = 500;  // steps between comparisons; the outlet opens after the first
-constexpr int kBlocks = 6;             // 3,000 steps ≈ 0.046 s at dt = 1.55e-5 s
+constexpr std::uint64_t kSiloBlock = 500;  // steps between comparisons; the outlet opens after the first
+constexpr int kSiloBlocks = 6;             // 3,000 steps ≈ 0.046 s at dt = 1.55e-5 s
 
 Scene touching_silo() {
   std::string text;
@@ -58,7 +58,7 @@ WallReach reach(const Scene& s, const ParticleView& v) {
   return r;
 }
 
-std::unique_ptr<Backend> backend(const std::string& kind, const Scene& s) {
+std::unique_ptr<Backend> silo_backend(const std::string& kind, const Scene& s) {
   BackendOptions opt;
   opt.threads = 2;
   opt.precision = kind == "cuda" ? "double" : "";
@@ -69,9 +69,9 @@ std::unique_ptr<Backend> backend(const std::string& kind, const Scene& s) {
 // returns the largest distance between the same grain of the two after each block, in d.
 std::vector<double> divergence(Backend& a, Backend& b, const Scene& s) {
   std::vector<double> out;
-  for (int k = 0; k < kBlocks; ++k) {
-    a.advance(kBlock);
-    b.advance(kBlock);
+  for (int k = 0; k < kSiloBlocks; ++k) {
+    a.advance(kSiloBlock);
+    b.advance(kSiloBlock);
     if (k == 0) a.set_slot_open(s.outlet_wall, true), b.set_slot_open(s.outlet_wall, true);
     out.push_back(test::max_position_difference(a.host_view(), b.host_view()));
   }
@@ -84,7 +84,7 @@ std::vector<double> divergence(Backend& a, Backend& b, const Scene& s) {
 std::vector<double> one_ulp_divergence(const Scene& s) {
   Scene nudged = s;
   for (auto& g : nudged.grains) g.position.x = std::nextafter(g.position.x, 1.0);
-  auto a = backend("cpu", s), b = backend("cpu", nudged);
+  auto a = silo_backend("cpu", s), b = silo_backend("cpu", nudged);
   return divergence(*a, *b, s);
 }
 
@@ -96,14 +96,14 @@ TEST(CudaSiloScene, PressesOnTheCylinderAndDropsGrainsThroughTheHoleOnTheCpu) {
   ASSERT_GE(s.outlet_wall, 0);
   EXPECT_EQ(s.walls[s.outlet_wall].kind, WallKind::Disc);
   const std::vector<double> ulp = one_ulp_divergence(s);
-  for (int k = 0; k < kBlocks; ++k)
-    std::printf("step %llu: one ulp grew to %.3g d\n", static_cast<unsigned long long>((k + 1) * kBlock), ulp[k]);
+  for (int k = 0; k < kSiloBlocks; ++k)
+    std::printf("step %llu: one ulp grew to %.3g d\n", static_cast<unsigned long long>((k + 1) * kSiloBlock), ulp[k]);
   EXPECT_LT(ulp[0], 1e-10) << "the closed silo keeps a rounding small";
   EXPECT_GT(ulp.back(), 1e-9) << "the discharge amplifies a rounding";
-  auto cpu = backend("cpu", s), twin = backend("cpu", s);
+  auto cpu = silo_backend("cpu", s), twin = silo_backend("cpu", s);
   divergence(*cpu, *twin, s);
   const WallReach r = reach(s, cpu->host_view());
-  std::printf("after %llu steps: %zu grains on the cylinder, %zu below the bottom\n", static_cast<unsigned long long>(kBlocks * kBlock),
+  std::printf("after %llu steps: %zu grains on the cylinder, %zu below the bottom\n", static_cast<unsigned long long>(kSiloBlocks * kSiloBlock),
               r.on_cylinder, r.below_bottom);
   EXPECT_GE(r.on_cylinder, 10u);
   EXPECT_GE(r.below_bottom, 10u);
@@ -117,12 +117,12 @@ TEST(CudaSilo, CylinderAndRoundOutletMatchCpuInDouble) {
   SKIP_WITHOUT_GPU();
   const Scene s = touching_silo();
   const std::vector<double> ulp = one_ulp_divergence(s);
-  auto cpu = backend("cpu", s), gpu = backend("cuda", s);
+  auto cpu = silo_backend("cpu", s), gpu = silo_backend("cuda", s);
   const std::vector<double> diff = divergence(*cpu, *gpu, s);
-  for (int k = 0; k < kBlocks; ++k) {
-    std::printf("silo, step %llu: max |x_cpu - x_gpu| = %.3g d (one-ulp yardstick %.3g d)\n", static_cast<unsigned long long>((k + 1) * kBlock),
+  for (int k = 0; k < kSiloBlocks; ++k) {
+    std::printf("silo, step %llu: max |x_cpu - x_gpu| = %.3g d (one-ulp yardstick %.3g d)\n", static_cast<unsigned long long>((k + 1) * kSiloBlock),
                 diff[k], ulp[k]);
-    EXPECT_LT(diff[k], std::max(1e-9, ulp[k])) << "after " << (k + 1) * kBlock << " steps";
+    EXPECT_LT(diff[k], std::max(1e-9, ulp[k])) << "after " << (k + 1) * kSiloBlock << " steps";
   }
   EXPECT_LT(diff[0], 1e-9) << "closed";
   const WallReach r = reach(s, gpu->host_view());

@@ -30,7 +30,7 @@ struct Variant {
 
 // The 2,000-grain settling hopper of the CPU-vs-CUDA tests, through the loader (so that its checks of
 // [physics] apply): with rotation off, and/or in 2D (one row of 600 grains at y = W/2), and/or μ = 0.
-Scene settling(const Variant& v) {
+Scene settling_variant(const Variant& v) {
   std::ifstream in(test::source_dir() + "/tests/data/scenes/settling_2000.toml");
   std::stringstream text;
   text << in.rdbuf();
@@ -47,7 +47,7 @@ Scene settling(const Variant& v) {
   return s;
 }
 
-BackendOptions options(const std::string& precision, bool specialise = true, bool graph = true) {
+BackendOptions special_options(const std::string& precision, bool specialise = true, bool graph = true) {
   BackendOptions o;
   o.threads = 2;
   o.precision = precision;
@@ -79,9 +79,10 @@ const Variant kPlanarFrictionless{"2D, frictionless", false, true, true};
 TEST(CudaSpecialisations, KernelsMatchTheCpu) {
   SKIP_WITHOUT_GPU();
   for (const Variant& v : {kRotationOff, kPlanar, kPlanarRotationOff, kPlanarFrictionless}) {
-    const Scene s = settling(v);
+    const Scene s = settling_variant(v);
     ASSERT_EQ(s.rotation, !v.rotation_off);
-    auto cpu = make_backend("cpu", s, options("", false)), gpu = make_backend("cuda", s, options("double"));
+    auto cpu = make_backend("cpu", s, special_options("", false)),
+         gpu = make_backend("cuda", s, special_options("double"));
     ASSERT_EQ(gpu->name(), "cuda-double") << v.name;
     cpu->advance(1000);
     gpu->advance(1000);
@@ -111,10 +112,10 @@ TEST(CudaSpecialisations, KernelsGiveTheGeneralKernelsValues) {
     for (const char* precision : {"float", "double"}) {
       const bool single = std::string(precision) == "float";
       const std::string what = std::string(v.name) + ", " + precision;
-      const Scene s = settling(v);
-      auto special = make_backend("cuda", s, options(precision));
-      auto general = make_backend("cuda", s, options(precision, false));
-      auto stepwise = make_backend("cuda", s, options(precision, true, false));
+      const Scene s = settling_variant(v);
+      auto special = make_backend("cuda", s, special_options(precision));
+      auto general = make_backend("cuda", s, special_options(precision, false));
+      auto stepwise = make_backend("cuda", s, special_options(precision, true, false));
       for (std::uint64_t n : {1u, 7u, 500u, 992u})
         for (Backend* b : {special.get(), general.get(), stepwise.get()}) b->advance(n);
       const ParticleView a = special->host_view(), g = general->host_view();
