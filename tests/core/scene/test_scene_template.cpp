@@ -20,7 +20,7 @@
 namespace sg {
 namespace {
 
-std::string reference() { return test::read_text(test::source_dir() + "/docs/scenes.md"); }
+std::string scenes_md() { return test::read_text(test::source_dir() + "/docs/scenes.md"); }
 
 void expect_same_scene(const std::string& text, const std::string& what) {
   const auto got = test::scene_fingerprint(load_scene_string(text, "<template>").scene);
@@ -34,7 +34,7 @@ void expect_same_scene(const std::string& text, const std::string& what) {
 }
 
 TEST(SceneTemplate, LoadsAsTheDefaultSceneFieldByField) {
-  const std::string text = scene_template(reference(), embedded_default_scene());
+  const std::string text = scene_template(scenes_md(), embedded_default_scene());
   expect_same_scene(text, "the template");
   // It sets the keys the default scene leaves out, at their documented defaults.
   EXPECT_NE(text.find("\n[stability]\n"), std::string::npos) << text;
@@ -45,7 +45,7 @@ TEST(SceneTemplate, LoadsAsTheDefaultSceneFieldByField) {
 // A documented default the loader does not have is caught: the template written from a reference that
 // gives neighbor_skin 0.4 loads to another scene.
 TEST(SceneTemplate, AWrongDocumentedDefaultGivesAnotherScene) {
-  std::string doc = reference();
+  std::string doc = scenes_md();
   const std::string row = "| `neighbor_skin`   | number | largest grain diameters | `0.3` |";
   ASSERT_NE(doc.find(row), std::string::npos) << "docs/scenes.md's neighbor_skin row changed";
   doc.replace(doc.find(row), row.size(), "| `neighbor_skin`   | number | largest grain diameters | `0.4` |");
@@ -68,7 +68,7 @@ std::map<std::string, std::set<std::string>> template_keys(const std::string& te
 }
 
 TEST(SceneTemplate, NamesEveryDocumentedKeyUnderItsTable) {
-  const std::string doc = reference();
+  const std::string doc = scenes_md();
   const auto written = template_keys(scene_template(doc, embedded_default_scene()));
   const std::vector<DocumentedKey> keys = documented_scene_keys(doc);
   ASSERT_GT(keys.size(), 80u);
@@ -81,7 +81,7 @@ TEST(SceneTemplate, NamesEveryDocumentedKeyUnderItsTable) {
 
 TEST(SceneReference, ReadsEachRowsCellsAndTellsLiteralDefaultsFromDescribedOnes) {
   std::map<std::string, DocumentedKey> by;
-  for (const DocumentedKey& k : documented_scene_keys(reference())) by[k.section + "." + k.key] = k;
+  for (const DocumentedKey& k : documented_scene_keys(scenes_md())) by[k.section + "." + k.key] = k;
   const DocumentedKey& skin = by.at("physics.neighbor_skin");
   EXPECT_EQ(skin.type, "number");
   EXPECT_EQ(skin.unit, "largest grain diameters");

@@ -23,7 +23,9 @@ namespace {
 
 using test::scenes_of;
 
-Scene hopper(const std::string& discharge, bool replicas) { return test::checkpoint_hopper(discharge, replicas); }
+Scene checkpoint_scene(const std::string& discharge, bool replicas) {
+  return test::checkpoint_hopper(discharge, replicas);
+}
 
 BackendOptions threads(int n) {
   BackendOptions o;
@@ -60,7 +62,7 @@ class CheckpointTest : public test::TempDirTest {
 };
 
 TEST_F(CheckpointTest, ARunSavedAtAnyMomentContinuesBitForBit) {
-  const Scene recycling = hopper("recycle", false);
+  const Scene recycling = checkpoint_scene("recycle", false);
   for (double at : {0.0, 0.031, 0.05, 0.0733}) {
     SCOPED_TRACE("saved at t = " + std::to_string(at));
     expect_resumed_equals_uninterrupted(recycling, at, 0.11);
@@ -68,12 +70,12 @@ TEST_F(CheckpointTest, ARunSavedAtAnyMomentContinuesBitForBit) {
 }
 
 TEST_F(CheckpointTest, ReplicasAndDeletedGrainsContinueBitForBit) {
-  expect_resumed_equals_uninterrupted(hopper("recycle", true), 0.066, 0.11);
-  expect_resumed_equals_uninterrupted(hopper("delete", true), 0.071, 0.12);
+  expect_resumed_equals_uninterrupted(checkpoint_scene("recycle", true), 0.066, 0.11);
+  expect_resumed_equals_uninterrupted(checkpoint_scene("delete", true), 0.071, 0.12);
 }
 
 TEST_F(CheckpointTest, FilesOfAnotherBuildCutShortOrCorruptAreRefused) {
-  Simulation sim(scenes_of(hopper("recycle", false)), "cpu", threads(1));
+  Simulation sim(scenes_of(checkpoint_scene("recycle", false)), "cpu", threads(1));
   sim.run_until(0.01);
   const std::string file = path("c.sgc");
   CheckpointRecipe other = checkpoint_recipe();
@@ -110,11 +112,11 @@ TEST_F(CheckpointTest, FilesOfAnotherBuildCutShortOrCorruptAreRefused) {
 }
 
 TEST_F(CheckpointTest, AStateIsRefusedByARunItDoesNotFit) {
-  Simulation one(scenes_of(hopper("recycle", false)), "cpu", threads(1));
+  Simulation one(scenes_of(checkpoint_scene("recycle", false)), "cpu", threads(1));
   one.run_until(0.01);
   write_checkpoint(path("one.sgc"), checkpoint_recipe(), one, {});
   const Checkpoint c = read_checkpoint(path("one.sgc"));
-  Simulation three(scenes_of(hopper("recycle", true)), "cpu", threads(1));
+  Simulation three(scenes_of(checkpoint_scene("recycle", true)), "cpu", threads(1));
   try {
     restore_checkpoint(c, three, {});
     FAIL() << "a one-replica state restored into three replicas";
@@ -124,7 +126,7 @@ TEST_F(CheckpointTest, AStateIsRefusedByARunItDoesNotFit) {
 }
 
 TEST_F(CheckpointTest, ANewRunFromASavedFillKeepsItsGrainsAndTakesItsOwnOutlet) {
-  const Scene fill_scene = hopper("recycle", false);
+  const Scene fill_scene = checkpoint_scene("recycle", false);
   Simulation fill(scenes_of(fill_scene), "cpu", threads(2));
   fill.run_until(0.04);  // settled, the gate still shut
   write_checkpoint(path("fill.sgc"), checkpoint_recipe(), fill, {});
