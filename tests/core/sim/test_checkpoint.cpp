@@ -23,7 +23,9 @@ namespace {
 
 using test::scenes_of;
 
-Scene hopper(const std::string& discharge, bool replicas) { return test::checkpoint_hopper(discharge, replicas); }
+Scene checkpoint_scene(const std::string& discharge, bool replicas) {
+  return test::checkpoint_hopper(discharge, replicas);
+}
 
 BackendOptions threads(int n) {
   BackendOptions o;
@@ -31,7 +33,7 @@ BackendOptions threads(int n) {
   return o;
 }
 
-CheckpointRecipe recipe() { return test::test_recipe("threads=2\n"); }
+CheckpointRecipe checkpoint_recipe() { return test::test_recipe("threads=2\n"); }
 
 class CheckpointTest : public test::TempDirTest {
  protected:
@@ -46,7 +48,7 @@ class CheckpointTest : public test::TempDirTest {
     {
       Simulation first(scenes, "cpu", threads(2));
       first.run_until(at);
-      write_checkpoint(file, recipe(), first, {});
+      write_checkpoint(file, checkpoint_recipe(), first, {});
     }
     const Checkpoint c = read_checkpoint(file);
     EXPECT_EQ(c.recipe.scene_text, "# test");
@@ -60,7 +62,7 @@ class CheckpointTest : public test::TempDirTest {
 };
 
 TEST_F(CheckpointTest, ARunSavedAtAnyMomentContinuesBitForBit) {
-  const Scene recycling = hopper("recycle", false);
+  const Scene recycling = checkpoint_scene("recycle", false);
   for (double at : {0.0, 0.031, 0.05, 0.0733}) {
     SCOPED_TRACE("saved at t = " + std::to_string(at));
     expect_resumed_equals_uninterrupted(recycling, at, 0.11);
@@ -68,15 +70,15 @@ TEST_F(CheckpointTest, ARunSavedAtAnyMomentContinuesBitForBit) {
 }
 
 TEST_F(CheckpointTest, ReplicasAndDeletedGrainsContinueBitForBit) {
-  expect_resumed_equals_uninterrupted(hopper("recycle", true), 0.066, 0.11);
-  expect_resumed_equals_uninterrupted(hopper("delete", true), 0.071, 0.12);
+  expect_resumed_equals_uninterrupted(checkpoint_scene("recycle", true), 0.066, 0.11);
+  expect_resumed_equals_uninterrupted(checkpoint_scene("delete", true), 0.071, 0.12);
 }
 
 TEST_F(CheckpointTest, FilesOfAnotherBuildCutShortOrCorruptAreRefused) {
-  Simulation sim(scenes_of(hopper("recycle", false)), "cpu", threads(1));
+  Simulation sim(scenes_of(checkpoint_scene("recycle", false)), "cpu", threads(1));
   sim.run_until(0.01);
   const std::string file = path("c.sgc");
-  CheckpointRecipe other = recipe();
+  CheckpointRecipe other = checkpoint_recipe();
   other.build = "0.0.1 (someone else's)";
   write_checkpoint(file, other, sim, {});
   auto refusal = [](const std::string& f) {
@@ -91,7 +93,7 @@ TEST_F(CheckpointTest, FilesOfAnotherBuildCutShortOrCorruptAreRefused) {
   EXPECT_NE(why.find("written by Sandglass 0.0.1 (someone else's)"), std::string::npos) << why;
   EXPECT_NE(why.find(sandglass_version()), std::string::npos) << why;
 
-  write_checkpoint(file, recipe(), sim, {});
+  write_checkpoint(file, checkpoint_recipe(), sim, {});
   std::string bytes;
   ASSERT_TRUE(read_whole_file(file, bytes));
   EXPECT_EQ(refusal(file), "accepted");
@@ -110,11 +112,11 @@ TEST_F(CheckpointTest, FilesOfAnotherBuildCutShortOrCorruptAreRefused) {
 }
 
 TEST_F(CheckpointTest, AStateIsRefusedByARunItDoesNotFit) {
-  Simulation one(scenes_of(hopper("recycle", false)), "cpu", threads(1));
+  Simulation one(scenes_of(checkpoint_scene("recycle", false)), "cpu", threads(1));
   one.run_until(0.01);
-  write_checkpoint(path("one.sgc"), recipe(), one, {});
+  write_checkpoint(path("one.sgc"), checkpoint_recipe(), one, {});
   const Checkpoint c = read_checkpoint(path("one.sgc"));
-  Simulation three(scenes_of(hopper("recycle", true)), "cpu", threads(1));
+  Simulation three(scenes_of(checkpoint_scene("recycle", true)), "cpu", threads(1));
   try {
     restore_checkpoint(c, three, {});
     FAIL() << "a one-replica state restored into three replicas";
@@ -124,10 +126,10 @@ TEST_F(CheckpointTest, AStateIsRefusedByARunItDoesNotFit) {
 }
 
 TEST_F(CheckpointTest, ANewRunFromASavedFillKeepsItsGrainsAndTakesItsOwnOutlet) {
-  const Scene fill_scene = hopper("recycle", false);
+  const Scene fill_scene = checkpoint_scene("recycle", false);
   Simulation fill(scenes_of(fill_scene), "cpu", threads(2));
   fill.run_until(0.04);  // settled, the gate still shut
-  write_checkpoint(path("fill.sgc"), recipe(), fill, {});
+  write_checkpoint(path("fill.sgc"), checkpoint_recipe(), fill, {});
   const ParticleState saved = copy_of(fill.replica_view(0));
 
   Scene wider = fill_scene;
