@@ -20,6 +20,7 @@ add_executable(sandglass
   sandglass/main.cpp
   sandglass/progress.cpp
   sandglass/commands.cpp
+  sandglass/frame_flags.cpp
   sandglass/replica_run.cpp
   sandglass/run_checkpoints.cpp
   sandglass/interrupts.cpp

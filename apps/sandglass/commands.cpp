@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "apps/sandglass/cli_checks.h"
+#include "apps/sandglass/frame_flags.h"
 #include "apps/sandglass/interrupts.h"
 #include "apps/sandglass/output_folder.h"
 #include "apps/sandglass/progress.h"
@@ -23,6 +24,7 @@
 #include "render/movie/movie_encoder.h"
 #endif
 #include "core/io/folder_lock.h"
+#include "core/io/text.h"
 #include "core/scene/embedded_scene.h"
 #include "core/scene/hopper_builder.h"
 #include "core/scene/replicas.h"
@@ -30,6 +32,7 @@
 #include "core/scene/scene_loader.h"
 #include "core/sim/health_monitor.h"
 #include "core/sim/instability_output.h"
+#include "core/sim/run_checks.h"
 #include "core/sim/run_output.h"
 #include "core/sim/run_summary.h"
 #include "core/sim/simulation.h"
@@ -76,11 +79,7 @@ void run_with_frames(const RunArgs& a, Simulation& sim, const std::function<void
     sinks.push_back((movie = std::make_unique<render::MovieEncoder>(ms)).get());
     encoder_set_up_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
-#else
-  if (!a.movie.empty())
-    throw std::runtime_error("--movie: this build of Sandglass has no movie encoder (FFmpeg's development files were "
-                             "not found at configure time; tools/bootstrap.sh installs them)");
-#endif
+#endif  // (a build without the encoder refused --movie before the run: frame_flags.h)
   FrameRecorder recorder(a.view, every, sim, sinks);
   if (png) std::printf("frames       every %.4g s into %s/frame_NNNNNN.png\n", every, a.frames.c_str());
   if (!a.movie.empty())
@@ -148,7 +147,7 @@ int finish_interrupted(const RunStart& rs, Simulation& sim, RunOutput& output, R
 }  // namespace
 
 void print_scene_header(const Scene& s, const TimeStepReport& ts) {
-  std::printf("scene        %s (%s)\n", s.name.c_str(), s.source_path.c_str());
+  std::printf("scene        %s (%s)\n", printable(s.name).c_str(), printable(s.source_path).c_str());
   std::printf("grains       %zu, walls %zu, materials %zu\n", s.grains.size(), s.walls.size(), s.materials.size());
   std::printf("Rayleigh     T_R = %.4g s\n", ts.rayleigh_time);
   const bool hertz = std::isfinite(ts.contact_time) && ts.contact_time > 0 && ts.dt_over_contact > 0;
@@ -162,6 +161,11 @@ void print_scene_header(const Scene& s, const TimeStepReport& ts) {
     std::printf("time step    dt = %.4g s = %.3f T_R = t_c/%.1f\n", ts.dt, ts.dt_over_rayleigh,
                 1.0 / ts.dt_over_contact);
   else std::printf("time step    dt = %.4g s = %.3f T_R\n", ts.dt, ts.dt_over_rayleigh);
+  if (std::isfinite(ts.stable_dt))
+    std::printf("damping      dt below %.4g s (= %.3f T_R) for the explicit step with the contacts' damping "
+                "(%s, damping ratio %.3g)\n",
+                ts.stable_dt, ts.stable_dt / ts.rayleigh_time, printable(ts.stable_dt_pair).c_str(),
+                ts.stable_damping_ratio);
   std::printf("run          %.4g s simulated, %.0f steps\n", s.end_time, s.end_time / ts.dt);
 }
 
@@ -184,34 +188,25 @@ void add_check_options(CLI::App& cmd, CheckArgs& a) {
 
 int check_command(const CheckArgs& a) {
   const LoadedScene ls = load(a.scene);
-  const TimeStepReport ts = compute_time_step(ls.scene);
-  print_scene_header(ls.scene, ts);
-  if (ls.scene.hopper) {
-    const HopperSpec& h = *ls.scene.hopper;
+  const Scene& sc = ls.scene;
+  print_scene_header(sc, compute_time_step(sc));
+  if (sc.hopper) {
+    const HopperSpec& h = *sc.hopper;
     std::printf("hopper       L = %.4g m, W = %.4g m, H = %.4g m, D0 = %.4g m (%.2f d), outlet opens at %.3g s, %s\n",
                 h.width, h.thickness, h.height, h.outlet_width, h.outlet_width / h.sizes.largest(), h.settle_time,
                 h.discharge == HopperSpec::Discharge::Recycle ? "recycling" : "deleting discharged grains");
   }
-  const Scene& sc = ls.scene;
   std::printf("neighbours   skin %.3g d, rebuilt once a grain moved %.3g of it%s\n", sc.neighbor_skin,
               sc.rebuild_trigger, sc.rebuild_trigger > 0.5 ? " (above 0.5: contacts can be missed)" : "");
-  std::printf("memory       ≈ %.1f MiB (CPU backend)\n",
-              run_memory_bytes(static_cast<double>(sc.grains.size()), sc.walls.size()) / (1024.0 * 1024.0));
-  std::vector<std::string> problems = run_size_problems(sc, ts, static_cast<double>(sc.grains.size()));
-  if (problems.empty() && sc.stability.enabled) {
-    // The run's first stability check, made here: a grain placed inside a wall (or overlapping
-    // another) is a scene error, not an instability at step 0.
-    BackendOptions one;
-    one.threads = 1;
-    Scene stepped = sc;
-    stepped.dt = ts.dt;
-    const HealthReport first = make_backend("cpu", stepped, one)->check_health(health_limits(stepped));
-    if (!first.ok())
-      problems.push_back(sc.source_path + ": the grains as placed fail the run's first stability check: " +
-                         describe(first) + "; move them (or the walls) apart");
-  }
-  if (!problems.empty()) throw SceneError(problems);
-  std::printf("ok: %s is valid\n", ls.scene.source_path.c_str());
+  std::fflush(stdout);
+  // Every check the run makes, for every replica (core/sim/run_checks.h); throws SceneError (exit 2).
+  const CheckedRun run = check_run(sc);
+  if (sc.replicas.count > 0) std::printf("replicas     %d, %.0f grains in all\n", sc.replicas.count, run.grains);
+  std::printf("memory       ≈ %.1f MiB (CPU backend%s)\n", run.memory_bytes / (1024.0 * 1024.0),
+              sc.replicas.count > 0 ? ", every replica" : "");
+  std::printf("outputs      ≈ %.1f MiB written (with snapshots; docs/scenes.md#limits)\n",
+              run.output_bytes / (1024.0 * 1024.0));
+  std::printf("ok: %s is valid\n", printable(sc.source_path).c_str());
   return 0;
 }
 
@@ -283,7 +278,8 @@ int run_command(const RunArgs& given) {
   const RunArgs& a = rs.args;
   Scene& scene = rs.loaded.scene;
   const std::string& out = rs.out;
-  const FolderLock lock(out);  // also the check that the folder can be written, before any step
+  refuse_bad_frame_flags(a, scene, out);  // before the lock and the first output
+  const FolderLock lock(out);             // also the check that the folder can be written, before any step
   prepare_output_folder(out, a.overwrite, rs.resume);
 
   BackendOptions opt;

@@ -18,6 +18,7 @@
 #include "apps/sandglass/study_command.h"
 #include "apps/sandglass/sweep_command.h"
 #include "apps/sandglass/validate.h"
+#include "core/io/text.h"
 #include "core/scene/toml_reader.h"
 #include "core/sim/health_monitor.h"
 #include "core/sim/instability_output.h"
@@ -67,7 +68,7 @@ int run_reporting_errors(const Subcommand& command) {
   try {
     return command.run();
   } catch (const sg::SceneError& e) {
-    for (const auto& line : e.errors()) std::fprintf(stderr, "error: %s\n", line.c_str());
+    for (const auto& line : e.errors()) std::fprintf(stderr, "error: %s\n", sg::printable(line).c_str());
     return 2;
   } catch (const sg::InstabilityError& e) {
     std::fprintf(stderr, "error: unstable run stopped at %s\n", e.what());
@@ -76,7 +77,7 @@ int run_reporting_errors(const Subcommand& command) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return sg::kExitUnstable;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
+    std::fprintf(stderr, "error: %s\n", sg::printable(e.what()).c_str());  // no raw control bytes of a path
     return 1;
   }
 }

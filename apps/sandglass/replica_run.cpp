@@ -34,10 +34,6 @@ int run_replicas(const RunStart& rs, const BackendOptions& opt) {
   const RunArgs& a = rs.args;
   const LoadedScene& ls = rs.loaded;
   const std::string& out = rs.out;
-  if (!a.frames.empty() || !a.movie.empty())
-    throw std::runtime_error(std::string(a.frames.empty() ? "--movie" : "--frames") +
-                             ": frames and movies draw one hopper; run a replica alone (without --replicas and "
-                             "[replicas], with its --seed) to film it");
   const std::vector<Scene> scenes = replica_scenes(ls.scene);
   Simulation sim(scenes, a.backend, opt);
   print_scene_header(sim.scene(), sim.time_step());

@@ -17,6 +17,7 @@
 #include "core/scene/replicas.h"
 #include "core/scene/run_limits.h"
 #include "core/scene/time_step.h"
+#include "core/sim/run_checks.h"
 #include "core/study/study_geometry.h"
 #include "core/version.h"
 
@@ -151,18 +152,11 @@ void apply_overrides(Scene& scene, const RunArgs& a, bool refill) {
   }
 }
 
-// The run's size against the limits of core/scene/run_limits.h, before anything is allocated for it.
-void refuse_unbounded(const Scene& scene, const RunArgs& a) {
-  const TimeStepReport ts = compute_time_step(scene);
-  double grains = static_cast<double>(scene.grains.size());
-  if (scene.replicas.count > 0) {
-    grains = 0;
-    for (int r = 0; r < scene.replicas.count; ++r)
-      grains += r < static_cast<int>(scene.replicas.grain_count.size()) ? scene.replicas.grain_count[r]
-                                                                        : static_cast<double>(scene.grains.size());
-  }
-  const std::vector<std::string> problems = run_size_problems(scene, ts, grains);
-  if (!problems.empty()) throw SceneError(problems);
+// Every check of the scene that `sandglass check` makes (core/sim/run_checks.h, exit 2 on failure),
+// then the run's frame cadence, before anything is allocated for it.
+CheckedRun refuse_unbounded(const Scene& scene, const RunArgs& a) {
+  CheckedRun checked = check_run(scene, a.snapshots);
+  const TimeStepReport& ts = checked.time_step;
   const double every = a.every > 0 ? a.every : (a.movie.empty() ? 0.0 : 1.0 / a.fps);
   char why[256] = "";
   if (every > 0 && every < ts.dt)
@@ -173,6 +167,24 @@ void refuse_unbounded(const Scene& scene, const RunArgs& a) {
   char flag[64];
   std::snprintf(flag, sizeof flag, "--every %.3g: ", every);
   if (*why) throw std::runtime_error(flag + std::string(why));
+  return checked;
+}
+
+// The run's files against the free space where they go: refused when they cannot fit, a warning when
+// they would take more than half of it.
+void check_disk_space(const std::string& out, double bytes) {
+  const double free = free_disk_bytes(out);
+  if (free < 0) return;
+  const double gib = 1024.0 * 1024.0 * 1024.0;
+  char m[512];
+  std::snprintf(m, sizeof m,
+                "%s: the run would write about %.3g GiB, and the file system there has %.3g GiB free: free some "
+                "space, write fewer snapshots (output.snapshot_every, --no-snapshots) or give another --out",
+                out.c_str(), bytes / gib, free / gib);
+  if (bytes > free) throw std::runtime_error(m);
+  if (bytes > 0.5 * free)
+    std::fprintf(stderr, "warning: %s: the run will write about %.3g GiB, more than half the %.3g GiB free there\n",
+                 out.c_str(), bytes / gib, free / gib);
 }
 
 }  // namespace
@@ -239,9 +251,10 @@ RunStart prepare_run(const RunArgs& given) {
     throw std::runtime_error("--from " + given.from + ": the run would end at " +
                              std::to_string(s.loaded.scene.end_time) + " s, not after the checkpoint's t = " +
                              std::to_string(s.checkpoint->recipe.time) + " s; give a later --time");
-  refuse_unbounded(s.loaded.scene, s.args);
+  const CheckedRun checked = refuse_unbounded(s.loaded.scene, s.args);
   if (s.out.empty()) s.out = given.out.empty() ? "sandglass-output/" + s.loaded.scene.name : given.out;
   s.args.out = s.out;
+  if (!s.resume) check_disk_space(s.out, checked.output_bytes);
   return s;
 }
 

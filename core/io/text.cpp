@@ -43,4 +43,35 @@ bool whole_number(const std::string& text, std::size_t max_digits, std::uint64_t
   return true;
 }
 
+namespace {
+// The length of the control character at text[i] (1 for C0 or DEL, 2 for a C1 in UTF-8), or 0.
+std::size_t control_at(const std::string& text, std::size_t i) {
+  const unsigned char c = static_cast<unsigned char>(text[i]);
+  if (c < 0x20 || c == 0x7f) return 1;
+  if (c == 0xc2 && i + 1 < text.size()) {
+    const unsigned char d = static_cast<unsigned char>(text[i + 1]);
+    if (d >= 0x80 && d <= 0x9f) return 2;
+  }
+  return 0;
+}
+}  // namespace
+
+bool has_control_character(const std::string& text) {
+  for (std::size_t i = 0; i < text.size(); ++i)
+    if (control_at(text, i)) return true;
+  return false;
+}
+
+std::string printable(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const std::size_t n = text[i] == '\n' ? 0 : control_at(text, i);
+    if (n == 1) out += printf_string("\\x%02x", static_cast<unsigned char>(text[i]));
+    else if (n == 2) out += printf_string("\\u%04x", static_cast<unsigned char>(text[++i]));
+    else out += text[i];
+  }
+  return out;
+}
+
 }  // namespace sg

@@ -257,7 +257,14 @@ void read_hopper(TomlReader& top, Scene& s, const std::map<std::string, int>& ma
   r.require(h.thickness >= dmax, "thickness", "must be at least the largest grain diameter");
   r.require(h.width >= 2 * dmax, width_key, "must be at least two grain diameters");
   h.removal_depth = depth.value_or(3.0 * dmax);
-  if (depth) r.require(*depth > 0, "removal_depth", "must be > 0 m");
+  // Grains fall this far below the outlet before they count as discharged: deeper than the hopper is
+  // tall, the flow rate lags the outlet by seconds or never sees a grain (1e300 m).
+  if (depth) {
+    std::ostringstream m;
+    m << "must be > 0 m and at most " << section << ".height (" << h.height
+      << " m): grains falling this far below the outlet count as discharged (default 3 × the largest diameter)";
+    r.require(*depth > 0 && *depth <= std::max(h.height, 3.0 * dmax), "removal_depth", m.str());
+  }
   if (!top.diagnostics().errors.empty()) return;
 
   // Before the fill is made: its lattice and its grains must fit in memory.

@@ -19,6 +19,9 @@ void read_replicas_section(TomlReader& top, Scene& s) {
   TomlReader r(*t, "replicas", top.diagnostics());
   ReplicaSpec& rs = s.replicas;
   rs.line = r.table_line();
+  // A hopper or silo whose [hopper] or [grains] has errors has no HopperSpec: those errors are
+  // reported already, and the replicas cannot be judged without it.
+  if (!s.hopper && s.type == Scene::Type::Hopper) return;
   if (!s.hopper) {
     r.require(false, "count",
               "[replicas] applies to hopper and silo scenes (a particles scene lists its grains: every replica "
@@ -90,6 +93,8 @@ std::vector<Scene> replica_scenes(const Scene& scene) {
   const ReplicaSpec& rs = scene.replicas;
   if (rs.count == 0) return {scene};
   std::vector<Scene> out;
+  std::vector<std::string> problems;  // every replica whose fill does not fit (the first 10 named)
+  int failed = 0;
   out.reserve(rs.count);
   for (int r = 0; r < rs.count; ++r) {
     Scene s = scene;
@@ -99,14 +104,21 @@ std::vector<Scene> replica_scenes(const Scene& scene) {
     if (!rs.grain_count.empty()) h.grain_count = rs.grain_count[r];
     double top_z = 0;
     if (!refill_hopper(s, replica_seed(scene, r), top_z)) {
+      if (++failed > 10) continue;
       std::ostringstream m;
-      m << scene.source_path << ":" << rs.line << ": replica " << r << ": grains.count = " << h.grain_count
-        << " needs a rain column " << top_z << " m high; raise " << (scene.silo ? "silo" : "hopper")
-        << ".height or lower replicas.grain_count[" << r << "]";
-      throw std::runtime_error(m.str());
+      m << scene.source_path << ":" << rs.line << ": replicas.grain_count: replica " << r
+        << ": grains.count = " << h.grain_count << " needs a rain column " << top_z << " m high, and "
+        << (scene.silo ? "silo" : "hopper") << ".height is " << h.height
+        << " m; raise it or lower replicas.grain_count[" << r << "]";
+      problems.push_back(m.str());
+      continue;
     }
-    out.push_back(std::move(s));
+    if (failed == 0) out.push_back(std::move(s));
   }
+  if (failed > 10)
+    problems.push_back(scene.source_path + ":" + std::to_string(rs.line) + ": replicas.grain_count: and " +
+                       std::to_string(failed - 10) + " more replicas whose fill does not fit");
+  if (!problems.empty()) throw SceneError(problems);
   return out;
 }
 

@@ -21,8 +21,8 @@ void set_replica_count(Scene& s, int count);
 
 // The replicas' scenes: replica r filled again with its seed (default scene.seed + r) at its grain
 // count, with its outlet width; each is a scene of its own (no [replicas]). A scene without [replicas]
-// gives itself alone. Throws std::runtime_error naming the file, the key and the replica when a
-// replica's fill does not fit below the hopper's top.
+// gives itself alone. Throws SceneError naming the file, the key and each replica whose fill does not
+// fit below the hopper's top.
 std::vector<Scene> replica_scenes(const Scene& scene);
 
 // For the commands that run a scene alone (sweep, accuracy, gui): the warning that its [replicas]

@@ -44,7 +44,7 @@ double available_memory_bytes() {
   return free;
 }
 
-std::vector<std::string> run_size_problems(const Scene& s, const TimeStepReport& ts, double grains) {
+std::vector<std::string> run_size_problems(const Scene& s, const TimeStepReport& ts, double grains, double need) {
   std::vector<std::string> out;
   const std::string file = s.source_path + ": ";
   const double steps = s.end_time / ts.dt;
@@ -69,12 +69,12 @@ std::vector<std::string> run_size_problems(const Scene& s, const TimeStepReport&
                     text("%.3g s is shorter than a time step (dt = %.3g s): give at least dt", s.snapshot_every,
                          ts.dt));
   }
-  const double need = run_memory_bytes(grains, s.walls.size());
   const double free = available_memory_bytes();
   if (free > 0 && need > free)
-    out.push_back(file + "grains: " +
-                  text("%.3g grains need about %.3g GiB for the run, and this machine has %.3g GiB free: ", grains,
-                       need / (1u << 30), free / (1u << 30)) +
+    out.push_back(file + "grains: " + text("%.3g grains", grains) +
+                  (s.replicas.count > 0 ? text(" in %.0f replicas", s.replicas.count) : std::string()) +
+                  text(" need about %.3g GiB for the run, and this machine has %.3g GiB free: ", need / (1u << 30),
+                       free / (1u << 30)) +
                   "lower grains.count (or the replicas), or run where there is more memory");
   return out;
 }

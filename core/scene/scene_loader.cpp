@@ -15,8 +15,10 @@
 #include <sstream>
 
 #include "core/scene/hopper_builder.h"
+#include "core/scene/lab_bounds.h"
 #include "core/scene/material_section.h"
 #include "core/io/atomic_file.h"
+#include "core/io/text.h"
 #include "core/scene/replicas.h"
 #include "core/scene/stability_section.h"
 #include "core/scene/time_step.h"
@@ -24,6 +26,16 @@
 namespace sg {
 
 namespace {
+
+constexpr double kMaxGravity = 1e5;  // m/s², physics.gravity's largest magnitude (docs/scenes.md)
+
+// A number in 3 significant digits, rounded down (a limit that the number printed stays under).
+std::string shortest(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3g", v);
+  if (std::strtod(b, nullptr) > v) std::snprintf(b, sizeof b, "%.3g", v * (1 - 5e-3));
+  return b;
+}
 
 void read_scene_section(TomlReader& top, Scene& s) {
   const toml::table* t = top.table("scene");
@@ -36,13 +48,15 @@ void read_scene_section(TomlReader& top, Scene& s) {
     s.name = r.string("name", s.name);
     // The name is the default output folder, sandglass-output/<name>: one path component, so that a run
     // never writes outside sandglass-output/.
-    const bool control = std::any_of(s.name.begin(), s.name.end(), [](char c) { return c >= 0 && c < 32; });
+    // Control characters (C0, DEL, C1) are refused too: a terminal would act on them when the name is
+    // printed; the message shows them escaped.
     r.require(!s.name.empty() && s.name != "." && s.name != ".." && s.name.find_first_of("/\\") == std::string::npos &&
-                  !control,
+                  !has_control_character(s.name),
               "name",
-              "\"" + s.name +
+              "\"" + printable(s.name) +
                   "\" cannot name the output folder sandglass-output/<name>: give a name without "
-                  "'/', '\\' or control characters, other than \".\" and \"..\" (e.g. \"hopper_6d\")");
+                  "'/', '\\' or control characters (U+0000–U+001F, U+007F–U+009F), other than \".\" and \"..\" "
+                  "(e.g. \"hopper_6d\")");
   }
   if (!r.has("type")) r.require(false, "type", "missing; one of \"hopper\", \"silo\", \"particles\"");
   const std::string type = r.choice("type", "particles", {"hopper", "silo", "particles"});
@@ -106,6 +120,11 @@ void read_physics_section(TomlReader& top, Scene& s) {
   if (!t) return;
   TomlReader r(*t, "physics", top.diagnostics());
   s.gravity = r.vec3("gravity", s.gravity, "m/s²");
+  // Beyond any centrifuge's field the energies overflow (|g| H m) and every derived time is meaningless.
+  const double g = std::hypot(s.gravity.x, s.gravity.y, s.gravity.z);  // no overflow at 1e300
+  r.require(g <= kMaxGravity, "gravity",
+            "|g| = " + shortest(g) + " m/s² is beyond " + shortest(kMaxGravity) +
+                " m/s² (10^4 g; laboratory centrifuges reach a few thousand g); give it in m/s², e.g. [0, 0, -9.81]");
   const std::string normal = r.choice("normal_force", "non_attractive", {"non_attractive", "attractive"});
   s.normal_model = normal == "attractive" ? NormalForceModel::Attractive : NormalForceModel::NonAttractive;
   s.neighbor_skin = r.number("neighbor_skin", s.neighbor_skin, "largest grain diameters");
@@ -273,6 +292,7 @@ LoadedScene parse_document(const toml::table& doc, const std::string& source, Di
   if (!diag.errors.empty()) throw SceneError(diag.errors);
   check_degrees_of_freedom(doc, s, diag);
   if (!diag.errors.empty()) throw SceneError(diag.errors);
+  warn_outside_lab_bounds(doc, s, diag);
 
   // The time step is judged once everything else is known.
   const TimeStepReport ts = compute_time_step(s);
@@ -297,6 +317,20 @@ LoadedScene parse_document(const toml::table& doc, const std::string& source, Di
                      "because time.allow_unsafe_dt = true");
   else if (ts.dt_over_rayleigh > kDtWarnFraction)
     diag.warning(line, key, "dt = " + frac.str() + " T_R is above 0.2 T_R; contacts may be under-resolved");
+  // The contacts' damping lowers the explicit step's stability limit below the undamped one: a scene of
+  // nearly plastic grains (e → 0) blows up at a dt / T_R that is safe for elastic ones.
+  if (ts.dt > ts.stable_dt) {
+    std::ostringstream m;
+    m.precision(3);
+    m << "dt = " << ts.dt << " s is above the stability limit " << ts.stable_dt
+      << " s of the explicit step with the contacts' damping (" << ts.stable_dt_pair << " contact, damping ratio "
+      << ts.stable_damping_ratio << ", at an impact of " << ts.impact_speed << " m/s; docs/physics.md)";
+    if (s.allow_unsafe_dt) diag.warning(line, key, m.str() + "; running anyway because time.allow_unsafe_dt = true");
+    else
+      diag.error(line, key,
+                 m.str() + "; lower dt below it (dt_fraction ≤ " + shortest(ts.stable_dt / ts.rayleigh_time) +
+                     ") or raise the restitution");
+  }
   // A grain that travels more than half the smallest radius in one step can step over a contact
   // (two grains at ±5000 m/s passed through each other): judged on the grains' own speeds.
   double vmax = 0, rmin = std::numeric_limits<double>::infinity();

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/io/text.h"
+
 namespace sg {
 
 namespace {
@@ -46,11 +48,12 @@ std::string type_name(const toml::node& n) {
 int line_of_node(const toml::node& n) { return static_cast<int>(n.source().begin.line); }
 
 std::string Diagnostics::location(int line) const { return line > 0 ? file + ":" + std::to_string(line) : file; }
+// Messages quote what the user wrote (names, paths): their control characters are escaped.
 void Diagnostics::error(int line, const std::string& key, const std::string& message) {
-  errors.push_back(location(line) + ": " + key + ": " + message);
+  errors.push_back(printable(location(line) + ": " + key + ": " + message));
 }
 void Diagnostics::warning(int line, const std::string& key, const std::string& message) {
-  warnings.push_back(location(line) + ": " + key + ": " + message);
+  warnings.push_back(printable(location(line) + ": " + key + ": " + message));
 }
 
 SceneError::SceneError(const std::vector<std::string>& errors)

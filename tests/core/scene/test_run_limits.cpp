@@ -20,7 +20,9 @@ using test::rejected;
 
 std::string problems_of(const Scene& s, double grains) {
   std::string all;
-  for (const std::string& p : run_size_problems(s, compute_time_step(s), grains)) all += p + "\n";
+  for (const std::string& p :
+       run_size_problems(s, compute_time_step(s), grains, run_memory_bytes(grains, s.walls.size())))
+    all += p + "\n";
   return all;
 }
 

@@ -57,7 +57,10 @@ TEST(SceneErrors, GrainsFastEnoughToStepOverAContactAreRefused) {
                        {"the fastest grain (5e+03 m/s) travels", "more than half the smallest radius",
                         "contacts could be stepped over"}));
   EXPECT_FALSE(loads(edited(text, "dt_fraction = 0.1", "dt_fraction = 0.1\nallow_unsafe_dt = true")).empty());
-  EXPECT_TRUE(loads(edited(text, "dt_fraction = 0.1", "dt_fraction = 0.01")).empty());
+  // Small enough steps resolve them; 5000 m/s is still beyond any hopper's grains (lab_bounds.h).
+  const std::vector<std::string> w = loads(edited(text, "dt_fraction = 0.1", "dt_fraction = 0.01"));
+  ASSERT_EQ(w.size(), 1u) << listed(w);
+  EXPECT_NE(w[0].find("particles[0].velocity: 5000 m/s is above 50 m/s"), std::string::npos) << w[0];
 }
 
 TEST(SceneErrors, UnknownMaterialOfAParticle) {

@@ -79,3 +79,44 @@ TEST(SceneLoader, ImpactSpeedFromTheSceneWins) {
 
 }  // namespace
 }  // namespace sg
+
+namespace sg {
+namespace {
+
+// The largest |x| of 4000 steps of kick (v += h/2 a), drift, a = −ω² x − 2ζω v (the half-kicked v, as
+// the contact law reads it), kick, from x = 1 at rest.
+double verlet_amplitude(double omega, double zeta, double h) {
+  double x = 1, v = 0, a = -omega * omega * x, largest = 0;
+  for (int k = 0; k < 4000; ++k) {
+    v += 0.5 * h * a;
+    x += h * v;
+    a = -omega * omega * x - 2 * zeta * omega * v;
+    v += 0.5 * h * a;
+    largest = std::max(largest, std::abs(x));
+  }
+  return largest;
+}
+
+TEST(SceneLoader, TheDampedStepLimitIsWhereTheVerletStepTurnsUnstable) {
+  for (const double zeta : {0.0, 0.2, 1.0, 14.3}) {
+    const double limit = damped_step_limit(zeta);  // ω h
+    EXPECT_LT(verlet_amplitude(1.0, zeta, 0.99 * limit), 2.0) << "ζ = " << zeta;
+    EXPECT_GT(verlet_amplitude(1.0, zeta, 1.01 * limit), 1e3) << "ζ = " << zeta;
+  }
+  EXPECT_DOUBLE_EQ(damped_step_limit(0.0), 2.0);
+}
+
+TEST(SceneLoader, ATimeStepAboveTheDampedLimitIsRefused) {
+  // Nearly plastic grains (e = 10⁻³): ζ = √(5/6)|β| ≈ 14, and 0.1 T_R, safe for e = 0.5, is not.
+  std::string plastic = edited(kNamedHopper, "restitution = 0.5", "restitution = 0.001");
+  plastic = edited(plastic, "restitution = 0.6", "restitution = 0.001");
+  EXPECT_TRUE(rejected(plastic, line_of(plastic, "dt_fraction"), "time.dt_fraction",
+                       {"is above the stability limit", "damping ratio 14.3",
+                        "lower dt below it (dt_fraction ≤ 0.07"}));
+  const TimeStepReport elastic = compute_time_step(load(kNamedHopper));
+  EXPECT_GT(elastic.stable_dt, 0.5 * elastic.rayleigh_time) << "e = 0.5 is bound by the Rayleigh criterion";
+  EXPECT_TRUE(loads(edited(plastic, "dt_fraction = 0.1", "dt_fraction = 0.07")).empty());
+}
+
+}  // namespace
+}  // namespace sg
