@@ -20,15 +20,16 @@ namespace sg {
 
 namespace {
 
-// Bytes of the outputs, per grain, row, cell or file, measured on the runs of tests/core/sim/
-// test_run_checks.cpp (the binary VTU arrays are exact: 3 + 1 + 3 + 3 doubles, 3 int32, the cell's
-// int64 connectivity and offset and a uint8 type).
+// Bytes of the outputs, per grain, row, cell or file, measured on runs of the 60- and 300-grain test
+// hoppers with replicas (CliCheck.CheckPrintsTheBytesARunWritesAndTheRunWritesAboutThat); the binary
+// VTU arrays are exact: 3 + 1 + 3 + 3 doubles, 3 int32, the cell's int64 connectivity and offset and a
+// uint8 type.
 constexpr double kSnapshotBytesPerGrain = 109;
 constexpr double kSnapshotBytesFixed = 3000;      // the XML head and the .pvd line
 constexpr double kFinalCsvBytesPerGrain = 200;    // particles_final.csv
-constexpr double kTimeseriesBytesPerRow = 90;     // timeseries.csv
-constexpr double kFieldsBytesPerCell = 260;       // fields.csv (+ 10 per ε), arch.csv, centerline.csv
-constexpr double kCheckpointBytesPerGrain = 400;  // checkpoint.sgc: state, springs, last good state
+constexpr double kTimeseriesBytesPerRow = 60;     // timeseries.csv
+constexpr double kFieldsBytesPerCell = 65;        // fields.csv (+ 10 per ε), arch.csv, centerline.csv
+constexpr double kCheckpointBytesPerGrain = 700;  // checkpoint.sgc: state, springs, last good state
 constexpr double kReplicaFixedBytes = 8000;       // summary.json, a replicas.csv row, the folder
 
 // Memory of one replica beside its grains, bytes: measured as the growth of the peak resident memory of
