@@ -23,6 +23,7 @@
 #include "apps/sandglass/movie_flags.h"
 #include "render/movie/movie_encoder.h"
 #endif
+#include "core/backend/backend_choice.h"
 #include "core/io/folder_lock.h"
 #include "core/io/text.h"
 #include "core/scene/embedded_scene.h"
@@ -278,14 +279,15 @@ int run_command(const RunArgs& given) {
   const RunArgs& a = rs.args;
   Scene& scene = rs.loaded.scene;
   const std::string& out = rs.out;
-  refuse_bad_frame_flags(a, scene, out);  // before the lock and the first output
-  const FolderLock lock(out);             // also the check that the folder can be written, before any step
-  prepare_output_folder(out, a.overwrite, rs.resume);
-
   BackendOptions opt;
   opt.threads = a.threads > 0 ? a.threads : omp_get_max_threads();
   opt.tune_threads = a.threads <= 0;  // none given: follow the machine's load (thread_tuner.h)
   opt.precision = a.precision;
+  // The flags the backend or the renderer would refuse, before the lock and the first output.
+  check_backend_choice(a.backend, opt);
+  refuse_bad_frame_flags(a, scene, out);
+  const FolderLock lock(out);  // also the check that the folder can be written, before any step
+  prepare_output_folder(out, a.overwrite, rs.resume);
   if (scene.replicas.count > 0) return run_replicas(rs, opt);
   Simulation sim(scene, a.backend, opt);
   print_scene_header(sim.scene(), sim.time_step());

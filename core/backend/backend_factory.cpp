@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "core/backend/backend.h"
+#include "core/backend/backend_choice.h"
 #include "core/backend/cpu/cpu_backend.h"
 #include "core/physics/sphere.h"
 #ifdef SANDGLASS_WITH_CUDA
@@ -117,14 +118,18 @@ std::unique_ptr<Backend> make_backend(const std::string& kind, const Scene& scen
   return make_backend(kind, std::vector<Scene>{scene}, opt);
 }
 
+void check_backend_choice(const std::string& kind, const BackendOptions& opt) {
+  if (kind == "cpu" && !opt.precision.empty() && opt.precision != "double")
+    throw std::runtime_error("--precision " + opt.precision + ": the CPU backend computes in double only");
+  std::string why;
+  if (kind == "cuda" && !cuda_available(&why)) throw std::runtime_error("--backend cuda: not available: " + why);
+}
+
 std::unique_ptr<Backend> make_backend(const std::string& kind, const std::vector<Scene>& replicas,
                                       const BackendOptions& opt) {
   if (replicas.empty()) throw std::invalid_argument("make_backend: no scene");
-  if (kind == "cpu") {
-    if (!opt.precision.empty() && opt.precision != "double")
-      throw std::runtime_error("--precision " + opt.precision + ": the CPU backend computes in double only");
-    return std::make_unique<CpuBackend>(replicas, opt);
-  }
+  check_backend_choice(kind, opt);
+  if (kind == "cpu") return std::make_unique<CpuBackend>(replicas, opt);
   if (kind == "cuda" || kind == "auto") {
     // Every scene the loader accepts runs on either backend: the CUDA kernels have the CPU loops'
     // variants (frictionless, rotation off, 2D). What can still stop CUDA is the machine or the build.
@@ -134,7 +139,6 @@ std::unique_ptr<Backend> make_backend(const std::string& kind, const std::vector
       return make_cuda_backend(replicas, opt);
 #endif
     }
-    if (kind == "cuda") throw std::runtime_error("--backend cuda: not available: " + why);
     BackendOptions cpu = opt;
     cpu.precision.clear();  // auto on a machine without a GPU: the CPU, in double
     return std::make_unique<CpuBackend>(replicas, cpu);

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <string>
 
+#include "core/backend/backend.h"
 #include "support/cli.h"
 #include "support/paths.h"
 #include "support/scene_samples.h"
@@ -105,6 +106,20 @@ TEST(CliCheck, AMovieSizeTheEncoderRefusesIsRefusedBeforeTheRunTouchesItsFolder)
   EXPECT_EQ(rep.code, 1) << rep.output;
   EXPECT_NE(rep.output.find("frames and movies draw one hopper"), std::string::npos) << rep.output;
   EXPECT_FALSE(std::filesystem::exists(dir + "/rep"));
+}
+
+TEST(CliCheck, ABackendTheMachineCannotGiveIsRefusedBeforeTheRunTouchesItsFolder) {
+  const std::string dir = test::fresh_temp_dir("check_backend_flags");
+  const std::string scene = test::source_dir() + "/tests/data/scenes/small_hopper.toml";
+  const test::CliResult cpu = test::run_sandglass("run " + scene + " --backend cpu --precision float --out " + dir);
+  EXPECT_EQ(cpu.code, 1) << cpu.output;
+  EXPECT_NE(cpu.output.find("--precision float: the CPU backend computes in double only"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(dir)) << "no folder or lock left behind";
+  if (cuda_available(nullptr)) return;  // the rest needs a machine without a GPU
+  const test::CliResult cuda = test::run_sandglass("run " + scene + " --backend cuda --out " + dir);
+  EXPECT_EQ(cuda.code, 1) << cuda.output;
+  EXPECT_NE(cuda.output.find("--backend cuda: not available"), std::string::npos) << cuda.output;
+  EXPECT_FALSE(std::filesystem::exists(dir)) << "no folder or lock left behind";
 }
 
 TEST(CliCheck, AHopperInMillimetresIsWarnedAboutInCheckAndRun) {
