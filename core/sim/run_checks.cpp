@@ -103,7 +103,8 @@ double free_disk_bytes(const std::string& folder) {
   while (!p.empty() && !std::filesystem::exists(p, ec)) p = p.parent_path();
   if (p.empty()) p = ".";
   struct statvfs fs {};
-  if (statvfs(p.c_str(), &fs) != 0) return -1;
+  // A file system of no blocks (/proc, /sys) has no size to judge: the folder lock refuses it.
+  if (statvfs(p.c_str(), &fs) != 0 || fs.f_blocks == 0) return -1;
   return static_cast<double>(fs.f_bavail) * static_cast<double>(fs.f_frsize);
 }
 

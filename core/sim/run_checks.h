@@ -36,7 +36,7 @@ double estimate_output_bytes(const std::vector<Scene>& scenes, bool snapshots);
 CheckedRun check_run(const Scene& scene, bool snapshots = true);
 
 // The free space of the file system that holds `folder` (or its nearest existing parent), bytes; −1
-// when it cannot be read.
+// when it cannot be read or the file system has no blocks (/proc).
 double free_disk_bytes(const std::string& folder);
 
 }  // namespace sg

@@ -198,3 +198,24 @@ TEST(CliCheck, TheDampedStepLimitSeparatesARunThatBlowsUpFromOneThatDoesNot) {
 
 }  // namespace
 }  // namespace sg
+
+namespace sg {
+namespace {
+
+TEST(CliCheck, ARunWhoseFilesCannotFitOnTheDiskIsRefusedBeforeItStarts) {
+  // 2e5 grains, 1e5 snapshots: about 2 TB of snapshots.
+  const std::string dir = test::fresh_temp_dir("check_disk_space");
+  std::string text = test::edited(test::kNamedHopper, "count = 60", "count = 200000");
+  text = test::edited(test::edited(text, "height = 0.1", "height = 10"), "width = 0.04", "width = 0.4");
+  text = test::edited(text, "end_time = 0.5", "end_time = 1e4");
+  text += "\n[output]\nsnapshot_every = 0.1\n\n[stability]\nenabled = false\n";
+  const std::string scene = scene_file(dir, "huge.toml", text);
+  const test::CliResult r = test::run_sandglass("run " + scene + " --backend cpu --out " + dir + "/out");
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find(dir + "/out: the run would write about"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--no-snapshots"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out"));
+}
+
+}  // namespace
+}  // namespace sg
