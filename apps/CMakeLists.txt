@@ -30,6 +30,8 @@ add_executable(sandglass
   sandglass/sweep_command.cpp
   sandglass/study_command.cpp
   sandglass/study_ranks.cpp
+  sandglass/study_checkpoints.cpp
+  sandglass/study_resume.cpp
   sandglass/accuracy_command.cpp
   sandglass/accuracy_options.cpp
   sandglass/render_args.cpp

@@ -284,7 +284,7 @@ int run_command(const RunArgs& given) {
   Scene& scene = rs.loaded.scene;
   const std::string& out = rs.out;
   const FolderLock lock(out);  // also the check that the folder can be written, before any step
-  prepare_output_folder(out, a.overwrite, rs.resume);
+  prepare_output_folder(out, "run", a.overwrite, rs.resume);
 
   BackendOptions opt;
   opt.threads = a.threads > 0 ? a.threads : omp_get_max_threads();

@@ -1,8 +1,8 @@
-// SIGINT (Ctrl-C) and SIGTERM during `sandglass run`: the first asks the run to stop after its step;
-// the run then writes its checkpoint and every output up to that time and exits with
-// exit_code_for_signal() (128 + the signal: 130 for Ctrl-C, 143 for SIGTERM). A second signal ends the
-// process at once with that code, leaving at most a `.tmp.<pid>` file, which the next run in that
-// folder removes.
+// SIGINT (Ctrl-C), SIGTERM and SIGHUP (the terminal or ssh session closed) during `sandglass run`,
+// `study` and `sweep`: the first asks the command to stop after its step; it then writes its checkpoint
+// and every output up to that time and exits with exit_code_for_signal() (128 + the signal: 130 for
+// Ctrl-C, 143 for SIGTERM, 129 for SIGHUP). A second signal ends the process at once with that code,
+// leaving at most a `.tmp.<pid>` file, which the next command in that folder removes.
 #pragma once
 
 #include <atomic>

@@ -8,15 +8,19 @@
 #include <cstring>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <thread>
 #include <stdexcept>
 
 #include "apps/sandglass/cli_checks.h"
+#include "apps/sandglass/interrupts.h"
+#include "apps/sandglass/output_folder.h"
 #include "apps/sandglass/progress.h"
 #include "apps/sandglass/study_ranks.h"
+#include "apps/sandglass/study_resume.h"
 #include "core/io/atomic_file.h"
+#include "core/io/folder_lock.h"
 #include "core/io/text.h"
-#include "core/scene/embedded_scene.h"
 #include "core/scene/scene_loader.h"
 #include "core/sim/instability_output.h"
 #include "core/sim/replica_output.h"
@@ -57,9 +61,8 @@ std::uint64_t parse_seed(const std::string& t) {
 }
 
 // The scene the outlets are made from, checked for what a study needs.
-LoadedScene study_scene(const StudyArgs& a) {
-  LoadedScene ls = a.scene.empty() ? load_scene_string(embedded_default_scene(), "<embedded hopper_default.toml>")
-                                   : load_scene_file(a.scene);
+LoadedScene study_scene(const StudyArgs& a, const std::string& scene_text, const std::string& scene_source) {
+  LoadedScene ls = load_scene_string(scene_text, scene_source);
   Scene& s = ls.scene;
   if (!s.hopper)
     throw std::runtime_error("study: " + s.source_path +
@@ -86,41 +89,89 @@ LoadedScene study_scene(const StudyArgs& a) {
   return ls;
 }
 
+// What a rank's share of the replicas runs with.
+struct ShareRun {
+  const StudyArgs& args;
+  BackendOptions opt;
+  std::string out;
+  double diameter = 0;                        // the largest grain's, m: names the outlets' folders
+  std::vector<std::string> warnings;          // the scene's, into every replica's summary
+  bool talk = false;                          // rank 0: the progress bar
+  const CommandResume* resume = nullptr;      // --resume: the checkpoint to restore
+  CommandCheckpoints* checkpoints = nullptr;  // one process: its checkpoints, and a signal stops it
+};
+
 // The replicas of this rank's share (all of them for one process): run, their files written, their
 // results kept. `first` is the share's first replica of the whole study; `wall` the rank's run time.
-std::vector<ReplicaResult> run_share(const StudyArgs& a, const std::vector<Scene>& share, std::size_t first,
-                                     std::size_t total, const BackendOptions& opt, const std::string& out,
-                                     double diameter, const std::vector<std::string>& warnings, bool talk,
-                                     const std::function<void(const std::string&)>& announce, std::string& backend_name,
-                                     double& work) {
-  Simulation sim(share, a.backend, opt);
+// Returns the signal that stopped it (the replicas' files then hold the state so far), else 0.
+int run_share(const ShareRun& run, const std::vector<Scene>& share, std::size_t first, std::size_t total,
+              const std::function<void(const std::string&)>& announce, std::vector<ReplicaResult>& results,
+              std::string& backend_name, double& work) {
+  Simulation sim(share, run.args.backend, run.opt);
   sim.stop_replicas_alone();
   backend_name = sim.backend().name();
   announce(backend_name);
   std::vector<std::unique_ptr<RunOutput>> outputs;
+  std::vector<RunOutput*> each;
   for (int r = 0; r < sim.replica_count(); ++r) {
-    const std::string dir = out + "/" + outlet_label(sim.scene(r).hopper->outlet_width, diameter) + "/" +
+    const std::string dir = run.out + "/" + outlet_label(sim.scene(r).hopper->outlet_width, run.diameter) + "/" +
                             seed_dir_name(sim.scene(r).seed);
-    outputs.push_back(std::make_unique<RunOutput>(dir, sim, false, r));
+    outputs.push_back(std::make_unique<RunOutput>(dir, sim, false, r, run.resume != nullptr));
+    each.push_back(outputs.back().get());
+  }
+  if (run.resume) restore_checkpoint(run.resume->checkpoint, sim, each);
+  std::optional<InterruptGuard> interrupts;
+  if (CommandCheckpoints* c = run.checkpoints) {
+    c->attach(sim, std::vector<const RunOutput*>(each.begin(), each.end()), study_flags_text(run.args, backend_name));
+    const double now = static_cast<double>(sim.steps()) * sim.scene().dt;
+    if (run.resume)
+      std::printf("resumed      from %s at t = %.6g s (step %llu)\n", run.resume->checkpoint.path.c_str(), now,
+                  static_cast<unsigned long long>(sim.steps()));
+    std::printf("checkpoint   %s, %s\n", c->path().c_str(), c->cadence().c_str());
+    std::fflush(stdout);
+    interrupts.emplace();
+    sim.watch_stop_flag(interrupts->flag());
   }
   const auto start = std::chrono::steady_clock::now();
   ProgressPrinter printer(stderr_is_terminal());
-  sim.run(sim.scene().end_time, [&printer, talk](const Progress& p) {
-    if (talk) printer(p);  // rank 0 only
-  });
-  if (talk) printer.finish();
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  // Reports every 0.1 s of wall time, so that a checkpoint due by simulated time comes soon after.
+  sim.run(
+      sim.scene().end_time,
+      [&printer, &run](const Progress& p) {
+        if (run.talk) printer(p);  // rank 0 only
+        if (run.checkpoints) run.checkpoints->poll();
+      },
+      kCheckpointPollSeconds);
+  if (run.talk) printer.finish();
+  const int signal = interrupts ? interrupts->signal() : 0;
+  if (run.checkpoints) run.checkpoints->write(signal != 0);
+  if (signal) sim.finish();
+  const double wall = run.checkpoints ? run.checkpoints->wall_seconds()
+                                      : std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   work = sim.particle_steps();
-  std::vector<ReplicaResult> results(share.size());
+  results.resize(share.size());
   for (int r = 0; r < sim.replica_count(); ++r) {
     RunSummary& s = results[r].summary;
-    s = summarize_run(sim, wall, opt.threads, warnings, r);
+    s = summarize_run(sim, wall, run.opt.threads, run.warnings, r);
     s.replica = static_cast<int>(first) + r, s.replicas = static_cast<int>(total);  // the study's numbering
+    s.interrupted = signal != 0;
+    if (run.resume) s.resumed_from = run.resume->checkpoint.recipe.time;
     outputs[r]->write_final(s);
     if (const FieldAccumulator* f = sim.fields(r)) results[r].fields = std::make_unique<FieldAccumulator>(*f);
     results[r].grains_in_hopper = sim.timeseries(r).empty() ? 0 : sim.timeseries(r).back().grains_in_hopper;
   }
-  return results;
+  if (signal) {
+    std::vector<RunSummary> summaries;
+    for (const ReplicaResult& r : results) summaries.push_back(r.summary);
+    write_file_atomically(run.out + "/replicas.csv", replicas_csv(summaries));
+    std::fprintf(stderr,
+                 "interrupted  at t = %.6g s of %.6g: checkpoint %s; each replica's outputs up to then are in "
+                 "%s/outlet_*/seed_*/\n"
+                 "             continue with: sandglass study --resume %s\n",
+                 summaries[0].simulated_time, sim.scene().end_time, run.checkpoints->path().c_str(), run.out.c_str(),
+                 run.out.c_str());
+  }
+  return signal;
 }
 
 // The closing lines: per outlet W and h/D0, the replicas left out (stderr), the fits. Returns how many
@@ -161,7 +212,7 @@ int print_study(const StudyReport& report, double d, const std::string& out) {
 void add_study_options(CLI::App& cmd, StudyArgs& a) {
   cmd.add_option("scene", a.scene, "Hopper or silo scene (TOML); omit for the embedded default")
       ->check(CLI::ExistingFile);
-  cmd.add_option("--outlet", a.outlets, "Outlet widths: 4d,6d,8d (grain diameters) or metres")->required();
+  cmd.add_option("--outlet", a.outlets, "Outlet widths: 4d,6d,8d (grain diameters) or metres (needed unless --resume)");
   cmd.add_option("--seeds", a.seeds, "Seeds (fills) per outlet (default 8)")->check(CLI::Range(1, kMaxReplicas));
   cmd.add_option("--first-seed", a.first_seed, "The first seed; outlets run seeds S, S + 1, ... (default 1)");
   cmd.add_option("--time", a.time, "Simulated time of the run, s (default: the scene's)")->check(kPositive);
@@ -172,12 +223,16 @@ void add_study_options(CLI::App& cmd, StudyArgs& a) {
       ->check(CLI::IsMember({"float", "double"}));
   cmd.add_option("--threads", a.threads, "CPU threads (default: all cores)")->check(CLI::Range(1, 4096));
   cmd.add_option("--out", a.out, "Output folder (default sandglass-output/<scene>-study)");
+  add_resume_options(cmd, "study", a.overwrite, a.resume, a.checkpoint_every, a.given);
 }
 
-int study_command(const StudyArgs& a) {
+int study_command(const StudyArgs& given) {
   const auto start = std::chrono::steady_clock::now();
   const StudyRanks ranks;  // one process, or the ranks of `mpirun -n K`
   const bool root = ranks.rank() == 0;
+  StudyArgs a = given;
+  std::optional<CommandResume> resume;
+  std::string scene_text, scene_source;
   // Everything up to the run is the same on every rank, so a bad flag or scene fails on all of them
   // alike: rank 0 reports it, the others leave quietly with the same exit code (main.cpp).
   struct Plan {
@@ -188,8 +243,21 @@ int study_command(const StudyArgs& a) {
     StudyReport report;
     std::string out;
   };
-  auto make_plan = [&a, root]() {
-    Plan p{study_scene(a), {}, {}, {}, {}, {}, {}};
+  auto make_plan = [&]() {
+    if (!given.resume.empty()) {
+      if (ranks.size() > 1)
+        throw std::runtime_error("--resume: a study over MPI ranks writes no checkpoints; resume a study in one "
+                                 "process (without mpirun)");
+      resume = read_command_checkpoint("study", given.resume);
+      a = resumed_study(given, *resume);
+      scene_text = resume->checkpoint.recipe.scene_text, scene_source = resume->checkpoint.recipe.scene_source;
+    } else {
+      if (a.outlets.empty())
+        throw std::runtime_error("--outlet: give the outlet widths, e.g. --outlet 4d,6d,8d (grain diameters), or "
+                                 "--resume DIR to continue a study");
+      read_scene_text(a.scene, scene_text, scene_source);
+    }
+    Plan p{study_scene(a, scene_text, scene_source), {}, {}, {}, {}, {}, {}};
     const Scene& base = p.ls.scene;
     const double d = base.hopper->sizes.largest();
     p.widths = parse_outlet_widths(a.outlets, d, "--outlet");
@@ -232,6 +300,22 @@ int study_command(const StudyArgs& a) {
     if (!root) std::freopen("/dev/null", "w", stderr);  // rank 0 says it
     throw;
   }
+  // One study per folder (the lock), and no other command's or study's files beside its own. Rank 0
+  // holds the lock; the others learn whether it could.
+  std::optional<FolderLock> lock;
+  std::string refused;
+  if (root) {
+    try {
+      lock.emplace(plan.out);
+      prepare_output_folder(plan.out, "study", a.overwrite, resume.has_value());
+    } catch (const std::exception& e) {
+      refused = e.what();
+    }
+  }
+  if (ranks.broadcast(refused.empty() ? 0 : 1)) {
+    if (!root) std::freopen("/dev/null", "w", stderr);  // rank 0 says it
+    throw std::runtime_error(root ? refused : "rank 0 refused the output folder");
+  }
   const Scene& base = plan.ls.scene;
   const double d = base.hopper->sizes.largest();
   StudyReport& report = plan.report;
@@ -259,12 +343,21 @@ int study_command(const StudyArgs& a) {
     std::fflush(stdout);
   };
 
+  // One process: checkpoints, and a signal stops the study with one (over MPI ranks, neither).
+  std::optional<CommandCheckpoints> checkpoints;
+  if (ranks.size() == 1)
+    checkpoints.emplace(plan.out, scene_source, scene_text, command_cadence(base.checkpoint_every, a.checkpoint_every),
+                        resume ? resume->checkpoint.recipe.wall_seconds : 0.0);
+  ShareRun run{
+      a, opt, plan.out, d, plan.ls.warnings, root, resume ? &*resume : nullptr, checkpoints ? &*checkpoints : nullptr};
+
   std::vector<ReplicaResult> results;
   std::string backend_name;
   double work = 0;  // particle-steps, over every rank's replicas
   // Rank 0: the study from every replica's results.
   auto finish = [&]() -> int {
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double wall = checkpoints ? checkpoints->wall_seconds()
+                                    : std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::vector<RunSummary> summaries;
     for (const ReplicaResult& r : results) summaries.push_back(r.summary);
     write_file_atomically(plan.out + "/replicas.csv", replicas_csv(summaries));
@@ -311,9 +404,9 @@ int study_command(const StudyArgs& a) {
                                    plan.scenes.begin() + split[ranks.rank() + 1]);
     std::vector<ReplicaResult> mine;
     if (share.empty()) announce(a.backend);
-    else
-      mine = run_share(a, share, split[ranks.rank()], plan.scenes.size(), opt, plan.out, d, plan.ls.warnings, root,
-                       announce, backend_name, work);
+    else if (const int signal = run_share(run, share, split[ranks.rank()], plan.scenes.size(), announce, mine,
+                                          backend_name, work))
+      return exit_code_for_signal(signal);  // one process: the checkpoint and the replicas' files are written
     if (ranks.size() == 1) results = std::move(mine);
     // Each rank's results and its particle-steps, to rank 0.
     const std::vector<std::string> packed =

@@ -26,6 +26,9 @@ std::vector<std::string> split_list(const std::string& list, char separator) {
   std::stringstream in(list);
   std::string item;
   while (std::getline(in, item, separator)) out.push_back(item);
+  // getline drops what follows a last separator: "4d,6d," is three items, the last one empty, so
+  // that the callers refuse it rather than take the list as "4d,6d".
+  if (!list.empty() && list.back() == separator) out.emplace_back();
   return out;
 }
 

@@ -11,7 +11,7 @@ namespace sg {
 // printf's formatting into a string of whatever length it needs.
 std::string printf_string(const char* format, ...) __attribute__((format(printf, 1, 2)));
 
-// "a,b,,c" → {"a", "b", "", "c"}; a trailing separator adds nothing, "" gives none.
+// "a,b,,c" → {"a", "b", "", "c"}; "a," → {"a", ""} (a trailing separator ends an empty item); "" gives none.
 std::vector<std::string> split_list(const std::string& list, char separator = ',');
 
 // A finite number and nothing else ("0.5", "1e-3"; not "", "1x", "nan", "inf", "1e999"); false leaves

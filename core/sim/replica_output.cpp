@@ -39,6 +39,11 @@ double arch_height(const RunSummary& s, const std::string& definition) {
 }
 const char* kArchDefinitions[] = {"free_fall", "contact_number", "velocity"};
 
+// A replica's row: stopped by a stability check, stopped with the run by a signal, or run to the end.
+const char* replica_status(const RunSummary& s) {
+  return s.unstable ? "unstable" : s.interrupted ? "interrupted" : "completed";
+}
+
 nlohmann::ordered_json mean_json(const EnsembleMean& m) {
   nlohmann::ordered_json j;
   j["mean"] = m.n ? nlohmann::ordered_json(m.mean) : nullptr;
@@ -56,7 +61,7 @@ std::string replicas_csv(const std::vector<RunSummary>& replicas) {
   for (const RunSummary& s : replicas) {
     std::snprintf(line, sizeof line, "%d,%llu,%.9g,%lld,%s,%.9g,%.3g,%d,%.6g,%.6g,%.6g,%.6g,", s.replica,
                   static_cast<unsigned long long>(s.seed), s.outlet_width, static_cast<long long>(s.grains),
-                  s.unstable ? "unstable" : "completed", s.flow_rate.valid ? s.flow_rate.rate : std::nan(""),
+                  replica_status(s), s.flow_rate.valid ? s.flow_rate.rate : std::nan(""),
                   s.flow_rate.valid ? s.flow_rate.uncertainty : std::nan(""), s.steady.found ? 1 : 0,
                   s.steady.found ? s.steady.start : std::nan(""), arch_height(s, "free_fall"),
                   arch_height(s, "contact_number"), arch_height(s, "velocity"));
@@ -75,6 +80,10 @@ std::string replicas_csv(const std::vector<RunSummary>& replicas) {
 std::string ensemble_json(const RunSummary& run, const std::vector<RunSummary>& replicas) {
   nlohmann::ordered_json j;
   j["sandglass_version"] = sandglass_version();
+  // A run stopped by a signal holds the state up to then: its replicas did not reach the end time.
+  const bool interrupted = std::any_of(replicas.begin(), replicas.end(),
+                                       [](const RunSummary& s) { return s.interrupted; });
+  j["status"] = interrupted ? "interrupted" : "completed";
   j["scene"] = run.scene;
   j["scene_file"] = run.scene_file;
   j["backend"] = run.backend;

@@ -1,8 +1,9 @@
 // The files of a run of several replicas (docs/outputs: "Replicas"):
 //   DIR/replica_NNN/   each replica's usual files (RunOutput), its summary.json naming its index
-//   DIR/replicas.csv   one row per replica: index, seed, overrides, flow rate ± error, steady state,
-//                      arch heights, health
-//   DIR/summary.json   the run (backend, steps, wall time, particle-steps/s) and, per group of replicas
+//   DIR/replicas.csv   one row per replica: index, seed, overrides, status (completed, interrupted or
+//                      unstable), flow rate ± error, steady state, arch heights, health
+//   DIR/summary.json   the run (status: completed, or interrupted by a signal; backend, steps, wall
+//                      time, particle-steps/s) and, per group of replicas
 //                      with the same outlet width and grain count, mean ± standard error over them
 #pragma once
 

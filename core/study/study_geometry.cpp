@@ -31,10 +31,20 @@ std::vector<double> parse_outlet_widths(const std::string& list, double d, const
   for (const std::string& item : split_list(list)) {
     const bool in_d = !item.empty() && item.back() == 'd';
     double v = 0;
+    if (item.empty())
+      throw std::runtime_error(flag + ": \"" + list +
+                               "\" has an empty item (a comma too many?); give widths separated by single commas, "
+                               "e.g. 4d,6d (grain diameters) or 0.016 (m)");
     if (!finite_number(in_d ? item.substr(0, item.size() - 1) : item, v) || !(v > 0))
       throw std::runtime_error(flag + ": \"" + item +
                                "\" is not a width; give e.g. 4d,6d (grain diameters) or 0.016 (m)");
     const double width = in_d ? v * d : v;
+    // Below one grain diameter no grain can pass: the outlet would be a closed bottom.
+    if (!(width >= d * (1 - 1e-12)))
+      throw std::runtime_error(flag + ": \"" + item + "\" is " + printf_string("%.3g", width / d) +
+                               " grain diameters; an outlet is at least one grain diameter (1d = " +
+                               printf_string("%.4g", d) + " m, the largest grain): give e.g. 4d,6d or " +
+                               printf_string("%.4g", 4 * d) + " (m)");
     const std::string label = outlet_label(width, d);
     if (std::find(labels.begin(), labels.end(), label) != labels.end())
       throw std::runtime_error(flag + ": \"" + item + "\" gives " + label + " a second time; list each outlet once");

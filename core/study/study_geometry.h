@@ -37,7 +37,8 @@ struct OutletGeometry {
 };
 
 // Outlet widths from a list such as "4d,6d,0.03": in grain diameters d (`diameter`, m) or metres.
-// Throws std::runtime_error naming `flag` and the item that is not a width > 0, or a width given twice.
+// Throws std::runtime_error naming `flag` and the item that is not a width, an empty item ("4d,,6d",
+// "4d,6d,"), a width below one grain diameter (no grain could pass), or a width given twice.
 std::vector<double> parse_outlet_widths(const std::string& list, double diameter, const std::string& flag);
 
 // "outlet_6d": the folder of an outlet, its width in grain diameters to 3 significant digits.

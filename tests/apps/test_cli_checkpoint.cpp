@@ -14,6 +14,7 @@
 #include "support/cli.h"
 #include "support/gpu_skip.h"
 #include "support/paths.h"
+#include "support/signal_runs.h"
 #include "support/temp_dir_test.h"
 
 namespace sg {
@@ -62,21 +63,7 @@ std::vector<std::string> temporaries(const std::string& dir) {
   return out;
 }
 
-// Starts `args` in the background, waits for its first checkpoint, waits `delay` s more, then sends
-// `signals` (e.g. "-9", or "-INT -TERM": one after the other); prints the exit code as "exit=N".
-test::CliResult run_and_signal(const std::string& args, const std::string& out, double delay,
-                               const std::string& signals) {
-  std::string kill;
-  for (std::size_t at = 0; at < signals.size();) {
-    const std::size_t sp = signals.find(' ', at);
-    kill += "kill " + signals.substr(at, sp - at) + " $pid 2>/dev/null; ";
-    at = sp == std::string::npos ? signals.size() : sp + 1;
-  }
-  return test::run_shell(test::cli_path() + " " + args + " > " + out +
-                         ".log 2>&1 & pid=$!; for i in $(seq 1 2000); do [ -f " + out +
-                         "/checkpoint.sgc ] && break; sleep 0.005; done; sleep " + std::to_string(delay) + "; " + kill +
-                         "wait $pid; echo exit=$?; cat " + out + ".log");
-}
+using test::run_and_signal;
 
 class CliCheckpoint : public test::TempDirTest {};
 
@@ -140,6 +127,22 @@ TEST_F(CliCheckpoint, CtrlCWritesACheckpointAndTheOutputsSoFarAndExits130) {
   ASSERT_EQ(test::run_sandglass(run_flags(whole, 2, "cpu", kLongRun)).code, 0);
   expect_same_outputs(whole, out);
   EXPECT_FALSE(comparable_summary(out).contains("status"));
+}
+
+// A closed terminal or ssh session (SIGHUP) stops the run as SIGTERM does: checkpoint, outputs, exit
+// 128 + 1; the run resumes from there.
+TEST_F(CliCheckpoint, AHangUpWritesACheckpointAndTheOutputsSoFarAndExits129) {
+  const std::string out = path("hung_up");
+  const test::CliResult r = run_and_signal(run_flags(out, 1, "cpu", kLongRun), out, 0.2, "-HUP");
+  EXPECT_NE(r.output.find("exit=129"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("continue with: sandglass run --resume " + out), std::string::npos) << r.output;
+  const nlohmann::json j = nlohmann::json::parse(test::read_text(out + "/summary.json"));
+  EXPECT_EQ(j["status"], "interrupted");
+  EXPECT_LT(j["simulated_time_s"].get<double>(), 1.0);
+  const test::CliResult resumed = test::run_sandglass("run --resume " + out);
+  ASSERT_EQ(resumed.code, 0) << resumed.output;
+  EXPECT_NE(resumed.output.find("resumed      from " + out + "/checkpoint.sgc at t = "), std::string::npos)
+      << resumed.output;
 }
 
 TEST_F(CliCheckpoint, ASecondSignalExitsAtOnce) {

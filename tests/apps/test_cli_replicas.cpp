@@ -3,11 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "support/cli.h"
 #include "support/scene_samples.h"
+#include "support/signal_runs.h"
 
 namespace sg {
 namespace {
@@ -60,6 +62,30 @@ TEST(CliReplicas, ReplicasFlagWritesEachReplicaAndTheEnsemble) {
                                                 alone);
   ASSERT_EQ(a.code, 0) << a.output;
   EXPECT_EQ(test::read_text(alone + "/particles_final.csv"), test::read_text(out + "/replica_001/particles_final.csv"));
+}
+
+// A replicas run stopped by SIGTERM says so in the run-level summary.json and in every replicas.csv row;
+// resumed to its end, both say completed.
+TEST(CliReplicas, AnInterruptedRunSaysSoAtTheTopAndInEveryRow) {
+  const std::string dir = test::fresh_temp_dir("cli_replicas_interrupted");
+  std::system(("mkdir -p '" + dir + "'").c_str());
+  std::ofstream(dir + "/hopper.toml") << hopper_scene();
+  const std::string out = dir + "/out";
+  const test::CliResult r = test::run_and_signal("run " + dir + "/hopper.toml --backend cpu --threads 1 --replicas 2 " +
+                                                     "--time 20 --no-snapshots --checkpoint-every 0.01 --out " + out,
+                                                 out, 0.1, "-TERM");
+  ASSERT_NE(r.output.find("exit=143"), std::string::npos) << r.output;
+  const nlohmann::ordered_json all = nlohmann::ordered_json::parse(test::read_text(out + "/summary.json"));
+  EXPECT_EQ(all["status"], "interrupted");
+  EXPECT_EQ(all.begin().key(), "sandglass_version");
+  EXPECT_EQ(std::next(all.begin()).key(), "status") << "at the top";
+  const std::string csv = test::read_text(out + "/replicas.csv");
+  std::size_t rows = 0;
+  for (std::size_t at = csv.find(",60,interrupted,"); at != std::string::npos;
+       at = csv.find(",60,interrupted,", at + 1))
+    ++rows;
+  EXPECT_EQ(rows, 2u) << csv;
+  EXPECT_EQ(csv.find("completed"), std::string::npos) << csv;
 }
 
 TEST(CliReplicas, ACountTheListsDoNotHaveIsRefusedWithWhatToChange) {

@@ -36,6 +36,8 @@ TEST(Study, RefusesBadFlagsAndScenesNamingWhatToChange) {
   } cases[] = {
       {scene + " --outlet 3d,4x", "--outlet: \"4x\" is not a width"},
       {scene + " --outlet 3d,0.012", "gives outlet_3d a second time"},
+      {scene + " --outlet 3d,4d,", "--outlet: \"3d,4d,\" has an empty item (a comma too many?)"},
+      {scene + " --outlet 1e-300", "--outlet: \"1e-300\" is 2.5e-298 grain diameters; an outlet is at least one"},
       {scene + " --outlet 3d --profile-heights 0,abc", "--profile-heights: \"abc\" is not a height"},
       {scene + " --outlet 3d --first-seed x1", "--first-seed x1: give a whole number"},
       {scene + " --outlet 3d --time 0.3", "--time 0.3 s ends before the fields' window starts"},

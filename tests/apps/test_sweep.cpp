@@ -15,6 +15,12 @@ TEST(Sweep, RefusesBadOutletLists) {
   test::CliResult r = test::run_sandglass("sweep --outlet 4d,5x,6d");
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.output.find("\"5x\" is not a width"), std::string::npos) << r.output;
+  r = test::run_sandglass("sweep --outlet 4d,5d,6d,");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.output.find("has an empty item"), std::string::npos) << r.output;
+  r = test::run_sandglass("sweep --outlet 4d,5d,0.5d");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.output.find("an outlet is at least one grain diameter"), std::string::npos) << r.output;
   r = test::run_sandglass("sweep --outlet 4d,6d");
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.output.find("at least 3 widths"), std::string::npos) << r.output;

@@ -66,6 +66,11 @@ std::string study_hopper(int grains, const std::string& outlet) {
   return t + "\n[flow]\nsteady_after = 0.1\n";
 }
 
+std::string early_study_hopper() {
+  const std::string t = edited(study_hopper(), "settle_time = 0.25", "settle_time = 0.1");
+  return edited(t, "steady_after = 0.1", "steady_after = 0.05");
+}
+
 std::string listed(const std::vector<std::string>& messages) {
   std::string s;
   for (const auto& m : messages) s += "\n  " + m;

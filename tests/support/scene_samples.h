@@ -156,6 +156,10 @@ int line_of(const std::string& text, const std::string& marker);
 // `grains` grains and hopper.outlet_width = `outlet` (as written in the file).
 std::string study_hopper(int grains = 60, const std::string& outlet = "0.012");
 
+// study_hopper() opening at 0.1 s, its fields from 0.05 s later: a study of it needs only --time 0.16,
+// for the tests of what the study does with its folder and its checkpoints, not of its statistics.
+std::string early_study_hopper();
+
 // [SECTION] Loading ----------------------------------------------------------------------------------
 
 // The file name the error tests load their texts as; their messages start "bad.toml:<line>: ".

@@ -16,9 +16,10 @@ TEST(Text, PrintfStringHasWhateverLengthItNeeds) {
   EXPECT_EQ(printf_string("%s", ""), "");
 }
 
-TEST(Text, SplitListKeepsEmptyItemsButNotATrailingSeparator) {
+TEST(Text, SplitListKeepsEmptyItemsEvenAfterATrailingSeparator) {
   EXPECT_EQ(split_list("a,b,,c"), (std::vector<std::string>{"a", "b", "", "c"}));
-  EXPECT_EQ(split_list("a,"), (std::vector<std::string>{"a"}));
+  EXPECT_EQ(split_list("a,"), (std::vector<std::string>{"a", ""}));
+  EXPECT_EQ(split_list(","), (std::vector<std::string>{"", ""}));
   EXPECT_TRUE(split_list("").empty());
   EXPECT_EQ(split_list("1;2", ';'), (std::vector<std::string>{"1", "2"}));
 }

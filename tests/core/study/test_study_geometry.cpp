@@ -46,7 +46,7 @@ TEST(StudyGeometry, ParsesOutletListsAndRefusesWhatIsNotOne) {
   EXPECT_DOUBLE_EQ(w[2], 2.5 * kD);
   EXPECT_EQ(outlet_label(0.024, kD), "outlet_6d");
   EXPECT_EQ(outlet_label(2.5 * kD, kD), "outlet_2.5d");
-  for (const char* bad : {"4x", "4d,,6d", "-2d", "d", "nan"}) {
+  for (const char* bad : {"4x", "-2d", "d", "nan"}) {
     try {
       parse_outlet_widths(bad, kD, "--outlet");
       ADD_FAILURE() << bad << " was taken";
@@ -55,6 +55,26 @@ TEST(StudyGeometry, ParsesOutletListsAndRefusesWhatIsNotOne) {
       EXPECT_NE(std::string(e.what()).find("is not a width"), std::string::npos) << e.what();
     }
   }
+  for (const char* empty : {"4d,6d,", "4d,,6d", ",4d", ""}) {
+    try {
+      parse_outlet_widths(empty, kD, "--outlet");
+      ADD_FAILURE() << empty << " was taken";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(empty[0] ? "has an empty item" : "no outlet widths"), std::string::npos)
+          << e.what();
+    }
+  }
+  // Narrower than a grain: nothing could pass (and "1e-300" would make the folder outlet_2.5e-298d).
+  for (const char* narrow : {"1e-300", "0.5d", "0.003"}) {
+    try {
+      parse_outlet_widths(narrow, kD, "--outlet");
+      ADD_FAILURE() << narrow << " was taken";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("an outlet is at least one grain diameter (1d = 0.004 m"), std::string::npos)
+          << e.what();
+    }
+  }
+  EXPECT_EQ(parse_outlet_widths("1d", kD, "--outlet").size(), 1u);
   try {
     parse_outlet_widths("6d,0.024", kD, "--outlet");
     ADD_FAILURE() << "the same outlet twice was taken";
