@@ -34,9 +34,10 @@ class StudyResume : public ::testing::Test {
     dir_ = test::fresh_temp_dir("study_resume");
     fs::create_directories(dir_);
     std::ofstream(dir_ + "/hopper.toml") << test::early_study_hopper();
-    const test::CliResult r = test::run_sandglass(args(dir_ + "/whole"));
-    ASSERT_EQ(r.code, 0) << r.output;
+    whole_ = test::run_sandglass(args(dir_ + "/whole"));
   }
+  // A failure in SetUpTestSuite would skip the tests: each checks the uninterrupted study instead.
+  void SetUp() override { ASSERT_EQ(whole_.code, 0) << whole_.output; }
   // One thread: OpenMP's waiting threads would slow a machine running other tests many times over.
   static std::string args(const std::string& out) {
     return "study " + dir_ +
@@ -45,8 +46,10 @@ class StudyResume : public ::testing::Test {
            out;
   }
   static std::string dir_;
+  static test::CliResult whole_;
 };
 std::string StudyResume::dir_;
+test::CliResult StudyResume::whole_{-1, {}};
 
 TEST_F(StudyResume, AStudyKilledOrStoppedAndResumedWritesTheUninterruptedFiles) {
   const std::string whole = dir_ + "/whole";
