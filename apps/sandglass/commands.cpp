@@ -294,7 +294,7 @@ int run_command(const RunArgs& given) {
   check_backend_choice(a.backend, opt);
   refuse_bad_frame_flags(a, scene, out);
   const FolderLock lock(out);  // also the check that the folder can be written, before any step
-  prepare_output_folder(out, a.overwrite, rs.resume);
+  prepare_output_folder(out, "run", a.overwrite, rs.resume);
   if (scene.replicas.count > 0) return run_replicas(rs, opt);
   Simulation sim(scene, a.backend, opt);
   print_scene_header(sim.scene(), sim.time_step());
