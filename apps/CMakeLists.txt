@@ -22,6 +22,7 @@ add_executable(sandglass
   sandglass/commands.cpp
   sandglass/replica_run.cpp
   sandglass/run_checkpoints.cpp
+  sandglass/run_identity.cpp
   sandglass/interrupts.cpp
   sandglass/output_folder.cpp
   sandglass/validate.cpp

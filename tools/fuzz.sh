@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Fuzzes the readers of user files with libFuzzer (clang, ASan + UBSan): the scene loader and the VTU
-# reader, SECONDS each (default 30), from a corpus seeded with every scene of assets/ and tests/data/
-# and fuzz/corpus/. Builds build/fuzz first. Prints each target's executions; exits non-zero on a
+# Fuzzes the readers of user files with libFuzzer (clang, ASan + UBSan): the scene loader, the VTU
+# reader and the checkpoint reader, SECONDS each (default 30), from a corpus seeded with every scene of
+# assets/ and tests/data/, fuzz/corpus/, and checkpoints the checkpoint target writes with this build. Builds build/fuzz first. Prints each target's executions; exits non-zero on a
 # crash, a sanitizer report, a leak, an input slower than 10 s or one using more than 2 GiB, and keeps
 # the input that did it in build/fuzz/artifacts/.
 #   tools/fuzz.sh [SECONDS]
@@ -15,14 +15,17 @@ cmake --build "$build" --parallel "$(nproc)" >/dev/null
 
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-mkdir -p "$work/scene" "$work/vtu" "$build/artifacts"
+mkdir -p "$work/scene" "$work/vtu" "$work/checkpoint" "$build/artifacts"
 find "$root/assets" "$root/tests/data" -name '*.toml' -exec cp {} "$work/scene/" \;
 cp "$root"/fuzz/corpus/vtu/* "$work/vtu/"
 status=0
-for target in scene_loader vtu_reader; do
+for target in scene_loader vtu_reader checkpoint; do
   corpus="$work/${target%%_*}"
+  # The checkpoint target writes its seeds (checkpoints of this build) into its corpus first.
+  seeds=""
+  [ "$target" = checkpoint ] && seeds="$corpus"
   log="$build/fuzz_$target.log"
-  if "$build/bin/fuzz_$target" "$corpus" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+  if SANDGLASS_FUZZ_SEEDS="$seeds" "$build/bin/fuzz_$target" "$corpus" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
        -artifact_prefix="$build/artifacts/${target}_" -print_final_stats=1 > "$log" 2>&1; then
     verdict="no crash"
   else

@@ -23,6 +23,7 @@
 #include "render/movie/movie_encoder.h"
 #endif
 #include "core/io/folder_lock.h"
+#include "core/io/output_writes.h"
 #include "core/scene/embedded_scene.h"
 #include "core/scene/hopper_builder.h"
 #include "core/scene/replicas.h"
@@ -58,7 +59,8 @@ int report_instability(const std::string& out, Simulation& sim, const RunOutput&
 
 // The run in slices ending at each frame time, a frame drawn after each; progress is reported against
 // the whole run.
-void run_with_frames(const RunArgs& a, Simulation& sim, const std::function<void(const Progress&)>& progress) {
+void run_with_frames(const RunArgs& a, Simulation& sim, const std::function<void(const Progress&)>& progress,
+                     const std::function<double()>& at_slice_end) {
   const render::ViewOptions fitted = view_options(a.view, render::scene_geometry(sim.scene()));
   const int width = fitted.width, height = fitted.height;
   // A movie without --every shows simulated time in real time: one frame every 1/fps s.
@@ -98,10 +100,11 @@ void run_with_frames(const RunArgs& a, Simulation& sim, const std::function<void
   };
   recorder.capture_due();  // t = 0
   while (recorder.next_time() <= end + 0.5 * sim.scene().dt && !sim.stop_requested()) {
-    sim.run(recorder.next_time(), report);
+    sim.run(recorder.next_time(), report, 0.5, at_slice_end);
     if (!sim.stop_requested()) recorder.capture_due();
   }
-  if (double(sim.steps()) * sim.scene().dt < end - 0.5 * sim.scene().dt && !sim.stop_requested()) sim.run(end, report);
+  if (double(sim.steps()) * sim.scene().dt < end - 0.5 * sim.scene().dt && !sim.stop_requested())
+    sim.run(end, report, 0.5, at_slice_end);
   recorder.finish();  // the frames still in the pixel buffers
   for (render::FrameSink* sink : sinks) sink->finish();
   if (png) std::printf("frames       %d written to %s\n", recorder.frames(), a.frames.c_str());
@@ -134,6 +137,7 @@ int finish_interrupted(const RunStart& rs, Simulation& sim, RunOutput& output, R
     return report_instability(rs.out, sim, output, e);
   }
   RunSummary summary = summarize_run(sim, checkpoints.wall_seconds(), opt.threads, rs.loaded.warnings);
+  summary.run_id = rs.run_id;
   summary.interrupted = true;
   if (rs.resume) summary.resumed_from = rs.checkpoint->recipe.time;
   output.write_final(summary);
@@ -280,6 +284,11 @@ void add_run_options(CLI::App& cmd, RunArgs& run) {
 
 int run_command(const RunArgs& given) {
   RunStart rs = prepare_run(given);
+  if (rs.complete) {
+    std::printf("complete     %s holds its run, finished at t = %.6g s (summary.json): nothing to resume\n",
+                rs.out.c_str(), rs.complete_time);
+    return 0;
+  }
   const RunArgs& a = rs.args;
   Scene& scene = rs.loaded.scene;
   const std::string& out = rs.out;
@@ -310,23 +319,38 @@ int run_command(const RunArgs& given) {
     printer(p);
     checkpoints.poll();
   };
+  const auto at_slice_end = [&checkpoints] { return checkpoints.at_slice_end(); };
   try {
-    if (a.frames.empty() && a.movie.empty()) sim.run(scene.end_time, report);
-    else run_with_frames(a, sim, report);
+    if (a.frames.empty() && a.movie.empty()) sim.run(scene.end_time, report, 0.5, at_slice_end);
+    else run_with_frames(a, sim, report, at_slice_end);
   } catch (const InstabilityError& e) {
     printer.finish();
     return report_instability(out, sim, output, e);
   }
   printer.finish();
   if (interrupts.signal()) return finish_interrupted(rs, sim, output, checkpoints, interrupts.signal(), opt);
-  checkpoints.write(false);
+  checkpoints.write_final();
 
   RunSummary summary = summarize_run(sim, checkpoints.wall_seconds(), opt.threads, rs.loaded.warnings);
+  summary.run_id = rs.run_id;
   if (rs.resume) summary.resumed_from = rs.checkpoint->recipe.time;
-  output.write_final(summary);
+  try {
+    output.write_final(summary);
+  } catch (const OutputError& e) {
+    for (const std::string& f : e.failures()) std::fprintf(stderr, "error: not written: %s\n", f.c_str());
+    if (checkpoints.last_written_time() == summary.simulated_time)
+      std::fprintf(stderr,
+                   "       the run's end state is in %s: make room and `sandglass run --resume %s` writes "
+                   "them again\n",
+                   checkpoints.path().c_str(), out.c_str());
+    return 1;
+  }
   std::printf("done         %s in %.2f s wall (%.3g particle-steps/s), %llu neighbour rebuilds\n",
               steps_run(first_step, summary.steps).c_str(), summary.wall_seconds, summary.particle_steps_per_second,
               static_cast<unsigned long long>(summary.neighbor_rebuilds));
+  if (checkpoints.written() > 0)
+    std::printf("checkpoint   %d written to %s, the last at t = %.6g s\n", checkpoints.written(),
+                checkpoints.path().c_str(), checkpoints.last_written_time());
   std::printf("discharged   %lld grains, %.5g kg\n", static_cast<long long>(summary.discharged_grains),
               summary.discharged_mass);
   print_flow(summary);

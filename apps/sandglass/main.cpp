@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <nlohmann/json.hpp>
 #include <vector>
 
 #include "apps/sandglass/accuracy_command.h"
@@ -75,6 +76,14 @@ int run_reporting_errors(const Subcommand& command) {
   } catch (const sg::BlownUpError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return sg::kExitUnstable;
+  } catch (const nlohmann::json::exception& e) {
+    // Every JSON writer and reader catches its own (naming the file); this is the last guard, so that
+    // no library text reaches the user.
+    std::fprintf(stderr,
+                 "error: a JSON file could not be written or read (JSON error %d): a bug of Sandglass, "
+                 "please report it with the command line\n",
+                 e.id);
+    return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;

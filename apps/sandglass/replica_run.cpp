@@ -68,13 +68,16 @@ int run_replicas(const RunStart& rs, const BackendOptions& opt) {
   const InterruptGuard interrupts;
   sim.watch_stop_flag(interrupts.flag());
   ProgressPrinter printer(stderr_is_terminal());
-  sim.run(sim.scene().end_time, [&printer, &checkpoints](const Progress& p) {
-    printer(p);
-    checkpoints.poll();
-  });
+  sim.run(
+      sim.scene().end_time,
+      [&printer, &checkpoints](const Progress& p) {
+        printer(p);
+        checkpoints.poll();
+      },
+      0.5, [&checkpoints] { return checkpoints.at_slice_end(); });
   printer.finish();
   if (interrupts.signal()) checkpoints.write(true), sim.finish();
-  else checkpoints.write(false);
+  else checkpoints.write_final();
 
   const double wall = checkpoints.wall_seconds();
   std::vector<RunSummary> summaries;
@@ -82,6 +85,7 @@ int run_replicas(const RunStart& rs, const BackendOptions& opt) {
     summaries.push_back(summarize_run(sim, wall, opt.threads, ls.warnings, r));
     summaries.back().interrupted = interrupts.signal() != 0;
     if (rs.resume) summaries.back().resumed_from = rs.checkpoint->recipe.time;
+    summaries.back().run_id = rs.run_id;
   }
   output.write_final(summaries);
   const RunSummary& run = summaries[0];

@@ -7,9 +7,11 @@
 #include <cstring>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
+#include "apps/sandglass/run_identity.h"
 #include "core/io/atomic_file.h"
 #include "core/io/byte_stream.h"
 #include "core/scene/embedded_scene.h"
@@ -184,6 +186,7 @@ bool is_seed_text(const std::string& t) {
 RunStart prepare_run(const RunArgs& given) {
   RunStart s;
   s.started = std::chrono::steady_clock::now();
+  FolderRun folder;  // the summary.json beside the checkpoint of --resume or --from
   s.args = given;
   bool refill = true;
   refuse(!given.resume.empty() && !given.from.empty(), "--resume", "give --resume or --from, not both");
@@ -201,18 +204,26 @@ RunStart prepare_run(const RunArgs& given) {
     refuse(!given.frames.empty() || !given.movie.empty(), "--frames/--movie", why);
     refuse(!given.snapshots, "--no-snapshots", why);
     refuse(given.overwrite, "--overwrite", why);
+    std::error_code ec;
+    folder = std::filesystem::is_directory(given.resume, ec) ? read_folder_run(given.resume) : FolderRun{};
+    s.out = given.resume;
+    if (folder.completed() && !std::filesystem::exists(given.resume + "/" + checkpoint_file_name(), ec)) {
+      s.complete = true, s.complete_time = folder.simulated_time;
+      return s;
+    }
     s.checkpoint = read_given("--resume", given.resume);
     s.args = parse_flags(s.checkpoint->recipe.run_flags, s.checkpoint->path, refill);
     s.args.resume = given.resume;
     if (given.threads > 0) s.args.threads = given.threads;
     if (given.checkpoint_every) s.args.checkpoint_every = given.checkpoint_every;
     s.resume = true;
-    s.out = given.resume;
   } else if (!given.from.empty()) {
     refuse(!given.scene.empty(), "--from " + given.from,
            "the run takes the checkpoint's scene; change it with --outlet, --seed and --time");
     refuse(given.replicas.has_value(), "--replicas", "a run --from a checkpoint has the checkpoint's replicas");
     s.checkpoint = read_given("--from", given.from);
+    std::error_code ec;
+    if (std::filesystem::is_directory(given.from, ec)) folder = read_folder_run(given.from);
     bool saved_refill = true;
     const RunArgs saved = parse_flags(s.checkpoint->recipe.run_flags, s.checkpoint->path, saved_refill);
     s.args.replicas = saved.replicas;
@@ -233,6 +244,19 @@ RunStart prepare_run(const RunArgs& given) {
   s.loaded = load_scene_string(s.scene_text, s.scene_source);
   for (const auto& w : s.loaded.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   apply_overrides(s.loaded.scene, s.args, refill);
+  s.run_id = s.resume ? s.checkpoint->recipe.run_id : new_run_id();
+  if (s.resume) {
+    refuse_other_run(folder, *s.checkpoint, s.loaded.scene.name);
+    if (folder.completed()) s.complete = true, s.complete_time = folder.simulated_time;
+  } else if (s.checkpoint && folder.present && folder.run_id == s.checkpoint->recipe.run_id &&
+             folder.simulated_time > s.checkpoint->recipe.time + 0.5 * s.checkpoint->recipe.dt) {
+    std::fprintf(stderr,
+                 "warning: --from %s: its checkpoint holds t = %.6g s (step %llu), but the run there went on to "
+                 "t = %.6g s (%s): this run starts from the earlier moment\n",
+                 given.from.c_str(), s.checkpoint->recipe.time,
+                 static_cast<unsigned long long>(s.checkpoint->recipe.step), folder.simulated_time,
+                 folder.file.c_str());
+  }
   s.args.scene = s.checkpoint ? "" : given.scene;
   s.refill = refill;
   if (!given.from.empty() && !(s.loaded.scene.end_time > s.checkpoint->recipe.time))
@@ -262,8 +286,9 @@ void print_start(const RunStart& rs, Simulation& sim, const RunCheckpoints& chec
     std::printf("resumed      from %s at t = %.6g s (step %llu)\n", rs.checkpoint->path.c_str(), now,
                 static_cast<unsigned long long>(sim.steps()));
   else if (rs.checkpoint)
-    std::printf("started      from the state of %s at t = %.6g s (its grains and springs; this run's walls)\n",
-                rs.checkpoint->path.c_str(), now);
+    std::printf("started      from the state of %s at t = %.6g s (step %llu; its grains and springs; this run's "
+                "walls)\n",
+                rs.checkpoint->path.c_str(), now, static_cast<unsigned long long>(sim.steps()));
   std::printf("checkpoint   %s, %s\n", checkpoints.path().c_str(), checkpoints.cadence().c_str());
 }
 
@@ -292,31 +317,60 @@ RunCheckpoints::RunCheckpoints(const RunStart& start, Simulation& sim, std::vect
   recipe_.build = sandglass_version();
   recipe_.scene_source = start.scene_source, recipe_.scene_text = start.scene_text;
   recipe_.run_flags = flags_text(recorded, start.refill);
+  recipe_.run_id = start.run_id;
   const double now = static_cast<double>(sim.steps()) * sim.scene().dt;
-  if (cadence_.simulated > 0) next_simulated_ = (std::floor(now / cadence_.simulated + 1e-9) + 1) * cadence_.simulated;
+  if (cadence_.simulated > 0) next_simulated_ = next_simulated_after(now);
+}
+
+double RunCheckpoints::next_simulated_after(double now) const {
+  // A step lands within half a step of a due time, on either side: the one it stands for is done.
+  const double half_step = 0.5 * sim_.scene().dt;
+  return (std::floor((now + half_step) / cadence_.simulated) + 1) * cadence_.simulated;
+}
+
+double RunCheckpoints::at_slice_end() {
+  if (!(cadence_.simulated > 0)) return std::numeric_limits<double>::infinity();
+  const double now = static_cast<double>(sim_.steps()) * sim_.scene().dt;
+  if (now >= next_simulated_ - 0.5 * sim_.scene().dt) {
+    write(false);
+    next_simulated_ = next_simulated_after(now);
+  }
+  return next_simulated_;
 }
 
 void RunCheckpoints::poll() {
-  const double now = static_cast<double>(sim_.steps()) * sim_.scene().dt;
   const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - last_wall_).count();
-  if (cadence_.simulated > 0 && now >= next_simulated_ - 0.5 * sim_.scene().dt) {
-    write(false);
-    next_simulated_ = (std::floor(now / cadence_.simulated + 1e-9) + 1) * cadence_.simulated;
-  } else if (cadence_.wall > 0 && waited >= cadence_.wall) {
-    write(false);
-  }
+  if (cadence_.simulated > 0) at_slice_end();
+  else if (cadence_.wall > 0 && waited >= cadence_.wall) write(false);
 }
 
-void RunCheckpoints::write(bool always) {
-  if (!supported_ || (cadence_.never() && !always)) return;
+bool RunCheckpoints::write(bool always) {
+  if (!supported_ || (cadence_.never() && !always)) return false;
+  bool done = false;
   try {
     recipe_.wall_seconds = wall_seconds();
     write_checkpoint(path_, recipe_, sim_, outputs_);
+    done = true, ++written_;
+    last_written_time_ = static_cast<double>(sim_.steps()) * sim_.scene().dt;
   } catch (const std::runtime_error& e) {
     // A full disk must not end a long run: it goes on, and the next checkpoint tries again.
     std::fprintf(stderr, "warning: checkpoint not written: %s\n", e.what());
   }
   last_wall_ = std::chrono::steady_clock::now();
+  return done;
+}
+
+void RunCheckpoints::write_final() {
+  const double now = static_cast<double>(sim_.steps()) * sim_.scene().dt;
+  if (last_written_time_ == now || write(false)) return;
+  std::error_code ec;
+  if (!std::filesystem::exists(path_, ec)) return;
+  if (std::filesystem::remove(path_, ec))
+    std::fprintf(stderr, "note: removed %s: no checkpoint of the run's end was written (%s), and that one is older\n",
+                 path_.c_str(), supported_ && !cadence_.never() ? "see the warning above" : "checkpoints are off");
+  else
+    std::fprintf(stderr, "warning: %s is older than the run's end and cannot be removed (%s); do not --resume it\n",
+                 path_.c_str(), ec.message().c_str());
 }
 
 double RunCheckpoints::wall_seconds() const {

@@ -29,6 +29,9 @@ struct RunStart {
   bool refill = true;                             // --seed fills the hopper again (false: it seeds the recycling only)
   std::string out;                                // the output folder
   std::chrono::steady_clock::time_point started;  // when this process began the run (prepare_run)
+  std::string run_id;                             // the run's identity (run_identity.h): kept by --resume
+  bool complete = false;     // --resume of a folder whose run completed (its summary.json): nothing to do
+  double complete_time = 0;  // s, that run's end
 };
 
 // A --seed: decimal digits, at most 19 (so that it fits 64 bits), else kSeedRule says what to give.
@@ -50,17 +53,29 @@ std::string steps_run(std::uint64_t first_step, std::uint64_t last_step);
 class RunCheckpoints {
  public:
   RunCheckpoints(const RunStart& start, Simulation& sim, std::vector<const RunOutput*> outputs);
-  // Between slices of the run (the progress callback): writes a checkpoint when one is due.
+  // At the end of each slice of the run (Simulation::run's at_slice_end): writes the checkpoint due at
+  // this simulated time, if any, and returns the simulated time of the next (s; +inf: none), at which
+  // the run ends a slice, so that checkpoints in simulated seconds come at the times asked.
+  double at_slice_end();
+  // Between slices of the run (the progress callback): writes a checkpoint when one is due by wall time.
   void poll();
-  // Writes one now, unless the cadence is "off" and `always` is false or the backend writes none. A
-  // checkpoint that cannot be written is a warning on stderr: the run goes on.
-  void write(bool always);
+  // Writes one now, unless the cadence is "off" and `always` is false or the backend writes none; true
+  // when written. A checkpoint that cannot be written is a warning on stderr naming the file and the
+  // free space of its file system: the run goes on.
+  bool write(bool always);
+  // At the end of a completed run: the last checkpoint, of the end state. Where none can be written
+  // (cadence "off", a full disk), an older checkpoint.sgc in the folder is removed, so that nothing
+  // resumes from a moment before the finished outputs.
+  void write_final();
+  int written() const { return written_; }
+  double last_written_time() const { return last_written_time_; }  // s, -1: none written
   const std::string& path() const { return path_; }
   // Wall time of the run so far, over every process that ran it (a resumed run adds its own), s.
   double wall_seconds() const;
   std::string cadence() const;  // "every 5 min wall", or why there are none
 
  private:
+  double next_simulated_after(double now) const;  // the next due time in simulated seconds, s
   CheckpointRecipe recipe_;
   CheckpointCadence cadence_;
   bool supported_ = false;  // the backend writes checkpoints
@@ -70,6 +85,8 @@ class RunCheckpoints {
   double next_simulated_ = 0;  // s
   std::chrono::steady_clock::time_point last_wall_, started_;
   double wall_before_ = 0;  // s, of the processes before this one
+  int written_ = 0;
+  double last_written_time_ = -1;  // s
 };
 
 }  // namespace sg::app

@@ -10,6 +10,7 @@
 #include "apps/sandglass/cli_checks.h"
 #include "core/scene/replicas.h"
 #include "core/io/atomic_file.h"
+#include "core/io/output_writes.h"
 #include "core/scene/embedded_scene.h"
 #include "core/scene/hopper_builder.h"
 #include "core/scene/scene_loader.h"
@@ -112,8 +113,12 @@ int sweep_command(const SweepArgs& a) {
   law.gravity = g;
   law.three_d = h.shape == HopperSpec::Shape::Cylinder;
   const BeverlooFit fit = fit_beverloo(rates, law);
-  write_file_atomically(out + "/beverloo.csv", beverloo_csv(rates, fit, law));
-  write_file_atomically(out + "/beverloo.json", beverloo_json(rates, fit, law));
+  OutputWrites writes;  // one file that cannot be written must not cost the other
+  writes.attempt(out + "/beverloo.csv",
+                 [&] { write_file_atomically(out + "/beverloo.csv", beverloo_csv(rates, fit, law)); });
+  writes.attempt(out + "/beverloo.json",
+                 [&] { write_file_atomically(out + "/beverloo.json", beverloo_json(rates, fit, law)); });
+  writes.finish();
   std::printf("Beverloo     %s: C = %.4g ± %.2g, k = %.4g ± %.2g (chi2/dof = %.3g); free exponent b = %.4g ± %.2g\n",
               law.equation().c_str(), fit.C, fit.C_err, fit.k, fit.k_err, fit.dof ? fit.chi2 / fit.dof : 0.0,
               fit.b_free, fit.b_free_err);

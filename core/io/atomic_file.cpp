@@ -1,5 +1,7 @@
 #include "core/io/atomic_file.h"
 
+#include <fcntl.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -56,7 +58,9 @@ void AtomicFile::commit() {
   if (err == 0) err = errno;
   if (out_.fail()) {
     std::remove(temp_path_.c_str());
-    fail("cannot write", path_, err);
+    // A stream reports no reason of its own: the free space tells a full disk apart.
+    const std::string note = free_space_note(path_, 0);
+    throw std::runtime_error("cannot write '" + path_ + "': " + reason(err) + (note.empty() ? "" : " (" + note + ")"));
   }
 
   rename_onto(temp_path_, path_);
@@ -74,10 +78,46 @@ void rename_onto(const std::string& temp_path, const std::string& path) {
   fail("cannot rename '" + temp_path + "' onto", path, err);
 }
 
+std::string free_space_note(const std::string& path, std::size_t size) {
+  const std::string dir = fs::path(path).has_parent_path() ? fs::path(path).parent_path().string() : ".";
+  struct statvfs st {};
+  if (::statvfs(dir.c_str(), &st) != 0) return "";
+  const double free_bytes = static_cast<double>(st.f_bavail) * static_cast<double>(st.f_frsize);
+  const auto in_units = [](double b) {
+    char t[32];
+    if (b < 1024.0 * 1024.0) std::snprintf(t, sizeof t, "%.0f kB", b / 1024.0);
+    else if (b < 1024.0 * 1024.0 * 1024.0) std::snprintf(t, sizeof t, "%.1f MiB", b / (1024.0 * 1024.0));
+    else std::snprintf(t, sizeof t, "%.2f GiB", b / (1024.0 * 1024.0 * 1024.0));
+    return std::string(t);
+  };
+  return (size > 0 ? in_units(static_cast<double>(size)) + " to write, " : std::string()) + in_units(free_bytes) +
+         " free on the file system of " + dir;
+}
+
 void write_file_atomically(const std::string& path, const std::string& contents) {
-  AtomicFile file(path);
-  file.stream().write(contents.data(), static_cast<std::streamsize>(contents.size()));
-  file.commit();
+  // Plain POSIX writes, so that the reason of a failure (a full disk: ENOSPC) is the system's own.
+  if (path.empty()) throw std::runtime_error("cannot write a file with an empty path");
+  const std::string temp = temp_path_beside(path);
+  const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (fd < 0) fail("cannot create temporary file '" + temp + "' for", path, errno);
+  std::size_t done = 0;
+  int err = 0;
+  while (done < contents.size()) {
+    const ssize_t n = ::write(fd, contents.data() + done, contents.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      err = n < 0 ? errno : ENOSPC;
+      break;
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::close(fd) != 0 && err == 0) err = errno;
+  if (err != 0) {
+    std::remove(temp.c_str());
+    const std::string note = free_space_note(path, contents.size());
+    throw std::runtime_error("cannot write '" + path + "': " + reason(err) + (note.empty() ? "" : " (" + note + ")"));
+  }
+  rename_onto(temp, path);
 }
 
 bool read_whole_file(const std::string& path, std::string& text) {

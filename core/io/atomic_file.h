@@ -55,8 +55,13 @@ std::string temp_path_beside(const std::string& path);
 // std::runtime_error naming both paths and the system's reason.
 void rename_onto(const std::string& temp_path, const std::string& path);
 
-// Writes `contents` (bytes, no newline translation) to `path` through an AtomicFile.
+// Writes `contents` (bytes, no newline translation) to `path` atomically, as AtomicFile does. A failure
+// names the file, the system's reason and, for a full disk, the bytes to write and the space free.
 void write_file_atomically(const std::string& path, const std::string& contents);
+
+// "1.2 MiB to write, 12 kB free on the file system of DIR" for `size` bytes into `path`'s folder
+// (statvfs); "" when the folder cannot be inspected.
+std::string free_space_note(const std::string& path, std::size_t size);
 
 // The whole file, bytes as they are, into `text`; false (text untouched, errno set) when it cannot be
 // opened. The counterpart of write_file_atomically for the readers of small text files.

@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <nlohmann/json.hpp>
 
+#include "core/io/json_text.h"
+
 #include "core/scene/embedded_scene.h"
 #include "core/scene/replicas.h"
 #include "core/scene/scene_loader.h"
@@ -216,7 +218,7 @@ std::string bench_json(const std::vector<BenchRow>& rows, const std::string& dev
     for (const auto& [name, s] : r.host) row["host_seconds"][name] = s;
     j["rows"].push_back(row);
   }
-  return j.dump(2) + "\n";
+  return json_file_text(j);
 }
 
 }  // namespace sg

@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <limits>
 #include <nlohmann/json.hpp>
+
+#include "core/io/json_text.h"
 #include <stdexcept>
 #include <vector>
 
@@ -49,7 +51,7 @@ std::string hopper_reference_json(const HopperAccuracyRun& ref, const HopperRefe
                     {"scatter_kg_per_s", number_or_null(ref.flow_rate_scatter)},
                     {"note", ref.flow_rate.note}};
   j["arch_height"] = {{"m", number_or_null(ref.arch_height)}, {"scatter_m", number_or_null(ref.arch_height_scatter)}};
-  return j.dump(2) + "\n";
+  return json_file_text(j);
 }
 
 namespace {

@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/io/json_text.h"
+
 #include "core/io/atomic_file.h"
 #include "core/io/particles_csv.h"
 
@@ -28,7 +30,7 @@ std::string instability_json(const HealthReport& r, std::uint64_t last_good_step
     j["replica"] = replica;
     j["seed"] = sim.scene(replica).seed;
   }
-  return j.dump(2) + "\n";
+  return json_file_text(j);
 }
 
 std::string instability_json(const InstabilityError& e, const Simulation& sim) {

@@ -2,6 +2,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/io/json_text.h"
+#include "core/io/output_writes.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -76,7 +79,8 @@ std::string ensemble_json(const RunSummary& run, const std::vector<RunSummary>& 
   nlohmann::ordered_json j;
   j["sandglass_version"] = sandglass_version();
   j["scene"] = run.scene;
-  j["scene_file"] = run.scene_file;
+  put_path(j, "scene_file", run.scene_file);
+  if (!run.run_id.empty()) j["run_id"] = run.run_id;
   j["backend"] = run.backend;
   j["threads"] = run.threads;
   j["replicas"] = static_cast<int>(replicas.size());
@@ -130,7 +134,7 @@ std::string ensemble_json(const RunSummary& run, const std::vector<RunSummary>& 
   }
   j["statistics"] = "mean ± standard error of the mean over the completed replicas of each group (the seed-to-seed "
                     "scatter); unstable replicas are left out";
-  return j.dump(2) + "\n";
+  return json_file_text(j);
 }
 
 ReplicaRunOutput::ReplicaRunOutput(const std::string& dir, Simulation& sim, bool snapshots, bool resuming) : dir_(dir) {
@@ -146,9 +150,14 @@ std::vector<RunOutput*> ReplicaRunOutput::outputs() {
 }
 
 void ReplicaRunOutput::write_final(const std::vector<RunSummary>& replicas) {
-  for (std::size_t r = 0; r < outputs_.size(); ++r) outputs_[r]->write_final(replicas.at(r));
-  write_file_atomically(dir_ + "/replicas.csv", replicas_csv(replicas));
-  write_file_atomically(dir_ + "/summary.json", ensemble_json(replicas.at(0), replicas));
+  OutputWrites writes;  // one file that cannot be written must not cost the others
+  for (std::size_t r = 0; r < outputs_.size(); ++r)
+    writes.attempt(outputs_[r]->dir(), [&] { outputs_[r]->write_final(replicas.at(r)); });
+  writes.attempt(dir_ + "/replicas.csv",
+                 [&] { write_file_atomically(dir_ + "/replicas.csv", replicas_csv(replicas)); });
+  writes.attempt(dir_ + "/summary.json",
+                 [&] { write_file_atomically(dir_ + "/summary.json", ensemble_json(replicas.at(0), replicas)); });
+  writes.finish();
 }
 
 }  // namespace sg

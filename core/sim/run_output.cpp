@@ -4,6 +4,7 @@
 
 #include "core/io/atomic_file.h"
 #include "core/io/byte_stream.h"
+#include "core/io/output_writes.h"
 #include "core/io/particles_csv.h"
 #include "core/sim/instability_output.h"
 #include "core/stats/arch.h"
@@ -50,20 +51,36 @@ void RunOutput::restore_state(ByteReader& in) {
   in.get(snapshot_index_), in.get(last_snapshot_time_);
   std::uint64_t n = 0;
   in.get(n);
+  // The list must be the one this writer makes up to the restored step: snapshot_NNNNNN.vtu in order,
+  // at times in order, none after the step (an edited list would name other files in snapshots.pvd).
+  if (snapshot_index_ < 0 || n != static_cast<std::uint64_t>(snapshot_index_))
+    in.fail("holds " + std::to_string(n) + " snapshots where its count says " + std::to_string(snapshot_index_));
+  const double dt = sim_.scene().dt, now = static_cast<double>(sim_.steps()) * dt;
   pvd_ = PvdCollection();
+  double last = -1;
   for (std::uint64_t i = 0; i < n; ++i) {
     double time = 0;
     std::string file;
     in.get(time), in.get(file);
+    if (file != snapshot_file_name(static_cast<int>(i)) || !(time >= last) || time > now + 0.5 * dt)
+      in.fail("snapshot " + std::to_string(i) + " is not the one this run writes up to its t = " + std::to_string(now) +
+              " s");
     pvd_.add(time, file);
+    last = time;
   }
+  if (last_snapshot_time_ != last) in.fail("the time of the last snapshot is not that of the list's last");
+}
+
+std::string RunOutput::snapshot_file_name(int index) {
+  char name[64];
+  std::snprintf(name, sizeof name, "snapshots/snapshot_%06d.vtu", index);
+  return name;
 }
 
 void RunOutput::write_snapshot(double time, const ParticleView& v) {
-  char name[64];
-  std::snprintf(name, sizeof name, "snapshot_%06d.vtu", snapshot_index_++);
-  write_vtu(dir_ + "/snapshots/" + name, v, time);
-  pvd_.add(time, std::string("snapshots/") + name);
+  const std::string name = snapshot_file_name(snapshot_index_++);
+  write_vtu(dir_ + "/" + name, v, time);
+  pvd_.add(time, name);
   last_snapshot_time_ = time;
   pvd_.write(dir_ + "/snapshots.pvd");
   write_timeseries();
@@ -76,30 +93,43 @@ void RunOutput::write_timeseries() const {
 void RunOutput::write_final(const RunSummary& summary) {
   const double now = static_cast<double>(sim_.steps()) * sim_.scene().dt;
   const bool stopped = sim_.failure(replica_) != nullptr;
+  // Each file on its own: one that cannot be written must not cost the others (OutputError at the end).
+  OutputWrites writes;
   if (snapshots_ && !stopped && now > last_snapshot_time_ + 0.5 * sim_.scene().dt)
-    write_snapshot(now, sim_.replica_view(replica_));
-  write_timeseries();
-  if (stopped) write_replica_instability(dir_, sim_, replica_);
-  else write_particles_csv(dir_ + "/particles_final.csv", sim_.replica_view(replica_));
+    writes.attempt(dir_ + "/snapshots", [&] { write_snapshot(now, sim_.replica_view(replica_)); });
+  writes.attempt(dir_ + "/timeseries.csv", [&] { write_timeseries(); });
+  if (stopped) writes.attempt(dir_ + "/instability.json", [&] { write_replica_instability(dir_, sim_, replica_); });
+  else
+    writes.attempt(dir_ + "/particles_final.csv",
+                   [&] { write_particles_csv(dir_ + "/particles_final.csv", sim_.replica_view(replica_)); });
   const FieldAccumulator* fields = sim_.fields(replica_);
   if (fields && fields->snapshots() > 0) {
     const Scene& sc = sim_.scene(replica_);
-    write_statistics_files(dir_, *fields, sc.statistics, sc.hopper->outlet_width);
+    writes.attempt(dir_ + "/fields.csv",
+                   [&] { write_statistics_files(dir_, *fields, sc.statistics, sc.hopper->outlet_width); });
   }
-  write_file_atomically(dir_ + "/summary.json", summary_json(summary));
+  // summary.json last, naming what is missing: a run whose files are not all there is not "completed".
+  RunSummary said = summary;
+  said.outputs_not_written = writes.failures();
+  writes.attempt(dir_ + "/summary.json", [&] { write_file_atomically(dir_ + "/summary.json", summary_json(said)); });
+  writes.finish();
 }
 
 void write_statistics_files(const std::string& dir, const FieldAccumulator& fields, const StatisticsSpec& spec,
                             double outlet_width) {
   const double half = 0.5 * outlet_width;
-  write_file_atomically(dir + "/fields.csv", fields_csv(fields));
+  OutputWrites writes;
+  writes.attempt(dir + "/fields.csv", [&] { write_file_atomically(dir + "/fields.csv", fields_csv(fields)); });
   const double g = std::sqrt(glm::dot(fields.gravity(), fields.gravity()));
   const auto arches = find_arches(fields, spec, half, g);
   // arch.csv also holds the free-fall arch for each sampled ε, after the three definitions.
   std::vector<ArchResult> all = arches;
   for (ArchResult& a : free_fall_arches_by_epsilon(fields, spec, half)) all.push_back(std::move(a));
-  write_file_atomically(dir + "/arch.csv", arch_csv(all, half));
-  write_file_atomically(dir + "/centerline.csv", centerline_csv(fields, spec, arches[0].height, g));
+  writes.attempt(dir + "/arch.csv", [&] { write_file_atomically(dir + "/arch.csv", arch_csv(all, half)); });
+  writes.attempt(dir + "/centerline.csv", [&] {
+    write_file_atomically(dir + "/centerline.csv", centerline_csv(fields, spec, arches[0].height, g));
+  });
+  writes.finish();
 }
 
 }  // namespace sg

@@ -27,12 +27,15 @@ class RunOutput {
   // Rewritten whole at every snapshot and at the end, so it is always complete.
   void write_timeseries() const;
   // Also writes a last snapshot of the final state unless one was just written. A replica stopped by
-  // a failed check gets particles_last_good.csv and instability.json instead of the final state.
+  // a failed check gets particles_last_good.csv and instability.json instead of the final state. Each
+  // file is written on its own, summary.json last (naming those that failed in outputs_not_written);
+  // then OutputError (core/io/output_writes.h) lists every file that could not be written.
   void write_final(const RunSummary& summary);
 
   const std::string& dir() const { return dir_; }
 
  private:
+  static std::string snapshot_file_name(int index);  // "snapshots/snapshot_NNNNNN.vtu"
   void write_snapshot(double time, const ParticleView& v);
 
   std::string dir_;

@@ -4,6 +4,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/io/json_text.h"
+
 #include <cmath>
 #include <cstdio>
 
@@ -113,17 +115,18 @@ std::string summary_json(const RunSummary& s) {
   nlohmann::ordered_json j;
   j["sandglass_version"] = sandglass_version();
   j["scene"] = s.scene;
-  j["scene_file"] = s.scene_file;
+  put_path(j, "scene_file", s.scene_file);
   j["backend"] = s.backend;
   j["seed"] = s.seed;
+  if (!s.run_id.empty()) j["run_id"] = s.run_id;
+  j["status"] = s.interrupted ? "interrupted" : s.unstable ? "unstable" : "completed";
+  if (!s.outputs_not_written.empty()) j["outputs_not_written"] = s.outputs_not_written;
   if (s.replica >= 0) {
     j["replica"] = s.replica;
     j["replicas"] = s.replicas;
     j["outlet_width_m"] = s.outlet_width;
-    j["status"] = s.unstable ? "unstable" : "completed";
     if (s.unstable) j["instability"] = s.instability;
   }
-  if (s.interrupted) j["status"] = "interrupted";
   if (s.resumed_from >= 0) j["resumed_from_s"] = s.resumed_from;
   j["threads"] = s.threads;
   if (s.threads_final > 0)
@@ -173,7 +176,7 @@ std::string summary_json(const RunSummary& s) {
       a[definition] = std::isfinite(h) ? nlohmann::ordered_json(h) : nullptr;
   }
   j["warnings"] = s.warnings;
-  return j.dump(2) + "\n";
+  return json_file_text(j);
 }
 
 }  // namespace sg

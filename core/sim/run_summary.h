@@ -43,6 +43,9 @@ struct RunSummary {
   // the checkpoint this process continued from (−1: it ran from the start).
   bool interrupted = false;
   double resumed_from = -1;  // s
+  std::string run_id;        // the run's identity (apps/sandglass/run_identity.h); "" for none
+  // The run's files that could not be written (RunOutput::write_final), named in summary.json.
+  std::vector<std::string> outputs_not_written;
 };
 
 // The steady window: from steady_after past the outlet opening to the end of the run, or, when grains

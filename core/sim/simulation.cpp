@@ -242,7 +242,8 @@ void Simulation::run_until(double t) {
   }
 }
 
-void Simulation::run(double end, const std::function<void(const Progress&)>& progress, double report_seconds) {
+void Simulation::run(double end, const std::function<void(const Progress&)>& progress, double report_seconds,
+                     const std::function<double()>& at_slice_end) {
   const auto start = Clock::now();
   auto last = start;
   std::uint64_t last_step = step_;
@@ -251,14 +252,17 @@ void Simulation::run(double end, const std::function<void(const Progress&)>& pro
   // tuner starts on the shortest slice it judges, so that its first probe comes early.
   double slice = std::max(dt, std::min(end / 100.0, 200.0 * dt));
   if (tuner_) slice = std::min(slice, static_cast<double>(ThreadTuner::kShortSliceSteps) * dt);
+  double pause = at_slice_end ? at_slice_end() : end;  // where the caller wants a slice to end, s
   while (static_cast<double>(step_) * dt < end - 0.5 * dt && !all_stopped()) {
     if (stop_requested()) return;
     const bool probe = tuner_ && tuner_->probing();
     const double length = probe ? std::min(slice, ThreadTuner::kShortSliceSteps * dt) : slice;
-    const double target = std::min(end, static_cast<double>(step_) * dt + std::max(dt, length));
+    double target = std::min(end, static_cast<double>(step_) * dt + std::max(dt, length));
+    if (pause > static_cast<double>(step_) * dt + 0.5 * dt) target = std::min(target, pause);
     const std::uint64_t slice_first = step_;
     const auto slice_start = Clock::now();
     run_until(target);
+    if (at_slice_end) pause = at_slice_end();
     if (tuner_) backend_->set_threads(tuner_->after_slice(step_ - slice_first, seconds_since(slice_start)));
     const double since = seconds_since(last);
     if (!probe && since < 0.2 * report_seconds) slice *= 2.0;  // a probe's short slice says nothing of it

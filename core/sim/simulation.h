@@ -70,8 +70,12 @@ class Simulation {
   // (the backend's checkpoint_view() then holds the state of the last passing check); with several,
   // the replica is stopped (failure(r)) and the others go on. Returns early once every replica stopped.
   void run_until(double t);
-  // run_until(end), calling `progress` about every `report_seconds` of wall time.
-  void run(double end, const std::function<void(const Progress&)>& progress, double report_seconds = 0.5);
+  // run_until(end), calling `progress` about every `report_seconds` of wall time. `at_slice_end`, when
+  // given, is called before the first slice and after each: it returns the simulated time (s) at which
+  // a slice is to end next (a checkpoint due then), and the run stops there between steps. Where the
+  // slices end does not change the run's bits.
+  void run(double end, const std::function<void(const Progress&)>& progress, double report_seconds = 0.5,
+           const std::function<double()>& at_slice_end = {});
 
   // Add a time-series row for the current step unless the last row is of it (run() does this).
   void finish();

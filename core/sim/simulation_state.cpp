@@ -51,7 +51,29 @@ std::uint64_t read_head(ByteReader& in, std::size_t lanes) {
 }
 }  // namespace
 
+namespace {
+// A replica's restored records against the step they are of (a checkpoint edited and its hash
+// recomputed must not resume): rows in time order, none after the step, counts that can be.
+void check_records(ByteReader& in, const std::vector<TimeSeriesRow>& series, double now, double dt,
+                   std::int64_t initial, std::int64_t discharged, std::size_t grains_now, bool recycling_scene) {
+  double last = -0.5 * dt;
+  for (const TimeSeriesRow& row : series) {
+    if (!(row.time >= last) || row.time > now + 0.5 * dt)
+      in.fail("a time-series row at t = " + std::to_string(row.time) +
+              " s is out of order or after the state's t = " + std::to_string(now) + " s");
+    last = row.time;
+  }
+  if (discharged < 0 || (!recycling_scene && discharged > initial))
+    in.fail("holds " + std::to_string(discharged) + " discharged grains of " + std::to_string(initial));
+  if (grains_now > static_cast<std::size_t>(initial))
+    in.fail("holds " + std::to_string(grains_now) + " grains in a replica that started with " +
+            std::to_string(initial));
+}
+}  // namespace
+
 void Simulation::restore_state(ByteReader& in) {
+  std::vector<std::int64_t> initial;
+  for (const Lane& l : lanes_) initial.push_back(l.initial_grains);
   step_ = read_head(in, lanes_.size());
   backend_->restore_state(in, false);
   in.get(open_time_), in.get(switches_), in.get(particle_steps_), in.get(step_seconds_), in.get(health_seconds_);
@@ -64,6 +86,13 @@ void Simulation::restore_state(ByteReader& in) {
     if (!rs) in.fail("a replica's random-number state cannot be read");
     in.get(l.initial_grains), in.get(l.discharged_grains), in.get(l.discharged_mass);
     in.get(l.series);
+    const std::size_t r = static_cast<std::size_t>(&l - lanes_.data());
+    in.expect(static_cast<std::uint64_t>(l.initial_grains), static_cast<std::uint64_t>(initial[r]),
+              "grains at the start of a replica");
+    check_records(in, l.series, static_cast<double>(step_) * base().dt, base().dt, l.initial_grains,
+                  l.discharged_grains, backend_->replica_first(r + 1) - backend_->replica_first(r),
+                  l.scene.hopper &&
+                      (switches_.recycling || l.scene.hopper->discharge == HopperSpec::Discharge::Recycle));
     bool fields = false;
     in.get(fields);
     if (fields != (l.fields != nullptr)) in.fail("the saved run's statistics do not match the scene's");
@@ -82,6 +111,7 @@ void Simulation::restore_state(ByteReader& in) {
     l.failure = std::make_unique<ReplicaFailure>();
     in.get(l.failure->report), in.get(l.failure->last_good_step), in.get(l.failure->last_good_time);
     get_state(in, l.failure->last_good);
+    if (l.failure->last_good_step > step_) in.fail("a replica's last good state is after the state's step");
   }
 }
 

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
+
+#include "core/io/json_text.h"
 #include <sstream>
 #include <stdexcept>
 
@@ -315,7 +317,7 @@ std::string beverloo_json(const std::vector<OutletRate>& outlets, const Beverloo
   b["b_err"] = fit.b_free_err;
   b["C"] = fit.C_free;
   b["k"] = fit.k_free;
-  return j.dump(2) + "\n";
+  return json_file_text(j);
 }
 
 }  // namespace sg

@@ -3,10 +3,13 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <functional>
 #include <cstdio>
 #include <limits>
 
 #include "core/io/atomic_file.h"
+#include "core/io/json_text.h"
+#include "core/io/output_writes.h"
 #include "core/sim/run_output.h"
 #include "core/version.h"
 
@@ -160,7 +163,7 @@ std::string study_json(const StudyReport& r) {
   Json j;
   j["sandglass_version"] = sandglass_version();
   j["scene"] = r.scene;
-  j["scene_file"] = r.scene_file;
+  put_path(j, "scene_file", r.scene_file);
   j["kind"] = r.three_d ? "silo" : "quasi-2D hopper";
   j["backend"] = r.backend;
   j["threads"] = r.threads;
@@ -186,7 +189,7 @@ std::string study_json(const StudyReport& r) {
   for (const OutletStudy& o : r.outlets) j["outlets"].push_back(outlet_json(o));
   j["fits"] = fits_json(r.fits);
   j["notes"] = r.notes;
-  return j.dump(2) + "\n";
+  return json_file_text(j);
 }
 
 std::string profiles_csv(const StudyReport& r) {
@@ -238,17 +241,24 @@ std::string arch_band_csv(const OutletStudy& o) {
 
 void write_study_files(const std::string& dir, const StudyReport& r) {
   ensure_directory(dir);
+  OutputWrites writes;  // one file that cannot be written must not cost the others
+  const auto file = [&](const std::string& path, const std::function<std::string()>& text) {
+    writes.attempt(path, [&] { write_file_atomically(path, text()); });
+  };
   for (const OutletStudy& o : r.outlets) {
     const std::string sub = dir + "/" + d_label(o);
-    ensure_directory(sub);
-    if (o.fields) write_statistics_files(sub, *o.fields, o.statistics, o.geometry.outlet_width);
-    write_file_atomically(sub + "/arch_band.csv", arch_band_csv(o));
+    writes.attempt(sub, [&] {
+      ensure_directory(sub);
+      if (o.fields) write_statistics_files(sub, *o.fields, o.statistics, o.geometry.outlet_width);
+    });
+    file(sub + "/arch_band.csv", [&] { return arch_band_csv(o); });
   }
-  write_file_atomically(dir + "/profiles.csv", profiles_csv(r));
-  write_file_atomically(dir + "/centerline.csv", study_centerline_csv(r));
-  write_file_atomically(dir + "/study.csv", study_csv(r));
-  write_file_atomically(dir + "/study.json", study_json(r));
-  write_file_atomically(dir + "/study.md", study_markdown(r));
+  file(dir + "/profiles.csv", [&] { return profiles_csv(r); });
+  file(dir + "/centerline.csv", [&] { return study_centerline_csv(r); });
+  file(dir + "/study.csv", [&] { return study_csv(r); });
+  file(dir + "/study.json", [&] { return study_json(r); });
+  file(dir + "/study.md", [&] { return study_markdown(r); });
+  writes.finish();
 }
 
 }  // namespace sg

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "support/checkpoint_runs.h"
 #include "support/cli.h"
 #include "support/gpu_skip.h"
 #include "support/paths.h"
@@ -33,7 +34,8 @@ std::string run_flags(const std::string& out, int threads, const std::string& ba
 // summary.json without what differs between two processes (wall times, threads, the resume).
 nlohmann::json comparable_summary(const std::string& dir) {
   nlohmann::json j = nlohmann::json::parse(test::read_text(dir + "/summary.json"));
-  for (const char* k : {"wall_seconds", "step_seconds", "particle_steps_per_second", "threads", "resumed_from_s"})
+  for (const char* k :
+       {"wall_seconds", "step_seconds", "particle_steps_per_second", "threads", "resumed_from_s", "run_id"})
     j.erase(k);
   return j;
 }
@@ -62,26 +64,12 @@ std::vector<std::string> temporaries(const std::string& dir) {
   return out;
 }
 
-// Starts `args` in the background, waits for its first checkpoint, waits `delay` s more, then sends
-// `signals` (e.g. "-9", or "-INT -TERM": one after the other); prints the exit code as "exit=N".
-test::CliResult run_and_signal(const std::string& args, const std::string& out, double delay,
-                               const std::string& signals) {
-  std::string kill;
-  for (std::size_t at = 0; at < signals.size();) {
-    const std::size_t sp = signals.find(' ', at);
-    kill += "kill " + signals.substr(at, sp - at) + " $pid 2>/dev/null; ";
-    at = sp == std::string::npos ? signals.size() : sp + 1;
-  }
-  return test::run_shell(test::cli_path() + " " + args + " > " + out +
-                         ".log 2>&1 & pid=$!; for i in $(seq 1 2000); do [ -f " + out +
-                         "/checkpoint.sgc ] && break; sleep 0.005; done; sleep " + std::to_string(delay) + "; " + kill +
-                         "wait $pid; echo exit=$?; cat " + out + ".log");
-}
+using test::run_and_signal;
 
 class CliCheckpoint : public test::TempDirTest {};
 
-// Simulated seconds of a run that is still running 0.2 s after its first checkpoint, which comes with
-// its first progress report (about 0.6 s in): the 0.3 s run lasts under a second on one core.
+// Simulated seconds of a run that is still running 0.2 s after its first checkpoint, which comes at
+// t = 0.02 s, a few hundredths of a second in: the 0.3 s run lasts about a second on one core.
 const char* const kLongRun = "1.0";
 
 TEST_F(CliCheckpoint, ARunKilledAtSeveralMomentsAndResumedWritesTheUninterruptedFiles) {
@@ -92,7 +80,7 @@ TEST_F(CliCheckpoint, ARunKilledAtSeveralMomentsAndResumedWritesTheUninterrupted
       << r.output;
   EXPECT_EQ(r.output.find("ETA -"), std::string::npos) << r.output;  // the last report lands at or past the end
   int killed = 0;
-  for (double delay : {0.0, 0.4, 0.9}) {
+  for (double delay : {0.0, 0.2, 0.4}) {
     const std::string out = path("killed_" + std::to_string(killed++));
     const test::CliResult k = run_and_signal(run_flags(out, 1), out, delay, "-9");
     ASSERT_TRUE(fs::exists(out + "/checkpoint.sgc")) << k.output;
@@ -139,7 +127,7 @@ TEST_F(CliCheckpoint, CtrlCWritesACheckpointAndTheOutputsSoFarAndExits130) {
   const std::string whole = path("whole");
   ASSERT_EQ(test::run_sandglass(run_flags(whole, 2, "cpu", kLongRun)).code, 0);
   expect_same_outputs(whole, out);
-  EXPECT_FALSE(comparable_summary(out).contains("status"));
+  EXPECT_EQ(comparable_summary(out)["status"], "completed");
 }
 
 TEST_F(CliCheckpoint, ASecondSignalExitsAtOnce) {

@@ -1,6 +1,7 @@
-// What the checkpoint tests of both backends share (tests/core/sim/test_checkpoint.cpp,
-// tests/core/backend/cuda/test_cuda_checkpoint.cpp): the test hopper they save and resume, and the
-// comparison of a resumed run with the run uninterrupted.
+// What the checkpoint tests share (tests/core/sim/test_checkpoint*.cpp,
+// tests/core/backend/cuda/test_cuda_checkpoint.cpp, tests/apps/test_cli_checkpoint*.cpp): the test
+// hopper they save and resume, the comparison of a resumed run with the run uninterrupted, and a CLI
+// run signalled once it wrote its first checkpoint.
 #pragma once
 
 #include <string>
@@ -9,6 +10,7 @@
 #include "core/scene/scene.h"
 #include "core/sim/checkpoint.h"
 #include "core/sim/simulation.h"
+#include "support/cli.h"
 
 namespace sg::test {
 
@@ -25,5 +27,10 @@ CheckpointRecipe test_recipe(const std::string& run_flags);
 // Every replica of `resumed` has the steps, time series, grains (bit for bit, in their order), field
 // sums and stability budget of `whole`.
 void expect_same_run(Simulation& resumed, Simulation& whole);
+
+// Starts the CLI with `args` in the background, waits for `out`/checkpoint.sgc, waits `delay` s more,
+// then sends `signals` (e.g. "-9", or "-INT -TERM": one after the other); its output ends with
+// "exit=N", then what it printed.
+CliResult run_and_signal(const std::string& args, const std::string& out, double delay, const std::string& signals);
 
 }  // namespace sg::test
