@@ -30,8 +30,9 @@
 
 namespace {
 
-// tests/data/scenes/small_hopper.toml made small and fast to build and to step: 30 grains, the outlet
-// opening at 0.01 s, statistics from 0.005 s after, deleting what discharges, to 0.05 s.
+// tests/data/scenes/small_hopper.toml made small and fast to build and to step (and its checkpoints
+// small: 20 to 40 kB): 30 grains in a hopper 40 mm wide and 60 mm high, the outlet opening at 0.01 s,
+// statistics from 0.005 s after, deleting what discharges, to 0.05 s.
 std::string fuzz_hopper() {
   std::string text;
   if (!sg::read_whole_file(SANDGLASS_FUZZ_SCENE, text)) throw std::runtime_error("cannot read " SANDGLASS_FUZZ_SCENE);
@@ -41,6 +42,9 @@ std::string fuzz_hopper() {
     text.replace(at, from.size(), to);
   };
   set("count = 500", "count = 30");
+  set("width = 0.08", "width = 0.04");
+  set("height = 0.2", "height = 0.06");
+  set("outlet_width = 0.024", "outlet_width = 0.012");
   set("settle_time = 0.15", "settle_time = 0.01\ndischarge = \"delete\"");
   set("end_time = 0.4", "end_time = 0.05");
   set("snapshot_every = 0.1", "snapshot_every = 0.01");

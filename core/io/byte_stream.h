@@ -62,7 +62,7 @@ class ByteReader {
     get(n);
     if (n > (bytes_.size() - at_) / sizeof(T)) fail("cut short");
     v.resize(n);
-    std::memcpy(v.data(), bytes_.data() + at_, n * sizeof(T));
+    if (n > 0) std::memcpy(v.data(), bytes_.data() + at_, n * sizeof(T));  // an empty vector's data() may be null
     at_ += n * sizeof(T);
   }
   // A count that must equal `expected` (a vector's length restored into a state of fixed size).

@@ -64,7 +64,8 @@ void CpuBackend::restore_state(ByteReader& in, bool grains_only) {
     in.expect(rep.list.offset.size(), static_cast<std::uint64_t>(rep.count) + 1, "neighbour-list rows");
     in.expect(rep.list.partner_id.size(), entries, "neighbour partners");
     in.expect(rep.list.spring.size(), entries, "neighbour springs");
-    if (rep.list.offset.front() != 0 || static_cast<std::size_t>(rep.list.offset.back()) != entries)
+    if (rep.list.offset.front() != 0 || static_cast<std::size_t>(rep.list.offset.back()) != entries ||
+        !std::is_sorted(rep.list.offset.begin(), rep.list.offset.end()))
       in.fail("a neighbour list's rows do not cover its entries");
     for (std::int32_t p : rep.list.partner)
       if (p < 0 || p >= rep.count) in.fail("a neighbour list names a grain outside its replica");
