@@ -48,6 +48,13 @@ class ByteReader {
     std::memcpy(&v, bytes_.data() + at_, sizeof(T));
     at_ += sizeof(T);
   }
+  // A flag: a byte that must be 0 or 1 (any other value is not a bool, and loading it would be undefined).
+  void get(bool& v) {
+    std::uint8_t b = 0;
+    get(b);
+    if (b > 1) fail("holds a flag of value " + std::to_string(b) + " (0 or 1 allowed)");
+    v = b == 1;
+  }
   void get(std::string& s) {
     std::uint64_t n = 0;
     get(n);

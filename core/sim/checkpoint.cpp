@@ -23,7 +23,14 @@ constexpr std::size_t kMagicSize = sizeof kMagic - 1;
 constexpr std::uint32_t kFormat = 2;  // 2: the run's identity and dt in the recipe
 constexpr std::size_t kHeadSize = kMagicSize + sizeof(std::uint32_t) + 2 * sizeof(std::uint64_t);
 
-std::uint64_t fnv1a64(const char* p, std::size_t n) {
+// The libFuzzer build's coverage feedback skips the hash: a comparison per byte of the file, which
+// tells the fuzzer nothing and took half of fuzz_checkpoint's time.
+#if defined(__clang__)
+#define SG_NO_COVERAGE __attribute__((no_sanitize("coverage")))
+#else
+#define SG_NO_COVERAGE
+#endif
+SG_NO_COVERAGE std::uint64_t fnv1a64(const char* p, std::size_t n) {
   std::uint64_t h = 0xcbf29ce484222325ULL;
   for (std::size_t i = 0; i < n; ++i) h = (h ^ static_cast<unsigned char>(p[i])) * 0x100000001b3ULL;
   return h;

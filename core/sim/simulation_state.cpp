@@ -22,7 +22,8 @@ void Simulation::save_state(ByteWriter& out) {
   out.put(kSimulationStateTag);
   out.put(step_), out.put<std::uint64_t>(lanes_.size());
   backend_->save_state(out);
-  out.put(open_time_), out.put(switches_), out.put(particle_steps_), out.put(step_seconds_), out.put(health_seconds_);
+  out.put(open_time_), out.put(switches_.recycling), out.put(switches_.outlet_open), out.put(switches_.open_step),
+      out.put(particle_steps_), out.put(step_seconds_), out.put(health_seconds_);
   out.put(stop_alone_), out.put(checkpoint_first_);
   for (const Lane& l : lanes_) {
     out.put(rng_text(l.rng));
@@ -76,7 +77,8 @@ void Simulation::restore_state(ByteReader& in) {
   for (const Lane& l : lanes_) initial.push_back(l.initial_grains);
   step_ = read_head(in, lanes_.size());
   backend_->restore_state(in, false);
-  in.get(open_time_), in.get(switches_), in.get(particle_steps_), in.get(step_seconds_), in.get(health_seconds_);
+  in.get(open_time_), in.get(switches_.recycling), in.get(switches_.outlet_open), in.get(switches_.open_step),
+      in.get(particle_steps_), in.get(step_seconds_), in.get(health_seconds_);
   in.get(stop_alone_), in.get(checkpoint_first_);
   for (Lane& l : lanes_) {
     std::string rng;
