@@ -36,6 +36,8 @@ void CpuBackend::restore_state(ByteReader& in, bool grains_only) {
   in.get(time_), in.get(counters_);
   get_state(in, state_);
   const std::size_t n = state_.size();
+  for (const std::int32_t m : state_.material)
+    if (m < 0 || m >= n_materials_) in.fail("a grain's material is not one of the scene's");
   in.get(replica_of_), in.get(x_ref_), in.get(y_ref_), in.get(z_ref_), in.get(reset_);
   for (std::size_t size : {replica_of_.size(), x_ref_.size(), y_ref_.size(), z_ref_.size(), reset_.size()})
     in.expect(size, n, "per-grain values");
