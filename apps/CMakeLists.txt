@@ -23,6 +23,7 @@ add_executable(sandglass
   sandglass/frame_flags.cpp
   sandglass/replica_run.cpp
   sandglass/run_checkpoints.cpp
+  sandglass/run_identity.cpp
   sandglass/interrupts.cpp
   sandglass/output_folder.cpp
   sandglass/validate.cpp

@@ -36,6 +36,8 @@ void CpuBackend::restore_state(ByteReader& in, bool grains_only) {
   in.get(time_), in.get(counters_);
   get_state(in, state_);
   const std::size_t n = state_.size();
+  for (const std::int32_t m : state_.material)
+    if (m < 0 || m >= n_materials_) in.fail("a grain's material is not one of the scene's");
   in.get(replica_of_), in.get(x_ref_), in.get(y_ref_), in.get(z_ref_), in.get(reset_);
   for (std::size_t size : {replica_of_.size(), x_ref_.size(), y_ref_.size(), z_ref_.size(), reset_.size()})
     in.expect(size, n, "per-grain values");
@@ -64,7 +66,8 @@ void CpuBackend::restore_state(ByteReader& in, bool grains_only) {
     in.expect(rep.list.offset.size(), static_cast<std::uint64_t>(rep.count) + 1, "neighbour-list rows");
     in.expect(rep.list.partner_id.size(), entries, "neighbour partners");
     in.expect(rep.list.spring.size(), entries, "neighbour springs");
-    if (rep.list.offset.front() != 0 || static_cast<std::size_t>(rep.list.offset.back()) != entries)
+    if (rep.list.offset.front() != 0 || static_cast<std::size_t>(rep.list.offset.back()) != entries ||
+        !std::is_sorted(rep.list.offset.begin(), rep.list.offset.end()))
       in.fail("a neighbour list's rows do not cover its entries");
     for (std::int32_t p : rep.list.partner)
       if (p < 0 || p >= rep.count) in.fail("a neighbour list names a grain outside its replica");
