@@ -8,7 +8,6 @@ namespace sg {
 
 namespace {
 
-
 // χ² reduction that a full Gauss–Newton step promises, gᵀ A⁻¹ g, computed with A scaled to a unit
 // diagonal so that parameters of very different size (C ~ 1, ln W ~ −5) do not spoil the solve.
 double gauss_newton_decrement(const Eigen::MatrixXd& a, const Eigen::VectorXd& g) {
@@ -56,7 +55,7 @@ LmOutcome levenberg_marquardt(const FitModel& model, Eigen::VectorXd p, const Ei
       Eigen::MatrixXd a_trial;
       Eigen::VectorXd g_trial;
       const double chi2_trial = inside ? normal_equations(f_trial, jac_trial, a_trial, g_trial)
-                                   : std::numeric_limits<double>::quiet_NaN();
+                                       : std::numeric_limits<double>::quiet_NaN();
       if (inside && chi2_trial < chi2) {
         p = trial;
         f = f_trial;

@@ -22,7 +22,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string scene() { return test::source_dir() + "/tests/data/scenes/small_hopper.toml"; }
+std::string small_hopper() { return test::source_dir() + "/tests/data/scenes/small_hopper.toml"; }
 
 // `time` s of the 500-grain hopper (opens at 0.15 s, statistics from 0.25 s) on one thread.
 std::string run_of(const std::string& scene_path, const std::string& out, const std::string& time,
@@ -45,7 +45,7 @@ class CliRunSafety : public test::TempDirTest {};
 
 TEST_F(CliRunSafety, AScenePathThatIsNotUtf8GetsEveryOutput) {
   const std::string latin1 = path("sc\xe9ne.toml");
-  fs::copy_file(scene(), latin1);
+  fs::copy_file(small_hopper(), latin1);
   const std::string out = path("run");
   const test::CliResult r = test::run_sandglass(run_of(latin1, out, "0.3", "--no-snapshots"));
   ASSERT_EQ(r.code, 0) << r.output;
@@ -77,7 +77,8 @@ TEST_F(CliRunSafety, AnOutputThatCannotBeWrittenDoesNotCostTheOthers) {
   const std::string out = path("run");
   // Once the run is under way, a folder takes the place of fields.csv: that one file cannot be written.
   const test::CliResult r = test::run_shell(test::cli_path() + " " +
-                                            run_of(scene(), out, "0.3", "--no-snapshots --checkpoint-every 0.02") +
+                                            run_of(small_hopper(), out, "0.3",
+                                                   "--no-snapshots --checkpoint-every 0.02") +
                                             " > " + out + ".log 2>&1 & pid=$!; for i in $(seq 1 2000); do [ -f " + out +
                                             "/checkpoint.sgc ] && break; sleep 0.005; done; mkdir " + out +
                                             "/fields.csv; wait $pid; echo exit=$?; cat " + out + ".log");
@@ -102,8 +103,8 @@ TEST_F(CliRunSafety, AnOutputThatCannotBeWrittenDoesNotCostTheOthers) {
 TEST_F(CliRunSafety, ACompletedRunResumesToAlreadyCompleteAndIsLeftAsItIs) {
   const std::string out = path("run");
   // Interrupted, resumed to its end with checkpoints off: the checkpoint of the interruption is stale.
-  const test::CliResult k = test::run_and_signal(run_of(scene(), out, "0.6", "--checkpoint-every 0.02"), out, 0.1,
-                                                 "-INT");
+  const test::CliResult k = test::run_and_signal(run_of(small_hopper(), out, "0.6", "--checkpoint-every 0.02"), out,
+                                                 0.1, "-INT");
   ASSERT_NE(k.output.find("exit=130"), std::string::npos) << k.output;
   const test::CliResult done = test::run_sandglass("run --resume " + out + " --checkpoint-every off");
   ASSERT_EQ(done.code, 0) << done.output;
@@ -120,7 +121,7 @@ TEST_F(CliRunSafety, ACompletedRunResumesToAlreadyCompleteAndIsLeftAsItIs) {
   EXPECT_EQ(test::read_text(out + "/fields.csv"), fields);
   // A run that completed with its checkpoints on keeps the checkpoint of its end, and resumes to the same.
   const std::string other = path("other");
-  ASSERT_EQ(test::run_sandglass(run_of(scene(), other, "0.05", "--checkpoint-every 0.02")).code, 0);
+  ASSERT_EQ(test::run_sandglass(run_of(small_hopper(), other, "0.05", "--checkpoint-every 0.02")).code, 0);
   const std::string before = test::read_text(other + "/summary.json");
   const test::CliResult twice = test::run_sandglass("run --resume " + other);
   EXPECT_EQ(twice.code, 0) << twice.output;
@@ -140,7 +141,7 @@ TEST_F(CliRunSafety, ACompletedRunResumesToAlreadyCompleteAndIsLeftAsItIs) {
 
 TEST_F(CliRunSafety, ACheckpointOfAnotherRunIsRefusedNamingBoth) {
   const std::string hopper = path("hopper"), silo = path("silo");
-  ASSERT_EQ(test::run_sandglass(run_of(scene(), hopper, "0.02", "--no-snapshots")).code, 0);
+  ASSERT_EQ(test::run_sandglass(run_of(small_hopper(), hopper, "0.02", "--no-snapshots")).code, 0);
   const std::string silo_scene = test::source_dir() + "/tests/data/scenes/small_silo.toml";
   ASSERT_EQ(test::run_sandglass(run_of(silo_scene, silo, "0.02", "--no-snapshots")).code, 0);
   const std::string before = test::read_text(silo + "/summary.json");
@@ -156,14 +157,14 @@ TEST_F(CliRunSafety, ACheckpointOfAnotherRunIsRefusedNamingBoth) {
 
 TEST_F(CliRunSafety, CheckpointsInSimulatedSecondsComeAtTheTimesAskedWithTheSameBits) {
   const std::string every = path("every"), none = path("none");
-  const test::CliResult r = test::run_sandglass(run_of(scene(), every, "0.3",
+  const test::CliResult r = test::run_sandglass(run_of(small_hopper(), every, "0.3",
                                                        "--no-snapshots --checkpoint-every 0.02"));
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("checkpoint   15 written to " + every +
                           "/checkpoint.sgc, the last at t = " + seconds(summary_of(every)["simulated_time_s"]) + " s"),
             std::string::npos)
       << r.output;
-  ASSERT_EQ(test::run_sandglass(run_of(scene(), none, "0.3", "--no-snapshots --checkpoint-every off")).code, 0);
+  ASSERT_EQ(test::run_sandglass(run_of(small_hopper(), none, "0.3", "--no-snapshots --checkpoint-every off")).code, 0);
   for (const char* f : {"timeseries.csv", "particles_final.csv", "fields.csv"})
     EXPECT_TRUE(test::read_text(every + "/" + f) == test::read_text(none + "/" + f)) << f;
 }
@@ -180,7 +181,8 @@ TEST_F(CliRunSafety, ACheckpointThatAFullDiskRefusesNamesTheFileAndTheFreeSpace)
   const std::string out = mnt + "/run";
   const test::CliResult r =
       test::run_shell("unshare -rm sh -c 'mount -t tmpfs -o size=64k tmpfs " + mnt + " && " + test::cli_path() + " " +
-                      run_of(scene(), out, "0.02", "--no-snapshots --checkpoint-every 0.01") + "; echo exit=$?' 2>&1");
+                      run_of(small_hopper(), out, "0.02", "--no-snapshots --checkpoint-every 0.01") +
+                      "; echo exit=$?' 2>&1");
   EXPECT_NE(r.output.find("warning: checkpoint not written: cannot write '" + out +
                           "/checkpoint.sgc': No space left on device ("),
             std::string::npos)

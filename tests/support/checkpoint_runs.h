@@ -11,6 +11,7 @@
 #include "core/sim/checkpoint.h"
 #include "core/sim/simulation.h"
 #include "support/cli.h"
+#include "support/signal_runs.h"  // run_and_signal, for the checkpoint tests
 
 namespace sg::test {
 
@@ -27,10 +28,5 @@ CheckpointRecipe test_recipe(const std::string& run_flags);
 // Every replica of `resumed` has the steps, time series, grains (bit for bit, in their order), field
 // sums and stability budget of `whole`.
 void expect_same_run(Simulation& resumed, Simulation& whole);
-
-// Starts the CLI with `args` in the background, waits for `out`/checkpoint.sgc, waits `delay` s more,
-// then sends `signals` (e.g. "-9", or "-INT -TERM": one after the other); its output ends with
-// "exit=N", then what it printed.
-CliResult run_and_signal(const std::string& args, const std::string& out, double delay, const std::string& signals);
 
 }  // namespace sg::test
