@@ -169,8 +169,10 @@ TEST_F(CliRunSafety, CheckpointsInSimulatedSecondsComeAtTheTimesAskedWithTheSame
     EXPECT_TRUE(test::read_text(every + "/" + f) == test::read_text(none + "/" + f)) << f;
 }
 
-// The checkpoint does not fit a 64 kB file system (a tmpfs mounted in a user and mount namespace of
-// its own: no root needed where unprivileged user namespaces are allowed).
+// The checkpoint does not fit a file system that fills up once the run has started (a 2 MB tmpfs mounted
+// in a user and mount namespace of its own, no root needed where unprivileged user namespaces are
+// allowed, filled as soon as the run holds its folder's lock: after the run's check that its files fit,
+// before its first checkpoint).
 TEST_F(CliRunSafety, ACheckpointThatAFullDiskRefusesNamesTheFileAndTheFreeSpace) {
   const std::string mnt = path("small");
   fs::create_directories(mnt);
@@ -180,9 +182,11 @@ TEST_F(CliRunSafety, ACheckpointThatAFullDiskRefusesNamesTheFileAndTheFreeSpace)
     GTEST_SKIP() << "cannot mount a small tmpfs here (unshare -rm mount -t tmpfs): " << probe.output;
   const std::string out = mnt + "/run";
   const test::CliResult r =
-      test::run_shell("unshare -rm sh -c 'mount -t tmpfs -o size=64k tmpfs " + mnt + " && " + test::cli_path() + " " +
+      test::run_shell("unshare -rm sh -c 'mount -t tmpfs -o size=2m tmpfs " + mnt + " && { " + test::cli_path() + " " +
                       run_of(small_hopper(), out, "0.02", "--no-snapshots --checkpoint-every 0.01") +
-                      "; echo exit=$?' 2>&1");
+                      " & pid=$!; while [ ! -e " + out +
+                      "/.sandglass.lock ]; do sleep 0.001; done; head -c 4M /dev/zero > " + mnt +
+                      "/filler 2>/dev/null; wait $pid; echo exit=$?; }' 2>&1");
   EXPECT_NE(r.output.find("warning: checkpoint not written: cannot write '" + out +
                           "/checkpoint.sgc': No space left on device ("),
             std::string::npos)
