@@ -184,7 +184,7 @@ TEST_F(CliRunSafety, ACheckpointThatAFullDiskRefusesNamesTheFileAndTheFreeSpace)
   const test::CliResult r =
       test::run_shell("unshare -rm sh -c 'mount -t tmpfs -o size=2m tmpfs " + mnt + " && { " + test::cli_path() + " " +
                       run_of(small_hopper(), out, "0.02", "--no-snapshots --checkpoint-every 0.01") +
-                      " & pid=$!; while [ ! -e " + out +
+                      " & pid=$!; while kill -0 $pid 2>/dev/null && [ ! -e " + out +
                       "/.sandglass.lock ]; do sleep 0.001; done; head -c 4M /dev/zero > " + mnt +
                       "/filler 2>/dev/null; wait $pid; echo exit=$?; }' 2>&1");
   EXPECT_NE(r.output.find("warning: checkpoint not written: cannot write '" + out +
