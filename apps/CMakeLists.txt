@@ -31,6 +31,8 @@ add_executable(sandglass
   sandglass/bench_command.cpp
   sandglass/sweep_command.cpp
   sandglass/study_command.cpp
+  sandglass/study_flags.cpp
+  sandglass/study_printout.cpp
   sandglass/study_ranks.cpp
   sandglass/study_checkpoints.cpp
   sandglass/study_resume.cpp

@@ -16,6 +16,8 @@
 #include "apps/sandglass/interrupts.h"
 #include "apps/sandglass/output_folder.h"
 #include "apps/sandglass/progress.h"
+#include "apps/sandglass/study_flags.h"
+#include "apps/sandglass/study_printout.h"
 #include "apps/sandglass/study_ranks.h"
 #include "apps/sandglass/study_resume.h"
 #include "core/io/atomic_file.h"
@@ -37,28 +39,6 @@ constexpr int kMaxReplicas = 65536;  // as [replicas] allows
 constexpr double kShortestSteadyDischarge = 0.5;  // s
 
 std::string text(double v) { return printf_string("%.4g", v); }
-
-// "0,0.25,0.5,1" → heights in units of D0, each in [0, 10].
-std::vector<double> parse_heights(const std::string& list) {
-  std::vector<double> out;
-  for (const std::string& item : split_list(list)) {
-    double v = 0;
-    if (!finite_number(item, v) || !(v >= 0 && v <= 10))
-      throw std::runtime_error("--profile-heights: \"" + item +
-                               "\" is not a height; give heights above the outlet in units of D0 from 0 to 10, "
-                               "e.g. 0,0.25,0.5,1");
-    out.push_back(v);
-  }
-  if (out.empty()) throw std::runtime_error("--profile-heights: no heights; give e.g. 0,0.25,0.5,1 (units of D0)");
-  return out;
-}
-
-std::uint64_t parse_seed(const std::string& t) {
-  std::uint64_t seed = 0;
-  if (!whole_number(t, 18, seed))
-    throw std::runtime_error("--first-seed " + t + ": give a whole number from 0 to 999999999999999999");
-  return seed;
-}
 
 // The scene the outlets are made from, checked for what a study needs.
 LoadedScene study_scene(const StudyArgs& a, const std::string& scene_text, const std::string& scene_source) {
@@ -172,39 +152,6 @@ int run_share(const ShareRun& run, const std::vector<Scene>& share, std::size_t 
                  run.out.c_str());
   }
   return signal;
-}
-
-// The closing lines: per outlet W and h/D0, the replicas left out (stderr), the fits. Returns how many
-// replicas were stopped as unstable.
-int print_study(const StudyReport& report, double d, const std::string& out) {
-  // "0.1002 ± 0.0012" (mean ± standard error over seeds), the mean alone for one seed, "none" for none.
-  auto pm = [](const EnsembleMean& m, double scale, const char* f) {
-    if (m.n == 0) return std::string("none");
-    return printf_string(f, m.mean * scale) + (m.n >= 2 ? printf_string(" ± %.2g", m.error * scale) : "");
-  };
-  int unstable = 0;
-  for (const OutletStudy& o : report.outlets) {
-    const double d0 = o.geometry.outlet_width;
-    std::printf("%-12s W = %s kg/s, h/D0 = %s (free-fall), %d/%zu seeds steady\n", outlet_label(d0, d).c_str(),
-                pm(o.rate, 1.0, "%.5g").c_str(), pm(o.arch_height[0], 1 / d0, "%.3f").c_str(), o.used, o.seeds.size());
-    for (const SeedResult& s : o.seeds) {
-      if (s.status == SeedStatus::Steady) continue;
-      unstable += s.status == SeedStatus::Unstable;
-      std::fprintf(stderr, "warning: %s seed %llu left out (%s): %s\n", outlet_label(d0, d).c_str(),
-                   static_cast<unsigned long long>(s.seed), seed_status_name(s.status), s.note.c_str());
-    }
-  }
-  for (const BeverlooStudyFit& b : report.fits.beverloo)
-    if (b.ok)
-      std::printf("Beverloo     %s: C = %.4g ± %.2g, k = %.4g ± %.2g, free exponent %.4g ± %.2g\n",
-                  b.law.form().c_str(), b.fit.C, b.fit.C_err, b.fit.k, b.fit.k_err, b.fit.b_free, b.fit.b_free_err);
-    else std::printf("Beverloo     %s: %s\n", b.law.form().c_str(), b.note.c_str());
-  std::printf("done         %llu steps in %.1f s wall (%.3g particle-steps/s over all replicas)\n",
-              static_cast<unsigned long long>(report.steps), report.wall_seconds, report.particle_steps_per_second);
-  std::printf("wrote        %s/{study.md, study.csv, study.json, profiles.csv, centerline.csv, replicas.csv, "
-              "outlet_*/}\n",
-              out.c_str());
-  return unstable;
 }
 
 }  // namespace
